@@ -187,7 +187,10 @@ impl BaseType {
 pub enum TypeKind {
     Base(BaseType),
     /// `[N]T` (`length` is `Some`) or `[]T`.
-    Array { length: Option<ArrayLength>, element: Box<Type> },
+    Array {
+        length: Option<ArrayLength>,
+        element: Box<Type>,
+    },
     /// `{ T name; … }`.
     Struct(Vec<Field>),
     /// `{ port p … parameterType T … }`, a state interface (spec §3.6).
@@ -304,13 +307,31 @@ pub enum ExprKind {
     /// `( e )`, kept for the formatter; the compiler sees through it.
     Paren(Box<Expr>),
     /// `e.name`.
-    Member { object: Box<Expr>, name: Name },
+    Member {
+        object: Box<Expr>,
+        name: Name,
+    },
     /// `e[index]`.
-    Index { object: Box<Expr>, index: Box<Expr> },
+    Index {
+        object: Box<Expr>,
+        index: Box<Expr>,
+    },
     /// `callee(args…)`.
-    Call { callee: Box<Expr>, args: Vec<Expr> },
-    Unary { op: UnaryOp, op_span: Span, operand: Box<Expr> },
-    Binary { op: BinaryOp, op_span: Span, lhs: Box<Expr>, rhs: Box<Expr> },
+    Call {
+        callee: Box<Expr>,
+        args: Vec<Expr>,
+    },
+    Unary {
+        op: UnaryOp,
+        op_span: Span,
+        operand: Box<Expr>,
+    },
+    Binary {
+        op: BinaryOp,
+        op_span: Span,
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+    },
     /// `{ port done true }` as a value (LF0021), parsed for recovery.
     AnonState(StateBody),
     /// Unparseable; a diagnostic was reported.

@@ -88,7 +88,11 @@ impl Diagnostic {
     }
 
     pub fn with_related(mut self, span: Span, label: impl Into<String>) -> Diagnostic {
-        self.related.push(Related { file: None, span, label: label.into() });
+        self.related.push(Related {
+            file: None,
+            span,
+            label: label.into(),
+        });
         self
     }
 
@@ -98,7 +102,11 @@ impl Diagnostic {
         span: Span,
         label: impl Into<String>,
     ) -> Diagnostic {
-        self.related.push(Related { file: Some(file.into()), span, label: label.into() });
+        self.related.push(Related {
+            file: Some(file.into()),
+            span,
+            label: label.into(),
+        });
         self
     }
 
@@ -107,10 +115,19 @@ impl Diagnostic {
         self
     }
 
-    pub fn with_fix(mut self, title: impl Into<String>, span: Span, replacement: impl Into<String>) -> Diagnostic {
+    pub fn with_fix(
+        mut self,
+        title: impl Into<String>,
+        span: Span,
+        replacement: impl Into<String>,
+    ) -> Diagnostic {
         self.fixes.push(Fix {
             title: title.into(),
-            edits: vec![Edit { file: None, span, replacement: replacement.into() }],
+            edits: vec![Edit {
+                file: None,
+                span,
+                replacement: replacement.into(),
+            }],
         });
         self
     }
@@ -123,6 +140,11 @@ impl Diagnostic {
 /// Sorts diagnostics by position, then code, so that output order is deterministic.
 pub fn sort(diagnostics: &mut [Diagnostic]) {
     diagnostics.sort_by(|a, b| {
-        (a.span.start, a.span.end, a.code, &a.message).cmp(&(b.span.start, b.span.end, b.code, &b.message))
+        (a.span.start, a.span.end, a.code, &a.message).cmp(&(
+            b.span.start,
+            b.span.end,
+            b.code,
+            &b.message,
+        ))
     });
 }

@@ -204,7 +204,12 @@ fn is_word_byte(b: u8) -> bool {
 /// `[A-Za-z0-9_.]` one malformed number.
 fn number(lex: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
     let rest = lex.remainder().as_bytes();
-    let digits = |from: usize| from + rest[from..].iter().take_while(|b| b.is_ascii_digit()).count();
+    let digits = |from: usize| {
+        from + rest[from..]
+            .iter()
+            .take_while(|b| b.is_ascii_digit())
+            .count()
+    };
     let mut end = digits(0);
     if rest.get(end) == Some(&b'.') && rest.get(end + 1) != Some(&b'.') {
         end = digits(end + 1);
@@ -216,7 +221,10 @@ fn number(lex: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
         }
     }
     if rest.get(end).copied().is_some_and(is_word_byte) {
-        let run = rest[end..].iter().take_while(|&&b| is_word_byte(b) || b == b'.').count();
+        let run = rest[end..]
+            .iter()
+            .take_while(|&&b| is_word_byte(b) || b == b'.')
+            .count();
         lex.bump(end + run);
         return Err(LexError::MalformedNumber);
     }
@@ -231,7 +239,10 @@ fn number(lex: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
 /// `.5`: the whole would-be number is one error token.
 fn leading_dot(lex: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
     let rest = lex.remainder().as_bytes();
-    let run = rest.iter().take_while(|&&b| is_word_byte(b) || b == b'.').count();
+    let run = rest
+        .iter()
+        .take_while(|&&b| is_word_byte(b) || b == b'.')
+        .count();
     lex.bump(run);
     Err(LexError::LeadingDot)
 }
@@ -301,11 +312,17 @@ pub fn lex_bytes(bytes: &[u8]) -> Lexed {
             let offset = error.valid_up_to() as u32;
             let len = u32::try_from(bytes.len()).unwrap_or(u32::MAX);
             Lexed {
-                tokens: vec![Token { kind: TokenKind::Error(LexError::InvalidUtf8), span: Span::new(0, len) }],
+                tokens: vec![Token {
+                    kind: TokenKind::Error(LexError::InvalidUtf8),
+                    span: Span::new(0, len),
+                }],
                 diagnostics: vec![Diagnostic::new(
                     crate::Code::LF0001,
                     Span::new(offset, offset + 1),
-                    format!("file is not valid UTF-8 (byte 0x{:02X} at offset {offset})", bytes[offset as usize]),
+                    format!(
+                        "file is not valid UTF-8 (byte 0x{:02X} at offset {offset})",
+                        bytes[offset as usize]
+                    ),
                 )],
             }
         }
@@ -331,18 +348,27 @@ pub fn lex(text: &str) -> Lexed {
         };
         tokens.push(Token { kind, span });
     }
-    Lexed { tokens, diagnostics }
+    Lexed {
+        tokens,
+        diagnostics,
+    }
 }
 
 fn error_diagnostic(error: LexError, span: Span, text: &str) -> Diagnostic {
     use crate::Code;
     match error {
         LexError::InvalidUtf8 => Diagnostic::new(Code::LF0001, span, "file is not valid UTF-8"),
-        LexError::UnclosedScript => {
-            Diagnostic::new(Code::LF0002, Span::new(span.start, span.start + 2), "script block is never closed with `}@`")
-                .with_help("a script runs from `@{` to the first `}@`")
-        }
-        LexError::UnclosedString => Diagnostic::new(Code::LF0003, span, "string not closed before the end of the line"),
+        LexError::UnclosedScript => Diagnostic::new(
+            Code::LF0002,
+            Span::new(span.start, span.start + 2),
+            "script block is never closed with `}@`",
+        )
+        .with_help("a script runs from `@{` to the first `}@`"),
+        LexError::UnclosedString => Diagnostic::new(
+            Code::LF0003,
+            span,
+            "string not closed before the end of the line",
+        ),
         LexError::UnknownEscape => {
             let (offset, escape) = first_unknown_escape(text);
             let start = span.start + offset as u32;
@@ -353,7 +379,9 @@ fn error_diagnostic(error: LexError, span: Span, text: &str) -> Diagnostic {
             )
             .with_help("known escapes are \\\" \\\\ \\n \\t \\r")
         }
-        LexError::MalformedNumber => Diagnostic::new(Code::LF0005, span, format!("malformed number `{text}`")),
+        LexError::MalformedNumber => {
+            Diagnostic::new(Code::LF0005, span, format!("malformed number `{text}`"))
+        }
         LexError::LeadingDot => Diagnostic::new(
             Code::LF0006,
             span,
@@ -369,8 +397,16 @@ fn error_diagnostic(error: LexError, span: Span, text: &str) -> Diagnostic {
                 '~' => "; `~=` means not equal",
                 _ => "",
             };
-            let shown = if c.is_control() || c == '\u{FEFF}' { c.escape_unicode().to_string() } else { c.to_string() };
-            Diagnostic::new(Code::LF0007, span, format!("unexpected character `{shown}`{hint}"))
+            let shown = if c.is_control() || c == '\u{FEFF}' {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            };
+            Diagnostic::new(
+                Code::LF0007,
+                span,
+                format!("unexpected character `{shown}`{hint}"),
+            )
         }
     }
 }
@@ -438,22 +474,51 @@ mod tests {
     use super::*;
 
     fn kinds(text: &str) -> Vec<(&'static str, &str)> {
-        lex(text).tokens.iter().map(|t| (t.kind.name(), t.span.text(text))).collect()
+        lex(text)
+            .tokens
+            .iter()
+            .map(|t| (t.kind.name(), t.span.text(text)))
+            .collect()
     }
 
     #[test]
     fn arrows_and_comments() {
-        assert_eq!(kinds("x-->y"), [("IDENT", "x"), ("FIRST_CHILD", "-->"), ("IDENT", "y")]);
+        assert_eq!(
+            kinds("x-->y"),
+            [("IDENT", "x"), ("FIRST_CHILD", "-->"), ("IDENT", "y")]
+        );
         assert_eq!(kinds("a--->b"), [("IDENT", "a"), ("COMMENT", "--->b")]);
         assert_eq!(kinds("-- > x"), [("COMMENT", "-- > x")]);
-        assert_eq!(kinds("-- a --> b\r\nc"), [("COMMENT", "-- a --> b"), ("WHITESPACE", "\r\n"), ("IDENT", "c")]);
-        assert_eq!(kinds("a<-1"), [("IDENT", "a"), ("LINK_ARROW", "<-"), ("NUMBER", "1")]);
-        assert_eq!(kinds("a->b-c"), [("IDENT", "a"), ("ARROW", "->"), ("IDENT", "b"), ("MINUS", "-"), ("IDENT", "c")]);
+        assert_eq!(
+            kinds("-- a --> b\r\nc"),
+            [
+                ("COMMENT", "-- a --> b"),
+                ("WHITESPACE", "\r\n"),
+                ("IDENT", "c")
+            ]
+        );
+        assert_eq!(
+            kinds("a<-1"),
+            [("IDENT", "a"), ("LINK_ARROW", "<-"), ("NUMBER", "1")]
+        );
+        assert_eq!(
+            kinds("a->b-c"),
+            [
+                ("IDENT", "a"),
+                ("ARROW", "->"),
+                ("IDENT", "b"),
+                ("MINUS", "-"),
+                ("IDENT", "c")
+            ]
+        );
     }
 
     #[test]
     fn numbers() {
-        assert_eq!(kinds("1..2"), [("NUMBER", "1"), ("DOT_DOT", ".."), ("NUMBER", "2")]);
+        assert_eq!(
+            kinds("1..2"),
+            [("NUMBER", "1"), ("DOT_DOT", ".."), ("NUMBER", "2")]
+        );
         for ok in ["1", "1.5", "60.", "0.", "2.5e-3", "1E6"] {
             assert_eq!(kinds(ok), [("NUMBER", ok)], "{ok}");
         }
@@ -467,12 +532,28 @@ mod tests {
 
     #[test]
     fn scripts_and_strings() {
-        assert_eq!(kinds("entry@{ \"}\" .. -- }@x"), [("ENTRY_KW", "entry"), ("SCRIPT", "@{ \"}\" .. -- }@"), ("IDENT", "x")]);
+        assert_eq!(
+            kinds("entry@{ \"}\" .. -- }@x"),
+            [
+                ("ENTRY_KW", "entry"),
+                ("SCRIPT", "@{ \"}\" .. -- }@"),
+                ("IDENT", "x")
+            ]
+        );
         let unclosed = lex("entry @{ f()");
-        assert_eq!(unclosed.tokens.last().unwrap().kind, TokenKind::Error(LexError::UnclosedScript));
+        assert_eq!(
+            unclosed.tokens.last().unwrap().kind,
+            TokenKind::Error(LexError::UnclosedScript)
+        );
         assert_eq!(unclosed.diagnostics[0].code, crate::Code::LF0002);
-        assert_eq!(kinds(r#""a\"b" x"#), [("STRING", r#""a\"b""#), ("WHITESPACE", " "), ("IDENT", "x")]);
-        assert_eq!(kinds("\"a\nb"), [("ERROR", "\"a"), ("WHITESPACE", "\n"), ("IDENT", "b")]);
+        assert_eq!(
+            kinds(r#""a\"b" x"#),
+            [("STRING", r#""a\"b""#), ("WHITESPACE", " "), ("IDENT", "x")]
+        );
+        assert_eq!(
+            kinds("\"a\nb"),
+            [("ERROR", "\"a"), ("WHITESPACE", "\n"), ("IDENT", "b")]
+        );
         let escape = lex(r#""a\qé""#);
         assert_eq!(escape.diagnostics[0].code, crate::Code::LF0004);
         assert_eq!(escape.diagnostics[0].message, "unknown escape `\\q`");
@@ -485,7 +566,10 @@ mod tests {
         assert_eq!(kinds("\u{FEFF}a"), [("BOM", "\u{FEFF}"), ("IDENT", "a")]);
         assert_eq!(lex("a\u{FEFF}").diagnostics[0].code, crate::Code::LF0007);
         let eq = lex("a = 1");
-        assert_eq!(eq.diagnostics[0].message, "unexpected character `=`; compare with `==`, give values with `:`");
+        assert_eq!(
+            eq.diagnostics[0].message,
+            "unexpected character `=`; compare with `==`, give values with `:`"
+        );
         assert_eq!(kinds("ä"), [("ERROR", "ä")]);
     }
 

@@ -46,7 +46,11 @@ pub fn parse_bytes(bytes: &[u8]) -> Parse {
         Err(_) => {
             let lexed = lexer::lex_bytes(bytes);
             let span = Span::new(0, bytes.len() as u32);
-            Parse { file: ast::File { root: None, span }, tokens: lexed.tokens, diagnostics: lexed.diagnostics }
+            Parse {
+                file: ast::File { root: None, span },
+                tokens: lexed.tokens,
+                diagnostics: lexed.diagnostics,
+            }
         }
     }
 }
@@ -56,7 +60,11 @@ fn finish(text: &str, lexed: lexer::Lexed) -> Parse {
     let mut diagnostics = lexed.diagnostics;
     diagnostics.extend(parse_diagnostics);
     diagnostic::sort(&mut diagnostics);
-    Parse { file, tokens: lexed.tokens, diagnostics }
+    Parse {
+        file,
+        tokens: lexed.tokens,
+        diagnostics,
+    }
 }
 
 impl ast::Script {
@@ -64,7 +72,9 @@ impl ast::Script {
     pub fn value<'a>(&self, source: &'a str) -> std::borrow::Cow<'a, str> {
         match self.form {
             ast::ScriptForm::Block => std::borrow::Cow::Borrowed(self.content.text(source)),
-            ast::ScriptForm::String => std::borrow::Cow::Owned(lexer::string_value(self.span.text(source))),
+            ast::ScriptForm::String => {
+                std::borrow::Cow::Owned(lexer::string_value(self.span.text(source)))
+            }
         }
     }
 }

@@ -52,7 +52,11 @@ impl LineIndex {
         if line_is_wide {
             wide_lines.push(line_starts.len() as u32 - 1);
         }
-        LineIndex { line_starts, wide_lines, text_len: text.len() as u32 }
+        LineIndex {
+            line_starts,
+            wide_lines,
+            text_len: text.len() as u32,
+        }
     }
 
     pub fn line_count(&self) -> usize {
@@ -61,7 +65,10 @@ impl LineIndex {
 
     /// Byte offset of the start of `line` (clamped to the end of the text).
     pub fn line_start(&self, line: u32) -> u32 {
-        self.line_starts.get(line as usize).copied().unwrap_or(self.text_len)
+        self.line_starts
+            .get(line as usize)
+            .copied()
+            .unwrap_or(self.text_len)
     }
 
     /// Byte range of `line` without its line end.
@@ -147,23 +154,50 @@ mod tests {
     fn ascii_positions() {
         let index = LineIndex::new(TEXT);
         assert_eq!(index.line_count(), 5);
-        assert_eq!(index.line_col(TEXT, 0, Encoding::Scalar), LineCol { line: 0, column: 0 });
-        assert_eq!(index.line_col(TEXT, 3, Encoding::Scalar), LineCol { line: 1, column: 0 });
+        assert_eq!(
+            index.line_col(TEXT, 0, Encoding::Scalar),
+            LineCol { line: 0, column: 0 }
+        );
+        assert_eq!(
+            index.line_col(TEXT, 3, Encoding::Scalar),
+            LineCol { line: 1, column: 0 }
+        );
         let end = TEXT.find("end").unwrap() as u32;
-        assert_eq!(index.line_col(TEXT, end + 3, Encoding::Utf16), LineCol { line: 4, column: 3 });
+        assert_eq!(
+            index.line_col(TEXT, end + 3, Encoding::Utf16),
+            LineCol { line: 4, column: 3 }
+        );
     }
 
     #[test]
     fn cjk_and_emoji_columns_in_each_encoding() {
         let index = LineIndex::new(TEXT);
         let brace = TEXT.find('{').unwrap() as u32;
-        assert_eq!(index.line_col(TEXT, brace, Encoding::Utf8), LineCol { line: 1, column: 7 });
-        assert_eq!(index.line_col(TEXT, brace, Encoding::Utf16), LineCol { line: 1, column: 3 });
-        assert_eq!(index.line_col(TEXT, brace, Encoding::Scalar), LineCol { line: 1, column: 3 });
+        assert_eq!(
+            index.line_col(TEXT, brace, Encoding::Utf8),
+            LineCol { line: 1, column: 7 }
+        );
+        assert_eq!(
+            index.line_col(TEXT, brace, Encoding::Utf16),
+            LineCol { line: 1, column: 3 }
+        );
+        assert_eq!(
+            index.line_col(TEXT, brace, Encoding::Scalar),
+            LineCol { line: 1, column: 3 }
+        );
         let x = TEXT.find('x').unwrap() as u32;
-        assert_eq!(index.line_col(TEXT, x, Encoding::Utf8), LineCol { line: 2, column: 6 });
-        assert_eq!(index.line_col(TEXT, x, Encoding::Utf16), LineCol { line: 2, column: 4 });
-        assert_eq!(index.line_col(TEXT, x, Encoding::Scalar), LineCol { line: 2, column: 3 });
+        assert_eq!(
+            index.line_col(TEXT, x, Encoding::Utf8),
+            LineCol { line: 2, column: 6 }
+        );
+        assert_eq!(
+            index.line_col(TEXT, x, Encoding::Utf16),
+            LineCol { line: 2, column: 4 }
+        );
+        assert_eq!(
+            index.line_col(TEXT, x, Encoding::Scalar),
+            LineCol { line: 2, column: 3 }
+        );
     }
 
     #[test]
@@ -175,7 +209,11 @@ mod tests {
             }
             for encoding in [Encoding::Utf8, Encoding::Utf16, Encoding::Scalar] {
                 let position = index.line_col(TEXT, offset as u32, encoding);
-                assert_eq!(index.offset(TEXT, position, encoding), offset as u32, "{encoding:?} at {offset}");
+                assert_eq!(
+                    index.offset(TEXT, position, encoding),
+                    offset as u32,
+                    "{encoding:?} at {offset}"
+                );
             }
         }
     }
@@ -184,11 +222,34 @@ mod tests {
     fn out_of_range_positions_clamp() {
         let index = LineIndex::new(TEXT);
         let line1 = index.line_span(1, TEXT);
-        assert_eq!(index.offset(TEXT, LineCol { line: 1, column: 99 }, Encoding::Utf16), line1.end);
-        assert_eq!(index.offset(TEXT, LineCol { line: 99, column: 0 }, Encoding::Utf8), TEXT.len() as u32);
+        assert_eq!(
+            index.offset(
+                TEXT,
+                LineCol {
+                    line: 1,
+                    column: 99
+                },
+                Encoding::Utf16
+            ),
+            line1.end
+        );
+        assert_eq!(
+            index.offset(
+                TEXT,
+                LineCol {
+                    line: 99,
+                    column: 0
+                },
+                Encoding::Utf8
+            ),
+            TEXT.len() as u32
+        );
         // Inside the emoji's UTF-16 surrogate pair: the emoji's start.
         let emoji = TEXT.find('😀').unwrap() as u32;
-        assert_eq!(index.offset(TEXT, LineCol { line: 2, column: 3 }, Encoding::Utf16), emoji);
+        assert_eq!(
+            index.offset(TEXT, LineCol { line: 2, column: 3 }, Encoding::Utf16),
+            emoji
+        );
         assert_eq!(index.line_col(TEXT, emoji + 1, Encoding::Utf8).column, 2);
     }
 }

@@ -101,7 +101,10 @@ pub enum TokenKind {
 
 impl TokenKind {
     pub fn is_trivia(self) -> bool {
-        matches!(self, TokenKind::Whitespace | TokenKind::Comment | TokenKind::Bom)
+        matches!(
+            self,
+            TokenKind::Whitespace | TokenKind::Comment | TokenKind::Bom
+        )
     }
 
     /// `port`, `entry`, … `variableType`: words that may also name ports, fields and members.
@@ -109,7 +112,14 @@ impl TokenKind {
         use TokenKind::*;
         matches!(
             self,
-            Port | Entry | Exit | Action | Barrier | Where | ClientData | ParameterType | ResultType
+            Port | Entry
+                | Exit
+                | Action
+                | Barrier
+                | Where
+                | ClientData
+                | ParameterType
+                | ResultType
                 | VariableType
         )
     }
@@ -117,7 +127,9 @@ impl TokenKind {
     /// Any word: identifiers and all keywords.
     pub fn is_word(self) -> bool {
         use TokenKind::*;
-        self == Ident || self.is_structural_keyword() || matches!(self, True | False | Nil | And | Or | Not)
+        self == Ident
+            || self.is_structural_keyword()
+            || matches!(self, True | False | Nil | And | Or | Not)
     }
 
     /// The stable upper-case name used in `lfc parse --format tokens`.

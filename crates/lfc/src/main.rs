@@ -1,0 +1,52 @@
+//! `lfc`: argument parsing and dispatch. Each subcommand lives in `commands/`; the work itself is
+//! done by the library crates, and diagnostics are rendered by `render`.
+
+mod commands;
+mod render;
+mod source;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "lfc",
+    version,
+    about = "The Lingua Franka toolchain",
+    propagate_version = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Parse files and report syntax diagnostics (or print the AST or tokens).
+    Parse(commands::parse::Args),
+    /// Explain a diagnostic code, like `rustc --explain`.
+    Explain(commands::explain::Args),
+}
+
+/// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Outcome {
+    Clean,
+    Errors,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Parse(args) => commands::parse::run(args),
+        Command::Explain(args) => commands::explain::run(args),
+    };
+    match result {
+        Ok(Outcome::Clean) => ExitCode::SUCCESS,
+        Ok(Outcome::Errors) => ExitCode::from(1),
+        Err(error) => {
+            eprintln!("lfc: error: {error:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,340 @@
+//! Diagnostics rendered for people and machines: `human` (source line and carets), `short`
+//! (one line each), `json` (objects with 1-based positions) and `github` (workflow commands).
+//! This is the only place in lfc that turns diagnostics into text.
+
+use crate::source::{Position, SourceFile};
+use lf_syntax::{Diagnostic, Severity};
+use serde::Serialize;
+use std::io::{self, IsTerminal, Write};
+use unicode_width::UnicodeWidthStr;
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
+pub enum Format {
+    Human,
+    Short,
+    Json,
+    Github,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default, clap::ValueEnum)]
+pub enum ColorChoice {
+    #[default]
+    Auto,
+    Always,
+    Never,
+}
+
+impl ColorChoice {
+    /// Whether to colour a stream: `auto` means a terminal and no `NO_COLOR` in the environment.
+    pub fn enabled(self, stream_is_terminal: bool) -> bool {
+        match self {
+            ColorChoice::Always => true,
+            ColorChoice::Never => false,
+            ColorChoice::Auto => {
+                stream_is_terminal && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+            }
+        }
+    }
+
+    pub fn for_stdout(self) -> bool {
+        self.enabled(io::stdout().is_terminal())
+    }
+}
+
+/// The diagnostics of one file, with the file they point into.
+pub struct FileDiagnostics<'a> {
+    pub file: &'a SourceFile,
+    pub diagnostics: &'a [Diagnostic],
+}
+
+struct Style {
+    color: bool,
+}
+
+impl Style {
+    fn paint(&self, code: &str, text: &str) -> String {
+        if self.color {
+            format!("\x1b[{code}m{text}\x1b[0m")
+        } else {
+            text.to_string()
+        }
+    }
+
+    fn severity(&self, severity: Severity) -> &'static str {
+        match severity {
+            Severity::Error => "1;31",
+            Severity::Warning => "1;33",
+            Severity::Hint => "1;36",
+        }
+    }
+}
+
+/// Renders one diagnostic as `file:line:col: severity[CODE]: message`, then the source line with
+/// carets under the range, related locations and help.
+pub fn human(
+    out: &mut dyn Write,
+    file: &SourceFile,
+    diagnostic: &Diagnostic,
+    color: bool,
+) -> io::Result<()> {
+    let style = Style { color };
+    let start = file.position(diagnostic.span.start);
+    let severity = style.paint(
+        style.severity(diagnostic.severity),
+        &format!("{}[{}]", diagnostic.severity, diagnostic.code),
+    );
+    writeln!(
+        out,
+        "{}:{}:{}: {severity}: {}",
+        file.path,
+        start.line,
+        start.column,
+        style.paint("1", &diagnostic.message)
+    )?;
+    let gutter = start.line.to_string().len();
+    let bar = style.paint("1;34", "|");
+    let line = file.line_text(start.line - 1);
+    let line_span = file.line_index.line_span(start.line - 1, &file.text);
+    let from = (diagnostic.span.start - line_span.start) as usize;
+    let to = (diagnostic
+        .span
+        .end
+        .min(line_span.end)
+        .max(diagnostic.span.start)
+        - line_span.start) as usize;
+    let before = line.get(..from).unwrap_or(line);
+    let marked = line.get(from..to).unwrap_or("");
+    let pad = " ".repeat(expand_tabs(before).width());
+    let carets = "^".repeat(expand_tabs(marked).width().max(1));
+    writeln!(out, "{:gutter$} {bar}", "")?;
+    writeln!(
+        out,
+        "{} {bar} {}",
+        style.paint("1;34", &start.line.to_string()),
+        expand_tabs(line)
+    )?;
+    writeln!(
+        out,
+        "{:gutter$} {bar} {pad}{}",
+        "",
+        style.paint(style.severity(diagnostic.severity), &carets)
+    )?;
+    for related in &diagnostic.related {
+        let location = match &related.file {
+            Some(path) => format!("{path}:{}", related.span.start),
+            None => {
+                let at = file.position(related.span.start);
+                format!("{}:{}:{}", file.path, at.line, at.column)
+            }
+        };
+        writeln!(
+            out,
+            "{:gutter$} {} {location}: {}",
+            "",
+            style.paint("1;34", "="),
+            related.label
+        )?;
+    }
+    if let Some(help) = &diagnostic.help {
+        writeln!(
+            out,
+            "{:gutter$} {} {}: {help}",
+            "",
+            style.paint("1;34", "="),
+            style.paint("1", "help")
+        )?;
+    }
+    writeln!(out)
+}
+
+fn expand_tabs(text: &str) -> String {
+    text.replace('\t', "    ")
+}
+
+/// `file:line:col: severity[CODE] message`.
+pub fn short(out: &mut dyn Write, file: &SourceFile, diagnostic: &Diagnostic) -> io::Result<()> {
+    let start = file.position(diagnostic.span.start);
+    writeln!(
+        out,
+        "{}:{}:{}: {}[{}] {}",
+        file.path,
+        start.line,
+        start.column,
+        diagnostic.severity,
+        diagnostic.code,
+        diagnostic.message
+    )
+}
+
+/// A GitHub Actions workflow command (`::error file=…,line=…,col=…,title=LF1006::message`).
+pub fn github(out: &mut dyn Write, file: &SourceFile, diagnostic: &Diagnostic) -> io::Result<()> {
+    let start = file.position(diagnostic.span.start);
+    let end = file.position(diagnostic.span.end);
+    let command = match diagnostic.severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+        Severity::Hint => "notice",
+    };
+    writeln!(
+        out,
+        "::{command} file={},line={},col={},endLine={},endColumn={},title={}::{}",
+        escape_property(&file.path),
+        start.line,
+        start.column,
+        end.line,
+        end.column,
+        diagnostic.code,
+        escape_data(&diagnostic.message)
+    )
+}
+
+fn escape_data(text: &str) -> String {
+    text.replace('%', "%25")
+        .replace('\r', "%0D")
+        .replace('\n', "%0A")
+}
+
+fn escape_property(text: &str) -> String {
+    escape_data(text).replace(':', "%3A").replace(',', "%2C")
+}
+
+/// A diagnostic as the JSON formats print it.
+#[derive(Serialize)]
+pub struct JsonDiagnostic<'a> {
+    pub code: &'static str,
+    pub severity: Severity,
+    pub message: &'a str,
+    pub file: &'a str,
+    pub start: Position,
+    pub end: Position,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub related: Vec<JsonRelated<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub help: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+pub struct JsonRelated<'a> {
+    pub file: &'a str,
+    /// Positions are given for the diagnostic's own file; other files give byte offsets only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub start: Option<Position>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end: Option<Position>,
+    pub offset: u32,
+    pub label: &'a str,
+}
+
+pub fn json_diagnostic<'a>(file: &'a SourceFile, diagnostic: &'a Diagnostic) -> JsonDiagnostic<'a> {
+    JsonDiagnostic {
+        code: diagnostic.code.as_str(),
+        severity: diagnostic.severity,
+        message: &diagnostic.message,
+        file: &file.path,
+        start: file.position(diagnostic.span.start),
+        end: file.position(diagnostic.span.end),
+        related: diagnostic
+            .related
+            .iter()
+            .map(|related| match &related.file {
+                Some(path) => JsonRelated {
+                    file: path,
+                    start: None,
+                    end: None,
+                    offset: related.span.start,
+                    label: &related.label,
+                },
+                None => JsonRelated {
+                    file: &file.path,
+                    start: Some(file.position(related.span.start)),
+                    end: Some(file.position(related.span.end)),
+                    offset: related.span.start,
+                    label: &related.label,
+                },
+            })
+            .collect(),
+        help: diagnostic.help.as_deref(),
+    }
+}
+
+/// Writes every diagnostic of every file in `format` (for `json`, one `{"diagnostics": […]}`).
+pub fn write_all(
+    out: &mut dyn Write,
+    format: Format,
+    files: &[FileDiagnostics],
+    color: bool,
+) -> io::Result<()> {
+    if format == Format::Json {
+        let all: Vec<JsonDiagnostic> = files
+            .iter()
+            .flat_map(|f| f.diagnostics.iter().map(|d| json_diagnostic(f.file, d)))
+            .collect();
+        serde_json::to_writer_pretty(&mut *out, &serde_json::json!({ "diagnostics": all }))?;
+        return writeln!(out);
+    }
+    for entry in files {
+        for diagnostic in entry.diagnostics {
+            match format {
+                Format::Human => human(out, entry.file, diagnostic, color)?,
+                Format::Short => short(out, entry.file, diagnostic)?,
+                Format::Github => github(out, entry.file, diagnostic)?,
+                Format::Json => unreachable!("handled above"),
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lf_syntax::{Code, Span};
+
+    fn render(text: &str, span: Span) -> String {
+        let file = SourceFile::new("a.lf", text);
+        let diagnostic = Diagnostic::new(Code::LF1006, span, "`x` is not a sibling of `a`")
+            .with_help("did you mean `y`?");
+        let mut out = Vec::new();
+        human(&mut out, &file, &diagnostic, false).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn human_output_points_at_the_range() {
+        let text = "a {\n  port ok true -> x\n}\n";
+        let at = text.find("x\n").unwrap() as u32;
+        insta::assert_snapshot!(render(text, Span::new(at, at + 1)), @r"
+        a.lf:2:19: error[LF1006]: `x` is not a sibling of `a`
+          |
+        2 |   port ok true -> x
+          |                   ^
+          = help: did you mean `y`?
+        ");
+    }
+
+    #[test]
+    fn carets_align_under_wide_characters() {
+        let text = "状态 { port ok true -> x }";
+        let at = text.find('x').unwrap() as u32;
+        let rendered = render(text, Span::new(at, at + 1));
+        assert!(
+            rendered.starts_with("a.lf:1:22: error[LF1006]"),
+            "{rendered}"
+        );
+        let lines: Vec<&str> = rendered.lines().collect();
+        let source_column = lines[2].find('x').unwrap() - "状态".len() + "状态".width();
+        assert_eq!(lines[3].find('^').unwrap(), source_column);
+    }
+
+    #[test]
+    fn github_escapes_messages() {
+        let file = SourceFile::new("dir,a:b.lf", "a {}");
+        let diagnostic = Diagnostic::new(Code::LF1015, Span::new(0, 1), "50% done\nnext");
+        let mut out = Vec::new();
+        github(&mut out, &file, &diagnostic).unwrap();
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "::warning file=dir%2Ca%3Ab.lf,line=1,col=1,endLine=1,endColumn=2,title=LF1015::50%25 done%0Anext\n"
+        );
+    }
+}
