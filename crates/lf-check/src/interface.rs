@@ -1,0 +1,28 @@
+//! What a state machine offers to the states that link it (spec §4.4): its root's ports,
+//! parameterType and resultType, and where it was found.
+
+use crate::ty::Ty;
+use std::path::PathBuf;
+
+#[derive(Clone, PartialEq, Debug)]
+pub struct MachineInterface {
+    /// The root state's name (= the link target).
+    pub name: String,
+    pub ports: Vec<String>,
+    pub parameter: Ty,
+    pub result: Ty,
+    pub origin: Origin,
+}
+
+#[derive(Clone, PartialEq, Debug)]
+pub enum Origin {
+    /// A `.lf` file of the workspace, in the bundle named `bundle`.
+    Source { path: PathBuf, bundle: Option<String> },
+    /// Compiled JSON on the library path: a loose file, a bundle folder or a `.bundle` archive.
+    Library { path: PathBuf, bundle: Option<String> },
+}
+
+/// Looks up the interface of a link target as seen from one bundle.
+pub trait Machines {
+    fn interface(&self, target: &str) -> Option<&MachineInterface>;
+}
