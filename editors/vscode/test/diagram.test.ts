@@ -1,0 +1,107 @@
+import assert from "node:assert/strict";
+import { describe, it, mock } from "node:test";
+import { DiagramController, diagramHtml, diagramParams, makeNonce, type DiagramMessage, type DiagramParams } from "../src/diagram";
+
+function flush(): Promise<void> {
+  return new Promise((resolve) => setImmediate(resolve));
+}
+
+describe("diagram controller", () => {
+  it("asks for the diagram of the shown file and posts it", async () => {
+    const requests: DiagramParams[] = [];
+    const posted: DiagramMessage[] = [];
+    const controller = new DiagramController(
+      { request: async (params) => (requests.push(params), { mermaid: "stateDiagram-v2\n  [*] --> a" }) },
+      (message) => posted.push(message),
+    );
+    await controller.show("file:///ws/app.lf");
+    assert.deepEqual(requests, [{ textDocument: { uri: "file:///ws/app.lf" } }]);
+    assert.deepEqual(posted, [{ type: "diagram", title: "app.lf", mermaid: "stateDiagram-v2\n  [*] --> a" }]);
+    await controller.show("file:///ws/app.lf", "body.inner");
+    assert.deepEqual(requests[1], { textDocument: { uri: "file:///ws/app.lf" }, state: "body.inner" });
+    assert.equal((posted[1] as { title: string }).title, "app.lf — body.inner");
+  });
+
+  it("refreshes once after a pause in typing, only for the shown file", async () => {
+    // Node 20.11+ takes { apis }; the bundled @types/node 20.9 still types the older array form.
+    mock.timers.enable({ apis: ["setTimeout"] } as never);
+    try {
+      let count = 0;
+      const controller = new DiagramController(
+        { request: async () => ({ mermaid: `v${++count}` }) },
+        () => undefined,
+        250,
+      );
+      await controller.show("file:///a.lf");
+      assert.equal(count, 1);
+      controller.changed("file:///a.lf");
+      mock.timers.tick(100);
+      controller.changed("file:///a.lf");
+      controller.changed("file:///other.lf");
+      mock.timers.tick(249);
+      await flush();
+      assert.equal(count, 1, "still typing");
+      mock.timers.tick(1);
+      await flush();
+      assert.equal(count, 2, "one request for the burst of edits");
+      controller.dispose();
+      controller.changed("file:///a.lf");
+      mock.timers.tick(1000);
+      await flush();
+      assert.equal(count, 2, "no requests after dispose");
+    } finally {
+      mock.timers.reset();
+    }
+  });
+
+  it("drops an answer that a newer request overtook", async () => {
+    const resolvers: ((value: { mermaid: string }) => void)[] = [];
+    const posted: DiagramMessage[] = [];
+    const controller = new DiagramController(
+      { request: () => new Promise((resolve) => resolvers.push(resolve)) },
+      (message) => posted.push(message),
+    );
+    const first = controller.show("file:///a.lf");
+    const second = controller.show("file:///a.lf");
+    resolvers[1]({ mermaid: "new" });
+    resolvers[0]({ mermaid: "old" });
+    await Promise.all([first, second]);
+    assert.deepEqual(
+      posted.map((message) => message.type === "diagram" && message.mermaid),
+      ["new"],
+    );
+  });
+
+  it("posts server errors and malformed answers as errors", async () => {
+    const posted: DiagramMessage[] = [];
+    const failing = new DiagramController({ request: async () => Promise.reject(new Error("no root state")) }, (m) => posted.push(m));
+    await failing.show("file:///a.lf");
+    const empty = new DiagramController({ request: async () => null as never }, (m) => posted.push(m));
+    await empty.show("file:///a.lf");
+    assert.deepEqual(posted, [
+      { type: "error", title: "a.lf", message: "no root state" },
+      { type: "error", title: "a.lf", message: "lfc lsp sent no diagram for this file." },
+    ]);
+  });
+
+  it("leaves out an empty state", () => {
+    assert.deepEqual(diagramParams("file:///a.lf", ""), { textDocument: { uri: "file:///a.lf" } });
+  });
+});
+
+describe("diagram page", () => {
+  it("loads mermaid and its script from the extension under a nonce, nothing remote", () => {
+    const nonce = makeNonce();
+    assert.match(nonce, /^[A-Za-z0-9]{32}$/);
+    const html = diagramHtml({
+      cspSource: "vscode-webview://x",
+      nonce,
+      mermaidUri: "vscode-webview://x/media/mermaid.min.js",
+      scriptUri: "vscode-webview://x/media/diagram.js",
+    });
+    assert.match(html, new RegExp(`script-src 'nonce-${nonce}'`));
+    assert.match(html, /default-src 'none'/);
+    assert.match(html, /<script nonce="[^"]+" src="vscode-webview:\/\/x\/media\/mermaid\.min\.js"><\/script>/);
+    assert.doesNotMatch(html, /https?:\/\//, "no CDN or other remote resource");
+  });
+});
