@@ -1,0 +1,168 @@
+-- Headless Neovim test of the lfc plugin, run by editors/test.sh as
+--   nvim --headless --clean --cmd "set rtp^=editors/nvim" -c "luafile editors/nvim/test/run.lua"
+-- with `lfc` on PATH and no user configuration. Prints one line per check and
+-- "N passed, N failed" at the end; exits non-zero on failure.
+local here = vim.fn.fnamemodify(debug.getinfo(1, "S").source:sub(2), ":p:h")
+local fixture = here .. "/fixture"
+local samples = here .. "/samples"
+local timeout = tonumber(vim.env.LFC_NVIM_TIMEOUT or "") or 30000
+
+local passed, failed = 0, 0
+local function out(text)
+  io.stdout:write(text .. "\n")
+end
+local function check(name, ok, detail)
+  if ok then
+    passed = passed + 1
+    out("ok - " .. name)
+  else
+    failed = failed + 1
+    out("not ok - " .. name .. (detail and (": " .. detail) or ""))
+  end
+  return ok
+end
+local function finish()
+  out(("%d passed, %d failed"):format(passed, failed))
+  if failed > 0 then vim.cmd("cquit 1") else vim.cmd("qall!") end
+end
+
+local function names_at(line, col)
+  local names = {}
+  for _, id in ipairs(vim.fn.synstack(line, col)) do
+    table.insert(names, vim.fn.synIDattr(id, "name"))
+  end
+  return names
+end
+local function has_name(names, pattern)
+  for _, name in ipairs(names) do
+    if name:match(pattern) then return true end
+  end
+  return false
+end
+--- Column (1-based) of the first `text` on `line` of the current buffer.
+local function col_of(line, text, nth)
+  local content = vim.api.nvim_buf_get_lines(0, line - 1, line, false)[1] or ""
+  local start = 0
+  for _ = 1, nth or 1 do
+    start = content:find(text, start + 1, true)
+    if start == nil then return nil end
+  end
+  return start
+end
+local function syntax_check(name, line, text, pattern, negate, nth)
+  local col = col_of(line, text, nth)
+  if not col then return check(name, false, ("%q not on line %d"):format(text, line)) end
+  local names = names_at(line, col)
+  local ok = has_name(names, pattern)
+  if negate then ok = not ok end
+  return check(name, ok, table.concat(names, " "))
+end
+
+local ok, err = pcall(function()
+  out("# Neovim " .. tostring(vim.version().major) .. "." .. tostring(vim.version().minor) .. "." .. tostring(vim.version().patch))
+  check("plugin loaded from the runtimepath", vim.g.loaded_lfc == true)
+  check(":LfcDiagram exists", vim.fn.exists(":LfcDiagram") == 2)
+
+  -- Filetype detection by content.
+  vim.cmd("edit " .. vim.fn.fnameescape(samples .. "/lingua_franca.lf"))
+  vim.wait(50)
+  check("a Lingua Franca .lf file is not filetype lf", vim.bo.filetype ~= "lf", vim.bo.filetype)
+  vim.cmd("augroup lfc_test_other | autocmd BufRead *.lf set filetype=linguafranca | augroup END")
+  vim.cmd("edit " .. vim.fn.fnameescape(samples .. "/syntax_sample.lf"))
+  vim.wait(50)
+  check("content wins over another plugin's *.lf autocommand", vim.bo.filetype == "lf", vim.bo.filetype)
+  vim.cmd("autocmd! lfc_test_other")
+  local scratch = vim.fn.tempname() .. ".lf"
+  vim.cmd("edit " .. vim.fn.fnameescape(scratch))
+  check("a new empty .lf file is filetype lf", vim.bo.filetype == "lf", vim.bo.filetype)
+  vim.cmd("bwipeout!")
+
+  -- Syntax: our own file, Lua embedded in scripts.
+  vim.cmd("edit " .. vim.fn.fnameescape(samples .. "/syntax_sample.lf"))
+  vim.cmd("syntax on")
+  check("syntax is lf", vim.b.current_syntax == "lf", tostring(vim.b.current_syntax))
+  syntax_check("state name", 1, "syntax_sample", "^lfStateName$")
+  syntax_check("port name", 2, "done", "^lfPortName$")
+  syntax_check("-- after code is a comment", 2, "-- after", "^lfComment$")
+  syntax_check("code before -- is not a comment", 2, "child", "^lfComment$", true)
+  syntax_check("--> is the first-child marker", 3, "-->", "^lfFirstChild$")
+  syntax_check("--> is not a comment", 3, "-->", "^lfComment$", true)
+  syntax_check("Lua `local` in entry", 6, "local", "^lua")
+  syntax_check("Lua `local` is inside the script region", 6, "local", "^lfLuaScript$")
+  syntax_check("Lua comment in entry", 6, "-- lua", "^luaComment")
+  syntax_check("Lua `if` in entry", 7, "if", "^lua")
+  syntax_check("Lua in action", 10, "setResult", "^lfLuaScript$")
+  syntax_check("the action condition is LF", 10, "child", "^lfBuiltin$")
+  syntax_check("LF resumes after the script", 11, "where", "^lua", true)
+  syntax_check("string", 11, "a\\tb", "^lfString$")
+  syntax_check("escape", 11, "\\t", "^lfEscape$")
+  syntax_check("number", 11, "1.5", "^lfNumber$")
+  syntax_check("bad number", 11, "0x1F", "^lfNumberError$")
+  vim.cmd("bwipeout!")
+
+  -- The language server: attaches by itself, publishes diagnostics, answers definition.
+  vim.cmd("edit " .. vim.fn.fnameescape(fixture .. "/demo/sources/broken.lf"))
+  local broken = vim.api.nvim_get_current_buf()
+  check("fixture filetype is lf", vim.bo.filetype == "lf", vim.bo.filetype)
+  local lfc = require("lfc")
+  local attached = vim.wait(timeout, function()
+    local client = lfc.client(broken)
+    return client ~= nil and client.initialized ~= false
+  end, 50)
+  if not check("lfc lsp attached by itself", attached) then return end
+  local client = lfc.client(broken)
+  check("the client runs lfc lsp", type(client.config.cmd) == "function" or (client.config.cmd[2] == "lsp"), vim.inspect(client.config.cmd))
+  check("root is the fixture workspace", client.config.root_dir == fixture, tostring(client.config.root_dir))
+
+  local found
+  local got_diagnostic = vim.wait(timeout, function()
+    for _, diagnostic in ipairs(vim.diagnostic.get(broken)) do
+      if diagnostic.lnum == 2 then
+        found = diagnostic
+        return true
+      end
+    end
+    return false
+  end, 50)
+  local all = {}
+  for _, diagnostic in ipairs(vim.diagnostic.get(broken)) do
+    table.insert(all, ("%d: %s %s"):format(diagnostic.lnum + 1, tostring(diagnostic.code), diagnostic.message))
+  end
+  check("a diagnostic from lfc on line 3 (port Error without condition)", got_diagnostic, table.concat(all, "; "))
+  if found then
+    check("it is lfc's LF0015", tostring(found.code) == "LF0015", tostring(found.code) .. " " .. found.message)
+  end
+
+  vim.cmd("edit " .. vim.fn.fnameescape(fixture .. "/demo/sources/demo.lf"))
+  local demo = vim.api.nvim_get_current_buf()
+  vim.wait(timeout, function()
+    return lfc.client(demo) ~= nil
+  end, 50)
+  check("the same client serves the second file", lfc.client(demo) ~= nil and lfc.client(demo).id == client.id)
+  local col = col_of(6, "finish")
+  vim.api.nvim_win_set_cursor(0, { 6, col - 1 })
+  vim.lsp.buf.definition()
+  local jumped = vim.wait(timeout, function()
+    return vim.api.nvim_win_get_cursor(0)[1] == 9
+  end, 50)
+  check("go to definition of `-> finish` lands on line 9", jumped, "cursor on line " .. vim.api.nvim_win_get_cursor(0)[1])
+
+  vim.cmd("LfcDiagram")
+  local diagram
+  vim.wait(timeout, function()
+    for _, buf in ipairs(vim.api.nvim_list_bufs()) do
+      if vim.api.nvim_buf_get_name(buf):match("lfc%-diagram://demo%.lf$") then
+        diagram = buf
+        return true
+      end
+    end
+    return false
+  end, 50)
+  if check(":LfcDiagram opens the Mermaid text in a split", diagram ~= nil and vim.fn.bufwinid(diagram) ~= -1) then
+    local text = table.concat(vim.api.nvim_buf_get_lines(diagram, 0, -1, false), "\n")
+    check("the diagram names the states", text:find("start", 1, true) ~= nil and text:find("finish", 1, true) ~= nil, text)
+    check("the diagram buffer is a scratch buffer", vim.bo[diagram].buftype == "nofile")
+  end
+end)
+if not ok then check("test script ran to the end", false, tostring(err)) end
+finish()

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# All editor tests: the VS Code extension (grammar on the real TextMate engine, unit tests, type
+# check, .vsix packaging) and the Neovim plugin (headless Neovim against a fixture workspace with
+# the real `lfc lsp`). Works on a fresh machine: installs npm packages with `npm ci` and, when
+# `nvim` is missing, Debian's neovim. Uses $LFC_BIN as the lfc binary if set, else builds it.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+repo="$(dirname "$here")"
+
+log() { printf '\n==> %s\n' "$*"; }
+
+log "VS Code extension: npm ci"
+cd "$here/vscode"
+npm ci --no-audit --no-fund --loglevel=error
+log "VS Code extension: type check"
+npm run --silent typecheck
+log "VS Code extension: grammar and unit tests"
+npm test
+log "VS Code extension: npm run package"
+npm run --silent package >/tmp/lfc-vsce.$$.log 2>&1 || { cat /tmp/lfc-vsce.$$.log; exit 1; }
+rm -f /tmp/lfc-vsce.$$.log
+test -s lfc.vsix
+unzip -l lfc.vsix 2>/dev/null | grep -q 'extension/media/mermaid.min.js' || node -e '
+  const data = require("fs").readFileSync("lfc.vsix");
+  if (!data.includes(Buffer.from("extension/media/mermaid.min.js"))) { console.error("mermaid missing from lfc.vsix"); process.exit(1); }'
+rm -f lfc.vsix
+rm -rf bin
+
+log "Neovim plugin"
+cd "$repo"
+if ! command -v nvim >/dev/null 2>&1; then
+  echo "nvim not found: installing Debian's neovim"
+  if [ "$(id -u)" = 0 ]; then
+    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq neovim >/dev/null; } || true
+  elif command -v sudo >/dev/null 2>&1; then
+    { sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq neovim >/dev/null; } || true
+  fi
+fi
+if ! command -v nvim >/dev/null 2>&1; then
+  echo "SKIPPED: the Neovim test, because nvim is not installed and could not be installed (apt-get install neovim failed)."
+  exit 0
+fi
+
+lfc="${LFC_BIN:-}"
+if [ -z "$lfc" ] || [ ! -x "$lfc" ]; then
+  log "building lfc (cargo build -p lfc)"
+  cargo build -p lfc --quiet
+  lfc="${CARGO_TARGET_DIR:-$repo/target}/debug/lfc"
+fi
+bin="$(mktemp -d)"
+trap 'rm -rf "$bin"' EXIT
+ln -s "$lfc" "$bin/lfc"
+echo "nvim: $(nvim --version | head -n 1); lfc: $lfc"
+PATH="$bin:$PATH" nvim --headless --clean --cmd "set rtp^=$here/nvim" \
+  -c "luafile $here/nvim/test/run.lua"
