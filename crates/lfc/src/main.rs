@@ -26,6 +26,10 @@ enum Command {
     Parse(commands::parse::Args),
     /// Explain a diagnostic code, like `rustc --explain`.
     Explain(commands::explain::Args),
+    /// Run the language server on stdin/stdout.
+    Lsp(commands::lsp::Args),
+    /// Print a state-machine diagram (Mermaid or DOT).
+    Graph(commands::graph::Args),
 }
 
 /// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
@@ -40,6 +44,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Parse(args) => commands::parse::run(args),
         Command::Explain(args) => commands::explain::run(args),
+        Command::Lsp(args) => commands::lsp::run(args),
+        Command::Graph(args) => commands::graph::run(args),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,

@@ -1,0 +1,623 @@
+//! Completion. The context comes from the token stream before the cursor (robust while the
+//! text is half-typed); names come from the AST and the workspace.
+
+use crate::index::{self, Path};
+use crate::source::Source;
+use crate::workspace::Snapshot;
+use lf_syntax::ast::{self, StateKind, TypeDeclKind};
+use lf_syntax::{Token, TokenKind};
+use tower_lsp_server::ls_types::{CompletionItem, CompletionItemKind, InsertTextFormat};
+
+const ELEMENTS: &[(&str, &str, &str)] = &[
+    (
+        "port",
+        "port ${1:name} ${2:condition}",
+        "a port: `port name condition [-> target]`",
+    ),
+    (
+        "entry",
+        "entry @{\n\t$0\n}@",
+        "Lua run when the state activates",
+    ),
+    ("exit", "exit @{\n\t$0\n}@", "Lua run when the state ends"),
+    (
+        "action",
+        "action ${1:condition} @{\n\t$0\n}@",
+        "Lua run while the condition holds",
+    ),
+    (
+        "parameterType",
+        "parameterType {\n\t$0\n}",
+        "the type of `parameter`",
+    ),
+    ("resultType", "resultType ${0:bool}", "the type of `result`"),
+    (
+        "variableType",
+        "variableType {\n\t$0\n}",
+        "the type of `variable`",
+    ),
+    ("clientData", "clientData {\n\t$0\n}", "Desk metadata"),
+    (
+        "barrier",
+        "barrier ${1:name} {\n\t-> $0\n}",
+        "start several siblings in parallel",
+    ),
+    ("-->", "--> ", "mark the first child"),
+];
+
+const CLIENT_DATA_KEYS: &[(&str, &str)] = &[
+    ("type", "`\"app\"` or `\"group\"` (required for Desk)"),
+    ("name", "the name Desk shows"),
+    ("color", "string or script"),
+    ("image", "string or script"),
+    ("description", "string or script"),
+    ("contextMenu", "string or script"),
+    ("components", "string or script"),
+    ("tags", "array of strings"),
+    ("hiddenInLibrary", "`true` or `false`"),
+    (
+        "requiredParameters",
+        "array of `{ source: N; localParameter: N; }`",
+    ),
+    ("containers", "groups only: state paths from the root"),
+    ("executionDashboard", "experimental (groups)"),
+];
+
+const EXPRESSION_STARTS: &[&str] = &[
+    "parameter",
+    "result",
+    "variable",
+    "child",
+    "service",
+    "not",
+    "true",
+    "false",
+    "nil",
+];
+
+fn item(label: &str, kind: CompletionItemKind, detail: Option<String>) -> CompletionItem {
+    CompletionItem {
+        label: label.to_string(),
+        kind: Some(kind),
+        detail,
+        ..CompletionItem::default()
+    }
+}
+
+/// The non-trivia tokens that end at or before `offset`, and whether the last of them is the
+/// word or string being typed (the cursor touches its end or sits inside it).
+fn context(tokens: &[Token], offset: u32) -> (Vec<&Token>, Option<&Token>) {
+    let mut before: Vec<&Token> = Vec::new();
+    let mut current = None;
+    for token in tokens {
+        if token.kind.is_trivia() {
+            if token.span.start < offset && offset < token.span.end {
+                break; // inside a comment or whitespace
+            }
+            continue;
+        }
+        if token.span.start >= offset {
+            break;
+        }
+        if token.span.end >= offset {
+            let typing = token.kind.is_word()
+                || matches!(
+                    token.kind,
+                    TokenKind::String
+                        | TokenKind::Error(lf_syntax::token::LexError::UnclosedString)
+                );
+            if typing {
+                current = Some(token);
+                break;
+            }
+        }
+        before.push(token);
+    }
+    (before, current)
+}
+
+/// The scope of an expression at `offset`: the state whose conditions contain it, or the parent
+/// of the state whose `where` contains it.
+pub fn scope_at(file: &ast::File, offset: u32) -> Option<Path> {
+    let (mut path, state) = index::state_containing(file, offset)?;
+    if let Some(where_clause) = &state.where_clause {
+        if where_clause.span.touches(offset) || offset >= where_clause.keyword.start {
+            path.pop();
+            return (!path.is_empty()).then_some(path);
+        }
+    }
+    Some(path)
+}
+
+/// What the innermost unclosed `{` before the cursor opens.
+enum Block {
+    ClientData,
+    Type,
+    LinkBody,
+    StateBody,
+    Other,
+}
+
+fn enclosing_block(before: &[&Token], source: &str) -> Option<Block> {
+    let mut depth = 0usize;
+    for (i, token) in before.iter().enumerate().rev() {
+        match token.kind {
+            TokenKind::RBrace => depth += 1,
+            TokenKind::LBrace if depth > 0 => depth -= 1,
+            TokenKind::LBrace => {
+                let prev = i.checked_sub(1).map(|j| before[j]);
+                let prev2 = i.checked_sub(2).map(|j| before[j]);
+                return Some(match prev.map(|t| t.kind) {
+                    Some(TokenKind::ClientData) => Block::ClientData,
+                    Some(
+                        TokenKind::ParameterType | TokenKind::ResultType | TokenKind::VariableType,
+                    ) => Block::Type,
+                    Some(TokenKind::RBracket) => Block::Type,
+                    Some(TokenKind::Ident)
+                        if prev2.map(|t| t.kind) == Some(TokenKind::LinkArrow) =>
+                    {
+                        Block::LinkBody
+                    }
+                    Some(TokenKind::Ident) => {
+                        // `T name;` fields inside a type block: a type word before `{` means a
+                        // nested struct; an IDENT state name means a state body.
+                        let word = prev.map(|t| t.span.text(source)).unwrap_or("");
+                        if lf_syntax::ast::BaseType::from_word(word).is_some() {
+                            Block::Type
+                        } else {
+                            Block::StateBody
+                        }
+                    }
+                    Some(TokenKind::LBrace | TokenKind::Semicolon)
+                        if matches!(enclosing_block(&before[..i], source), Some(Block::Type)) =>
+                    {
+                        Block::Type
+                    }
+                    _ => Block::Other,
+                });
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<CompletionItem> {
+    let parse = source.parse();
+    let text = source.text.as_str();
+    let (before, current) = context(&parse.tokens, offset);
+    let last = before.last().copied();
+    let kind_at = |back: usize| -> Option<TokenKind> {
+        before.len().checked_sub(back + 1).map(|i| before[i].kind)
+    };
+    let text_at = |back: usize| -> &str {
+        before
+            .len()
+            .checked_sub(back + 1)
+            .map(|i| before[i].span.text(text))
+            .unwrap_or("")
+    };
+
+    // Inside a string: `child("…")` or `.port("…")`.
+    if let Some(token) = current.filter(|t| !t.kind.is_word()) {
+        let _ = token;
+        if kind_at(0) == Some(TokenKind::LParen) && text_at(1) == "child" {
+            return child_names(source, offset);
+        }
+        if kind_at(0) == Some(TokenKind::LParen)
+            && kind_at(1) == Some(TokenKind::Port)
+            && kind_at(2) == Some(TokenKind::Dot)
+            && kind_at(3) == Some(TokenKind::RParen)
+            && kind_at(4) == Some(TokenKind::String)
+            && kind_at(5) == Some(TokenKind::LParen)
+            && text_at(6) == "child"
+        {
+            let child = lf_syntax::lexer::string_value(text_at(4));
+            let child = child.trim_matches('"');
+            return port_names(snapshot, source, offset, child);
+        }
+        if kind_at(0) == Some(TokenKind::Colon) && text_at(1) == "type" {
+            return ["app", "group"]
+                .iter()
+                .map(|v| item(v, CompletionItemKind::VALUE, Some("Desk kind".into())))
+                .collect();
+        }
+        return Vec::new();
+    }
+
+    match last.map(|t| t.kind) {
+        Some(TokenKind::Arrow) => return siblings(source, offset),
+        Some(TokenKind::LinkArrow) => return machines(snapshot, source),
+        Some(TokenKind::Dot) => return members(snapshot, source, &before, offset),
+        Some(TokenKind::ParameterType | TokenKind::ResultType | TokenKind::VariableType)
+        | Some(TokenKind::RBracket) => return base_types(),
+        _ => {}
+    }
+
+    match enclosing_block(&before, text) {
+        Some(Block::ClientData) => {
+            if matches!(
+                last.map(|t| t.kind),
+                Some(TokenKind::LBrace | TokenKind::Semicolon)
+            ) {
+                return CLIENT_DATA_KEYS
+                    .iter()
+                    .map(|(key, doc)| CompletionItem {
+                        insert_text: Some(format!("{key}: ")),
+                        ..item(key, CompletionItemKind::PROPERTY, Some(doc.to_string()))
+                    })
+                    .collect();
+            }
+            if last.map(|t| t.kind) == Some(TokenKind::Colon) {
+                return match text_at(1) {
+                    "type" => ["\"app\"", "\"group\""]
+                        .iter()
+                        .map(|v| item(v, CompletionItemKind::VALUE, Some("Desk kind".into())))
+                        .collect(),
+                    "hiddenInLibrary" => ["true", "false"]
+                        .iter()
+                        .map(|v| item(v, CompletionItemKind::VALUE, None))
+                        .collect(),
+                    _ => Vec::new(),
+                };
+            }
+            return Vec::new();
+        }
+        Some(Block::Type) => {
+            if matches!(
+                last.map(|t| t.kind),
+                Some(TokenKind::LBrace | TokenKind::Semicolon)
+            ) {
+                let mut items = base_types();
+                if last.map(|t| t.kind) == Some(TokenKind::LBrace) {
+                    for word in ["port", "parameterType", "resultType", "variableType"] {
+                        items.push(item(
+                            word,
+                            CompletionItemKind::KEYWORD,
+                            Some("state interface".into()),
+                        ));
+                    }
+                }
+                return items;
+            }
+            return Vec::new();
+        }
+        Some(Block::LinkBody) if at_element_start(last) => {
+            return ["port", "clientData"]
+                .iter()
+                .map(|k| item(k, CompletionItemKind::KEYWORD, None))
+                .collect();
+        }
+        _ => {}
+    }
+
+    // After `port name`, `action`, `where` or an operator: an expression starts.
+    let expression_start = match last.map(|t| t.kind) {
+        Some(
+            TokenKind::Action | TokenKind::Where | TokenKind::Not | TokenKind::And | TokenKind::Or,
+        ) => true,
+        Some(
+            TokenKind::EqEq
+            | TokenKind::NotEq
+            | TokenKind::Lt
+            | TokenKind::LtEq
+            | TokenKind::Gt
+            | TokenKind::GtEq
+            | TokenKind::Plus
+            | TokenKind::Minus
+            | TokenKind::Star
+            | TokenKind::Slash
+            | TokenKind::Percent
+            | TokenKind::DotDot
+            | TokenKind::LParen
+            | TokenKind::Comma
+            | TokenKind::Hash,
+        ) => true,
+        Some(kind) if kind.is_word() => kind_at(1) == Some(TokenKind::Port),
+        _ => false,
+    };
+    if expression_start {
+        return EXPRESSION_STARTS
+            .iter()
+            .map(|word| {
+                let kind = if matches!(*word, "not" | "true" | "false" | "nil") {
+                    CompletionItemKind::KEYWORD
+                } else {
+                    CompletionItemKind::FUNCTION
+                };
+                item(
+                    word,
+                    kind,
+                    crate::hover::builtin_doc(word).map(str::to_string),
+                )
+            })
+            .collect();
+    }
+
+    if at_element_start(last) {
+        return ELEMENTS
+            .iter()
+            .map(|(label, snippet, doc)| CompletionItem {
+                insert_text: Some(snippet.to_string()),
+                insert_text_format: Some(InsertTextFormat::SNIPPET),
+                ..item(label, CompletionItemKind::KEYWORD, Some(doc.to_string()))
+            })
+            .collect();
+    }
+    Vec::new()
+}
+
+/// An element may start after `{`, `}`, or after a complete element (heuristic: a token that
+/// can end one — a script, a name, a literal).
+fn at_element_start(last: Option<&Token>) -> bool {
+    match last.map(|t| t.kind) {
+        None => false,
+        Some(
+            TokenKind::LBrace
+            | TokenKind::RBrace
+            | TokenKind::Script
+            | TokenKind::Ident
+            | TokenKind::Number
+            | TokenKind::String
+            | TokenKind::RParen
+            | TokenKind::RBracket
+            | TokenKind::True
+            | TokenKind::False
+            | TokenKind::Nil,
+        ) => true,
+        _ => false,
+    }
+}
+
+fn base_types() -> Vec<CompletionItem> {
+    ["int", "float", "string", "bool"]
+        .iter()
+        .map(|t| {
+            item(
+                t,
+                CompletionItemKind::TYPE_PARAMETER,
+                Some("base type".into()),
+            )
+        })
+        .collect()
+}
+
+fn child_names(source: &Source, offset: u32) -> Vec<CompletionItem> {
+    let file = &source.parse().file;
+    let Some(scope) = scope_at(file, offset) else {
+        return Vec::new();
+    };
+    let Some(state) = index::state_at(file, &scope) else {
+        return Vec::new();
+    };
+    state
+        .children()
+        .map(|child| {
+            let (_, kind) = crate::outline::state_kind(child, false);
+            item(
+                &child.name.text,
+                CompletionItemKind::CLASS,
+                Some(kind.to_string()),
+            )
+        })
+        .collect()
+}
+
+fn port_names(
+    snapshot: &Snapshot,
+    source: &Source,
+    offset: u32,
+    child: &str,
+) -> Vec<CompletionItem> {
+    let file = &source.parse().file;
+    let Some(mut path) = scope_at(file, offset) else {
+        return Vec::new();
+    };
+    path.push(child.to_string());
+    let Some(state) = index::state_at(file, &path) else {
+        return Vec::new();
+    };
+    let names: Vec<(String, String)> = match &state.kind {
+        StateKind::Inline(body) => body
+            .ports()
+            .map(|p| (p.name.text.clone(), format!("port of `{child}`")))
+            .collect(),
+        StateKind::Link(link) => match &link.target {
+            ast::LinkTarget::Static(target) => match snapshot.machine(&target.text, Some(source)) {
+                Some(machine) => machine
+                    .parse()
+                    .file
+                    .root
+                    .iter()
+                    .flat_map(|root| root.ports())
+                    .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
+                    .collect(),
+                None => link
+                    .body
+                    .ports()
+                    .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
+                    .collect(),
+            },
+            ast::LinkTarget::Dynamic(_) => Vec::new(),
+        },
+        StateKind::Barrier(_) => Vec::new(),
+    };
+    names
+        .into_iter()
+        .map(|(name, detail)| item(&name, CompletionItemKind::PROPERTY, Some(detail)))
+        .collect()
+}
+
+fn siblings(source: &Source, offset: u32) -> Vec<CompletionItem> {
+    let file = &source.parse().file;
+    let Some((mut path, _)) = index::state_containing(file, offset) else {
+        return Vec::new();
+    };
+    path.pop();
+    let Some(parent) = index::state_at(file, &path) else {
+        return Vec::new();
+    };
+    parent
+        .children()
+        .map(|child| {
+            let (_, kind) = crate::outline::state_kind(child, false);
+            item(
+                &child.name.text,
+                CompletionItemKind::CLASS,
+                Some(kind.to_string()),
+            )
+        })
+        .collect()
+}
+
+fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
+    let own = source.machine_name();
+    let mut names: Vec<(String, String)> = snapshot
+        .files
+        .iter()
+        .filter_map(|file| {
+            let name = file.machine_name()?;
+            (Some(name) != own && file.stem().as_deref() == Some(name)).then(|| {
+                let at = file
+                    .path
+                    .as_ref()
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|| file.uri.as_str().to_string());
+                (name.to_string(), at)
+            })
+        })
+        .collect();
+    names.sort();
+    names.dedup_by(|a, b| a.0 == b.0);
+    names
+        .into_iter()
+        .map(|(name, at)| item(&name, CompletionItemKind::MODULE, Some(at)))
+        .collect()
+}
+
+/// After `.`: fields of `parameter` / `result` / `variable` paths, `port`/`result` after
+/// `child("x")`, `operation`/`event` after `service("s")`.
+fn members(
+    snapshot: &Snapshot,
+    source: &Source,
+    before: &[&Token],
+    offset: u32,
+) -> Vec<CompletionItem> {
+    let _ = snapshot;
+    let text = source.text.as_str();
+    // Walk back over `word . word [ … ] .` to the chain's start.
+    let mut names: Vec<String> = Vec::new();
+    let mut i = before.len().saturating_sub(1); // the final `.`
+    loop {
+        if i == 0 {
+            return Vec::new();
+        }
+        i -= 1;
+        let token = before[i];
+        match token.kind {
+            TokenKind::RBracket => {
+                let mut depth = 1;
+                while depth > 0 {
+                    if i == 0 {
+                        return Vec::new();
+                    }
+                    i -= 1;
+                    match before[i].kind {
+                        TokenKind::RBracket => depth += 1,
+                        TokenKind::LBracket => depth -= 1,
+                        _ => {}
+                    }
+                }
+                continue;
+            }
+            TokenKind::RParen => {
+                // `child("x").` or `service("s").`
+                if i >= 3
+                    && before[i - 1].kind == TokenKind::String
+                    && before[i - 2].kind == TokenKind::LParen
+                {
+                    let callee = before[i - 3].span.text(text);
+                    return match callee {
+                        "child" => vec![
+                            item(
+                                "port",
+                                CompletionItemKind::METHOD,
+                                crate::hover::builtin_doc("port").map(Into::into),
+                            ),
+                            item(
+                                "result",
+                                CompletionItemKind::FIELD,
+                                Some("the child's result".into()),
+                            ),
+                        ],
+                        "service" => vec![
+                            item(
+                                "operation",
+                                CompletionItemKind::METHOD,
+                                crate::hover::builtin_doc("operation").map(Into::into),
+                            ),
+                            item(
+                                "event",
+                                CompletionItemKind::METHOD,
+                                crate::hover::builtin_doc("event").map(Into::into),
+                            ),
+                        ],
+                        _ => Vec::new(),
+                    };
+                }
+                return Vec::new();
+            }
+            kind if kind.is_word() => {
+                names.push(token.span.text(text).to_string());
+                if i > 0 && before[i - 1].kind == TokenKind::Dot {
+                    i -= 1;
+                    continue;
+                }
+                break;
+            }
+            _ => return Vec::new(),
+        }
+    }
+    names.reverse();
+    let Some((root, fields)) = names.split_first() else {
+        return Vec::new();
+    };
+    let decl = match root.as_str() {
+        "parameter" => TypeDeclKind::Parameter,
+        "result" => TypeDeclKind::Result,
+        "variable" => TypeDeclKind::Variable,
+        _ => return Vec::new(),
+    };
+    let file = &source.parse().file;
+    let Some(scope) = scope_at(file, offset) else {
+        return Vec::new();
+    };
+    let Some(state) = index::state_at(file, &scope) else {
+        return Vec::new();
+    };
+    let Some(declared) = state.type_decl(decl) else {
+        return Vec::new();
+    };
+    let mut ty = &declared.ty;
+    if !fields.is_empty() {
+        match index::field_in(ty, fields) {
+            Some(field) => ty = &field.ty,
+            None => return Vec::new(),
+        }
+    }
+    while let ast::TypeKind::Array { element, .. } = &ty.kind {
+        ty = element;
+    }
+    let ast::TypeKind::Struct(list) = &ty.kind else {
+        return Vec::new();
+    };
+    list.iter()
+        .map(|field| {
+            item(
+                &field.name.text,
+                CompletionItemKind::FIELD,
+                Some(crate::hover::display_type(&field.ty)),
+            )
+        })
+        .collect()
+}

@@ -1,0 +1,105 @@
+//! Conversions between lf-syntax data (byte spans, diagnostics) and LSP types. Every position goes
+//! through `lf_syntax::LineIndex` in the encoding negotiated at `initialize`.
+
+use crate::source::Source;
+use lf_syntax::{Diagnostic, Encoding, LineCol, Severity, Span};
+use tower_lsp_server::ls_types::{
+    self as lsp, DiagnosticRelatedInformation, DiagnosticSeverity, NumberOrString, Position,
+    PositionEncodingKind, Range,
+};
+
+/// Picks UTF-8 when the client offers it, otherwise the LSP default UTF-16.
+pub fn negotiate(offered: Option<&[PositionEncodingKind]>) -> Encoding {
+    match offered {
+        Some(kinds) if kinds.contains(&PositionEncodingKind::UTF8) => Encoding::Utf8,
+        _ => Encoding::Utf16,
+    }
+}
+
+pub fn encoding_kind(encoding: Encoding) -> PositionEncodingKind {
+    match encoding {
+        Encoding::Utf8 => PositionEncodingKind::UTF8,
+        _ => PositionEncodingKind::UTF16,
+    }
+}
+
+pub fn position(source: &Source, offset: u32, encoding: Encoding) -> Position {
+    let LineCol { line, column } = source.line_index.line_col(&source.text, offset, encoding);
+    Position::new(line, column)
+}
+
+pub fn range(source: &Source, span: Span, encoding: Encoding) -> Range {
+    Range::new(
+        position(source, span.start, encoding),
+        position(source, span.end, encoding),
+    )
+}
+
+pub fn offset(source: &Source, position: Position, encoding: Encoding) -> u32 {
+    source.line_index.offset(
+        &source.text,
+        LineCol {
+            line: position.line,
+            column: position.character,
+        },
+        encoding,
+    )
+}
+
+pub fn span(source: &Source, range: Range, encoding: Encoding) -> Span {
+    let start = offset(source, range.start, encoding);
+    let end = offset(source, range.end, encoding);
+    Span::new(start.min(end), start.max(end))
+}
+
+pub fn severity(severity: Severity) -> DiagnosticSeverity {
+    match severity {
+        Severity::Error => DiagnosticSeverity::ERROR,
+        Severity::Warning => DiagnosticSeverity::WARNING,
+        Severity::Hint => DiagnosticSeverity::HINT,
+    }
+}
+
+/// One lf diagnostic as an LSP diagnostic of `source`. `related` resolves a related file name
+/// (as lf-check reports it) to the source it names, when that file is known.
+pub fn diagnostic(
+    source: &Source,
+    diagnostic: &Diagnostic,
+    encoding: Encoding,
+    related: &dyn Fn(&str) -> Option<std::sync::Arc<Source>>,
+) -> lsp::Diagnostic {
+    let mut message = diagnostic.message.clone();
+    if let Some(help) = &diagnostic.help {
+        message.push_str("\nhelp: ");
+        message.push_str(help);
+    }
+    let related_information: Vec<DiagnosticRelatedInformation> = diagnostic
+        .related
+        .iter()
+        .filter_map(|item| {
+            let target = match &item.file {
+                None => None,
+                Some(file) => Some(related(file)?),
+            };
+            let target = target.as_deref().unwrap_or(source);
+            Some(DiagnosticRelatedInformation {
+                location: lsp::Location::new(
+                    target.uri.clone(),
+                    range(target, item.span, encoding),
+                ),
+                message: item.label.clone(),
+            })
+        })
+        .collect();
+    lsp::Diagnostic {
+        range: range(source, diagnostic.span, encoding),
+        severity: Some(severity(diagnostic.severity)),
+        code: Some(NumberOrString::String(diagnostic.code.as_str().to_string())),
+        code_description: None,
+        source: Some("lfc".to_string()),
+        message,
+        related_information: (!related_information.is_empty()).then_some(related_information),
+        tags: None,
+        data: None,
+    }
+}

@@ -1,0 +1,367 @@
+//! Hover texts (Markdown): states, links and barriers with their ports and types, builtins, type
+//! declarations and fields.
+
+use crate::index::{self, FileIndex, Role};
+use crate::resolve::{Resolver, Symbol};
+use crate::source::Source;
+use lf_syntax::ast::{self, State, StateKind, TypeDeclKind};
+use lf_syntax::Span;
+
+pub struct HoverText {
+    pub markdown: String,
+    pub span: Span,
+}
+
+pub fn builtin_doc(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "child" => "`child(\"x\")` — the child state `x` of the current scope. Use `.port(\"p\")` to test whether its port `p` fired and `.result` to read its result.",
+        "port" => "`.port(\"p\")` — `true` once port `p` of the child fired (a `bool`).",
+        "service" => "`service(\"s\")` — an external service node; `.operation(\"o\")` starts a call, `.event(\"e\")` reads its latest event. Types come from RaceCom descriptors and are not checked.",
+        "operation" => "`service(s).operation(\"o\")` — an operation of a service; `.call(req)` in Lua starts it, `.status`, `.result` and `.error` observe it.",
+        "event" => "`service(s).event(\"e\")` — the latest value a service published on event `e`, or `nil`.",
+        "setResult" => "`setResult(v)` (Lua) — sets the state's `result`; `nil` clears it.",
+        "parameter" => "`parameter` — the state's input, of its `parameterType`, given by the `where` after it. Read-only.",
+        "result" => "`result` — the state's output, of its `resultType`, set from Lua with `setResult(v)`.",
+        "variable" => "`variable` — the state's private value, of its `variableType`; survives re-activation.",
+        "parent" => "`parent` — listed by Franka's editor grammar; its meaning is unknown and it is not typed.",
+        _ => return None,
+    })
+}
+
+pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverText> {
+    let parse = source.parse();
+    let index = FileIndex::new(&parse.file);
+    let Some(occurrence) = index.at(offset) else {
+        return script_builtin(source, offset);
+    };
+    let span = occurrence.span;
+    let markdown = match &occurrence.role {
+        Role::Builtin(name) => builtin_doc(name)?.to_string(),
+        Role::TypeKeyword { state, decl } => {
+            let state_node = index::state_at(&parse.file, state)?;
+            let declared = state_node.type_decl(*decl)?;
+            format!(
+                "```lf\n{} {}\n```\nof `{}`",
+                decl.keyword(),
+                display_type(&declared.ty),
+                state.join(".")
+            )
+        }
+        Role::Member {
+            decl,
+            fields,
+            scope,
+        } => match resolver.symbol(source, &occurrence.role) {
+            Some(symbol) => field_hover(resolver, &symbol)?,
+            None => format!(
+                "`{}.{}` — not declared in the {} of `{}`",
+                decl_word(*decl),
+                fields.join("."),
+                decl.keyword(),
+                scope.as_ref().map(|s| s.join(".")).unwrap_or_default()
+            ),
+        },
+        role => {
+            let symbol = resolver.symbol(source, role)?;
+            match &symbol {
+                Symbol::State { .. } => state_hover(resolver, &symbol)?,
+                Symbol::Port { .. } => port_hover(resolver, &symbol)?,
+                Symbol::Field { .. } => field_hover(resolver, &symbol)?,
+                Symbol::External { machine, port } => external_hover(machine, port.as_deref()),
+            }
+        }
+    };
+    Some(HoverText { markdown, span })
+}
+
+fn decl_word(decl: TypeDeclKind) -> &'static str {
+    match decl {
+        TypeDeclKind::Parameter => "parameter",
+        TypeDeclKind::Result => "result",
+        TypeDeclKind::Variable => "variable",
+    }
+}
+
+/// `setResult` and the other builtins inside a Lua script.
+fn script_builtin(source: &Source, offset: u32) -> Option<HoverText> {
+    let token = source
+        .parse()
+        .tokens
+        .iter()
+        .find(|t| t.span.touches(offset) && t.kind == lf_syntax::TokenKind::Script)?;
+    let text = source.text.get(token.span.range())?;
+    let relative = (offset - token.span.start) as usize;
+    let is_word = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let start = text[..relative]
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| is_word(*c))
+        .last()
+        .map(|(i, _)| i)
+        .unwrap_or(relative);
+    let end = text[relative..]
+        .char_indices()
+        .find(|(_, c)| !is_word(*c))
+        .map(|(i, _)| relative + i)
+        .unwrap_or(text.len());
+    let word = &text[start..end];
+    let doc = builtin_doc(word)?;
+    Some(HoverText {
+        markdown: doc.to_string(),
+        span: Span::new(
+            token.span.start + start as u32,
+            token.span.start + end as u32,
+        ),
+    })
+}
+
+pub fn display_type(ty: &ast::Type) -> String {
+    lf_type(ty)
+}
+
+/// The full shape of a type, in `.lf` syntax on one line.
+fn lf_type(ty: &ast::Type) -> String {
+    match &ty.kind {
+        ast::TypeKind::Base(base) => base.as_str().to_string(),
+        ast::TypeKind::Array { length, element } => match length {
+            Some(length) => format!("[{}]{}", length.value, lf_type(element)),
+            None => format!("[]{}", lf_type(element)),
+        },
+        ast::TypeKind::Struct(fields) if fields.is_empty() => "{}".to_string(),
+        ast::TypeKind::Struct(fields) => {
+            let parts: Vec<String> = fields
+                .iter()
+                .map(|f| format!("{} {};", lf_type(&f.ty), f.name.text))
+                .collect();
+            format!("{{ {} }}", parts.join(" "))
+        }
+        ast::TypeKind::Interface(members) => {
+            let parts: Vec<String> = members
+                .iter()
+                .map(|m| match m {
+                    ast::Member::Port(name) => format!("port {}", name.text),
+                    ast::Member::TypeDecl(decl) => {
+                        format!("{} {}", decl.kind.keyword(), lf_type(&decl.ty))
+                    }
+                })
+                .collect();
+            format!("{{ {} }}", parts.join(" "))
+        }
+        ast::TypeKind::Error => "unknown".to_string(),
+    }
+}
+
+fn location_note(source: &Source) -> String {
+    match &source.path {
+        Some(path) => format!("`{}`", path.display()),
+        None => format!("`{}`", source.uri.as_str()),
+    }
+}
+
+fn state_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
+    let Symbol::State { uri, path } = symbol else {
+        return None;
+    };
+    let source = resolver.source(uri)?;
+    let state = index::state_at(&source.parse().file, path)?;
+    Some(describe_state(resolver, source, state, path))
+}
+
+pub fn describe_state(
+    resolver: &Resolver,
+    source: &Source,
+    state: &State,
+    path: &[String],
+) -> String {
+    let is_root = path.len() == 1;
+    let kind = match &state.kind {
+        StateKind::Inline(_) if is_root => "state machine",
+        StateKind::Inline(_) => "state",
+        StateKind::Link(_) => "link",
+        StateKind::Barrier(_) => "barrier",
+    };
+    let mut out = format!("**{kind}** `{}`", state.name.text);
+    if path.len() > 1 {
+        out.push_str(&format!(" in `{}`", path[..path.len() - 1].join(".")));
+    }
+    if state.first.is_some() {
+        out.push_str(" — first child");
+    }
+    out.push('\n');
+    match &state.kind {
+        StateKind::Inline(body) => {
+            let ports: Vec<&ast::Port> = body.ports().collect();
+            if !ports.is_empty() {
+                out.push_str("\nports:\n");
+                for port in ports {
+                    out.push_str(&port_line(source, port));
+                }
+            }
+            for decl in body.type_decls() {
+                out.push_str(&format!(
+                    "\n`{} {}`",
+                    decl.kind.keyword(),
+                    display_type(&decl.ty)
+                ));
+            }
+            let children: Vec<&str> = body.children().map(|c| c.name.text.as_str()).collect();
+            if !children.is_empty() {
+                out.push_str(&format!("\n\nchildren: {}", backticked(&children)));
+            }
+        }
+        StateKind::Link(link) => match &link.target {
+            ast::LinkTarget::Static(name) => {
+                out.push_str(&format!("\nlinks to `{}`", name.text));
+                match resolver.snapshot.machine(&name.text, Some(source)) {
+                    Some(target) => {
+                        out.push_str(&format!(", defined in {}", location_note(target)));
+                        if let Some(root) = &target.parse().file.root {
+                            let ports = root.ports();
+                            if !ports.is_empty() {
+                                out.push_str("\n\nports of the machine:\n");
+                                for port in ports {
+                                    out.push_str(&port_line(target, port));
+                                }
+                            }
+                            for kind in [TypeDeclKind::Parameter, TypeDeclKind::Result] {
+                                if let Some(decl) = root.type_decl(kind) {
+                                    out.push_str(&format!(
+                                        "\n`{} {}`",
+                                        kind.keyword(),
+                                        display_type(&decl.ty)
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                    None => out.push_str(
+                        " — not a workspace file: a library machine (compiled JSON on the library path) or not found",
+                    ),
+                }
+                let connected: Vec<String> = link
+                    .body
+                    .ports()
+                    .map(|p| match &p.target {
+                        Some(t) => format!("`{}` → `{}`", p.name.text, t.name.text),
+                        None => format!("`{}`", p.name.text),
+                    })
+                    .collect();
+                if !connected.is_empty() {
+                    out.push_str(&format!("\n\nconnections: {}", connected.join(", ")));
+                }
+            }
+            ast::LinkTarget::Dynamic(expr) => {
+                out.push_str(&format!(
+                    "\ndynamic link to `{}`",
+                    source.text.get(expr.span.range()).unwrap_or("")
+                ));
+            }
+        },
+        StateKind::Barrier(barrier) => {
+            let targets: Vec<&str> = barrier
+                .targets
+                .iter()
+                .map(|t| t.name.text.as_str())
+                .collect();
+            out.push_str(&format!("\nstarts in parallel: {}", backticked(&targets)));
+        }
+    }
+    if let Some(where_clause) = &state.where_clause {
+        let text = source
+            .text
+            .get(where_clause.value.span.range())
+            .unwrap_or("");
+        if text.len() <= 200 && !text.contains('\n') {
+            out.push_str(&format!("\n\n`where {text}`"));
+        }
+    }
+    out
+}
+
+fn backticked(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn port_line(source: &Source, port: &ast::Port) -> String {
+    let mut line = format!("- `{}`", port.name.text);
+    if let Some(condition) = &port.condition {
+        let text: Vec<&str> = source
+            .text
+            .get(condition.span.range())
+            .unwrap_or("")
+            .split_whitespace()
+            .collect();
+        let mut text = text.join(" ");
+        if text.len() > 120 {
+            let mut end = 120;
+            while !text.is_char_boundary(end) {
+                end -= 1;
+            }
+            text.truncate(end);
+            text.push('…');
+        }
+        line.push_str(&format!(" when `{text}`"));
+    }
+    if let Some(target) = &port.target {
+        line.push_str(&format!(" → `{}`", target.name.text));
+    }
+    line.push('\n');
+    line
+}
+
+fn port_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
+    let Symbol::Port { uri, state, name } = symbol else {
+        return None;
+    };
+    let source = resolver.source(uri)?;
+    let state_node = index::state_at(&source.parse().file, state)?;
+    let port = state_node
+        .ports()
+        .into_iter()
+        .find(|p| &p.name.text == name)?;
+    let mut out = format!("**port** `{name}` of `{}`\n\n", state.join("."));
+    out.push_str(&port_line(source, port));
+    if state.len() == 1 {
+        out.push_str(&format!("\ndefined in {}", location_note(source)));
+    }
+    Some(out)
+}
+
+fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
+    let Symbol::Field {
+        uri,
+        state,
+        decl,
+        fields,
+    } = symbol
+    else {
+        return None;
+    };
+    let source = resolver.source(uri)?;
+    let state_node = index::state_at(&source.parse().file, state)?;
+    let declared = state_node.type_decl(*decl)?;
+    let field = index::field_in(&declared.ty, fields)?;
+    Some(format!(
+        "**field** `{}.{}`\n```lf\n{} {};\n```\nin the {} of `{}`",
+        decl_word(*decl),
+        fields.join("."),
+        display_type(&field.ty),
+        field.name.text,
+        decl.keyword(),
+        state.join(".")
+    ))
+}
+
+fn external_hover(machine: &str, port: Option<&str>) -> String {
+    let what = match port {
+        Some(port) => format!("**port** `{port}` of `{machine}`"),
+        None => format!("**state machine** `{machine}`"),
+    };
+    format!(
+        "{what}\n\n`{machine}` is not a `.lf` file of the workspace: it comes from the library path (compiled JSON or a `.bundle`), or it is not found"
+    )
+}

@@ -1,0 +1,118 @@
+//! Rename of states and ports across the workspace, with the checks that keep it safe: a valid
+//! name, no clash with a sibling or another port, nothing defined outside the workspace.
+
+use crate::index::{self, FileIndex};
+use crate::resolve::{Resolver, Symbol};
+use crate::source::Source;
+use lf_syntax::Span;
+use std::sync::Arc;
+
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+pub enum RenameError {
+    #[error("nothing to rename here: only states and ports can be renamed")]
+    NotRenamable,
+    #[error("`{0}` is defined outside the workspace and cannot be renamed here")]
+    OutsideWorkspace(String),
+    #[error("the root state is named like its file; rename the file `{0}.lf` instead")]
+    Root(String),
+    #[error("`{0}` is not a valid name: names start with a letter, then letters, digits or `_`")]
+    InvalidName(String),
+    #[error("`{0}` is a keyword and cannot name a state")]
+    Keyword(String),
+    #[error("`{parent}` already has a child `{name}`")]
+    StateClash { parent: String, name: String },
+    #[error("`{state}` already has a port `{name}`")]
+    PortClash { state: String, name: String },
+}
+
+const KEYWORDS: &[&str] = &[
+    "port",
+    "entry",
+    "exit",
+    "action",
+    "barrier",
+    "where",
+    "clientData",
+    "parameterType",
+    "resultType",
+    "variableType",
+    "true",
+    "false",
+    "nil",
+    "and",
+    "or",
+    "not",
+];
+
+/// The symbol under the cursor and the span of the name to edit there.
+pub fn prepare(
+    resolver: &Resolver,
+    source: &Source,
+    offset: u32,
+) -> Result<(Symbol, Span), RenameError> {
+    let index = FileIndex::new(&source.parse().file);
+    let occurrence = index.at(offset).ok_or(RenameError::NotRenamable)?;
+    let symbol = resolver
+        .symbol(source, &occurrence.role)
+        .ok_or(RenameError::NotRenamable)?;
+    match &symbol {
+        Symbol::External { machine, port } => Err(RenameError::OutsideWorkspace(
+            port.clone().unwrap_or_else(|| machine.clone()),
+        )),
+        Symbol::Field { .. } => Err(RenameError::NotRenamable),
+        Symbol::State { path, .. } if path.len() == 1 => Err(RenameError::Root(path[0].clone())),
+        _ => Ok((symbol, occurrence.span)),
+    }
+}
+
+pub type Edits = Vec<(Arc<Source>, Vec<Span>)>;
+
+pub fn rename(
+    resolver: &Resolver,
+    source: &Source,
+    offset: u32,
+    new_name: &str,
+) -> Result<Edits, RenameError> {
+    let (symbol, _) = prepare(resolver, source, offset)?;
+    if !is_valid_name(new_name) {
+        return Err(RenameError::InvalidName(new_name.to_string()));
+    }
+    match &symbol {
+        Symbol::State { uri, path } => {
+            if KEYWORDS.contains(&new_name) {
+                return Err(RenameError::Keyword(new_name.to_string()));
+            }
+            let owner = resolver.source(uri).ok_or(RenameError::NotRenamable)?;
+            let parent_path = &path[..path.len() - 1];
+            let parent = index::state_at(&owner.parse().file, parent_path)
+                .ok_or(RenameError::NotRenamable)?;
+            if new_name != path[path.len() - 1]
+                && parent.children().any(|c| c.name.text == new_name)
+            {
+                return Err(RenameError::StateClash {
+                    parent: parent_path.join("."),
+                    name: new_name.to_string(),
+                });
+            }
+        }
+        Symbol::Port { uri, state, name } => {
+            let owner = resolver.source(uri).ok_or(RenameError::NotRenamable)?;
+            let node =
+                index::state_at(&owner.parse().file, state).ok_or(RenameError::NotRenamable)?;
+            if new_name != name && node.ports().iter().any(|p| p.name.text == new_name) {
+                return Err(RenameError::PortClash {
+                    state: state.join("."),
+                    name: new_name.to_string(),
+                });
+            }
+        }
+        _ => return Err(RenameError::NotRenamable),
+    }
+    Ok(resolver.references(&symbol))
+}
+
+pub fn is_valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic())
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}

@@ -1,0 +1,233 @@
+//! From an occurrence to the thing it names, across the files of a snapshot: definition,
+//! references and rename targets. Still navigation only: a name that does not resolve is left
+//! for the checker to report.
+
+use crate::index::{self, FileIndex, Occurrence, Path, Role};
+use crate::source::Source;
+use crate::workspace::Snapshot;
+use lf_syntax::ast::{self, StateKind, TypeDeclKind};
+use lf_syntax::Span;
+use std::sync::Arc;
+use tower_lsp_server::ls_types::Uri;
+
+/// What a name denotes, independent of where it is written.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Symbol {
+    State {
+        uri: Uri,
+        path: Path,
+    },
+    Port {
+        uri: Uri,
+        state: Path,
+        name: String,
+    },
+    Field {
+        uri: Uri,
+        state: Path,
+        decl: TypeDeclKind,
+        fields: Vec<String>,
+    },
+    /// A machine that is not a workspace file (a library, or not found), and one of its ports.
+    External {
+        machine: String,
+        port: Option<String>,
+    },
+}
+
+impl Symbol {
+    pub fn is_in_workspace(&self) -> bool {
+        !matches!(self, Symbol::External { .. })
+    }
+
+    /// The name a rename replaces.
+    pub fn name(&self) -> &str {
+        match self {
+            Symbol::State { path, .. } => path.last().map(String::as_str).unwrap_or(""),
+            Symbol::Port { name, .. } => name,
+            Symbol::Field { fields, .. } => fields.last().map(String::as_str).unwrap_or(""),
+            Symbol::External { machine, port } => port.as_deref().unwrap_or(machine),
+        }
+    }
+}
+
+pub struct Resolver<'a> {
+    pub snapshot: &'a Snapshot,
+}
+
+impl<'a> Resolver<'a> {
+    pub fn new(snapshot: &'a Snapshot) -> Resolver<'a> {
+        Resolver { snapshot }
+    }
+
+    /// The symbol an occurrence in `source` names, if it resolves.
+    pub fn symbol(&self, source: &Source, role: &Role) -> Option<Symbol> {
+        let file = &source.parse().file;
+        let uri = source.uri.clone();
+        match role {
+            Role::StateDecl(path) => Some(Symbol::State {
+                uri,
+                path: path.clone(),
+            }),
+            Role::StateRef { parent, name, .. } => {
+                let mut path = parent.clone()?;
+                path.push(name.clone());
+                index::state_at(file, &path)?;
+                Some(Symbol::State { uri, path })
+            }
+            Role::PortDecl { state, name } => Some(Symbol::Port {
+                uri,
+                state: state.clone(),
+                name: name.clone(),
+            }),
+            Role::PortRef {
+                parent,
+                child,
+                name,
+            } => {
+                let mut path = parent.clone()?;
+                path.push(child.clone());
+                let state = index::state_at(file, &path)?;
+                match &state.kind {
+                    StateKind::Inline(_) => {
+                        state.ports().iter().find(|p| &p.name.text == name)?;
+                        Some(Symbol::Port {
+                            uri,
+                            state: path,
+                            name: name.clone(),
+                        })
+                    }
+                    StateKind::Link(link) => match &link.target {
+                        ast::LinkTarget::Static(target) => {
+                            self.machine_port(&target.text, name, source)
+                        }
+                        ast::LinkTarget::Dynamic(_) => None,
+                    },
+                    StateKind::Barrier(_) => None,
+                }
+            }
+            Role::LinkPort { machine, name, .. } => {
+                self.machine_port(machine.as_deref()?, name, source)
+            }
+            Role::LinkTarget { machine, .. } => {
+                match self.snapshot.machine(machine, Some(source)) {
+                    Some(target) => Some(Symbol::State {
+                        uri: target.uri.clone(),
+                        path: vec![machine.clone()],
+                    }),
+                    None => Some(Symbol::External {
+                        machine: machine.clone(),
+                        port: None,
+                    }),
+                }
+            }
+            Role::Member {
+                scope,
+                decl,
+                fields,
+            } => {
+                let scope = scope.clone()?;
+                let state = index::state_at(file, &scope)?;
+                let declared = state.type_decl(*decl)?;
+                index::field_in(&declared.ty, fields)?;
+                Some(Symbol::Field {
+                    uri,
+                    state: scope,
+                    decl: *decl,
+                    fields: fields.clone(),
+                })
+            }
+            Role::FieldDecl {
+                state,
+                decl,
+                fields,
+            } => Some(Symbol::Field {
+                uri,
+                state: state.clone(),
+                decl: *decl,
+                fields: fields.clone(),
+            }),
+            Role::TypeKeyword { .. } | Role::Builtin(_) => None,
+        }
+    }
+
+    fn machine_port(&self, machine: &str, port: &str, from: &Source) -> Option<Symbol> {
+        match self.snapshot.machine(machine, Some(from)) {
+            Some(target) => {
+                let root = target.parse().file.root.as_ref()?;
+                root.ports().iter().find(|p| p.name.text == port)?;
+                Some(Symbol::Port {
+                    uri: target.uri.clone(),
+                    state: vec![machine.to_string()],
+                    name: port.to_string(),
+                })
+            }
+            None => Some(Symbol::External {
+                machine: machine.to_string(),
+                port: Some(port.to_string()),
+            }),
+        }
+    }
+
+    pub fn source(&self, uri: &Uri) -> Option<&Arc<Source>> {
+        self.snapshot.get(uri)
+    }
+
+    /// Where a symbol is declared: its file and the name's span.
+    pub fn declaration(&self, symbol: &Symbol) -> Option<(Arc<Source>, Span)> {
+        match symbol {
+            Symbol::State { uri, path } => {
+                let source = self.source(uri)?;
+                let state = index::state_at(&source.parse().file, path)?;
+                Some((source.clone(), state.name.span))
+            }
+            Symbol::Port { uri, state, name } => {
+                let source = self.source(uri)?;
+                let state = index::state_at(&source.parse().file, state)?;
+                let port = state.ports().into_iter().find(|p| &p.name.text == name)?;
+                Some((source.clone(), port.name.span))
+            }
+            Symbol::Field {
+                uri,
+                state,
+                decl,
+                fields,
+            } => {
+                let source = self.source(uri)?;
+                let state = index::state_at(&source.parse().file, state)?;
+                let declared = state.type_decl(*decl)?;
+                let field = index::field_in(&declared.ty, fields)?;
+                Some((source.clone(), field.name.span))
+            }
+            Symbol::External { .. } => None,
+        }
+    }
+
+    /// Every occurrence of `symbol` in the snapshot, declaration included, by file.
+    pub fn references(&self, symbol: &Symbol) -> Vec<(Arc<Source>, Vec<Span>)> {
+        let mut out = Vec::new();
+        let name = symbol.name();
+        for source in &self.snapshot.files {
+            // Cheap filter: the name must appear in the text at all.
+            if !source.text.contains(name) {
+                continue;
+            }
+            let index = FileIndex::new(&source.parse().file);
+            let spans: Vec<Span> = index
+                .occurrences
+                .iter()
+                .filter(|o| occurrence_name(source, o) == name)
+                .filter(|o| self.symbol(source, &o.role).as_ref() == Some(symbol))
+                .map(|o| o.span)
+                .collect();
+            if !spans.is_empty() {
+                out.push((source.clone(), spans));
+            }
+        }
+        out
+    }
+}
+
+fn occurrence_name<'s>(source: &'s Source, occurrence: &Occurrence) -> &'s str {
+    source.text.get(occurrence.span.range()).unwrap_or("")
+}

@@ -1,0 +1,631 @@
+//! The `LanguageServer` implementation: document lifecycle, snapshots, and one handler per
+//! request. Handlers take a snapshot under a short lock and run the work on a blocking thread.
+
+use crate::analysis;
+use crate::convert;
+use crate::resolve::Resolver;
+use crate::source::{uri_path, Source};
+use crate::workspace::{self, Snapshot, Workspace};
+use lf_syntax::{Encoding, Span};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
+use tower_lsp_server::jsonrpc::{Error, Result};
+use tower_lsp_server::ls_types::*;
+use tower_lsp_server::{Client, LanguageServer};
+
+pub struct Server {
+    client: Client,
+    workspace: Arc<Mutex<Workspace>>,
+    encoding: OnceLock<Encoding>,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DiagramParams {
+    pub text_document: TextDocumentIdentifier,
+    #[serde(default)]
+    pub state: Option<String>,
+    /// `"mermaid"` (default) or `"dot"`.
+    #[serde(default)]
+    pub format: Option<String>,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+pub struct DiagramResult {
+    pub mermaid: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dot: Option<String>,
+}
+
+fn lock(workspace: &Mutex<Workspace>) -> std::sync::MutexGuard<'_, Workspace> {
+    // A panic while holding the lock cannot leave the map half-updated (every update is one
+    // insert or remove), so a poisoned lock is still usable.
+    workspace
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn unknown_document(uri: &Uri) -> Error {
+    Error::invalid_params(format!("unknown document `{}`", uri.as_str()))
+}
+
+impl Server {
+    pub fn new(client: Client) -> Server {
+        Server {
+            client,
+            workspace: Arc::new(Mutex::new(Workspace::default())),
+            encoding: OnceLock::new(),
+        }
+    }
+
+    fn encoding(&self) -> Encoding {
+        self.encoding.get().copied().unwrap_or(Encoding::Utf16)
+    }
+
+    /// Rescans the workspace folders if disk may have changed, off the runtime.
+    async fn refresh(workspace: &Arc<Mutex<Workspace>>) {
+        let input = {
+            let guard = lock(workspace);
+            if !guard.dirty {
+                return;
+            }
+            guard.scan_input()
+        };
+        if let Ok(output) = tokio::task::spawn_blocking(move || workspace::scan(input)).await {
+            lock(workspace).apply_scan(output);
+        }
+    }
+
+    async fn snapshot(&self) -> Snapshot {
+        Self::refresh(&self.workspace).await;
+        lock(&self.workspace).snapshot()
+    }
+
+    /// Runs `work` on a blocking thread with a snapshot and the document `uri`.
+    async fn with_document<T, F>(&self, uri: &Uri, work: F) -> Result<T>
+    where
+        T: Send + 'static,
+        F: FnOnce(&Snapshot, &Arc<Source>, Encoding) -> T + Send + 'static,
+    {
+        let snapshot = self.snapshot().await;
+        let Some(source) = snapshot.get(uri).cloned() else {
+            return Err(unknown_document(uri));
+        };
+        let encoding = self.encoding();
+        tokio::task::spawn_blocking(move || work(&snapshot, &source, encoding))
+            .await
+            .map_err(|error| {
+                let mut e = Error::internal_error();
+                e.message = format!("analysis failed: {error}").into();
+                e
+            })
+    }
+
+    /// Publishes diagnostics for `uri` and the files it affects, each with the version it was
+    /// computed for; results for a superseded version are dropped.
+    fn schedule_diagnostics(&self, uri: Uri) {
+        let workspace = self.workspace.clone();
+        let client = self.client.clone();
+        let encoding = self.encoding();
+        tokio::spawn(async move {
+            Self::refresh(&workspace).await;
+            let snapshot = lock(&workspace).snapshot();
+            let target = uri.clone();
+            let Ok(published) = tokio::task::spawn_blocking(move || {
+                let affected = analysis::affected(&snapshot, &target);
+                // Skip work for a version that is already superseded.
+                analysis::publish(&snapshot, &affected, encoding)
+            })
+            .await
+            else {
+                return;
+            };
+            for item in published {
+                let current = lock(&workspace).is_current(&item.uri, item.version);
+                if current {
+                    client
+                        .publish_diagnostics(item.uri, item.diagnostics, item.version)
+                        .await;
+                }
+            }
+        });
+    }
+
+    fn mark_dirty(&self) {
+        lock(&self.workspace).dirty = true;
+    }
+}
+
+fn text_edits(source: &Source, edits: &[(Span, String)], encoding: Encoding) -> Vec<TextEdit> {
+    edits
+        .iter()
+        .map(|(span, text)| TextEdit::new(convert::range(source, *span, encoding), text.clone()))
+        .collect()
+}
+
+impl LanguageServer for Server {
+    async fn initialize(&self, params: InitializeParams) -> Result<InitializeResult> {
+        let offered = params
+            .capabilities
+            .general
+            .as_ref()
+            .and_then(|g| g.position_encodings.as_deref());
+        let encoding = convert::negotiate(offered);
+        let _ = self.encoding.set(encoding);
+        let mut roots = Vec::new();
+        if let Some(folders) = &params.workspace_folders {
+            roots.extend(folders.iter().filter_map(|f| uri_path(&f.uri)));
+        }
+        #[allow(deprecated)]
+        if roots.is_empty() {
+            if let Some(path) = params.root_uri.as_ref().and_then(uri_path) {
+                roots.push(path);
+            }
+        }
+        {
+            let mut workspace = lock(&self.workspace);
+            workspace.roots = roots;
+            workspace.dirty = true;
+        }
+        Ok(InitializeResult {
+            server_info: Some(ServerInfo {
+                name: "lfc".to_string(),
+                version: Some(env!("CARGO_PKG_VERSION").to_string()),
+            }),
+            capabilities: ServerCapabilities {
+                position_encoding: Some(convert::encoding_kind(encoding)),
+                text_document_sync: Some(TextDocumentSyncCapability::Options(
+                    TextDocumentSyncOptions {
+                        open_close: Some(true),
+                        change: Some(TextDocumentSyncKind::FULL),
+                        save: Some(TextDocumentSyncSaveOptions::Supported(true)),
+                        ..TextDocumentSyncOptions::default()
+                    },
+                )),
+                hover_provider: Some(HoverProviderCapability::Simple(true)),
+                completion_provider: Some(CompletionOptions {
+                    trigger_characters: Some(
+                        ["\"", ".", ">", "-", " ", "{", ";", ":"]
+                            .iter()
+                            .map(|s| s.to_string())
+                            .collect(),
+                    ),
+                    ..CompletionOptions::default()
+                }),
+                definition_provider: Some(OneOf::Left(true)),
+                references_provider: Some(OneOf::Left(true)),
+                document_highlight_provider: Some(OneOf::Left(true)),
+                document_symbol_provider: Some(OneOf::Left(true)),
+                workspace_symbol_provider: Some(OneOf::Left(true)),
+                code_action_provider: Some(CodeActionProviderCapability::Options(
+                    CodeActionOptions {
+                        code_action_kinds: Some(vec![CodeActionKind::QUICKFIX]),
+                        ..CodeActionOptions::default()
+                    },
+                )),
+                document_formatting_provider: Some(OneOf::Left(true)),
+                rename_provider: Some(OneOf::Right(RenameOptions {
+                    prepare_provider: Some(true),
+                    work_done_progress_options: WorkDoneProgressOptions::default(),
+                })),
+                folding_range_provider: Some(FoldingRangeProviderCapability::Simple(true)),
+                semantic_tokens_provider: Some(
+                    SemanticTokensServerCapabilities::SemanticTokensOptions(
+                        SemanticTokensOptions {
+                            legend: crate::semantic::legend(),
+                            full: Some(SemanticTokensFullOptions::Bool(true)),
+                            range: None,
+                            ..SemanticTokensOptions::default()
+                        },
+                    ),
+                ),
+                ..ServerCapabilities::default()
+            },
+            ..InitializeResult::default()
+        })
+    }
+
+    async fn initialized(&self, _: InitializedParams) {
+        // Publish diagnostics for workspace files that have errors (e.g. invalid UTF-8).
+        let workspace = self.workspace.clone();
+        let client = self.client.clone();
+        let encoding = self.encoding();
+        tokio::spawn(async move {
+            Self::refresh(&workspace).await;
+            let snapshot = lock(&workspace).snapshot();
+            let Ok(published) = tokio::task::spawn_blocking(move || {
+                let with_errors: Vec<Arc<Source>> = snapshot
+                    .files
+                    .iter()
+                    .filter(|s| !s.is_open() && s.parse().has_errors())
+                    .cloned()
+                    .collect();
+                analysis::publish(&snapshot, &with_errors, encoding)
+            })
+            .await
+            else {
+                return;
+            };
+            for item in published {
+                if lock(&workspace).document(&item.uri).is_none() {
+                    client
+                        .publish_diagnostics(item.uri, item.diagnostics, None)
+                        .await;
+                }
+            }
+        });
+    }
+
+    async fn shutdown(&self) -> Result<()> {
+        Ok(())
+    }
+
+    async fn did_open(&self, params: DidOpenTextDocumentParams) {
+        let document = params.text_document;
+        lock(&self.workspace).open(document.uri.clone(), document.version, document.text);
+        self.schedule_diagnostics(document.uri);
+    }
+
+    async fn did_change(&self, params: DidChangeTextDocumentParams) {
+        // Applied before any `.await`, so later requests see this text.
+        let uri = params.text_document.uri;
+        {
+            let mut workspace = lock(&self.workspace);
+            let mut text = match workspace.document(&uri) {
+                Some(source) => source.text.clone(),
+                None => String::new(),
+            };
+            for change in params.content_changes {
+                match change.range {
+                    Some(range) => {
+                        let current = Source::from_text(uri.clone(), None, text.clone());
+                        let span = convert::span(&current, range, self.encoding());
+                        text.replace_range(span.range(), &change.text);
+                    }
+                    None => text = change.text,
+                }
+            }
+            workspace.open(uri.clone(), params.text_document.version, text);
+        }
+        self.schedule_diagnostics(uri);
+    }
+
+    async fn did_save(&self, params: DidSaveTextDocumentParams) {
+        let uri = params.text_document.uri;
+        if let Some(text) = params.text {
+            let mut workspace = lock(&self.workspace);
+            let version = workspace
+                .document(&uri)
+                .and_then(|s| s.version)
+                .unwrap_or(0);
+            workspace.open(uri.clone(), version, text);
+        }
+        self.mark_dirty();
+        self.schedule_diagnostics(uri);
+    }
+
+    async fn did_close(&self, params: DidCloseTextDocumentParams) {
+        let uri = params.text_document.uri;
+        lock(&self.workspace).close(&uri);
+        let snapshot = self.snapshot().await;
+        if snapshot.get(&uri).is_some() {
+            // Still a workspace file: its diagnostics now come from disk.
+            self.schedule_diagnostics(uri);
+        } else {
+            self.client.publish_diagnostics(uri, Vec::new(), None).await;
+        }
+    }
+
+    async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
+        self.mark_dirty();
+        let open: Vec<Uri> = {
+            let snapshot = self.snapshot().await;
+            snapshot
+                .files
+                .iter()
+                .filter(|s| s.is_open())
+                .map(|s| s.uri.clone())
+                .collect()
+        };
+        for change in params.changes {
+            if change.typ == FileChangeType::DELETED {
+                if !open.contains(&change.uri) {
+                    self.client
+                        .publish_diagnostics(change.uri, Vec::new(), None)
+                        .await;
+                }
+            } else {
+                self.schedule_diagnostics(change.uri);
+            }
+        }
+        for uri in open {
+            self.schedule_diagnostics(uri);
+        }
+    }
+
+    async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
+        let position = params.text_document_position_params;
+        self.with_document(
+            &position.text_document.uri,
+            move |snapshot, source, encoding| {
+                let offset = convert::offset(source, position.position, encoding);
+                let resolver = Resolver::new(snapshot);
+                crate::hover::hover(&resolver, source, offset).map(|hover| Hover {
+                    contents: HoverContents::Markup(MarkupContent {
+                        kind: MarkupKind::Markdown,
+                        value: hover.markdown,
+                    }),
+                    range: Some(convert::range(source, hover.span, encoding)),
+                })
+            },
+        )
+        .await
+    }
+
+    async fn goto_definition(
+        &self,
+        params: GotoDefinitionParams,
+    ) -> Result<Option<GotoDefinitionResponse>> {
+        let position = params.text_document_position_params;
+        self.with_document(
+            &position.text_document.uri,
+            move |snapshot, source, encoding| {
+                let offset = convert::offset(source, position.position, encoding);
+                let resolver = Resolver::new(snapshot);
+                let index = crate::index::FileIndex::new(&source.parse().file);
+                let occurrence = index.at(offset)?;
+                let symbol = resolver.symbol(source, &occurrence.role)?;
+                let (target, span) = resolver.declaration(&symbol)?;
+                Some(GotoDefinitionResponse::Scalar(Location::new(
+                    target.uri.clone(),
+                    convert::range(&target, span, encoding),
+                )))
+            },
+        )
+        .await
+    }
+
+    async fn references(&self, params: ReferenceParams) -> Result<Option<Vec<Location>>> {
+        let position = params.text_document_position;
+        let include_declaration = params.context.include_declaration;
+        self.with_document(
+            &position.text_document.uri,
+            move |snapshot, source, encoding| {
+                let offset = convert::offset(source, position.position, encoding);
+                let resolver = Resolver::new(snapshot);
+                let index = crate::index::FileIndex::new(&source.parse().file);
+                let occurrence = index.at(offset)?;
+                let symbol = resolver.symbol(source, &occurrence.role)?;
+                let declaration = resolver.declaration(&symbol);
+                let mut out = Vec::new();
+                for (file, spans) in resolver.references(&symbol) {
+                    for span in spans {
+                        let is_declaration = declaration
+                            .as_ref()
+                            .is_some_and(|(d, s)| d.uri == file.uri && *s == span);
+                        if is_declaration && !include_declaration {
+                            continue;
+                        }
+                        out.push(Location::new(
+                            file.uri.clone(),
+                            convert::range(&file, span, encoding),
+                        ));
+                    }
+                }
+                Some(out)
+            },
+        )
+        .await
+    }
+
+    async fn document_highlight(
+        &self,
+        params: DocumentHighlightParams,
+    ) -> Result<Option<Vec<DocumentHighlight>>> {
+        let position = params.text_document_position_params;
+        self.with_document(
+            &position.text_document.uri,
+            move |snapshot, source, encoding| {
+                let offset = convert::offset(source, position.position, encoding);
+                let resolver = Resolver::new(snapshot);
+                let index = crate::index::FileIndex::new(&source.parse().file);
+                let occurrence = index.at(offset)?;
+                let symbol = resolver.symbol(source, &occurrence.role)?;
+                let declaration = resolver.declaration(&symbol);
+                let mut out = Vec::new();
+                for (file, spans) in resolver.references(&symbol) {
+                    if file.uri != source.uri {
+                        continue;
+                    }
+                    for span in spans {
+                        let is_declaration = declaration
+                            .as_ref()
+                            .is_some_and(|(d, s)| d.uri == file.uri && *s == span);
+                        out.push(DocumentHighlight {
+                            range: convert::range(&file, span, encoding),
+                            kind: Some(if is_declaration {
+                                DocumentHighlightKind::WRITE
+                            } else {
+                                DocumentHighlightKind::READ
+                            }),
+                        });
+                    }
+                }
+                Some(out)
+            },
+        )
+        .await
+    }
+
+    async fn prepare_rename(
+        &self,
+        params: TextDocumentPositionParams,
+    ) -> Result<Option<PrepareRenameResponse>> {
+        let uri = params.text_document.uri.clone();
+        self.with_document(&uri, move |snapshot, source, encoding| {
+            let offset = convert::offset(source, params.position, encoding);
+            let resolver = Resolver::new(snapshot);
+            match crate::rename::prepare(&resolver, source, offset) {
+                Ok((symbol, span)) => Ok(Some(PrepareRenameResponse::RangeWithPlaceholder {
+                    range: convert::range(source, span, encoding),
+                    placeholder: symbol.name().to_string(),
+                })),
+                Err(error) => Err(Error::invalid_params(error.to_string())),
+            }
+        })
+        .await?
+    }
+
+    async fn rename(&self, params: RenameParams) -> Result<Option<WorkspaceEdit>> {
+        let position = params.text_document_position;
+        let new_name = params.new_name;
+        self.with_document(
+            &position.text_document.uri,
+            move |snapshot, source, encoding| {
+                let offset = convert::offset(source, position.position, encoding);
+                let resolver = Resolver::new(snapshot);
+                match crate::rename::rename(&resolver, source, offset, &new_name) {
+                    Ok(edits) => {
+                        let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
+                        for (file, spans) in edits {
+                            let list: Vec<(Span, String)> =
+                                spans.into_iter().map(|s| (s, new_name.clone())).collect();
+                            changes.insert(file.uri.clone(), text_edits(&file, &list, encoding));
+                        }
+                        Ok(Some(WorkspaceEdit::new(changes)))
+                    }
+                    Err(error) => Err(Error::invalid_params(error.to_string())),
+                }
+            },
+        )
+        .await?
+    }
+
+    async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
+        let position = params.text_document_position;
+        self.with_document(
+            &position.text_document.uri,
+            move |snapshot, source, encoding| {
+                let offset = convert::offset(source, position.position, encoding);
+                let items = crate::completion::complete(snapshot, source, offset);
+                Some(CompletionResponse::Array(items))
+            },
+        )
+        .await
+    }
+
+    async fn document_symbol(
+        &self,
+        params: DocumentSymbolParams,
+    ) -> Result<Option<DocumentSymbolResponse>> {
+        self.with_document(&params.text_document.uri, |_, source, encoding| {
+            Some(DocumentSymbolResponse::Nested(
+                crate::outline::document_symbols(source, encoding),
+            ))
+        })
+        .await
+    }
+
+    async fn symbol(
+        &self,
+        params: WorkspaceSymbolParams,
+    ) -> Result<Option<WorkspaceSymbolResponse>> {
+        let snapshot = self.snapshot().await;
+        let encoding = self.encoding();
+        let query = params.query;
+        tokio::task::spawn_blocking(move || {
+            Some(WorkspaceSymbolResponse::Nested(
+                crate::outline::workspace_symbols(&snapshot, &query, encoding),
+            ))
+        })
+        .await
+        .map_err(|_| Error::internal_error())
+    }
+
+    async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
+        self.with_document(&params.text_document.uri, |_, source, encoding| {
+            Some(crate::outline::folding_ranges(source, encoding))
+        })
+        .await
+    }
+
+    async fn semantic_tokens_full(
+        &self,
+        params: SemanticTokensParams,
+    ) -> Result<Option<SemanticTokensResult>> {
+        self.with_document(&params.text_document.uri, |_, source, encoding| {
+            Some(SemanticTokensResult::Tokens(SemanticTokens {
+                result_id: None,
+                data: crate::semantic::tokens(source, encoding),
+            }))
+        })
+        .await
+    }
+
+    async fn formatting(&self, params: DocumentFormattingParams) -> Result<Option<Vec<TextEdit>>> {
+        self.with_document(&params.text_document.uri, |_, source, encoding| {
+            crate::format::edits(source, encoding)
+        })
+        .await?
+    }
+
+    async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {
+        let uri = params.text_document.uri.clone();
+        self.with_document(&uri, move |snapshot, source, encoding| {
+            let range = convert::span(source, params.range, encoding);
+            let resolver = Resolver::new(snapshot);
+            let fixes = crate::actions::fixes(&resolver, source, range);
+            let actions: Vec<CodeActionOrCommand> = fixes
+                .into_iter()
+                .map(|fix| {
+                    let diagnostics: Vec<Diagnostic> = params
+                        .context
+                        .diagnostics
+                        .iter()
+                        .filter(|d| {
+                            fix.code.is_some_and(|code| {
+                                d.code == Some(NumberOrString::String(code.as_str().to_string()))
+                            })
+                        })
+                        .cloned()
+                        .collect();
+                    let mut changes = HashMap::new();
+                    changes.insert(source.uri.clone(), text_edits(source, &fix.edits, encoding));
+                    CodeActionOrCommand::CodeAction(CodeAction {
+                        title: fix.title,
+                        kind: Some(CodeActionKind::QUICKFIX),
+                        diagnostics: (!diagnostics.is_empty()).then_some(diagnostics),
+                        edit: Some(WorkspaceEdit::new(changes)),
+                        is_preferred: Some(fix.preferred),
+                        ..CodeAction::default()
+                    })
+                })
+                .collect();
+            Some(actions)
+        })
+        .await
+    }
+}
+
+impl Server {
+    /// `lfc/stateMachineDiagram`: Mermaid (and on request DOT) text of a document's machine.
+    pub async fn state_machine_diagram(&self, params: DiagramParams) -> Result<DiagramResult> {
+        let uri = params.text_document.uri.clone();
+        self.with_document(&uri, move |_, source, _| {
+            let file = &source.parse().file;
+            let state = params.state.as_deref();
+            let mermaid = crate::diagram::render(file, state, crate::diagram::Format::Mermaid)
+                .map_err(|e| Error::invalid_params(e.to_string()))?;
+            let dot = match params.format.as_deref() {
+                Some("dot") => Some(
+                    crate::diagram::render(file, state, crate::diagram::Format::Dot)
+                        .map_err(|e| Error::invalid_params(e.to_string()))?,
+                ),
+                _ => None,
+            };
+            Ok(DiagramResult { mermaid, dot })
+        })
+        .await?
+    }
+}

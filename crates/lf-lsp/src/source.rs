@@ -1,0 +1,92 @@
+//! One file as the server sees it: an open buffer (with its editor version) or a workspace file
+//! read from disk. Its parse is computed once, lazily, off the async runtime.
+
+use lf_syntax::{LineIndex, Parse};
+use std::{
+    path::{Path, PathBuf},
+    sync::OnceLock,
+};
+use tower_lsp_server::ls_types::Uri;
+
+pub struct Source {
+    pub uri: Uri,
+    /// The file's path for `file:` URIs.
+    pub path: Option<PathBuf>,
+    /// The editor's version for open documents; `None` for files read from disk.
+    pub version: Option<i32>,
+    /// The text (lossy for a file that is not UTF-8, whose parse reports LF0001).
+    pub text: String,
+    pub line_index: LineIndex,
+    invalid_utf8: Option<Vec<u8>>,
+    parse: OnceLock<Parse>,
+}
+
+impl Source {
+    pub fn from_text(uri: Uri, version: Option<i32>, text: String) -> Source {
+        let path = uri_path(&uri);
+        let line_index = LineIndex::new(&text);
+        Source {
+            uri,
+            path,
+            version,
+            text,
+            line_index,
+            invalid_utf8: None,
+            parse: OnceLock::new(),
+        }
+    }
+
+    /// A file read from disk; bytes that are not UTF-8 keep their LF0001 diagnostic.
+    pub fn from_bytes(uri: Uri, bytes: Vec<u8>) -> Source {
+        match String::from_utf8(bytes) {
+            Ok(text) => Source::from_text(uri, None, text),
+            Err(error) => {
+                let bytes = error.into_bytes();
+                let text = String::from_utf8_lossy(&bytes).into_owned();
+                let mut source = Source::from_text(uri, None, text);
+                source.invalid_utf8 = Some(bytes);
+                source
+            }
+        }
+    }
+
+    pub fn parse(&self) -> &Parse {
+        self.parse.get_or_init(|| match &self.invalid_utf8 {
+            Some(bytes) => lf_syntax::parse_bytes(bytes),
+            None => lf_syntax::parse(&self.text),
+        })
+    }
+
+    /// The file name without `.lf`, which the root must match (LF1001).
+    pub fn stem(&self) -> Option<String> {
+        let name = match &self.path {
+            Some(path) => path.file_name()?.to_string_lossy().into_owned(),
+            None => self.uri.as_str().rsplit('/').next()?.to_string(),
+        };
+        Some(name.strip_suffix(".lf").unwrap_or(&name).to_string())
+    }
+
+    /// The name of the state machine this file defines (its root), if it parsed that far.
+    pub fn machine_name(&self) -> Option<&str> {
+        self.parse()
+            .file
+            .root
+            .as_ref()
+            .map(|root| root.name.text.as_str())
+    }
+
+    pub fn is_open(&self) -> bool {
+        self.version.is_some()
+    }
+}
+
+pub fn uri_path(uri: &Uri) -> Option<PathBuf> {
+    if !uri.as_str().starts_with("file:") {
+        return None;
+    }
+    uri.to_file_path().map(|path| path.into_owned())
+}
+
+pub fn path_uri(path: &Path) -> Option<Uri> {
+    Uri::from_file_path(path)
+}

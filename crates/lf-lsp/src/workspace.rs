@@ -1,0 +1,204 @@
+//! The files the server knows: open buffers (which always win over disk) and the `.lf` files
+//! under the workspace folders. Requests work on an immutable [`Snapshot`] taken under a short
+//! lock; disk scans run on a blocking thread and never hold the lock.
+
+use crate::source::{path_uri, Source};
+use std::{
+    collections::{BTreeMap, HashMap},
+    path::{Path, PathBuf},
+    sync::Arc,
+    time::SystemTime,
+};
+use tower_lsp_server::ls_types::Uri;
+
+/// Workspace files larger than this are skipped by scans (open buffers have no limit).
+const MAX_DISK_FILE: u64 = 64 * 1024 * 1024;
+const MAX_FILES: usize = 20_000;
+const MAX_DEPTH: usize = 12;
+
+#[derive(Clone)]
+struct DiskEntry {
+    modified: Option<SystemTime>,
+    len: u64,
+    source: Arc<Source>,
+}
+
+#[derive(Default)]
+pub struct Workspace {
+    pub roots: Vec<PathBuf>,
+    open: HashMap<Uri, Arc<Source>>,
+    disk: BTreeMap<PathBuf, DiskEntry>,
+    /// Set when disk may have changed (start, save, watched-file events, close).
+    pub dirty: bool,
+}
+
+/// An immutable view of every known file.
+#[derive(Clone, Default)]
+pub struct Snapshot {
+    /// Sorted by URI; an open buffer replaces the disk file at the same path.
+    pub files: Vec<Arc<Source>>,
+}
+
+impl Workspace {
+    pub fn open(&mut self, uri: Uri, version: i32, text: String) -> Arc<Source> {
+        let source = Arc::new(Source::from_text(uri.clone(), Some(version), text));
+        self.open.insert(uri, source.clone());
+        source
+    }
+
+    pub fn close(&mut self, uri: &Uri) {
+        self.open.remove(uri);
+        self.dirty = true;
+    }
+
+    pub fn document(&self, uri: &Uri) -> Option<Arc<Source>> {
+        self.open.get(uri).cloned()
+    }
+
+    /// Whether `version` is still the open buffer's version.
+    pub fn is_current(&self, uri: &Uri, version: Option<i32>) -> bool {
+        match self.open.get(uri) {
+            Some(source) => source.version == version,
+            None => version.is_none(),
+        }
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        let mut by_uri: BTreeMap<String, Arc<Source>> = BTreeMap::new();
+        for entry in self.disk.values() {
+            by_uri.insert(entry.source.uri.as_str().to_string(), entry.source.clone());
+        }
+        for source in self.open.values() {
+            by_uri.insert(source.uri.as_str().to_string(), source.clone());
+        }
+        Snapshot {
+            files: by_uri.into_values().collect(),
+        }
+    }
+
+    /// What a scan needs, taken under the lock.
+    pub fn scan_input(&self) -> ScanInput {
+        ScanInput {
+            roots: self.roots.clone(),
+            previous: self.disk.clone(),
+        }
+    }
+
+    pub fn apply_scan(&mut self, scan: ScanOutput) {
+        self.disk = scan.disk;
+        self.dirty = false;
+    }
+}
+
+pub struct ScanInput {
+    roots: Vec<PathBuf>,
+    previous: BTreeMap<PathBuf, DiskEntry>,
+}
+
+pub struct ScanOutput {
+    disk: BTreeMap<PathBuf, DiskEntry>,
+}
+
+/// Walks the workspace folders for `.lf` files, rereading only files whose size or mtime
+/// changed. Unreadable files and folders are skipped.
+pub fn scan(input: ScanInput) -> ScanOutput {
+    let mut paths = Vec::new();
+    for root in &input.roots {
+        walk(root, 0, &mut paths);
+    }
+    paths.sort();
+    paths.dedup();
+    let mut disk = BTreeMap::new();
+    for path in paths {
+        let Ok(metadata) = std::fs::metadata(&path) else {
+            continue;
+        };
+        let modified = metadata.modified().ok();
+        let len = metadata.len();
+        if len > MAX_DISK_FILE {
+            continue;
+        }
+        if let Some(entry) = input.previous.get(&path) {
+            if entry.modified == modified && entry.len == len && modified.is_some() {
+                disk.insert(path, entry.clone());
+                continue;
+            }
+        }
+        let Ok(bytes) = std::fs::read(&path) else {
+            continue;
+        };
+        let Some(uri) = path_uri(&path) else {
+            continue;
+        };
+        let source = Arc::new(Source::from_bytes(uri, bytes));
+        disk.insert(
+            path,
+            DiskEntry {
+                modified,
+                len,
+                source,
+            },
+        );
+    }
+    ScanOutput { disk }
+}
+
+fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
+    if depth > MAX_DEPTH || out.len() >= MAX_FILES {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<_> = entries.filter_map(Result::ok).collect();
+    entries.sort_by_key(|e| e.file_name());
+    for entry in entries {
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        if name.starts_with('.') || name == "target" || name == "node_modules" {
+            continue;
+        }
+        let Ok(kind) = entry.file_type() else {
+            continue;
+        };
+        let path = entry.path();
+        if kind.is_dir() {
+            walk(&path, depth + 1, out);
+        } else if kind.is_file() && name.ends_with(".lf") {
+            out.push(path);
+            if out.len() >= MAX_FILES {
+                return;
+            }
+        }
+    }
+}
+
+impl Snapshot {
+    pub fn get(&self, uri: &Uri) -> Option<&Arc<Source>> {
+        self.files
+            .binary_search_by(|s| s.uri.as_str().cmp(uri.as_str()))
+            .ok()
+            .map(|i| &self.files[i])
+    }
+
+    /// The workspace file defining state machine `name`, as a link from `from` sees it: a file
+    /// named `name.lf` whose root is `name`, preferring one in the same folder.
+    pub fn machine(&self, name: &str, from: Option<&Source>) -> Option<&Arc<Source>> {
+        let from_dir = from.and_then(|s| s.path.as_deref()).and_then(Path::parent);
+        let mut best: Option<&Arc<Source>> = None;
+        for source in &self.files {
+            if source.stem().as_deref() != Some(name) || source.machine_name() != Some(name) {
+                continue;
+            }
+            let same_dir =
+                from_dir.is_some() && source.path.as_deref().and_then(Path::parent) == from_dir;
+            if same_dir {
+                return Some(source);
+            }
+            if best.is_none() {
+                best = Some(source);
+            }
+        }
+        best
+    }
+}
