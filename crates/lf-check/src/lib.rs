@@ -1,11 +1,45 @@
 //! Analysis of Lingua Franka workspaces, shared by `lfc check` and the language server.
 //! See README.md for the map of modules.
+//!
+//! ```text
+//! paths ──Workspace::load──▶ Workspace ──Analysis::new──▶ Analysis ──check──▶ Report
+//!                                                          │ file(id) → FileAnalysis (cached)
+//!                                                          └ update(path) → stale FileIds
+//! ```
+//!
+//! Division of the checks: `names` owns every LF1xxx (including `child("x")`, `.port("p")` and
+//! unknown names, LF1010/LF1011/LF1014/LF1015); `links` owns LF5009–LF5012; `manifest` and
+//! `workspace` own the other LF5xxx; `types` owns LF2xxx, `desk` LF4xxx, `lua` LF3xxx.
 
+pub mod analysis;
+pub mod config;
 pub mod desk;
+pub mod fs;
 pub mod interface;
+pub mod library;
+pub mod links;
 pub mod lua;
+pub mod manifest;
+pub mod names;
+mod parallel;
 pub mod ty;
 pub mod types;
+pub mod workspace;
 
+pub use analysis::{Analysis, Document, FileAnalysis, LinkInfo, LinkTarget, Report};
+pub use config::{ConfigError, Level, Severities};
+pub use fs::{DiskFiles, FileAccess, Overlay};
 pub use interface::{MachineInterface, Machines, Origin};
+pub use library::{paths_from_env, Library};
 pub use ty::Ty;
+pub use workspace::{
+    Bundle, BundleId, BundleKind, FileId, LoadError, Options, SourceFile, Workspace,
+};
+
+use std::{path::PathBuf, sync::Arc};
+
+/// Loads `paths` from disk as one workspace and checks it: what `lfc check` does.
+pub fn check_paths(paths: &[PathBuf], options: Options) -> Result<Report, LoadError> {
+    let workspace = Workspace::load(Arc::new(DiskFiles), paths, options)?;
+    Ok(Analysis::new(workspace).check())
+}

@@ -1,0 +1,409 @@
+//! Per-file analysis over a [`Workspace`], kept per file so that a change re-analyses only the
+//! changed file and the files whose links see a difference.
+
+use crate::{
+    interface::{MachineInterface, Origin},
+    links::{self, BundleMachines, Found, LinkIndex, StaticLink},
+    workspace::{BundleId, BundleKind, FileId, Workspace},
+};
+use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
+use std::{
+    path::{Path, PathBuf},
+    sync::Arc,
+};
+
+/// What the analysis found in one `.lf` file.
+#[derive(Clone, Debug, Default)]
+pub struct FileAnalysis {
+    /// Every diagnostic of the file (syntax included), severities configured, sorted.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Each static link with where it leads, in source order.
+    pub links: Vec<LinkInfo>,
+}
+
+/// A static link and its resolution, for navigation.
+#[derive(Clone, PartialEq, Debug)]
+pub struct LinkInfo {
+    pub link: StaticLink,
+    pub target: LinkTarget,
+}
+
+#[derive(Clone, PartialEq, Debug)]
+pub enum LinkTarget {
+    /// A workspace file; `root` is the span of its root state's name.
+    File {
+        file: FileId,
+        path: PathBuf,
+        root: Span,
+    },
+    /// A machine on the library path.
+    Library {
+        path: PathBuf,
+        bundle: Option<String>,
+    },
+    Unresolved,
+}
+
+/// A file (or folder) with the diagnostics reported against it.
+#[derive(Clone, Debug)]
+pub struct Document {
+    pub path: PathBuf,
+    /// The text the spans point into (empty for folders and binary files).
+    pub text: Arc<str>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// The result of checking everything that was asked for.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    /// Documents with diagnostics, sorted by path; diagnostics sorted by position.
+    pub documents: Vec<Document>,
+    /// How many `.lf` files were checked (asked for).
+    pub files: usize,
+    /// How many bundles those files belong to.
+    pub bundles: usize,
+}
+
+impl Report {
+    pub fn count(&self, severity: Severity) -> usize {
+        self.documents
+            .iter()
+            .flat_map(|d| &d.diagnostics)
+            .filter(|d| d.severity == severity)
+            .count()
+    }
+
+    pub fn has_errors(&self) -> bool {
+        self.count(Severity::Error) > 0
+    }
+}
+
+/// Everything one file's analysis depends on besides its own text; when it is unchanged after an
+/// edit elsewhere, the cached result stays valid.
+#[derive(Clone, PartialEq, Debug)]
+struct Dependencies {
+    parse: usize,
+    bundle_name: String,
+    dependencies: Vec<String>,
+    resources: Vec<String>,
+    links: Vec<(String, Found, Vec<FileId>, Option<MachineInterface>)>,
+    cycles: Vec<Diagnostic>,
+}
+
+/// A workspace with its analysis cache.
+pub struct Analysis {
+    workspace: Workspace,
+    index: LinkIndex,
+    results: Vec<Option<Arc<FileAnalysis>>>,
+    dependencies: Vec<Option<Dependencies>>,
+}
+
+impl Analysis {
+    pub fn new(workspace: Workspace) -> Analysis {
+        let index = LinkIndex::build(&workspace);
+        let count = workspace.files.len();
+        Analysis {
+            workspace,
+            index,
+            results: vec![None; count],
+            dependencies: vec![None; count],
+        }
+    }
+
+    pub fn workspace(&self) -> &Workspace {
+        &self.workspace
+    }
+
+    pub fn links(&self) -> &LinkIndex {
+        &self.index
+    }
+
+    /// The interface of a workspace file's machine (root links followed).
+    pub fn interface(&self, file: FileId) -> Option<&MachineInterface> {
+        self.index.interface(file)
+    }
+
+    /// The interface of `target` as seen from `bundle`, wherever it is found.
+    pub fn lookup(&self, bundle: BundleId, target: &str) -> Option<MachineInterface> {
+        match self.index.resolve(&self.workspace, bundle, target).found {
+            Found::File(file) => self.index.interface(file).cloned(),
+            Found::Library => self.workspace.library.interface(target),
+            Found::NotFound => None,
+        }
+    }
+
+    /// Re-reads `path` (a changed, created or deleted `.lf` file or a `manifest.json`) and
+    /// returns the files whose diagnostics must be fetched again.
+    pub fn update(&mut self, path: &Path) -> Vec<FileId> {
+        if !self.workspace.reload(path) {
+            return Vec::new();
+        }
+        self.refresh()
+    }
+
+    /// Adds a path after loading (e.g. a file opened outside the workspace) and returns the
+    /// files to (re)analyse.
+    pub fn add_path(&mut self, path: &Path) -> Result<Vec<FileId>, crate::LoadError> {
+        self.workspace.add_path(path)?;
+        Ok(self.refresh())
+    }
+
+    /// Rebuilds the link index and drops the cached results that it invalidates.
+    pub fn refresh(&mut self) -> Vec<FileId> {
+        self.index = LinkIndex::build(&self.workspace);
+        let count = self.workspace.files.len();
+        self.results.resize(count, None);
+        self.dependencies.resize(count, None);
+        let mut stale = Vec::new();
+        for index in 0..count {
+            let id = FileId(index as u32);
+            if self.workspace.file(id).is_none() {
+                self.results[index] = None;
+                self.dependencies[index] = None;
+                continue;
+            }
+            let now = self.dependencies_of(id);
+            if self.dependencies[index].as_ref() != Some(&now) {
+                self.results[index] = None;
+                stale.push(id);
+            }
+        }
+        stale
+    }
+
+    /// The analysis of one file, computed now if it is not cached.
+    pub fn file(&mut self, id: FileId) -> Arc<FileAnalysis> {
+        if let Some(Some(result)) = self.results.get(id.0 as usize) {
+            return result.clone();
+        }
+        let result = Arc::new(analyse(&self.workspace, &self.index, id));
+        self.store(id, result.clone());
+        result
+    }
+
+    /// Analyses every file without a cached result, on all cores.
+    pub fn analyse_all(&mut self) {
+        let pending: Vec<FileId> = self
+            .workspace
+            .files()
+            .map(|(id, _)| id)
+            .filter(|id| self.results.get(id.0 as usize).is_none_or(Option::is_none))
+            .collect();
+        let (workspace, index) = (&self.workspace, &self.index);
+        let results = crate::parallel::map(&pending, |id| analyse(workspace, index, *id));
+        for (id, result) in pending.into_iter().zip(results) {
+            self.store(id, Arc::new(result));
+        }
+    }
+
+    fn store(&mut self, id: FileId, result: Arc<FileAnalysis>) {
+        let index = id.0 as usize;
+        if index >= self.results.len() {
+            self.results.resize(index + 1, None);
+            self.dependencies.resize(index + 1, None);
+        }
+        self.dependencies[index] = Some(self.dependencies_of(id));
+        self.results[index] = Some(result);
+    }
+
+    fn dependencies_of(&self, id: FileId) -> Dependencies {
+        let ws = &self.workspace;
+        let Some(file) = ws.file(id) else {
+            return Dependencies {
+                parse: 0,
+                bundle_name: String::new(),
+                dependencies: Vec::new(),
+                resources: Vec::new(),
+                links: Vec::new(),
+                cycles: Vec::new(),
+            };
+        };
+        let bundle = ws.bundle(file.bundle);
+        let links = self
+            .index
+            .links(id)
+            .iter()
+            .map(|link| {
+                let resolution = self.index.resolve(ws, file.bundle, &link.target);
+                let interface = match &resolution.found {
+                    Found::File(other) => self.index.interface(*other).cloned(),
+                    Found::Library => ws.library.interface(&link.target),
+                    Found::NotFound => None,
+                };
+                (
+                    link.target.clone(),
+                    resolution.found,
+                    resolution.ambiguous,
+                    interface,
+                )
+            })
+            .collect();
+        Dependencies {
+            parse: Arc::as_ptr(&file.parse) as usize,
+            bundle_name: bundle.name.clone(),
+            dependencies: bundle.manifest.dependencies.clone(),
+            resources: bundle.resources.clone(),
+            links,
+            cycles: self.index.cycles(id).to_vec(),
+        }
+    }
+
+    /// Checks everything that was asked for: every requested file, the manifests of requested
+    /// bundles, and the library path.
+    pub fn check(&mut self) -> Report {
+        self.analyse_all();
+        let ws = &self.workspace;
+        let mut documents: Vec<Document> = Vec::new();
+        let mut files = 0;
+        let mut bundles = std::collections::BTreeSet::new();
+        for (id, file) in ws.files() {
+            if !file.requested {
+                continue;
+            }
+            files += 1;
+            bundles.insert(file.bundle);
+            let diagnostics = self.results[id.0 as usize]
+                .as_ref()
+                .map(|r| r.diagnostics.clone())
+                .unwrap_or_default();
+            documents.push(Document {
+                path: file.path.clone(),
+                text: file.text.clone(),
+                diagnostics,
+            });
+        }
+        let mut extra: Vec<(PathBuf, Diagnostic)> = Vec::new();
+        for (id, bundle) in ws.bundles() {
+            if !bundle.requested || bundle.kind != BundleKind::Folder {
+                continue;
+            }
+            bundles.insert(id);
+            extra.extend(bundle.problems.iter().cloned());
+            extra.extend(missing_dependencies(ws, id));
+        }
+        extra.extend(ws.library.problems.iter().cloned());
+        for (path, diagnostic) in extra {
+            let mut diagnostics = vec![diagnostic];
+            ws.severities.apply(&mut diagnostics);
+            let Some(diagnostic) = diagnostics.pop() else {
+                continue;
+            };
+            match documents.iter_mut().find(|d| d.path == path) {
+                Some(document) => document.diagnostics.push(diagnostic),
+                None => {
+                    let text = ws
+                        .bundles
+                        .iter()
+                        .find_map(|b| b.manifest_file.as_ref().filter(|(p, _)| *p == path))
+                        .map(|(_, text)| text.clone())
+                        .unwrap_or_else(|| Arc::from(""));
+                    documents.push(Document {
+                        path,
+                        text,
+                        diagnostics: vec![diagnostic],
+                    });
+                }
+            }
+        }
+        documents.retain(|d| !d.diagnostics.is_empty());
+        for document in &mut documents {
+            lf_syntax::diagnostic::sort(&mut document.diagnostics);
+        }
+        documents.sort_by(|a, b| a.path.cmp(&b.path));
+        Report {
+            documents,
+            files,
+            bundles: bundles.len(),
+        }
+    }
+}
+
+/// LF5015: with a library path, a dependency that is neither a workspace bundle nor a library
+/// bundle.
+fn missing_dependencies(ws: &Workspace, id: BundleId) -> Vec<(PathBuf, Diagnostic)> {
+    let bundle = ws.bundle(id);
+    let Some((path, text)) = &bundle.manifest_file else {
+        return Vec::new();
+    };
+    if ws.library.is_empty() {
+        return Vec::new();
+    }
+    bundle
+        .manifest
+        .dependencies
+        .iter()
+        .filter(|d| !ws.bundles.iter().any(|b| &b.name == *d) && !ws.library.bundles.contains(*d))
+        .map(|d| {
+            let quoted = format!("\"{d}\"");
+            let span = text
+                .find(&quoted)
+                .map(|at| Span::new(at as u32, (at + quoted.len()) as u32))
+                .unwrap_or_default();
+            let diagnostic = Diagnostic::new(
+                Code::LF5015,
+                span,
+                format!("dependency `{d}` not found in the workspace or on the library path"),
+            );
+            (path.clone(), diagnostic)
+        })
+        .collect()
+}
+
+/// The per-file pipeline: syntax, names and structure, links, types, Desk, Lua.
+fn analyse(ws: &Workspace, index: &LinkIndex, id: FileId) -> FileAnalysis {
+    let Some(file) = ws.file(id) else {
+        return FileAnalysis::default();
+    };
+    let source: &str = &file.text;
+    let ast_file: &ast::File = &file.parse.file;
+    let machines = BundleMachines::new(ws, index, file.bundle, id);
+    let mut diagnostics = file.parse.diagnostics.clone();
+    let syntax_ok = !file.parse.has_errors();
+    diagnostics.extend(crate::names::check(
+        ast_file,
+        source,
+        Some(file.stem()),
+        &machines,
+    ));
+    diagnostics.extend(links::link_diagnostics(ws, index, id));
+    if syntax_ok || ast_file.root.is_some() {
+        // types::check joins here once checkrules' module lands.
+        let machine = file.root_name().unwrap_or(file.stem()).to_string();
+        diagnostics.extend(crate::lua::check(ast_file, source, &machine));
+    }
+    ws.severities.apply(&mut diagnostics);
+    lf_syntax::diagnostic::sort(&mut diagnostics);
+    let links = index
+        .links(id)
+        .iter()
+        .map(|link| {
+            let target = match index.resolve(ws, file.bundle, &link.target).found {
+                Found::File(other) => match ws.file(other) {
+                    Some(f) => LinkTarget::File {
+                        file: other,
+                        path: f.path.clone(),
+                        root: f
+                            .parse
+                            .file
+                            .root
+                            .as_ref()
+                            .map(|r| r.name.span)
+                            .unwrap_or_default(),
+                    },
+                    None => LinkTarget::Unresolved,
+                },
+                Found::Library => match ws.library.interface(&link.target).map(|i| i.origin) {
+                    Some(Origin::Library { path, bundle })
+                    | Some(Origin::Source { path, bundle }) => LinkTarget::Library { path, bundle },
+                    None => LinkTarget::Unresolved,
+                },
+                Found::NotFound => LinkTarget::Unresolved,
+            };
+            LinkInfo {
+                link: link.clone(),
+                target,
+            }
+        })
+        .collect();
+    FileAnalysis { diagnostics, links }
+}
