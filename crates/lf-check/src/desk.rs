@@ -449,22 +449,59 @@ fn resources(
     for value in values {
         let mut strings = Vec::new();
         collect_strings(value, &mut strings);
-        for span in strings {
-            let Some(text) = source.get(span.range()) else {
+        for (span, escaped) in strings {
+            let Some(raw) = source.get(span.range()) else {
                 continue;
             };
-            for reference in references(text) {
+            let (text, offsets) = if escaped {
+                unescape(raw, span.start)
+            } else {
+                let offsets = (0..=raw.len()).map(|i| span.start + i as u32).collect();
+                (raw.to_string(), offsets)
+            };
+            for reference in references(&text) {
                 let path = &text[reference.range.clone()];
-                let at = Span::new(
-                    span.start + reference.range.start as u32,
-                    span.start + reference.range.end as u32,
-                );
-                if let Some(diagnostic) = resolve(&reference, path, at, bundle) {
+                let start = offsets
+                    .get(reference.range.start)
+                    .copied()
+                    .unwrap_or(span.start);
+                let end = offsets
+                    .get(reference.range.end)
+                    .copied()
+                    .unwrap_or(span.end);
+                if let Some(diagnostic) = resolve(&reference, path, Span::new(start, end), bundle) {
                     diagnostics.push(diagnostic);
                 }
             }
         }
     }
+}
+
+/// The text of a string's content with `\x` escapes resolved, and for each byte of it (and its
+/// end) the source offset it came from. Script content has no escapes and maps one to one.
+fn unescape(raw: &str, base: u32) -> (String, Vec<u32>) {
+    let mut text = String::with_capacity(raw.len());
+    let mut offsets = Vec::with_capacity(raw.len() + 1);
+    let mut chars = raw.char_indices();
+    while let Some((at, c)) = chars.next() {
+        let value = if c == '\\' {
+            match chars.next() {
+                Some((_, 'n')) => '\n',
+                Some((_, 't')) => '\t',
+                Some((_, 'r')) => '\r',
+                Some((_, other)) => other,
+                None => c,
+            }
+        } else {
+            c
+        };
+        for _ in 0..value.len_utf8() {
+            offsets.push(base + at as u32);
+        }
+        text.push(value);
+    }
+    offsets.push(base + raw.len() as u32);
+    (text, offsets)
 }
 
 fn resolve(reference: &Reference, path: &str, at: Span, bundle: &BundleInfo) -> Option<Diagnostic> {
@@ -509,11 +546,18 @@ fn collect_client_data_values<'s>(state: &'s ast::State, out: &mut Vec<&'s Expr>
     }
 }
 
-/// The spans of string and script literals in a value (nested in arrays and structs too).
-fn collect_strings(expr: &Expr, out: &mut Vec<Span>) {
+/// The content spans of string and script literals in a value (nested in arrays and structs
+/// too), each with whether it holds escapes (strings) or raw text (scripts).
+fn collect_strings(expr: &Expr, out: &mut Vec<(Span, bool)>) {
     match &expr.kind {
-        ExprKind::String(_) => out.push(expr.span),
-        ExprKind::Script(script) => out.push(script.content),
+        ExprKind::String(_) => out.push((
+            Span::new(
+                expr.span.start + 1,
+                expr.span.end.saturating_sub(1).max(expr.span.start + 1),
+            ),
+            true,
+        )),
+        ExprKind::Script(script) => out.push((script.content, false)),
         ExprKind::Paren(inner) => collect_strings(inner, out),
         ExprKind::Array(items) => items.iter().for_each(|item| collect_strings(item, out)),
         ExprKind::Struct(fields) => fields

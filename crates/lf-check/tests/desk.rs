@@ -1,0 +1,203 @@
+//! LF4xxx fixtures: every `tests/fixtures/desk/*.lf` is checked with `desk::check` as a file of
+//! the bundle `desk_bundle` (resources `logo.svg`, `icons/cube.svg`; dependency `dep_bundle`)
+//! in a workspace that also holds `dep_bundle` (`dep.js`) and `other_bundle` (`x.svg`), and its
+//! diagnostics are snapshotted (code, severity, line:col range, message).
+
+use lf_check::desk::{self, BundleInfo};
+use lf_syntax::{Diagnostic, Encoding, LineIndex};
+use std::path::{Path, PathBuf};
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/desk");
+const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+
+fn fixture_bundle() -> BundleInfo {
+    BundleInfo {
+        name: "desk_bundle".into(),
+        dependencies: vec!["dep_bundle".into()],
+        resources: vec!["logo.svg".into(), "icons/cube.svg".into()],
+        workspace_bundles: vec![
+            ("dep_bundle".into(), vec!["dep.js".into()]),
+            ("other_bundle".into(), vec!["x.svg".into()]),
+        ],
+    }
+}
+
+fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
+    let index = LineIndex::new(text);
+    let mut out = String::new();
+    for d in diagnostics {
+        let start = index.line_col(text, d.span.start, Encoding::Scalar);
+        let end = index.line_col(text, d.span.end, Encoding::Scalar);
+        out.push_str(&format!(
+            "{} {} {}:{}-{}:{} {}\n",
+            d.code,
+            d.severity,
+            start.line + 1,
+            start.column + 1,
+            end.line + 1,
+            end.column + 1,
+            d.message
+        ));
+    }
+    if out.is_empty() {
+        out.push_str("(no diagnostics)\n");
+    }
+    out
+}
+
+fn check(text: &str, bundle: &BundleInfo) -> Vec<Diagnostic> {
+    let parse = lf_syntax::parse(text);
+    assert!(
+        !parse.has_errors(),
+        "syntax errors: {:?}",
+        parse.diagnostics
+    );
+    desk::check(&parse.file, text, bundle)
+}
+
+#[test]
+fn fixtures() {
+    let bundle = fixture_bundle();
+    insta::glob!("fixtures/desk/*.lf", |path| {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let diagnostics = check(&text, &bundle);
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        if name.ends_with("_ok") {
+            assert!(
+                diagnostics.is_empty(),
+                "{name}: {}",
+                render(&text, &diagnostics)
+            );
+        } else {
+            let code = name.split('_').next().unwrap_or("").to_uppercase();
+            assert!(
+                diagnostics.iter().any(|d| d.code.as_str() == code),
+                "{name}: {}",
+                render(&text, &diagnostics)
+            );
+        }
+        insta::assert_snapshot!(render(&text, &diagnostics));
+    });
+}
+
+#[test]
+fn every_desk_code_has_a_failing_and_a_passing_fixture() {
+    let names: Vec<String> = std::fs::read_dir(FIXTURES)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            e.path()
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .map(str::to_string)
+        })
+        .collect();
+    for code in lf_syntax::Code::ALL
+        .iter()
+        .filter(|c| c.as_str().starts_with("LF4"))
+    {
+        let prefix = code.as_str().to_lowercase();
+        assert!(
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && !n.ends_with("_ok")),
+            "{code}"
+        );
+        assert!(
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && n.ends_with("_ok")),
+            "{code}"
+        );
+    }
+}
+
+#[test]
+fn resources_of_a_non_dependency_are_lf5010() {
+    let text = "a {\n  port Success true\n  port Error false\n  clientData {\n    type: \"app\";\n    name: \"A\";\n    image: \"bundles/other_bundle/x.svg\";\n  }\n}\n";
+    let diagnostics = check(text, &fixture_bundle());
+    assert_eq!(
+        render(text, &diagnostics),
+        "LF5010 warning 7:13-7:39 `bundles/other_bundle/x.svg` is from bundle `other_bundle`, not a dependency of `desk_bundle`\n"
+    );
+    let mut with_dependency = fixture_bundle();
+    with_dependency.dependencies.push("other_bundle".into());
+    assert!(check(text, &with_dependency).is_empty());
+}
+
+#[test]
+fn a_bundle_without_resources_is_not_judged() {
+    let text = "a {\n  port Success true\n  port Error false\n  clientData {\n    type: \"app\";\n    name: \"A\";\n    image: \"bundles/desk_bundle/logo.svg\";\n  }\n}\n";
+    let mut bare = fixture_bundle();
+    bare.resources.clear();
+    assert!(check(text, &bare).is_empty());
+    bare.resources.push("other.svg".into());
+    assert_eq!(check(text, &bare).len(), 1);
+}
+
+fn corpus_bundles() -> Vec<(String, Vec<PathBuf>)> {
+    let mut bundles = Vec::new();
+    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
+    while let Some(dir) = stack.pop() {
+        if dir.join("manifest.json").is_file() {
+            let name = dir
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("")
+                .to_string();
+            let mut files: Vec<PathBuf> = std::fs::read_dir(dir.join("sources"))
+                .into_iter()
+                .flatten()
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|e| e == "lf"))
+                .collect();
+            files.sort();
+            bundles.push((name, files));
+            continue;
+        }
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            if entry.path().is_dir() {
+                stack.push(entry.path());
+            }
+        }
+    }
+    bundles.sort();
+    bundles
+}
+
+/// The four official bundles (their manifests list no dependencies and they ship no
+/// `resources/`) give no Desk diagnostics: their apps are complete and reference only their own
+/// bundle's icons and Desk's built-in `base` bundle.
+#[test]
+fn corpus_has_no_desk_diagnostics() {
+    let bundles = corpus_bundles();
+    assert_eq!(bundles.len(), 4);
+    let names: Vec<String> = bundles.iter().map(|(n, _)| n.clone()).collect();
+    let mut count = 0;
+    for (name, files) in &bundles {
+        let info = BundleInfo {
+            name: name.clone(),
+            dependencies: Vec::new(),
+            resources: Vec::new(),
+            workspace_bundles: names
+                .iter()
+                .filter(|n| *n != name)
+                .map(|n| (n.clone(), Vec::new()))
+                .collect(),
+        };
+        for path in files {
+            count += 1;
+            let text = std::fs::read_to_string(path).unwrap_or_default();
+            let diagnostics = check(&text, &info);
+            assert!(
+                diagnostics.is_empty(),
+                "{}:\n{}",
+                path.display(),
+                render(&text, &diagnostics)
+            );
+        }
+    }
+    assert_eq!(count, 11);
+}

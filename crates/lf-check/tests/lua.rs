@@ -1,0 +1,229 @@
+//! LF3xxx: fixtures in `tests/fixtures/lua/*.lf` (snapshots of code, severity, range,
+//! message) and the exact `.lf` positions of Lua errors (spec §4.5.4).
+
+use lf_check::lua;
+use lf_syntax::{Diagnostic, Encoding, LineIndex};
+use std::path::{Path, PathBuf};
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/lua");
+const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+
+fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
+    let index = LineIndex::new(text);
+    let mut out = String::new();
+    for d in diagnostics {
+        let start = index.line_col(text, d.span.start, Encoding::Scalar);
+        let end = index.line_col(text, d.span.end, Encoding::Scalar);
+        out.push_str(&format!(
+            "{} {} {}:{}-{}:{} {}\n",
+            d.code,
+            d.severity,
+            start.line + 1,
+            start.column + 1,
+            end.line + 1,
+            end.column + 1,
+            d.message
+        ));
+    }
+    if out.is_empty() {
+        out.push_str("(no diagnostics)\n");
+    }
+    out
+}
+
+fn check(text: &str) -> Vec<Diagnostic> {
+    let parse = lf_syntax::parse(text);
+    assert!(
+        !parse.has_errors(),
+        "syntax errors: {:?}",
+        parse.diagnostics
+    );
+    let machine = parse
+        .file
+        .root
+        .as_ref()
+        .map_or("", |r| r.name.text.as_str())
+        .to_string();
+    lua::check(&parse.file, text, &machine)
+}
+
+/// `line:col` (1-based, Unicode scalars) of the first diagnostic, and its message.
+fn first(text: &str) -> (String, String) {
+    let diagnostics = check(text);
+    let Some(d) = diagnostics.first() else {
+        panic!("no diagnostic for {text:?}");
+    };
+    let index = LineIndex::new(text);
+    let at = index.line_col(text, d.span.start, Encoding::Scalar);
+    (
+        format!("{}:{}", at.line + 1, at.column + 1),
+        d.message.clone(),
+    )
+}
+
+#[test]
+fn fixtures() {
+    insta::glob!("fixtures/lua/*.lf", |path| {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let diagnostics = check(&text);
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        if name.ends_with("_ok") {
+            assert!(
+                diagnostics.is_empty(),
+                "{name}: {}",
+                render(&text, &diagnostics)
+            );
+        } else {
+            let code = name.split('_').next().unwrap_or("").to_uppercase();
+            assert!(
+                !code.starts_with("LF") || diagnostics.iter().any(|d| d.code.as_str() == code),
+                "{name}: {}",
+                render(&text, &diagnostics)
+            );
+            assert!(!diagnostics.is_empty(), "{name} reports nothing");
+        }
+        insta::assert_snapshot!(render(&text, &diagnostics));
+    });
+}
+
+#[test]
+fn every_lua_code_has_a_failing_and_a_passing_fixture() {
+    let names: Vec<String> = std::fs::read_dir(FIXTURES)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            e.path()
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .map(str::to_string)
+        })
+        .collect();
+    for code in lf_syntax::Code::ALL
+        .iter()
+        .filter(|c| c.as_str().starts_with("LF3"))
+    {
+        let prefix = code.as_str().to_lowercase();
+        assert!(
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && !n.ends_with("_ok")),
+            "{code}"
+        );
+        assert!(
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && n.ends_with("_ok")),
+            "{code}"
+        );
+    }
+}
+
+#[test]
+fn error_on_the_first_line_counts_columns_after_the_opening() {
+    // The `=` of `==` before `@{` must not be taken for Lua's token.
+    let text = "s {\n  port p true\n  action parameter == 1 @{ local = 2 }@\n}\n";
+    let (at, message) = first(text);
+    assert_eq!(at, "3:34");
+    assert_eq!(message, "Lua: <name> expected near '='");
+}
+
+#[test]
+fn error_inside_a_multi_line_script() {
+    let text = "s {\n  port p true\n  entry @{\n    local a = 1\n    local b = a +\n    print(b)\n    x y\n  }@\n}\n";
+    let (at, message) = first(text);
+    // Lua line 5 of the script (the `@{` line is 1) is `.lf` line 7; `y` is the token.
+    assert_eq!(at, "7:7");
+    assert_eq!(message, "Lua: syntax error near 'y'");
+}
+
+#[test]
+fn error_at_eof_points_at_the_closing_delimiter() {
+    let text = "s {\n  port p true\n  entry @{\n    if ready then\n      go()\n  }@\n}\n";
+    let (at, message) = first(text);
+    assert_eq!(at, "6:3");
+    assert_eq!(
+        message,
+        "Lua: 'end' expected (to close 'if' at line 2) near <eof>"
+    );
+}
+
+#[test]
+fn crlf_files_map_to_the_same_lines() {
+    let lf = "s {\n  port p true\n  entry @{\n    local a = 1\n    local b = = 2\n  }@\n}\n";
+    let crlf = lf.replace('\n', "\r\n");
+    assert_eq!(first(lf), first(&crlf));
+    assert_eq!(first(&crlf).0, "5:13");
+}
+
+#[test]
+fn non_ascii_text_before_the_error_counts_in_characters() {
+    let text = "s {\n  port p true\n  entry @{\n    print(\"Größe ✓\")\n    print(\"ä\") x = = 1\n  }@\n}\n";
+    let (at, message) = first(text);
+    // `print("ä") x ` is 13 characters (14 bytes) after the 4-space indent: the first `=`.
+    assert_eq!(at, "5:18");
+    assert_eq!(message, "Lua: unexpected symbol near '='");
+}
+
+#[test]
+fn a_token_lua_cannot_print_falls_back_to_the_first_non_blank() {
+    let text = "s {\n  port p true\n  entry @{\n    local ü = 1\n  }@\n}\n";
+    let (at, message) = first(text);
+    assert_eq!(at, "4:5");
+    assert!(message.starts_with("Lua: "), "{message}");
+}
+
+#[test]
+fn chunks_are_named_after_the_state_path() {
+    let text = "m {\n  port p true\n  --> a {\n    port q true\n    action true @{ print(1) }@\n    action true @{ print( }@\n  }\n}\n";
+    let (_, message) = first(text);
+    // The chunk name (`m.a.action#2`) prefixes Lua's message and is stripped.
+    assert_eq!(message, "Lua: unexpected symbol near <eof>");
+}
+
+#[test]
+fn checks_run_on_many_threads() {
+    let text = "s {\n  port p true\n  entry @{ if x then }@\n}\n".to_string();
+    let handles: Vec<_> = (0..4)
+        .map(|_| {
+            let text = text.clone();
+            std::thread::spawn(move || check(&text).len())
+        })
+        .collect();
+    for handle in handles {
+        assert_eq!(handle.join().ok(), Some(1));
+    }
+}
+
+fn corpus_sources() -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "lf") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn corpus_scripts_compile() {
+    let files = corpus_sources();
+    assert_eq!(files.len(), 11);
+    for path in files {
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        let diagnostics = check(&text);
+        assert!(
+            diagnostics.is_empty(),
+            "{}:\n{}",
+            path.display(),
+            render(&text, &diagnostics)
+        );
+    }
+}

@@ -1,0 +1,278 @@
+//! LF2xxx fixtures: every `tests/fixtures/types/*.lf` is checked with `types::check` and its
+//! diagnostics are snapshotted (code, severity, line:col range, message). Link targets resolve
+//! to the machines in `tests/fixtures/types/lib/*.lf` (their roots' interfaces), standing in for
+//! a workspace or the library path.
+
+use lf_check::types;
+use lf_check::{MachineInterface, Machines, Origin, Ty};
+use lf_syntax::{ast, Diagnostic, Encoding, LineIndex};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/types");
+const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+
+/// Interfaces of the roots of some `.lf` files, by root name.
+struct TestMachines(BTreeMap<String, MachineInterface>);
+
+impl Machines for TestMachines {
+    fn interface(&self, target: &str) -> Option<&MachineInterface> {
+        self.0.get(target)
+    }
+}
+
+fn interface_of(root: &ast::State, path: &Path) -> MachineInterface {
+    let ty = |kind| {
+        root.type_decl(kind)
+            .map_or_else(Ty::empty, |decl| Ty::from_ast(&decl.ty))
+    };
+    MachineInterface {
+        name: root.name.text.clone(),
+        ports: root
+            .ports()
+            .iter()
+            .map(|port| port.name.text.clone())
+            .collect(),
+        parameter: ty(ast::TypeDeclKind::Parameter),
+        result: ty(ast::TypeDeclKind::Result),
+        origin: Origin::Source {
+            path: path.to_path_buf(),
+            bundle: None,
+        },
+    }
+}
+
+fn machines_from(paths: &[PathBuf]) -> TestMachines {
+    let mut map = BTreeMap::new();
+    for path in paths {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let parse = lf_syntax::parse(&text);
+        if let Some(root) = &parse.file.root {
+            map.insert(root.name.text.clone(), interface_of(root, path));
+        }
+    }
+    TestMachines(map)
+}
+
+fn lf_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "lf"))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
+    let index = LineIndex::new(text);
+    let mut out = String::new();
+    for d in diagnostics {
+        let start = index.line_col(text, d.span.start, Encoding::Scalar);
+        let end = index.line_col(text, d.span.end, Encoding::Scalar);
+        out.push_str(&format!(
+            "{} {} {}:{}-{}:{} {}\n",
+            d.code,
+            d.severity,
+            start.line + 1,
+            start.column + 1,
+            end.line + 1,
+            end.column + 1,
+            d.message
+        ));
+    }
+    if out.is_empty() {
+        out.push_str("(no diagnostics)\n");
+    }
+    out
+}
+
+fn check_text(text: &str, machines: &TestMachines) -> Vec<Diagnostic> {
+    let parse = lf_syntax::parse(text);
+    assert!(
+        !parse.has_errors(),
+        "fixture has syntax errors: {:?}",
+        parse.diagnostics
+    );
+    types::check(&parse.file, text, machines)
+}
+
+#[test]
+fn fixtures() {
+    let machines = machines_from(&lf_files(&Path::new(FIXTURES).join("lib")));
+    assert!(!machines.0.is_empty(), "no library fixtures");
+    insta::glob!("fixtures/types/*.lf", |path| {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let diagnostics = check_text(&text, &machines);
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        if name.ends_with("_ok") {
+            assert!(
+                diagnostics.is_empty(),
+                "{name}: {}",
+                render(&text, &diagnostics)
+            );
+        } else {
+            assert!(!diagnostics.is_empty(), "{name} reports nothing");
+            // The code a failing fixture is named after is among its diagnostics.
+            let code = name.split('_').next().unwrap_or("").to_uppercase();
+            if code.starts_with("LF") {
+                assert!(
+                    diagnostics.iter().any(|d| d.code.as_str() == code),
+                    "{name}: {}",
+                    render(&text, &diagnostics)
+                );
+            }
+        }
+        insta::assert_snapshot!(render(&text, &diagnostics));
+    });
+}
+
+#[test]
+fn every_type_code_has_a_failing_and_a_passing_fixture() {
+    let names: Vec<String> = lf_files(Path::new(FIXTURES))
+        .iter()
+        .filter_map(|p| p.file_stem().and_then(|s| s.to_str()).map(str::to_string))
+        .collect();
+    for code in lf_syntax::Code::ALL
+        .iter()
+        .filter(|c| c.as_str().starts_with("LF2"))
+    {
+        let prefix = code.as_str().to_lowercase();
+        assert!(
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && !n.ends_with("_ok")),
+            "no failing fixture for {code}"
+        );
+        assert!(
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && n.ends_with("_ok")),
+            "no passing fixture for {code}"
+        );
+    }
+}
+
+fn corpus_sources() -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "lf")
+                && path.parent().is_some_and(|p| p.ends_with("sources"))
+            {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// No false positives: the 11 official sources, with each other's interfaces known (the whole
+/// corpus as one workspace), give no LF2xxx at all.
+#[test]
+fn corpus_has_no_type_diagnostics() {
+    let files = corpus_sources();
+    assert_eq!(files.len(), 11);
+    let machines = machines_from(&files);
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let diagnostics = check_text(&text, &machines);
+        assert!(
+            diagnostics.is_empty(),
+            "{}:\n{}",
+            path.display(),
+            render(&text, &diagnostics)
+        );
+    }
+}
+
+/// The pre-fix `plug_in_wrapper` computed floats for `int` arrays inside its Lua entry script;
+/// its `.lf` declarations and `where` values are the same as the fixed file's, so the static
+/// check has nothing to report there (the fault is only visible when the script runs).
+#[test]
+fn history_wrapper_differs_only_in_lua() {
+    let files = corpus_sources();
+    let machines = machines_from(&files);
+    let path =
+        Path::new(CORPUS).join("the_reference_platform/history/plug_in_wrapper.lf.before-int-fix");
+    let text = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(text.contains("K_x = {50*parameter"));
+    assert!(check_text(&text, &machines).is_empty());
+}
+
+/// A library from the corpus' compiled JSON, read back with lf-model: a mistyped `where` field
+/// gives LF2001 / LF2003, a correct one nothing.
+#[test]
+fn compiled_library_interface_types_where_values() {
+    let path = Path::new(CORPUS)
+        .join("measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json");
+    let bytes = std::fs::read(&path).unwrap_or_default();
+    let Ok(root) = lf_model::read::from_json(&bytes) else {
+        panic!("cannot read {}", path.display());
+    };
+    let interface = lf_model::Interface::of(&root);
+    let mut map = BTreeMap::new();
+    map.insert(
+        "fe_lib_weight__wait".to_string(),
+        MachineInterface {
+            name: "fe_lib_weight__wait".into(),
+            ports: interface.ports.clone(),
+            parameter: Ty::from_model(&interface.parameter_type),
+            result: Ty::from_model(&interface.result_type),
+            origin: Origin::Library {
+                path,
+                bundle: Some("measure_beer".into()),
+            },
+        },
+    );
+    let machines = TestMachines(map);
+    let app = |value: &str| {
+        format!(
+            "weigh {{\n  port done child(\"w\").port(\"success\")\n  --> w <- fe_lib_weight__wait {{}} where {value}\n}}\n"
+        )
+    };
+    let good = app("{ timeout: 5; desired_weight: 0.5; }");
+    assert!(check_text(&good, &machines).is_empty());
+    let typo = app("{ timeot: 5; desired_weight: 0.5; }");
+    let codes: Vec<&str> = check_text(&typo, &machines)
+        .iter()
+        .map(|d| d.code.as_str())
+        .collect();
+    assert_eq!(codes, vec!["LF2002", "LF2001"]);
+    let mistyped = app("{ timeout: \"5\"; desired_weight: 0.5; }");
+    let diagnostics = check_text(&mistyped, &machines);
+    assert_eq!(
+        render(&mistyped, &diagnostics),
+        "LF2003 error 3:52-3:55 expected `float`, found `string`\n"
+    );
+}
+
+#[test]
+fn scope_of_names_the_types_of_a_state() {
+    let text = "r {\n  port p child(\"a\").port(\"d\")\n  parameterType { float x; }\n  --> a {\n    port d parameter.y > 1\n    parameterType { float y; }\n    resultType bool\n  } where { y: parameter.x; }\n}\n";
+    let parse = lf_syntax::parse(text);
+    let machines = TestMachines(BTreeMap::new());
+    let Some(scope) = types::scope_of(&parse.file, text, &["r", "a"], &machines) else {
+        panic!("no scope for r.a");
+    };
+    assert_eq!(scope.parameter.field("y"), Some(&Ty::Float));
+    assert_eq!(scope.result, Ty::Bool);
+    let Some(root) = types::scope_of(&parse.file, text, &["r"], &machines) else {
+        panic!("no scope for r");
+    };
+    assert_eq!(root.child("a").map(|c| c.result.clone()), Some(Ty::Bool));
+    assert!(types::scope_of(&parse.file, text, &["r", "nope"], &machines).is_none());
+
+    // Hover: `parameter.x` in the child's where value is the root's float.
+    let offset = text.find("parameter.x").map_or(0, |at| at + 11) as u32;
+    let found = types::type_at(&parse.file, text, offset, &machines);
+    assert_eq!(found.map(|(_, ty)| ty), Some(Ty::Float));
+}
