@@ -305,6 +305,13 @@ pub(crate) fn to_diagnostics(cx: &Cx<'_>, errors: Vec<PError>) -> Vec<Diagnostic
         if syntax_error && !seen.insert(position) {
             continue;
         }
+        let echo = cx
+            .after_bad_char
+            .binary_search_by(|&i| cx.token_span(i).start.cmp(&position))
+            .is_ok();
+        if diagnostic.code == Code::LF0010 && echo {
+            continue;
+        }
         out.push(diagnostic);
     }
     out

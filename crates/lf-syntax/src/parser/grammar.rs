@@ -208,6 +208,8 @@ fn close_end(
 ) -> u32 {
     match close {
         Close::Closed(end) | Close::Broken(end) => end,
+        // The file ends inside an unclosed script: LF0002 already says so.
+        Close::Eof if cx.ends_in_script => cx.eof,
         Close::Eof => {
             let open_text = cx.text_of(open);
             emitter.emit(PError::custom(Diagnostic::new(
@@ -846,7 +848,7 @@ fn type_parser<'s>(cx: &'s Cx<'s>) -> B<'s, Type> {
             });
         let array = token(cx, K::LBracket)
             .then(length.or_not())
-            .then(token(cx, K::RBracket))
+            .then(closer(cx, K::RBracket, "an array length or `]`"))
             .then(
                 ty.clone()
                     .labelled(Label::Type)
@@ -1317,7 +1319,11 @@ fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
 
 /// Skips to the next plausible root start (`IDENT {`, `IDENT <-`) or the end, reporting the
 /// first skipped token.
-fn junk<'s>(cx: &'s Cx<'s>, expected: &'static str) -> impl Parser<'s, In<'s>, (), Ex> + Clone {
+fn junk<'s>(
+    cx: &'s Cx<'s>,
+    expected: &'static str,
+    root_found: bool,
+) -> impl Parser<'s, In<'s>, (), Ex> + Clone {
     custom(move |inp: &mut Inp<'s, '_>| {
         let start = index(inp);
         let (a, b) = (kind_at(cx, start), kind_at(cx, start + 1));
@@ -1325,10 +1331,16 @@ fn junk<'s>(cx: &'s Cx<'s>, expected: &'static str) -> impl Parser<'s, In<'s>, (
         if a.is_none() || is_state_start(a, b) || marked_root {
             return Err(PError::silent(start));
         }
+        // `name` without a body: say what the name lacks rather than that it is one.
+        let (at, expected) = if a == Some(K::Ident) && !root_found {
+            (start + 1, "`{` or `<-` after the state name")
+        } else {
+            (start, expected)
+        };
         inp.emit(PError::custom(Diagnostic::new(
             Code::LF0010,
-            cx.token_span(start),
-            format!("expected {expected}, found {}", cx.found(start)),
+            cx.token_span(at),
+            format!("expected {expected}, found {}", cx.found(at)),
         )));
         skip_one(cx, inp);
         loop {
@@ -1412,7 +1424,7 @@ pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
 
     let _ = &rules.expr;
     require
-        .or(junk(cx, "a state name"))
+        .or(junk(cx, "a state name", false))
         .repeated()
         .ignore_then(
             root.map(Some)
@@ -1435,7 +1447,7 @@ pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
                 .or_not()
                 .map(Option::flatten),
         )
-        .then_ignore(choice((second_root, require, junk(cx, "end of file"))).repeated())
+        .then_ignore(choice((second_root, require, junk(cx, "end of file", true))).repeated())
         .then_ignore(end())
         .boxed()
 }

@@ -25,6 +25,10 @@ pub(crate) struct Cx<'s> {
     pub kinds: Vec<TokenKind>,
     pub spans: Vec<Span>,
     pub eof: u32,
+    /// The file ends inside an unclosed script (LF0002): unclosed brackets are its fault.
+    pub ends_in_script: bool,
+    /// Token indices right after a skipped LF0007 character; an LF0010 there is its echo.
+    pub after_bad_char: Vec<usize>,
 }
 
 impl Cx<'_> {
@@ -98,12 +102,20 @@ pub(crate) fn parse_tokens(text: &str, tokens: &[Token]) -> (ast::File, Vec<Diag
     let eof = u32::try_from(text.len()).unwrap_or(u32::MAX);
     let mut kinds = Vec::with_capacity(tokens.len() / 2);
     let mut spans = Vec::with_capacity(tokens.len() / 2);
+    let mut after_bad_char = Vec::new();
     for token in tokens {
         if let Some(kind) = parser_kind(token.kind) {
             kinds.push(kind);
             spans.push(token.span);
+        } else if token.kind == TokenKind::Error(LexError::UnexpectedChar)
+            && after_bad_char.last() != Some(&kinds.len())
+        {
+            after_bad_char.push(kinds.len());
         }
     }
+    let ends_in_script = tokens
+        .last()
+        .is_some_and(|t| t.kind == TokenKind::Error(LexError::UnclosedScript));
     let file_span = Span::new(0, eof);
     if kinds.is_empty() {
         let diagnostic = Diagnostic::new(Code::LF0014, Span::empty(0), "file contains no state")
@@ -137,6 +149,8 @@ pub(crate) fn parse_tokens(text: &str, tokens: &[Token]) -> (ast::File, Vec<Diag
         kinds,
         spans,
         eof,
+        ends_in_script,
+        after_bad_char,
     };
 
     let (root, errors) = if depth.max > INLINE_DEPTH {
