@@ -2,10 +2,20 @@
 //! exact JSON writer, the strict reader, `.bundle` read/write and decompile. See README.md.
 
 pub mod bundle;
+pub mod decompile;
+pub mod dedent;
+pub mod folder;
 pub mod interface;
+pub mod lower;
+pub mod manifest;
 pub mod model;
+pub mod number;
 pub mod read;
+pub mod write;
 
+pub use decompile::{decompile, DecompileError};
 pub use interface::Interface;
+pub use lower::{lower, LowerError};
 pub use model::Root;
 pub use read::{from_json, ReadError};
+pub use write::to_json;

@@ -26,6 +26,12 @@ enum Command {
     Parse(commands::parse::Args),
     /// Explain a diagnostic code, like `rustc --explain`.
     Explain(commands::explain::Args),
+    /// Compile one `.lf` file to the JSON the core installs.
+    Compile(commands::compile::Args),
+    /// Compile bundle folders and pack `<bundle>.bundle` files.
+    Bundle(commands::bundle::Args),
+    /// Turn a compiled `.json` or a `.bundle` back into `.lf` sources.
+    Decompile(commands::decompile::Args),
     /// Run the language server on stdin/stdout.
     Lsp(commands::lsp::Args),
     /// Print a state-machine diagram (Mermaid or DOT).
@@ -44,6 +50,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Parse(args) => commands::parse::run(args),
         Command::Explain(args) => commands::explain::run(args),
+        Command::Compile(args) => commands::compile::run(args),
+        Command::Bundle(args) => commands::bundle::run(args),
+        Command::Decompile(args) => commands::decompile::run(args),
         Command::Lsp(args) => commands::lsp::run(args),
         Command::Graph(args) => commands::graph::run(args),
     };

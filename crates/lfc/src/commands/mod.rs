@@ -1,5 +1,8 @@
 //! One module per subcommand.
 
+pub mod bundle;
+pub mod compile;
+pub mod decompile;
 pub mod explain;
 pub mod graph;
 pub mod lsp;

@@ -1,0 +1,121 @@
+//! `lfc bundle BUNDLE_DIR… [-o OUT]`: compiles every `sources/*.lf` of each bundle folder and
+//! packs `<bundle>.bundle` (spec §6.3) next to the folder, or to `-o` (a file for one bundle, a
+//! folder for several). Identical input gives identical bytes. A bundle with errors is not packed.
+
+use super::compile::{compile_file, write_atomic};
+use crate::{render::ColorChoice, Outcome};
+use anyhow::{bail, Context};
+use lf_model::bundle::BundleContents;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Bundle folders (each with manifest.json and sources/).
+    #[arg(required = true)]
+    bundles: Vec<PathBuf>,
+    /// Output file (one bundle) or folder (several bundles).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Refuse to pack when there are warnings too.
+    #[arg(long)]
+    deny_warnings: bool,
+    #[arg(long, value_enum, default_value = "auto")]
+    color: ColorChoice,
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let color = args.color.enabled(std::io::stderr().is_terminal());
+    let mut outcome = Outcome::Clean;
+    let mut packed = Vec::new();
+    for dir in &args.bundles {
+        match pack(dir, args.deny_warnings, color)? {
+            Some((name, bytes)) => packed.push((dir, name, bytes)),
+            None => outcome = Outcome::Errors,
+        }
+    }
+    if outcome == Outcome::Errors {
+        eprintln!("lfc: nothing written: a bundle has errors");
+        return Ok(outcome);
+    }
+    if let (Some(out), true) = (&args.output, packed.len() > 1) {
+        std::fs::create_dir_all(out)
+            .with_context(|| format!("cannot create `{}`", out.display()))?;
+    }
+    for (dir, name, bytes) in &packed {
+        let target = match &args.output {
+            Some(out) if packed.len() == 1 => out.clone(),
+            Some(out) => out.join(format!("{name}.bundle")),
+            None => bundle_parent(dir)?.join(format!("{name}.bundle")),
+        };
+        write_atomic(&target, bytes)?;
+        eprintln!("wrote {}", target.display());
+    }
+    Ok(outcome)
+}
+
+/// The folder holding a bundle folder.
+fn bundle_parent(dir: &Path) -> anyhow::Result<PathBuf> {
+    let absolute = std::fs::canonicalize(dir)
+        .with_context(|| format!("cannot find bundle folder `{}`", dir.display()))?;
+    Ok(absolute
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("/")))
+}
+
+/// Compiles one bundle folder into `.bundle` bytes; `None` when it has errors (printed).
+fn pack(dir: &Path, deny_warnings: bool, color: bool) -> anyhow::Result<Option<(String, Vec<u8>)>> {
+    let absolute = std::fs::canonicalize(dir)
+        .with_context(|| format!("cannot find bundle folder `{}`", dir.display()))?;
+    if !absolute.is_dir() {
+        bail!("`{}` is not a bundle folder", dir.display());
+    }
+    let name = absolute
+        .file_name()
+        .and_then(|n| n.to_str())
+        .with_context(|| format!("`{}` has no usable folder name", dir.display()))?
+        .to_string();
+    let manifest_path = dir.join("manifest.json");
+    let Ok(manifest_bytes) = std::fs::read(&manifest_path) else {
+        eprintln!("error[LF5001]: bundle `{name}` has no manifest.json");
+        return Ok(None);
+    };
+    let manifest = match lf_model::manifest::compile(&manifest_bytes, &name) {
+        Ok(manifest) => manifest,
+        Err(error) => {
+            eprintln!("error: {}: {error}", manifest_path.display());
+            return Ok(None);
+        }
+    };
+
+    let mut sources: Vec<PathBuf> = match std::fs::read_dir(dir.join("sources")) {
+        Ok(entries) => entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "lf") && p.is_file())
+            .collect(),
+        Err(_) => Vec::new(),
+    };
+    sources.sort();
+    let mut ok = true;
+    let mut state_machines = Vec::new();
+    for source in &sources {
+        match compile_file(source, deny_warnings, color)? {
+            Some(compiled) => state_machines.push((compiled.root, compiled.json.into_bytes())),
+            None => ok = false,
+        }
+    }
+    if !ok {
+        return Ok(None);
+    }
+    let resources = lf_model::folder::resources(&dir.join("resources"))
+        .with_context(|| format!("cannot read `{}`", dir.join("resources").display()))?;
+    let contents = BundleContents {
+        manifest,
+        state_machines,
+        resources,
+    };
+    let bytes = lf_model::bundle::write(&contents)
+        .with_context(|| format!("cannot pack bundle `{name}`"))?;
+    Ok(Some((name, bytes)))
+}
