@@ -150,7 +150,7 @@ impl Printer {
         for port in &ports {
             check(is_name(&port.name), &port.name, "a port name")?;
             let head = format!("port {} ", port.name);
-            let condition = self.inline_expr(&port.condition, head.len())?;
+            let condition = self.condition(&port.condition, head.len())?;
             let targets: Vec<_> = outgoing
                 .iter()
                 .filter(|c| c.port.as_deref() == Some(port.name.as_str()))
@@ -194,7 +194,7 @@ impl Printer {
         let mut had_scripts = false;
         for (keyword, script) in [("entry", &state.entry), ("exit", &state.exit)] {
             if let Some(script) = script {
-                match self.script(script, true) {
+                match self.script(script, true, keyword.len() + 1) {
                     Some(text) => self.line_block(&format!("{keyword} {text}")),
                     None => self.line(&format!("{keyword} {}", quote(script))),
                 }
@@ -205,9 +205,12 @@ impl Printer {
 
         for action in &state.actions {
             let condition = self.inline_expr(&action.condition, "action ".len())?;
-            let script = self.script(&action.function, false).ok_or_else(|| {
-                DecompileError::Inexpressible("an action script containing `}@`".to_string())
-            })?;
+            let column = "action ".len() + condition.len() + 1;
+            let script = self
+                .script(&action.function, false, column)
+                .ok_or_else(|| {
+                    DecompileError::Inexpressible("an action script containing `}@`".to_string())
+                })?;
             self.line_block(&format!("action {condition} {script}"));
         }
         self.group_break(!state.actions.is_empty());
@@ -390,7 +393,7 @@ impl Printer {
 
     /// A script block, or `None` when no block reproduces the text exactly (then `entry` and
     /// `exit` use the string form; `lossy` is false for actions, which need a block).
-    fn script(&self, text: &str, exact: bool) -> Option<String> {
+    fn script(&self, text: &str, exact: bool, column: usize) -> Option<String> {
         if text.contains("}@") {
             return None;
         }
@@ -399,7 +402,8 @@ impl Printer {
         }
         if !text.contains('\n') {
             let candidate = format!("@{{ {text} }}@");
-            if !exact || dedent(&format!(" {text} ")) == text {
+            let fits = self.column() + column + candidate.len() <= WIDTH;
+            if (fits || text.trim() != text) && (!exact || dedent(&format!(" {text} ")) == text) {
                 return Some(candidate);
             }
         }
@@ -444,10 +448,35 @@ impl Printer {
                 out.push('}');
                 Ok(out)
             }
-            Expr::String(text) if text.contains('\n') => match self.script(text, true) {
+            Expr::String(text) if text.contains('\n') => match self.script(text, true, column) {
                 Some(block) => Ok(block),
                 None => Ok(quote(text)),
             },
+            Expr::Array(items) if !items.is_empty() => {
+                let inline = expression(expr, 0)?;
+                if self.column() + column + inline.len() < WIDTH {
+                    return Ok(inline);
+                }
+                let inner = "  ".repeat(self.indent + 1);
+                let sub = Printer {
+                    out: String::new(),
+                    indent: self.indent + 1,
+                };
+                let mut out = String::from("[\n");
+                for (i, item) in items.iter().enumerate() {
+                    let inline = expression(item, 0)?;
+                    let text = if sub.column() + inline.len() < WIDTH {
+                        inline
+                    } else {
+                        sub.block_value(item, 0)?
+                    };
+                    let comma = if i + 1 < items.len() { "," } else { "" };
+                    let _ = writeln!(out, "{inner}{text}{comma}");
+                }
+                out.push_str(&"  ".repeat(self.indent));
+                out.push(']');
+                Ok(out)
+            }
             other => self.inline_expr(other, column),
         }
     }
@@ -460,6 +489,42 @@ impl Printer {
         } else {
             self.block_value(expr, column)
         }
+    }
+
+    /// A port condition; a long `or`/`and` chain breaks after each operator, the continuation
+    /// lines indented two levels.
+    fn condition(&self, expr: &Expr, column: usize) -> Result<String, DecompileError> {
+        let inline = expression(expr, 0)?;
+        // Leave room for a ` -> target`.
+        if self.column() + column + inline.len() + 24 <= WIDTH {
+            return Ok(inline);
+        }
+        let Some((op, _, _)) = operator(expr).filter(|(op, _, _)| *op == "or" || *op == "and")
+        else {
+            return Ok(inline);
+        };
+        let mut operands = Vec::new();
+        let mut rest = expr;
+        while let Some((this, _, args)) = operator(rest) {
+            if this != op || args.len() != 2 {
+                break;
+            }
+            operands.push(&args[1]);
+            rest = &args[0];
+        }
+        operands.push(rest);
+        operands.reverse();
+        let p = binary_precedence(op).unwrap_or(1);
+        let continuation = format!("\n{}", "  ".repeat(self.indent + 2));
+        let mut out = String::new();
+        for (i, operand) in operands.iter().enumerate() {
+            let min = if i == 0 { p } else { p + 1 };
+            if i > 0 {
+                out.push_str(&format!(" {op}{continuation}"));
+            }
+            out.push_str(&expression(operand, min)?);
+        }
+        Ok(out)
     }
 
     /// A type at element level: struct types one field per line.
@@ -779,14 +844,14 @@ mod tests {
     fn strings_and_scripts() {
         assert_eq!(quote("a\"b\\\n"), "\"a\\\"b\\\\\\n\"");
         let printer = Printer::default();
-        assert_eq!(printer.script("f(1)", true).unwrap(), "@{ f(1) }@");
+        assert_eq!(printer.script("f(1)", true, 0).unwrap(), "@{ f(1) }@");
         assert_eq!(
-            printer.script("a\n  b", true).unwrap(),
+            printer.script("a\n  b", true, 0).unwrap(),
             "@{\n  a\n    b\n}@"
         );
-        assert_eq!(printer.script("  a\n  b", true), None);
-        assert_eq!(printer.script("x }@ y", true), None);
-        assert_eq!(printer.script("", true).unwrap(), "@{}@");
+        assert_eq!(printer.script("  a\n  b", true, 0), None);
+        assert_eq!(printer.script("x }@ y", true, 0), None);
+        assert_eq!(printer.script("", true, 0).unwrap(), "@{}@");
     }
 
     #[test]
