@@ -349,6 +349,21 @@ fn missing_dependencies(ws: &Workspace, id: BundleId) -> Vec<(PathBuf, Diagnosti
         .collect()
 }
 
+/// What the Desk rules need to know about a file's bundle.
+fn bundle_info(ws: &Workspace, id: BundleId) -> crate::desk::BundleInfo {
+    let bundle = ws.bundle(id);
+    crate::desk::BundleInfo {
+        name: bundle.name.clone(),
+        dependencies: bundle.manifest.dependencies.clone(),
+        resources: bundle.resources.clone(),
+        workspace_bundles: ws
+            .bundles()
+            .filter(|(other, b)| *other != id && b.kind == BundleKind::Folder)
+            .map(|(_, b)| (b.name.clone(), b.resources.clone()))
+            .collect(),
+    }
+}
+
 /// The per-file pipeline: syntax, names and structure, links, types, Desk, Lua.
 fn analyse(ws: &Workspace, index: &LinkIndex, id: FileId) -> FileAnalysis {
     let Some(file) = ws.file(id) else {
@@ -358,16 +373,21 @@ fn analyse(ws: &Workspace, index: &LinkIndex, id: FileId) -> FileAnalysis {
     let ast_file: &ast::File = &file.parse.file;
     let machines = BundleMachines::new(ws, index, file.bundle, id);
     let mut diagnostics = file.parse.diagnostics.clone();
-    let syntax_ok = !file.parse.has_errors();
-    diagnostics.extend(crate::names::check(
-        ast_file,
-        source,
-        Some(file.stem()),
-        &machines,
-    ));
+    let named = !ws
+        .options
+        .unnamed
+        .iter()
+        .any(|p| crate::fs::normalize(p) == file.path);
+    let stem = named.then(|| file.stem());
+    diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
     diagnostics.extend(links::link_diagnostics(ws, index, id));
-    if syntax_ok || ast_file.root.is_some() {
-        // types::check joins here once checkrules' module lands.
+    if ast_file.root.is_some() {
+        diagnostics.extend(crate::types::check(ast_file, source, &machines));
+        diagnostics.extend(crate::desk::check(
+            ast_file,
+            source,
+            &bundle_info(ws, file.bundle),
+        ));
         let machine = file.root_name().unwrap_or(file.stem()).to_string();
         diagnostics.extend(crate::lua::check(ast_file, source, &machine));
     }

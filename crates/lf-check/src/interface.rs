@@ -17,9 +17,15 @@ pub struct MachineInterface {
 #[derive(Clone, PartialEq, Debug)]
 pub enum Origin {
     /// A `.lf` file of the workspace, in the bundle named `bundle`.
-    Source { path: PathBuf, bundle: Option<String> },
+    Source {
+        path: PathBuf,
+        bundle: Option<String>,
+    },
     /// Compiled JSON on the library path: a loose file, a bundle folder or a `.bundle` archive.
-    Library { path: PathBuf, bundle: Option<String> },
+    Library {
+        path: PathBuf,
+        bundle: Option<String>,
+    },
 }
 
 /// Looks up the interface of a link target as seen from one bundle.

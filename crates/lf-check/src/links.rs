@@ -454,12 +454,14 @@ pub(crate) fn link_diagnostics(ws: &Workspace, index: &LinkIndex, file: FileId) 
             }
         };
         if resolution.ambiguous.len() > 1 {
-            let list: Vec<String> = resolution
+            let mut names: Vec<&str> = resolution
                 .ambiguous
                 .iter()
                 .filter_map(|id| ws.file(*id))
-                .map(|f| format!("`{}`", ws.bundle(f.bundle).name))
+                .map(|f| ws.bundle(f.bundle).name.as_str())
                 .collect();
+            names.sort_unstable();
+            let list: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
             let chosen = resolution
                 .ambiguous
                 .first()
@@ -470,7 +472,7 @@ pub(crate) fn link_diagnostics(ws: &Workspace, index: &LinkIndex, file: FileId) 
                 Code::LF5011,
                 link.target_span,
                 format!(
-                    "`{}` is defined by {}; using `{chosen}`",
+                    "`{}` is defined by bundles {}; using `{chosen}`",
                     link.target,
                     list.join(", ")
                 ),

@@ -23,11 +23,10 @@ pub const KNOWN_NAMES: &[&str] = &[
 /// input, no file-name rules).
 pub fn check(
     file: &ast::File,
-    source: &str,
+    _source: &str,
     stem: Option<&str>,
     machines: &dyn Machines,
 ) -> Vec<Diagnostic> {
-    let _ = source;
     let mut checker = Checker {
         machines,
         out: Vec::new(),
@@ -55,6 +54,15 @@ pub fn check(
 struct Checker<'a> {
     machines: &'a dyn Machines,
     out: Vec<Diagnostic>,
+}
+
+/// What an expression is, as far as `child("x")` goes.
+enum ChildRef<'s> {
+    NotChild,
+    /// `child("x")` naming an existing child.
+    Resolved(&'s ast::State),
+    /// `child(…)` that names nothing checkable (already reported where needed).
+    Unresolved,
 }
 
 /// What a `child("x")` may name in an expression.
@@ -421,7 +429,7 @@ impl<'a> Checker<'a> {
                 seen.push(&port.name);
             }
             if let (Some(interface), Some(target)) = (interface, target_name) {
-                if !interface.ports.iter().any(|p| *p == port.name.text) {
+                if !interface.ports.contains(&port.name.text) {
                     let names: Vec<&str> = interface.ports.iter().map(String::as_str).collect();
                     let mut diagnostic = Diagnostic::new(
                         Code::LF1016,
@@ -502,8 +510,10 @@ impl<'a> Checker<'a> {
                     self.out.push(diagnostic);
                 }
             }
-            ast::ExprKind::Member { object, name } => {
-                if let Some(child) = self.child_call(object, scope) {
+            ast::ExprKind::Member { object, name } => match self.child_call(object, scope) {
+                ChildRef::NotChild => self.expr(object, scope),
+                ChildRef::Unresolved => {}
+                ChildRef::Resolved(child) => {
                     if name.text == "result" && child.is_barrier() {
                         self.out.push(Diagnostic::new(
                             Code::LF1011,
@@ -514,20 +524,18 @@ impl<'a> Checker<'a> {
                             ),
                         ));
                     }
-                } else {
-                    self.expr(object, scope);
                 }
-            }
+            },
             ast::ExprKind::Call { callee, args } => {
-                if let Some(child) = self.child_call(expr, scope) {
-                    let _ = child;
+                if !matches!(self.child_call(expr, scope), ChildRef::NotChild) {
                     return;
                 }
                 // `child("x").port("p")`.
                 if let ast::ExprKind::Member { object, name } = &callee.unparen().kind {
                     if name.text == "port" {
-                        if let Some(child) = self.child_call(object, scope) {
-                            if let Some(arg) = args.first() {
+                        let child = self.child_call(object, scope);
+                        if !matches!(child, ChildRef::NotChild) {
+                            if let (ChildRef::Resolved(child), Some(arg)) = (child, args.first()) {
                                 self.port_of_child(child, arg, name.span);
                             }
                             for arg in args {
@@ -572,20 +580,20 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// If `expr` is `child(…)`: checks it (LF1010, LF1014) and returns the child it names.
-    /// Returns `None` for other expressions and for children that do not resolve.
-    fn child_call<'s>(&mut self, expr: &ast::Expr, scope: &Scope<'s>) -> Option<&'s ast::State> {
+    /// Whether `expr` is `child(…)`; if so, checks it (LF1010, LF1014, names in its argument)
+    /// and says which child it names.
+    fn child_call<'s>(&mut self, expr: &ast::Expr, scope: &Scope<'s>) -> ChildRef<'s> {
         let ast::ExprKind::Call { callee, args } = &expr.unparen().kind else {
-            return None;
+            return ChildRef::NotChild;
         };
         let ast::ExprKind::Name(name) = &callee.unparen().kind else {
-            return None;
+            return ChildRef::NotChild;
         };
         if name.text != "child" {
-            return None;
+            return ChildRef::NotChild;
         }
         let Some(arg) = args.first() else {
-            return None;
+            return ChildRef::Unresolved;
         };
         let ast::ExprKind::String(wanted) = &arg.unparen().kind else {
             self.out.push(Diagnostic::new(
@@ -596,32 +604,32 @@ impl<'a> Checker<'a> {
             for arg in args {
                 self.expr(arg, scope);
             }
-            return None;
+            return ChildRef::Unresolved;
         };
-        let found = scope.state.children().find(|c| c.name.text == *wanted);
-        if found.is_none() {
-            let names: Vec<&str> = scope
-                .state
-                .children()
-                .map(|c| c.name.text.as_str())
-                .collect();
-            let mut message = format!("`{}` has no child `{wanted}`", scope.state.name.text);
-            if scope.in_where {
-                message.push_str(" (in a `where`, child() names siblings)");
-            }
-            let mut diagnostic = Diagnostic::new(Code::LF1010, arg.span, message);
-            if let Some(close) = closest(wanted, &names) {
-                diagnostic = diagnostic
-                    .with_help(format!("did you mean `{close}`?"))
-                    .with_fix(
-                        format!("change to `{close}`"),
-                        arg.span,
-                        format!("\"{close}\""),
-                    );
-            }
-            self.out.push(diagnostic);
+        if let Some(found) = scope.state.children().find(|c| c.name.text == *wanted) {
+            return ChildRef::Resolved(found);
         }
-        found
+        let names: Vec<&str> = scope
+            .state
+            .children()
+            .map(|c| c.name.text.as_str())
+            .collect();
+        let mut message = format!("`{}` has no child `{wanted}`", scope.state.name.text);
+        if scope.in_where {
+            message.push_str(" (in a `where`, child() names siblings)");
+        }
+        let mut diagnostic = Diagnostic::new(Code::LF1010, arg.span, message);
+        if let Some(close) = closest(wanted, &names) {
+            diagnostic = diagnostic
+                .with_help(format!("did you mean `{close}`?"))
+                .with_fix(
+                    format!("change to `{close}`"),
+                    arg.span,
+                    format!("\"{close}\""),
+                );
+        }
+        self.out.push(diagnostic);
+        ChildRef::Unresolved
     }
 
     /// LF1011: `child("x").port("p")` where x has no port p.

@@ -30,6 +30,8 @@ pub struct Options {
     pub severities: Severities,
     /// Read `[lints]` from an `lfc.toml` in the first given folder or one of its ancestors.
     pub read_config_file: bool,
+    /// Files whose name means nothing (stdin without a name): no file-name rules (LF1001/LF1002).
+    pub unnamed: Vec<PathBuf>,
 }
 
 #[derive(Debug, thiserror::Error)]
