@@ -144,6 +144,15 @@ impl PError {
         PError::Custom(Box::new(diagnostic))
     }
 
+    pub fn expected(at: usize, label: Label) -> PError {
+        PError::Expected {
+            at,
+            tokens: 0,
+            labels: 1 << label as u32,
+            eof: false,
+        }
+    }
+
     /// An error that adds nothing to the expectations it merges with (failed look-aheads).
     pub fn silent(at: usize) -> PError {
         PError::Expected {

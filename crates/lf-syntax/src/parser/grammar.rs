@@ -366,13 +366,6 @@ fn script_block<'s>(cx: &'s Cx<'s>) -> impl Parser<'s, In<'s>, Script, Ex> + Clo
 // ---------------------------------------------------------------------------------------------
 // Expressions (spec §3.4, §3.5).
 
-#[derive(Clone)]
-enum Postfix {
-    Member(Option<Name>),
-    Index(Expr, Span),
-    Call(Vec<Expr>, Span),
-}
-
 fn binary(lhs: Expr, op: BinaryOp, op_span: Span, rhs: Expr) -> Expr {
     Expr {
         span: lhs.span.cover(rhs.span),
@@ -385,37 +378,6 @@ fn binary(lhs: Expr, op: BinaryOp, op_span: Span, rhs: Expr) -> Expr {
     }
 }
 
-/// One left-associative precedence level.
-fn left_level<'s>(
-    cx: &'s Cx<'s>,
-    operand: B<'s, Expr>,
-    ops: impl Parser<'s, In<'s>, (BinaryOp, Span), Ex> + Clone + 's,
-) -> B<'s, Expr> {
-    operand
-        .clone()
-        .foldl(
-            ops.then(or_error(cx, operand, Label::Expression))
-                .repeated(),
-            |lhs, ((op, op_span), rhs)| binary(lhs, op, op_span, rhs),
-        )
-        .boxed()
-}
-
-fn binary_op<'s>(
-    cx: &'s Cx<'s>,
-    table: &'static [(K, BinaryOp)],
-) -> impl Parser<'s, In<'s>, (BinaryOp, Span), Ex> + Clone {
-    any()
-        .try_map(move |kind: K, span: SimpleSpan| {
-            table
-                .iter()
-                .find(|(k, _)| *k == kind)
-                .map(|&(_, op)| op)
-                .ok_or(PError::silent(span.start))
-        })
-        .map_with(move |op, e| (op, cx.span(e.span())))
-}
-
 /// Whether a callee is a path: a name, or a postfix chain ending in `.name` or `[e]` (LF0019).
 fn is_path(expr: &Expr) -> bool {
     matches!(
@@ -424,63 +386,122 @@ fn is_path(expr: &Expr) -> bool {
     )
 }
 
+/// Binary operators with their precedence (spec §3.4); `<-` is `<` `-` run together (LF0008).
+fn binary_info(kind: K) -> Option<(BinaryOp, u8)> {
+    use BinaryOp::*;
+    Some(match kind {
+        K::Or => (Or, 1),
+        K::And => (And, 2),
+        K::EqEq => (Eq, 3),
+        K::NotEq => (NotEq, 3),
+        K::Lt | K::LinkArrow => (Lt, 3),
+        K::LtEq => (LtEq, 3),
+        K::Gt => (Gt, 3),
+        K::GtEq => (GtEq, 3),
+        K::DotDot => (Concat, 4),
+        K::Plus => (Add, 5),
+        K::Minus => (Sub, 5),
+        K::Star => (Mul, 6),
+        K::Slash => (Div, 6),
+        K::Percent => (Mod, 6),
+        _ => return None,
+    })
+}
+
+/// Parses `parser` here; on failure rewinds and hands back its error.
+fn attempt<'s, O>(inp: &mut Inp<'s, '_>, parser: &B<'s, O>) -> Result<O, PError> {
+    let before = inp.save();
+    match inp.parse(parser) {
+        Ok(out) => Ok(out),
+        Err(error) => {
+            inp.rewind(before);
+            Err(error)
+        }
+    }
+}
+
+/// An error node at the current position after reporting `error` (a committed operand).
+fn error_here(cx: &Cx<'_>, inp: &mut Inp<'_, '_>, error: PError) -> Expr {
+    inp.emit(error);
+    Expr {
+        kind: ExprKind::Error,
+        span: Span::empty(cx.token_span(index(inp)).start),
+    }
+}
+
+/// The expression-level sub-parsers the hand-written precedence climber calls into.
+#[derive(Clone)]
+struct ExprParts<'s> {
+    /// A unary operand, labelled "an expression" for errors at its start.
+    operand: B<'s, Expr>,
+}
+
+/// Precedence climbing over [`binary_info`]. Operands are [`ExprParts::operand`]; an operand
+/// missing after an operator is reported once and replaced by an error node.
+fn climb<'s>(
+    cx: &'s Cx<'s>,
+    inp: &mut Inp<'s, '_>,
+    parts: &ExprParts<'s>,
+    min: u8,
+) -> Result<Expr, PError> {
+    let mut lhs = attempt(inp, &parts.operand)?;
+    loop {
+        let at = index(inp);
+        let Some(kind) = kind_at(cx, at) else { break };
+        let Some((op, prec)) = binary_info(kind) else {
+            break;
+        };
+        if prec < min {
+            break;
+        }
+        inp.skip();
+        let span = cx.token_span(at);
+        let (op_span, negate) =
+            if kind == K::LinkArrow {
+                inp.emit(PError::custom(
+                    Diagnostic::new(Code::LF0008, span, "`<-` in an expression; write `< -`")
+                        .with_fix("insert a space", span, "< -"),
+                ));
+                (
+                    Span::new(span.start, span.start + 1),
+                    Some(Span::new(span.start + 1, span.end)),
+                )
+            } else {
+                (span, None)
+            };
+        // `..` is right-associative; the others bind left.
+        let next_min = if op == BinaryOp::Concat {
+            prec
+        } else {
+            prec + 1
+        };
+        let rhs = match climb(cx, inp, parts, next_min) {
+            Ok(rhs) => rhs,
+            Err(error) => error_here(cx, inp, error),
+        };
+        let rhs = match negate {
+            Some(minus) => Expr {
+                span: minus.cover(rhs.span),
+                kind: ExprKind::Unary {
+                    op: UnaryOp::Neg,
+                    op_span: minus,
+                    operand: Box::new(rhs),
+                },
+            },
+            None => rhs,
+        };
+        lhs = binary(lhs, op, op_span, rhs);
+    }
+    Ok(lhs)
+}
+
 fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
     recursive(move |expr| {
         let expr = expr.boxed();
-        let literal = any()
-            .try_map(move |kind: K, span: SimpleSpan| match kind {
-                K::Number | K::String | K::Script | K::True | K::False | K::Nil => Ok(kind),
-                _ => Err(PError::silent(span.start)),
-            })
-            .map_with(move |kind, e| {
-                let span = cx.span(e.span());
-                let kind = match kind {
-                    K::Number => ExprKind::Number(number_value(cx.text_of(span))),
-                    K::String => ExprKind::String(lexer::string_value(cx.text_of(span))),
-                    K::Script => ExprKind::Script(script_of(cx, span)),
-                    K::True => ExprKind::Bool(true),
-                    K::False => ExprKind::Bool(false),
-                    _ => ExprKind::Nil,
-                };
-                Expr { kind, span }
-            });
-
-        // An IDENT operand; before `{`, or `<-` and a name, a child starts instead (§3.5).
-        let name_operand = custom(move |inp: &mut Inp<'s, '_>| {
-            let at = index(inp);
-            let next = kind_at(cx, at + 1);
-            let starts_child = match next {
-                Some(K::LBrace) => true,
-                Some(K::LinkArrow) => kind_at(cx, at + 2).is_some_and(K::is_word),
-                _ => false,
-            };
-            match kind_at(cx, at) {
-                Some(K::Ident) if starts_child => {
-                    let name = cx.text_of(cx.token_span(at));
-                    let arrow = if next == Some(K::LBrace) { "{" } else { "<-" };
-                    Err(PError::custom(Diagnostic::new(
-                        Code::LF0010,
-                        cx.token_span(at).cover(cx.token_span(at + 1)),
-                        format!("expected an expression; `{name} {arrow}` starts a child"),
-                    )))
-                }
-                Some(K::Ident) => {
-                    inp.skip();
-                    let span = cx.token_span(at);
-                    Ok(Expr {
-                        kind: ExprKind::Name(Name {
-                            text: cx.text_of(span).to_owned(),
-                            span,
-                        }),
-                        span,
-                    })
-                }
-                _ => Err(PError::silent(at)),
-            }
-        });
+        let expr_or_error = or_error(cx, expr.clone(), Label::Expression).boxed();
 
         let paren = token(cx, K::LParen)
-            .then(or_error(cx, expr.clone(), Label::Expression))
+            .then(expr_or_error.clone())
             .then(closer(cx, K::RParen, "`)`"))
             .validate(move |((open, inner), close), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
@@ -488,7 +509,8 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
                     span: Span::new(open.start, end.max(inner.span.end)),
                     kind: ExprKind::Paren(Box::new(inner)),
                 }
-            });
+            })
+            .boxed();
 
         // `[1, 2,]`; an empty item (`[1,,2]`) is reported and kept as an error node.
         let item = expr
@@ -511,11 +533,12 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
                     span: Span::new(open.start, end),
                     kind: ExprKind::Array(items),
                 }
-            });
+            })
+            .boxed();
 
         let field = name(cx, Label::FieldName)
             .then(expect(cx, K::Colon))
-            .then(or_error(cx, expr.clone(), Label::Expression))
+            .then(expr_or_error.clone())
             .map_with(move |((name, _), value), e| FieldValue {
                 name,
                 value,
@@ -544,230 +567,216 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
                     span: Span::new(open.start, end),
                     kind: ExprKind::Struct(fields),
                 }
-            });
+            })
+            .boxed();
 
         // `{` before an element: an anonymous state (LF0021), parsed for recovery.
-        let anon_state = guard(cx, move |_, b| {
-            b.is_some_and(|b| b.is_structural_keyword() || b == K::FirstChild)
-        })
-        .or(guard(cx, |_, b| b == Some(K::Ident)))
-        .ignore_then(custom(move |inp: &mut Inp<'s, '_>| {
-            // `{ port: 1 }` is a struct literal (tested first, §3.4).
-            let at = index(inp);
-            let (b, c) = (kind_at(cx, at + 1), kind_at(cx, at + 2));
-            let anon = match b {
-                Some(K::FirstChild) => true,
-                Some(K::Ident) => matches!(c, Some(K::LBrace | K::LinkArrow)),
-                Some(kind) => kind.is_structural_keyword() && c != Some(K::Colon),
-                None => false,
-            };
-            if anon {
-                Ok(())
-            } else {
-                Err(PError::silent(at))
-            }
-        }))
-        .ignore_then(body)
-        .validate(|body, _, emitter| {
-            emitter.emit(PError::custom(Diagnostic::new(
-                Code::LF0021,
-                body.span,
-                "anonymous states are not supported yet",
-            )));
-            Expr {
-                span: body.span,
-                kind: ExprKind::AnonState(body),
-            }
-        });
+        let anon_state = body
+            .validate(|body, _, emitter| {
+                emitter.emit(PError::custom(Diagnostic::new(
+                    Code::LF0021,
+                    body.span,
+                    "anonymous states are not supported yet",
+                )));
+                Expr {
+                    span: body.span,
+                    kind: ExprKind::AnonState(body),
+                }
+            })
+            .boxed();
 
-        let primary = choice((literal, name_operand, paren, array, anon_state, struct_lit)).boxed();
-
-        let member = quiet(cx, K::Dot)
-            .ignore_then(
-                any()
-                    .filter(|k: &K| k.is_word())
-                    .map_with(move |_, e| Some(cx.name(e.span())))
-                    .labelled(Label::MemberName)
-                    .recover_with(via_parser(empty().to(None))),
-            )
-            .map(Postfix::Member);
-        let index_op = quiet(cx, K::LBracket)
-            .then(or_error(cx, expr.clone(), Label::Expression))
+        let index_rest = quiet(cx, K::LBracket)
+            .then(expr_or_error.clone())
             .then(closer(cx, K::RBracket, "`]`"))
             .validate(move |((open, index), close), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
-                Postfix::Index(index, Span::new(open.start, end))
-            });
-        let call = quiet(cx, K::LParen)
+                (index, Span::new(open.start, end))
+            })
+            .boxed();
+        let call_rest = quiet(cx, K::LParen)
             .then(items)
             .then(closer(cx, K::RParen, "`,` or `)`"))
             .validate(move |((open, args), close), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
-                Postfix::Call(args, Span::new(open.start, end))
-            });
-        let postfix = primary
-            .foldl(
-                choice((member, index_op, call)).repeated(),
-                |object, post| match post {
-                    Postfix::Member(None) => object,
-                    Postfix::Member(Some(name)) => Expr {
-                        span: object.span.cover(name.span),
-                        kind: ExprKind::Member {
-                            object: Box::new(object),
-                            name,
-                        },
-                    },
-                    Postfix::Index(index, span) => Expr {
-                        span: object.span.cover(span),
-                        kind: ExprKind::Index {
-                            object: Box::new(object),
-                            index: Box::new(index),
-                        },
-                    },
-                    Postfix::Call(args, span) => Expr {
-                        span: object.span.cover(span),
-                        kind: ExprKind::Call {
-                            callee: Box::new(object),
-                            args,
-                        },
-                    },
-                },
-            )
-            .validate(|expr, _, emitter| {
-                // Walk the spine of this chain (arguments were checked by their own parse).
-                let mut node = &expr;
-                loop {
-                    match &node.kind {
-                        ExprKind::Call { callee, .. } => {
-                            if !is_path(callee) {
-                                emitter.emit(PError::custom(Diagnostic::new(
-                                    Code::LF0019,
-                                    callee.span,
-                                    "only names and member paths can be called",
-                                )));
-                            }
-                            node = callee;
-                        }
-                        ExprKind::Member { object, .. } | ExprKind::Index { object, .. } => {
-                            node = object;
-                        }
-                        _ => break,
-                    }
-                }
-                expr
+                (args, Span::new(open.start, end))
             })
             .boxed();
 
-        let unary_op = any()
-            .try_map(|kind: K, span: SimpleSpan| match kind {
-                K::Not => Ok(UnaryOp::Not),
-                K::Minus => Ok(UnaryOp::Neg),
-                K::Hash => Ok(UnaryOp::Len),
-                _ => Err(PError::silent(span.start)),
-            })
-            .map_with(move |op, e| (op, cx.span(e.span())));
-        let unary = choice((
-            unary_op.repeated().at_least(1).foldr(
-                or_error(cx, postfix.clone(), Label::Expression),
-                |(op, op_span), operand| Expr {
-                    span: op_span.cover(operand.span),
+        // Primary and postfix, dispatched on the next token.
+        let postfix = custom(move |inp: &mut Inp<'s, '_>| {
+            let at = index(inp);
+            let span = cx.token_span(at);
+            let mut expr = match kind_at(cx, at) {
+                Some(kind @ (K::Number | K::String | K::Script | K::True | K::False | K::Nil)) => {
+                    inp.skip();
+                    let kind = match kind {
+                        K::Number => ExprKind::Number(number_value(cx.text_of(span))),
+                        K::String => ExprKind::String(lexer::string_value(cx.text_of(span))),
+                        K::Script => ExprKind::Script(script_of(cx, span)),
+                        K::True => ExprKind::Bool(true),
+                        K::False => ExprKind::Bool(false),
+                        _ => ExprKind::Nil,
+                    };
+                    Expr { kind, span }
+                }
+                Some(K::Ident) => {
+                    // Before `{`, or `<-` and a name, a child starts instead (§3.5).
+                    let next = kind_at(cx, at + 1);
+                    let starts_child = match next {
+                        Some(K::LBrace) => true,
+                        Some(K::LinkArrow) => kind_at(cx, at + 2).is_some_and(K::is_word),
+                        _ => false,
+                    };
+                    if starts_child {
+                        let arrow = if next == Some(K::LBrace) { "{" } else { "<-" };
+                        return Err(PError::custom(Diagnostic::new(
+                            Code::LF0010,
+                            span.cover(cx.token_span(at + 1)),
+                            format!(
+                                "expected an expression; `{} {arrow}` starts a child",
+                                cx.text_of(span)
+                            ),
+                        )));
+                    }
+                    inp.skip();
+                    Expr {
+                        kind: ExprKind::Name(Name {
+                            text: cx.text_of(span).to_owned(),
+                            span,
+                        }),
+                        span,
+                    }
+                }
+                Some(K::LParen) => attempt(inp, &paren)?,
+                Some(K::LBracket) => attempt(inp, &array)?,
+                Some(K::LBrace) => {
+                    // `{ port: 1 }` is a struct literal (tested first, §3.4).
+                    let (b, c) = (kind_at(cx, at + 1), kind_at(cx, at + 2));
+                    let anon = match b {
+                        Some(K::FirstChild) => true,
+                        Some(K::Ident) => matches!(c, Some(K::LBrace | K::LinkArrow)),
+                        Some(kind) => kind.is_structural_keyword() && c != Some(K::Colon),
+                        None => false,
+                    };
+                    if anon {
+                        attempt(inp, &anon_state)?
+                    } else {
+                        attempt(inp, &struct_lit)?
+                    }
+                }
+                _ => return Err(PError::expected(at, Label::Expression)),
+            };
+            loop {
+                let at = index(inp);
+                match kind_at(cx, at) {
+                    Some(K::Dot) => {
+                        inp.skip();
+                        let name_at = index(inp);
+                        match kind_at(cx, name_at) {
+                            Some(kind) if kind.is_word() => {
+                                inp.skip();
+                                let span = cx.token_span(name_at);
+                                let name = Name {
+                                    text: cx.text_of(span).to_owned(),
+                                    span,
+                                };
+                                expr = Expr {
+                                    span: expr.span.cover(span),
+                                    kind: ExprKind::Member {
+                                        object: Box::new(expr),
+                                        name,
+                                    },
+                                };
+                            }
+                            _ => inp.emit(PError::expected(name_at, Label::MemberName)),
+                        }
+                    }
+                    Some(K::LBracket) => {
+                        let (index, span) = attempt(inp, &index_rest)?;
+                        expr = Expr {
+                            span: expr.span.cover(span),
+                            kind: ExprKind::Index {
+                                object: Box::new(expr),
+                                index: Box::new(index),
+                            },
+                        };
+                    }
+                    Some(K::LParen) => {
+                        let (args, span) = attempt(inp, &call_rest)?;
+                        if !is_path(&expr) {
+                            inp.emit(PError::custom(Diagnostic::new(
+                                Code::LF0019,
+                                expr.span,
+                                "only names and member paths can be called",
+                            )));
+                        }
+                        expr = Expr {
+                            span: expr.span.cover(span),
+                            kind: ExprKind::Call {
+                                callee: Box::new(expr),
+                                args,
+                            },
+                        };
+                    }
+                    _ => break,
+                }
+            }
+            Ok(expr)
+        });
+
+        // Prefix operators, then a postfix chain; an operand missing after them is reported.
+        let postfix = postfix.boxed();
+        let postfix_for_unary = postfix.clone();
+        let operand = custom(move |inp: &mut Inp<'s, '_>| {
+            let mut ops = Vec::new();
+            loop {
+                let at = index(inp);
+                let op = match kind_at(cx, at) {
+                    Some(K::Not) => UnaryOp::Not,
+                    Some(K::Minus) => UnaryOp::Neg,
+                    Some(K::Hash) => UnaryOp::Len,
+                    _ => break,
+                };
+                inp.skip();
+                ops.push((op, cx.token_span(at)));
+            }
+            let mut expr = if ops.is_empty() {
+                attempt(inp, &postfix_for_unary)?
+            } else {
+                match attempt(inp, &postfix_for_unary) {
+                    Ok(expr) => expr,
+                    Err(error) => error_here(cx, inp, relabel(error, index(inp))),
+                }
+            };
+            while let Some((op, op_span)) = ops.pop() {
+                expr = Expr {
+                    span: op_span.cover(expr.span),
                     kind: ExprKind::Unary {
                         op,
                         op_span,
-                        operand: Box::new(operand),
+                        operand: Box::new(expr),
                     },
-                },
-            ),
-            postfix,
-        ))
+                };
+            }
+            Ok(expr)
+        })
+        .labelled(Label::Expression)
         .boxed();
 
-        use BinaryOp::*;
-        let mul = left_level(
-            cx,
-            unary,
-            binary_op(cx, &[(K::Star, Mul), (K::Slash, Div), (K::Percent, Mod)]),
-        );
-        let add = left_level(cx, mul, binary_op(cx, &[(K::Plus, Add), (K::Minus, Sub)]));
-        let concat = add
-            .clone()
-            .then(
-                binary_op(cx, &[(K::DotDot, Concat)])
-                    .then(or_error(cx, add, Label::Expression))
-                    .repeated()
-                    .collect::<Vec<_>>(),
-            )
-            .map(|(first, rest)| {
-                // Right-associative: fold from the right, iteratively.
-                let mut operands = Vec::with_capacity(rest.len() + 1);
-                let mut ops = Vec::with_capacity(rest.len());
-                operands.push(first);
-                for ((op, op_span), rhs) in rest {
-                    ops.push((op, op_span));
-                    operands.push(rhs);
-                }
-                let mut acc = operands.pop().unwrap_or(Expr {
-                    kind: ExprKind::Error,
-                    span: Span::default(),
-                });
-                while let (Some((op, op_span)), Some(lhs)) = (ops.pop(), operands.pop()) {
-                    acc = binary(lhs, op, op_span, acc);
-                }
-                acc
-            })
-            .boxed();
-        // `<-` after an operand is `<` `-` written without a space (LF0008).
-        let compare_op = choice((
-            binary_op(
-                cx,
-                &[
-                    (K::EqEq, Eq),
-                    (K::NotEq, NotEq),
-                    (K::Lt, Lt),
-                    (K::LtEq, LtEq),
-                    (K::Gt, Gt),
-                    (K::GtEq, GtEq),
-                ],
-            )
-            .map(|(op, span)| (op, span, None)),
-            quiet(cx, K::LinkArrow).validate(|span, _, emitter| {
-                emitter.emit(PError::custom(
-                    Diagnostic::new(Code::LF0008, span, "`<-` in an expression; write `< -`")
-                        .with_fix("insert a space", span, "< -"),
-                ));
-                (
-                    Lt,
-                    Span::new(span.start, span.start + 1),
-                    Some(Span::new(span.start + 1, span.end)),
-                )
-            }),
-        ));
-        let compare = concat
-            .clone()
-            .foldl(
-                compare_op
-                    .then(or_error(cx, concat, Label::Expression))
-                    .repeated(),
-                |lhs, ((op, op_span, negate), rhs)| {
-                    let rhs = match negate {
-                        Some(minus) => Expr {
-                            span: minus.cover(rhs.span),
-                            kind: ExprKind::Unary {
-                                op: UnaryOp::Neg,
-                                op_span: minus,
-                                operand: Box::new(rhs),
-                            },
-                        },
-                        None => rhs,
-                    };
-                    binary(lhs, op, op_span, rhs)
-                },
-            )
-            .boxed();
-        let and = left_level(cx, compare, binary_op(cx, &[(K::And, And)]));
-        left_level(cx, and, binary_op(cx, &[(K::Or, Or)]))
+        let parts = ExprParts { operand };
+        custom(move |inp: &mut Inp<'s, '_>| climb(cx, inp, &parts, 1))
     })
     .boxed()
+}
+
+/// An error at the start of an operand reads "expected an expression".
+fn relabel(error: PError, at: usize) -> PError {
+    match error {
+        PError::Expected { at: error_at, .. } if error_at == at => {
+            PError::expected(at, Label::Expression)
+        }
+        other => other,
+    }
 }
 
 /// After an entry or field value: `;` (consumed), `}` or the end (fine), another entry (a
@@ -1269,13 +1278,14 @@ fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
         );
     let child = choice((named_state, barrier)).boxed();
 
+    // Most frequent first; the first token decides, so order only matters for speed.
     let element_core = choice((
-        child.clone().map(Element::Child),
         port.map(Element::Port),
+        action,
+        child.clone().map(Element::Child),
+        type_decl,
         entry,
         exit,
-        action,
-        type_decl,
         client_data.map(Element::ClientData),
     ))
     .boxed();

@@ -100,8 +100,8 @@ fn parser_kind(kind: TokenKind) -> Option<TokenKind> {
 
 pub(crate) fn parse_tokens(text: &str, tokens: &[Token]) -> (ast::File, Vec<Diagnostic>) {
     let eof = u32::try_from(text.len()).unwrap_or(u32::MAX);
-    let mut kinds = Vec::with_capacity(tokens.len() / 2);
-    let mut spans = Vec::with_capacity(tokens.len() / 2);
+    let mut kinds = Vec::with_capacity(tokens.len());
+    let mut spans = Vec::with_capacity(tokens.len());
     let mut after_bad_char = Vec::new();
     for token in tokens {
         if let Some(kind) = parser_kind(token.kind) {

@@ -1,0 +1,74 @@
+//! Lexing and lex+parse throughput on a deterministic generated input of 10 MiB (lf-gen), plus
+//! the corpus as a whole. Run with `cargo bench -p lf-syntax`.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use std::hint::black_box;
+
+const SIZE: usize = 10 << 20;
+
+fn generated() -> String {
+    lf_gen::state_machine("bench", SIZE, 42)
+}
+
+fn bench(c: &mut Criterion) {
+    let text = generated();
+    assert!(lf_syntax::parse(&text).diagnostics.is_empty());
+    let mut group = c.benchmark_group("generated_10MiB");
+    group.sample_size(10);
+    group.throughput(Throughput::Bytes(text.len() as u64));
+    group.bench_function("lex", |b| {
+        b.iter(|| {
+            black_box(lf_syntax::lexer::lex(black_box(&text)))
+                .tokens
+                .len()
+        })
+    });
+    group.bench_function("lex_parse", |b| {
+        b.iter(|| {
+            black_box(lf_syntax::parse(black_box(&text)))
+                .diagnostics
+                .len()
+        })
+    });
+    group.finish();
+
+    let corpus: Vec<String> = corpus_files()
+        .iter()
+        .filter_map(|p| std::fs::read_to_string(p).ok())
+        .collect();
+    let bytes: usize = corpus.iter().map(String::len).sum();
+    let mut group = c.benchmark_group("corpus_11_files");
+    group.throughput(Throughput::Bytes(bytes as u64));
+    group.bench_function("lex_parse", |b| {
+        b.iter(|| {
+            corpus
+                .iter()
+                .map(|t| lf_syntax::parse(black_box(t)).diagnostics.len())
+                .sum::<usize>()
+        })
+    });
+    group.finish();
+}
+
+fn corpus_files() -> Vec<std::path::PathBuf> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "lf") {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    let root = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/corpus/the_reference_platform"
+    );
+    walk(std::path::Path::new(root), &mut out);
+    out
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
