@@ -459,7 +459,10 @@ async fn read_limited(body: Body, headers: &HeaderMap, limit: u64) -> Result<Vec
         let drain_bound = limit.saturating_add(16 * 1024 * 1024);
         let mut drained = 0u64;
         let drain = async {
-            while let Some(Ok(frame)) = body.frame().await {
+            // Stop when the client pauses: it may be waiting for this answer.
+            while let Ok(Some(Ok(frame))) =
+                tokio::time::timeout(Duration::from_secs(1), body.frame()).await
+            {
                 if let Some(data) = frame.data_ref() {
                     drained += data.len() as u64;
                     if drained > drain_bound {
