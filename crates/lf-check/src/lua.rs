@@ -205,7 +205,32 @@ fn map_error(error: &str, script: &ast::Script, source: &str, content: &str) -> 
         ast::ScriptForm::Block => locate(&parsed, script, source, content),
         ast::ScriptForm::String => script.span,
     };
-    Diagnostic::new(Code::LF3001, span, message)
+    let mut diagnostic = Diagnostic::new(Code::LF3001, span, message);
+    // `'end' expected (to close 'if' at line 2)`: Lua's line 2 of the script, shown in the file.
+    if script.form == ast::ScriptForm::Block {
+        if let Some(opened) = opened_at(parsed.message) {
+            let line = lua_line(content, opened);
+            let text = &content[line.clone()];
+            let end = line.start + text.trim_end().len();
+            let start = (line.start + (text.len() - text.trim_start().len())).min(end);
+            let span = Span::new(
+                script.content.start + start as u32,
+                script.content.start + end as u32,
+            );
+            diagnostic = diagnostic.with_related(span, "the block Lua means starts here");
+        }
+    }
+    diagnostic
+}
+
+/// N of `… at line N)` in a Lua message.
+fn opened_at(message: &str) -> Option<usize> {
+    let at = message.find(" at line ")?;
+    let digits: String = message[at + 9..]
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    digits.parse().ok()
 }
 
 /// The `.lf` span of a Lua error in a block script.
@@ -425,6 +450,15 @@ mod tests {
         );
         let e = parse_error("a.entry:1: unexpected symbol near ')'");
         assert_eq!(e.near, Near::Token(")"));
+    }
+
+    #[test]
+    fn finds_the_line_a_block_was_opened_on() {
+        assert_eq!(
+            opened_at("'end' expected (to close 'if' at line 12) near <eof>"),
+            Some(12)
+        );
+        assert_eq!(opened_at("unexpected symbol near '='"), None);
     }
 
     #[test]

@@ -146,6 +146,13 @@ fn error_at_eof_points_at_the_closing_delimiter() {
         message,
         "Lua: 'end' expected (to close 'if' at line 2) near <eof>"
     );
+    // Lua's "line 2" is the `if` line of the file, given as the related position.
+    let diagnostics = check(text);
+    let related = diagnostics
+        .first()
+        .and_then(|d| d.related.first())
+        .map(|r| r.span);
+    assert_eq!(related.map(|span| span.text(text)), Some("if ready then"));
 }
 
 #[test]

@@ -276,3 +276,30 @@ fn scope_of_names_the_types_of_a_state() {
     let found = types::type_at(&parse.file, text, offset, &machines);
     assert_eq!(found.map(|(_, ty)| ty), Some(Ty::Float));
 }
+
+/// No input makes the checks panic: every corpus file cut at many places (unclosed braces,
+/// scripts and strings, half expressions) goes through types, Desk and Lua checks.
+#[test]
+fn truncated_corpus_files_never_panic() {
+    let files = corpus_sources();
+    let machines = machines_from(&files);
+    let bundle = lf_check::desk::BundleInfo {
+        name: "ride_tutorial".into(),
+        resources: vec!["logo.svg".into()],
+        ..Default::default()
+    };
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let step = (text.len() / 40).max(1);
+        for cut in (0..text.len()).step_by(step) {
+            if !text.is_char_boundary(cut) {
+                continue;
+            }
+            let part = &text[..cut];
+            let parse = lf_syntax::parse(part);
+            let _ = types::check(&parse.file, part, &machines);
+            let _ = lf_check::desk::check(&parse.file, part, &bundle);
+            let _ = lf_check::lua::check(&parse.file, part, "m");
+        }
+    }
+}
