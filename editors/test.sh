@@ -9,6 +9,15 @@ repo="$(dirname "$here")"
 
 log() { printf '\n==> %s\n' "$*"; }
 
+# The real lfc binary, for the tests that speak to `lfc lsp` (VS Code contract test, Neovim).
+lfc="${LFC_BIN:-}"
+if [ -z "$lfc" ] || [ ! -x "$lfc" ]; then
+  log "building lfc (cargo build -p lfc)"
+  (cd "$repo" && cargo build -p lfc --quiet)
+  lfc="${CARGO_TARGET_DIR:-$repo/target}/debug/lfc"
+fi
+export LFC_BIN="$lfc"
+
 log "VS Code extension: npm ci"
 cd "$here/vscode"
 npm ci --no-audit --no-fund --loglevel=error
@@ -20,9 +29,12 @@ log "VS Code extension: npm run package"
 npm run --silent package >/tmp/lfc-vsce.$$.log 2>&1 || { cat /tmp/lfc-vsce.$$.log; exit 1; }
 rm -f /tmp/lfc-vsce.$$.log
 test -s lfc.vsix
-unzip -l lfc.vsix 2>/dev/null | grep -q 'extension/media/mermaid.min.js' || node -e '
+# The zip's central directory names its members in plain text.
+node -e '
   const data = require("fs").readFileSync("lfc.vsix");
-  if (!data.includes(Buffer.from("extension/media/mermaid.min.js"))) { console.error("mermaid missing from lfc.vsix"); process.exit(1); }'
+  for (const member of ["extension/dist/extension.js", "extension/media/mermaid.min.js", "extension/syntaxes/lf.tmLanguage.json", "extension/language-configuration.json"]) {
+    if (!data.includes(Buffer.from(member))) { console.error(`${member} is missing from lfc.vsix`); process.exit(1); }
+  }'
 rm -f lfc.vsix
 rm -rf bin
 
@@ -41,12 +53,6 @@ if ! command -v nvim >/dev/null 2>&1; then
   exit 0
 fi
 
-lfc="${LFC_BIN:-}"
-if [ -z "$lfc" ] || [ ! -x "$lfc" ]; then
-  log "building lfc (cargo build -p lfc)"
-  cargo build -p lfc --quiet
-  lfc="${CARGO_TARGET_DIR:-$repo/target}/debug/lfc"
-fi
 bin="$(mktemp -d)"
 trap 'rm -rf "$bin"' EXIT
 ln -s "$lfc" "$bin/lfc"

@@ -3,7 +3,7 @@ import * as fs from "node:fs";
 import * as path from "node:path";
 import * as vscode from "vscode";
 import { LanguageClient, type LanguageClientOptions, type ServerOptions } from "vscode-languageclient/node";
-import { libraryDirectories, serverEnvironment, type Invocation, type Settings } from "./cli";
+import { serverEnvironment, type Invocation, type Settings } from "./cli";
 import { registerCommands, type Host } from "./commands";
 import { DIAGRAM_REQUEST, DiagramController, diagramHtml, makeNonce, type DiagramParams, type DiagramResult } from "./diagram";
 import { notFoundAdvice, resolveLfc, type Resolution } from "./resolve";
@@ -69,6 +69,7 @@ async function startClient(): Promise<void> {
   output.appendLine(`Starting ${resolution.path} lsp (found via ${resolution.source}).`);
   const folder = firstWorkspaceFolder();
   const settings = readSettings(folder);
+  // The library path reaches the server as LFC_LIB_PATH, which lfc lsp reads like lfc check.
   const serverOptions: ServerOptions = {
     command: resolution.path,
     args: ["lsp"],
@@ -80,9 +81,8 @@ async function startClient(): Promise<void> {
       { scheme: "untitled", language: "lf" },
     ],
     synchronize: {
-      fileEvents: vscode.workspace.createFileSystemWatcher("**/{*.lf,manifest.json,*.bundle,*.json}"),
+      fileEvents: vscode.workspace.createFileSystemWatcher("**/{*.lf,*.json,*.bundle}"),
     },
-    initializationOptions: { libraryPath: folder !== undefined ? libraryDirectories(settings, folder) : [] },
     outputChannel: output,
   };
   client = new LanguageClient("lfc", "Lingua Franka (lfc lsp)", serverOptions, clientOptions);

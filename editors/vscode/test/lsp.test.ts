@@ -72,7 +72,6 @@ describe("lfc lsp, as the extension starts it", { skip: lfc === undefined ? "no 
       rootUri: pathToFileURL(workspace).toString(),
       workspaceFolders: [{ uri: pathToFileURL(workspace).toString(), name: "fixture" }],
       capabilities: { textDocument: { publishDiagnostics: {}, definition: {} }, general: { positionEncodings: ["utf-16"] } },
-      initializationOptions: { libraryPath: [] },
     })) as { capabilities: object };
     assert.ok(result.capabilities, "initialize answered with capabilities");
     await connection.sendNotification("initialized", {});
