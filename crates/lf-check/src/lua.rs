@@ -107,6 +107,14 @@ pub fn check_script(
     let Some(content) = source.get(script.content.range()) else {
         return;
     };
+    // An unclosed block (LF0002) runs to the end of the file: Lua's error would only repeat it.
+    if script.form == ast::ScriptForm::Block
+        && !source
+            .get(script.span.range())
+            .is_some_and(|text| text.len() >= 4 && text.ends_with("}@"))
+    {
+        return;
+    }
     let value = script.value(source);
     if value.trim().is_empty() {
         diagnostics.push(Diagnostic::new(Code::LF3004, script.span, "empty script"));

@@ -234,3 +234,19 @@ fn corpus_scripts_compile() {
         );
     }
 }
+
+#[test]
+fn an_unclosed_script_is_left_to_the_syntax_error() {
+    let text = "s {\n  port p true\n  entry @{ if x then\n}\n";
+    let parse = lf_syntax::parse(text);
+    assert!(parse
+        .diagnostics
+        .iter()
+        .any(|d| d.code == lf_syntax::Code::LF0002));
+    let body = parse.file.root.as_ref().and_then(|root| root.body());
+    assert!(
+        body.is_some_and(|body| body.entry().is_some()),
+        "the script is kept"
+    );
+    assert!(lua::check(&parse.file, text, "s").is_empty());
+}
