@@ -30,7 +30,8 @@ export interface Host {
   pick(items: string[], placeHolder: string): Promise<string | undefined>;
   showInformation(message: string): void;
   showError(message: string): void;
-  showDiagram(): Promise<void>;
+  /** Opens the diagram panel for the active file (or one state of it, "a.b"). */
+  showDiagram(state?: string): Promise<void>;
   restartServer(): Promise<void>;
 }
 
@@ -116,7 +117,9 @@ export async function pushBundle(host: Host, args: unknown[]): Promise<number | 
 
 export function registerCommands(host: Host): Disposable[] {
   return [
-    host.registerCommand(COMMAND_IDS.showDiagram, () => host.showDiagram()),
+    host.registerCommand(COMMAND_IDS.showDiagram, (...args) =>
+      host.showDiagram(typeof args[0] === "string" && args[0] !== "" ? args[0] : undefined),
+    ),
     host.registerCommand(COMMAND_IDS.checkWorkspace, () => checkWorkspace(host)),
     host.registerCommand(COMMAND_IDS.buildBundle, (...args) => buildBundle(host, args)),
     host.registerCommand(COMMAND_IDS.pushBundle, (...args) => pushBundle(host, args)),

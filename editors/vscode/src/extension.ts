@@ -144,7 +144,7 @@ function runTask(command: string, invocation: Invocation): Promise<number | unde
   });
 }
 
-async function showDiagram(): Promise<void> {
+async function showDiagram(state?: string): Promise<void> {
   const editor = vscode.window.activeTextEditor;
   const document = editor?.document.languageId === "lf" ? editor.document : undefined;
   if (document === undefined && diagramController?.trackedUri === undefined) {
@@ -195,7 +195,7 @@ async function showDiagram(): Promise<void> {
   } else {
     diagramPanel.reveal(vscode.ViewColumn.Beside, true);
   }
-  if (document !== undefined) await diagramController?.show(document.uri.toString());
+  if (document !== undefined) await diagramController?.show(document.uri.toString(), state);
 }
 
 export async function activate(context: vscode.ExtensionContext): Promise<void> {

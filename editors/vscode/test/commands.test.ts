@@ -16,7 +16,7 @@ class FakeHost implements Host {
   runs: { command: string; invocation: Invocation }[] = [];
   messages: string[] = [];
   picks: string[][] = [];
-  diagrams = 0;
+  diagrams: (string | undefined)[] = [];
   restarts = 0;
   env: NodeJS.ProcessEnv = { PATH: "/usr/bin" };
   folders = ["/ws"];
@@ -69,8 +69,8 @@ class FakeHost implements Host {
   showError(message: string) {
     this.messages.push(`error: ${message}`);
   }
-  async showDiagram() {
-    this.diagrams++;
+  async showDiagram(state?: string) {
+    this.diagrams.push(state);
   }
   async restartServer() {
     this.restarts++;
@@ -122,8 +122,10 @@ describe("command wiring", () => {
     const host = new FakeHost();
     registerCommands(host);
     await host.invoke(COMMAND_IDS.showDiagram);
+    await host.invoke(COMMAND_IDS.showDiagram, "body.inner");
+    await host.invoke(COMMAND_IDS.showDiagram, { fsPath: "/ws/a.lf" });
     await host.invoke(COMMAND_IDS.restartServer);
-    assert.equal(host.diagrams, 1);
+    assert.deepEqual(host.diagrams, [undefined, "body.inner", undefined], "a string argument is a state path");
     assert.equal(host.restarts, 1);
   });
 
