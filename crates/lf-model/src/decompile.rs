@@ -562,6 +562,11 @@ fn is_default_parameter(parameter: &Expr) -> bool {
 /// Children in an order that keeps the parent's connection order (see the module docs).
 fn child_order(state: &State) -> Vec<&str> {
     let names: Vec<&str> = state.children.keys().collect();
+    // Keep the stored order when it already gives the connections back (lfc's own output),
+    // so that decompiling and compiling again reproduces the bytes.
+    if emitted_connections(state, &names) == state.connections.iter().collect::<Vec<_>>() {
+        return names;
+    }
     let source_at = |name: &str| state.connections.iter().position(|c| c.source == name);
     let destination_at = |name: &str| state.connections.iter().position(|c| c.destination == name);
     let first_source = state.connections.first().map(|c| c.source.as_str());
@@ -585,6 +590,35 @@ fn child_order(state: &State) -> Vec<&str> {
         .collect();
     keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     keyed.into_iter().map(|(_, _, name)| name).collect()
+}
+
+/// The connections as the printer emits them for children in `order`: an inline child's in
+/// port priority order, a link's and a barrier's in stored order.
+fn emitted_connections<'s>(state: &'s State, order: &[&str]) -> Vec<&'s Connection> {
+    let mut out = Vec::new();
+    for &name in order {
+        let outgoing = state.connections.iter().filter(|c| c.source == name);
+        match state.children.get(name) {
+            Some(Child::Machine {
+                body: Body::State(inner),
+                ..
+            }) => {
+                let mut ports: Vec<_> = inner.ports.iter().collect();
+                ports.sort_by_key(|port| port.priority);
+                let outgoing: Vec<_> = outgoing.collect();
+                for port in ports {
+                    out.extend(
+                        outgoing
+                            .iter()
+                            .copied()
+                            .filter(|c| c.port.as_deref() == Some(port.name.as_str())),
+                    );
+                }
+            }
+            _ => out.extend(outgoing),
+        }
+    }
+    out
 }
 
 fn type_text(ty: &Type) -> Result<String, DecompileError> {

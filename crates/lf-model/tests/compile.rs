@@ -155,3 +155,23 @@ fn example_json_snapshots() {
     lf_files(&examples(), &mut files);
     snapshot_all(files, "example__");
 }
+
+#[test]
+fn lfc_output_decompiles_and_compiles_back_to_the_same_bytes() {
+    let mut files = Vec::new();
+    lf_files(&corpus().join("the_reference_platform"), &mut files);
+    lf_files(&examples(), &mut files);
+    files.push(PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/wait_closed.lf"
+    )));
+    for path in files {
+        let source = std::fs::read_to_string(&path).unwrap();
+        let name = path.file_stem().unwrap().to_str().unwrap();
+        let json = lf_model::to_json(&compile(&source, name));
+        let root = lf_model::from_json(json.as_bytes()).unwrap();
+        let decompiled = lf_model::decompile(&root, name).unwrap();
+        let again = lf_model::to_json(&compile(&decompiled, name));
+        assert_eq!(again, json, "{path:?}\n{decompiled}");
+    }
+}
