@@ -436,7 +436,9 @@ impl Loader<'_> {
                 } else {
                     grand.to_path_buf()
                 };
-                self.add_bundle(&grand, BundleKind::Folder, false)
+                let id = self.add_bundle(&grand, BundleKind::Folder, false);
+                self.add_sibling_bundles(&grand);
+                id
             }
             _ if is_bundle_dir(self.access, &parent) => {
                 // A .lf beside manifest.json: not a source (LF5013), but checked as asked,
@@ -454,6 +456,31 @@ impl Loader<'_> {
             }),
         }
         Ok(())
+    }
+
+    /// A file given alone sees the other bundles of its workspace folder (the folder holding its
+    /// bundle), as context only.
+    fn add_sibling_bundles(&mut self, bundle_dir: &Path) {
+        let Some(parent) = bundle_dir.parent() else {
+            return;
+        };
+        let parent = if parent.as_os_str().is_empty() {
+            PathBuf::from(".")
+        } else {
+            parent.to_path_buf()
+        };
+        let Ok(entries) = self.access.read_dir(&parent) else {
+            return;
+        };
+        for entry in entries {
+            if entry.kind != EntryKind::Dir || entry.name.starts_with('.') {
+                continue;
+            }
+            let sub = normalize(&parent.join(&entry.name));
+            if sub != normalize(bundle_dir) && is_bundle_dir(self.access, &sub) {
+                self.add_bundle(&sub, BundleKind::Folder, false);
+            }
+        }
     }
 
     fn walk(&mut self, dir: &Path, depth: usize) {

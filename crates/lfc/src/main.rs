@@ -24,6 +24,8 @@ struct Cli {
 enum Command {
     /// Parse files and report syntax diagnostics (or print the AST or tokens).
     Parse(commands::parse::Args),
+    /// Check files, bundles and workspaces: names, links, types, Desk rules, Lua syntax.
+    Check(commands::check::Args),
     /// Explain a diagnostic code, like `rustc --explain`.
     Explain(commands::explain::Args),
     /// Compile one `.lf` file to the JSON the core installs.
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Parse(args) => commands::parse::run(args),
+        Command::Check(args) => commands::check::run(args),
         Command::Explain(args) => commands::explain::run(args),
         Command::Compile(args) => commands::compile::run(args),
         Command::Bundle(args) => commands::bundle::run(args),

@@ -285,6 +285,27 @@ pub fn write_all(
     Ok(())
 }
 
+/// The closing line of `lfc check`: `checked 11 files in 4 bundles: 0 errors, 7 warnings`.
+pub fn summary(
+    out: &mut dyn Write,
+    files: usize,
+    bundles: usize,
+    errors: usize,
+    warnings: usize,
+) -> io::Result<()> {
+    fn count(n: usize, one: &str, many: &str) -> String {
+        format!("{n} {}", if n == 1 { one } else { many })
+    }
+    writeln!(
+        out,
+        "checked {} in {}: {}, {}",
+        count(files, "file", "files"),
+        count(bundles, "bundle", "bundles"),
+        count(errors, "error", "errors"),
+        count(warnings, "warning", "warnings")
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

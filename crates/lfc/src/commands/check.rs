@@ -1,0 +1,141 @@
+//! `lfc check [PATH…]`: the whole analysis of lf-check over files, bundles and workspaces given
+//! together, rendered in one of the formats of `render`.
+
+use crate::{
+    render::{self, ColorChoice, FileDiagnostics, Format},
+    source::SourceFile,
+    Outcome,
+};
+use anyhow::Context;
+use lf_check::{Analysis, DiskFiles, Level, Options, Overlay, Severities, Workspace};
+use lf_syntax::Severity;
+use std::{
+    io::{Read, Write},
+    path::PathBuf,
+    sync::Arc,
+};
+
+/// The name stdin gets when `--stdin-filename` is absent; shown as `-`, no file-name rules.
+const STDIN_PATH: &str = "<stdin>.lf";
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Files, bundle folders and workspace folders, checked as one workspace (`-` reads stdin).
+    #[arg(default_value = ".")]
+    paths: Vec<PathBuf>,
+    /// The path stdin's text stands for (its bundle and file-name rules apply).
+    #[arg(long, value_name = "PATH")]
+    stdin_filename: Option<PathBuf>,
+    #[arg(long, value_enum, default_value = "human")]
+    format: Format,
+    #[arg(long, value_enum, default_value = "auto")]
+    color: ColorChoice,
+    /// Exit with 1 when there are warnings.
+    #[arg(long)]
+    deny_warnings: bool,
+    /// A library folder to resolve links in (repeatable; LFC_LIB_PATH, `:`-separated, follows).
+    #[arg(long, value_name = "DIR")]
+    lib_path: Vec<PathBuf>,
+    /// Report CODE as a warning (repeatable).
+    #[arg(long, value_name = "CODE")]
+    warn: Vec<String>,
+    /// Report CODE as an error (repeatable; wins over --warn and --allow).
+    #[arg(long, value_name = "CODE")]
+    deny: Vec<String>,
+    /// Do not report CODE (repeatable).
+    #[arg(long, value_name = "CODE")]
+    allow: Vec<String>,
+    /// Print diagnostics only, no summary line.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let mut severities = Severities::default();
+    for (codes, level) in [
+        (&args.allow, Level::Allow),
+        (&args.warn, Level::Warn),
+        (&args.deny, Level::Deny),
+    ] {
+        for code in codes {
+            severities.set_named(code, level)?;
+        }
+    }
+    let mut lib_path = args.lib_path.clone();
+    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
+        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
+    }
+    let options = Options {
+        lib_path,
+        severities,
+        read_config_file: true,
+        unnamed: Vec::new(),
+    };
+
+    let files = Arc::new(Overlay::new(DiskFiles));
+    let mut paths = Vec::with_capacity(args.paths.len());
+    let mut options = options;
+    let mut stdin_path = None;
+    for path in &args.paths {
+        if path.as_os_str() != "-" {
+            paths.push(path.clone());
+            continue;
+        }
+        if stdin_path.is_some() {
+            anyhow::bail!("`-` (stdin) can be given only once");
+        }
+        let mut text = String::new();
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .context("cannot read stdin")?;
+        let name = match &args.stdin_filename {
+            Some(name) => name.clone(),
+            None => {
+                options.unnamed.push(PathBuf::from(STDIN_PATH));
+                PathBuf::from(STDIN_PATH)
+            }
+        };
+        files.set(&name, text);
+        stdin_path = Some(lf_check::fs::normalize(&name));
+        paths.push(name);
+    }
+
+    let workspace = Workspace::load(files, &paths, options)?;
+    let report = Analysis::new(workspace).check();
+
+    let sources: Vec<SourceFile> = report
+        .documents
+        .iter()
+        .map(|document| {
+            let shown =
+                if Some(&document.path) == stdin_path.as_ref() && args.stdin_filename.is_none() {
+                    "-".to_string()
+                } else {
+                    document.path.display().to_string()
+                };
+            SourceFile::new(shown, document.text.to_string())
+        })
+        .collect();
+    let entries: Vec<FileDiagnostics> = sources
+        .iter()
+        .zip(&report.documents)
+        .map(|(file, document)| FileDiagnostics {
+            file,
+            diagnostics: &document.diagnostics,
+        })
+        .collect();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    render::write_all(&mut out, args.format, &entries, args.color.for_stdout())?;
+    let errors = report.count(Severity::Error);
+    let warnings = report.count(Severity::Warning);
+    if args.format == Format::Human && !args.quiet {
+        render::summary(&mut out, report.files, report.bundles, errors, warnings)?;
+    }
+    out.flush()?;
+    if errors > 0 || (args.deny_warnings && warnings > 0) {
+        Ok(Outcome::Errors)
+    } else {
+        Ok(Outcome::Clean)
+    }
+}
