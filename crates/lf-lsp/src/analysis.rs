@@ -1,11 +1,13 @@
-//! Diagnostics for a changed file and the workspace files it affects. The diagnostics come from
-//! the shared front end (and, through it, the checker); this module only chooses the files and
-//! converts the results.
+//! Diagnostics for a changed file and the workspace files it affects. The diagnostics are lf-
+//! check's (syntax included), for the same text the editor shows; this module picks the files,
+//! matches them to open documents and converts the results.
 
+use crate::checker::{self, Checked, Checker};
 use crate::convert;
-use crate::source::Source;
+use crate::source::{path_uri, Source};
 use crate::workspace::Snapshot;
-use lf_syntax::{ast, Diagnostic, Encoding};
+use lf_syntax::{Diagnostic, Encoding};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use tower_lsp_server::ls_types::{self as lsp, Uri};
 
@@ -15,88 +17,137 @@ pub struct Published {
     pub diagnostics: Vec<lsp::Diagnostic>,
 }
 
-/// The files whose diagnostics may change when `changed` changes: itself, and every file that
-/// links the machine it defines (a changed library re-checks the files that link it).
-pub fn affected(snapshot: &Snapshot, changed: &Uri) -> Vec<Arc<Source>> {
-    let mut out = Vec::new();
-    let Some(source) = snapshot.get(changed) else {
-        return out;
+/// What happened to a file.
+pub enum Change<'a> {
+    /// Opened or edited: the buffer's text (in the snapshot) is what counts.
+    Buffer(&'a Arc<Source>),
+    /// Closed: disk counts again.
+    Closed(&'a Path),
+    /// Changed, created or deleted on disk.
+    Disk(&'a Path),
+}
+
+/// Re-analyses after `change` and returns the diagnostics of every affected file.
+pub fn changed(
+    checker: &mut Checker,
+    snapshot: &Snapshot,
+    change: Change,
+    encoding: Encoding,
+) -> Vec<Published> {
+    let paths: Vec<PathBuf> = match change {
+        Change::Buffer(source) => match &source.path {
+            Some(path) => checker.set_buffer(path, &source.text),
+            // Not a file (e.g. `untitled:`): syntax diagnostics only.
+            None => return vec![syntax_only(source, encoding)],
+        },
+        Change::Closed(path) => checker.close_buffer(path),
+        Change::Disk(path) => checker.disk_changed(path),
     };
-    out.push(source.clone());
-    let mut names: Vec<String> = source.stem().into_iter().collect();
-    if let Some(name) = source.machine_name() {
-        names.push(name.to_string());
-    }
-    names.sort();
-    names.dedup();
-    for other in &snapshot.files {
-        if other.uri == *changed {
-            continue;
-        }
-        if names.iter().any(|n| links_to(other, n)) {
-            out.push(other.clone());
+    let mut out = Vec::new();
+    for path in paths {
+        match checker.check(&path) {
+            Some(checked) => out.extend(publish(snapshot, checked, encoding)),
+            None => {
+                // No longer part of the workspace (deleted): clear what was shown.
+                let uri = snapshot
+                    .by_path(&path)
+                    .map(|s| s.uri.clone())
+                    .or_else(|| path_uri(&path));
+                if let Some(uri) = uri {
+                    if snapshot.get(&uri).is_some_and(|s| s.is_open()) {
+                        if let Some(source) = snapshot.get(&uri) {
+                            out.push(syntax_only(source, encoding));
+                        }
+                    } else {
+                        out.push(Published {
+                            uri,
+                            version: None,
+                            diagnostics: Vec::new(),
+                        });
+                    }
+                }
+            }
         }
     }
     out
 }
 
-fn links_to(source: &Source, machine: &str) -> bool {
-    if !source.text.contains(machine) {
-        return false;
-    }
-    fn visit(state: &ast::State, machine: &str) -> bool {
-        if let ast::StateKind::Link(link) = &state.kind {
-            if let ast::LinkTarget::Static(name) = &link.target {
-                if name.text == machine {
-                    return true;
-                }
-            }
-        }
-        state.children().any(|child| visit(child, machine))
-    }
-    source
-        .parse()
-        .file
-        .root
-        .as_ref()
-        .is_some_and(|root| visit(root, machine))
-}
-
-/// Every diagnostic of one file, in lf-syntax form.
-pub fn file_diagnostics(_snapshot: &Snapshot, source: &Source) -> Vec<Diagnostic> {
-    source.parse().diagnostics.clone()
-}
-
-pub fn publish(snapshot: &Snapshot, sources: &[Arc<Source>], encoding: Encoding) -> Vec<Published> {
-    sources
-        .iter()
-        .map(|source| {
-            let diagnostics = file_diagnostics(snapshot, source);
-            let related = |file: &str| related_source(snapshot, source, file);
-            Published {
-                uri: source.uri.clone(),
-                version: source.version,
-                diagnostics: diagnostics
-                    .iter()
-                    .map(|d| convert::diagnostic(source, d, encoding, &related))
-                    .collect(),
-            }
-        })
+/// Every workspace file with diagnostics, for the first publish after `initialized`.
+pub fn initial(checker: &mut Checker, snapshot: &Snapshot, encoding: Encoding) -> Vec<Published> {
+    checker
+        .all_with_diagnostics()
+        .into_iter()
+        .filter_map(|checked| publish(snapshot, checked, encoding))
         .collect()
 }
 
-/// A related location's file as lf-check names it (a path, relative or absolute).
-fn related_source(snapshot: &Snapshot, from: &Source, file: &str) -> Option<Arc<Source>> {
-    let path = std::path::Path::new(file);
+fn syntax_only(source: &Source, encoding: Encoding) -> Published {
+    let diagnostics = &source.parse().diagnostics;
+    Published {
+        uri: source.uri.clone(),
+        version: source.version,
+        diagnostics: convert_all(source, diagnostics, encoding, &|_| None),
+    }
+}
+
+fn publish(snapshot: &Snapshot, checked: Checked, encoding: Encoding) -> Option<Published> {
+    // The open document (or scanned file) with this text, else a view of the checker's text.
+    let known = snapshot
+        .by_path(&checked.path)
+        .filter(|s| s.text.as_str() == &*checked.text)
+        .cloned();
+    let source = match known {
+        Some(source) => source,
+        None => {
+            let uri = snapshot
+                .by_path(&checked.path)
+                .map(|s| s.uri.clone())
+                .or_else(|| path_uri(&checked.path));
+            let uri = uri?;
+            Arc::new(Source::from_text(uri, None, checked.text.to_string()))
+        }
+    };
+    source.adopt(
+        &checked.text,
+        checked.parse.clone(),
+        checker::link_targets(&checked.analysis),
+    );
+    let related = |file: &str| related_source(snapshot, file);
+    Some(Published {
+        uri: source.uri.clone(),
+        version: source.version,
+        diagnostics: convert_all(&source, &checked.analysis.diagnostics, encoding, &related),
+    })
+}
+
+fn convert_all(
+    source: &Source,
+    diagnostics: &[Diagnostic],
+    encoding: Encoding,
+    related: &dyn Fn(&str) -> Option<Arc<Source>>,
+) -> Vec<lsp::Diagnostic> {
+    diagnostics
+        .iter()
+        .map(|d| convert::diagnostic(source, d, encoding, related))
+        .collect()
+}
+
+/// A related location's file as lf-check names it (a path).
+fn related_source(snapshot: &Snapshot, file: &str) -> Option<Arc<Source>> {
+    let path = Path::new(file);
     snapshot
         .files
         .iter()
-        .find(|s| match &s.path {
-            Some(p) => p == path || p.ends_with(path),
-            None => false,
+        .find(|s| {
+            s.path
+                .as_deref()
+                .is_some_and(|p| p == path || p.ends_with(path))
         })
         .cloned()
-        .or_else(|| {
-            (from.path.as_deref() == Some(path)).then(|| snapshot.get(&from.uri).cloned())?
-        })
+}
+
+/// Every diagnostic lf-check reported for `source`'s current text, for code actions (syntax
+/// only until the file has been analysed).
+pub fn file_diagnostics(_snapshot: &Snapshot, source: &Source) -> Vec<Diagnostic> {
+    source.parse().diagnostics.clone()
 }

@@ -228,7 +228,17 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
     match last.map(|t| t.kind) {
         Some(TokenKind::Arrow) => return siblings(source, offset),
         Some(TokenKind::LinkArrow) => return machines(snapshot, source),
-        Some(TokenKind::Dot) => return members(snapshot, source, &before, offset),
+        Some(TokenKind::Dot) => {
+            // `parameter.` right before the next line's `parameterType` would parse as one
+            // member path; complete against the text with a name typed at the cursor.
+            let patched = format!(
+                "{}lfcCompletion {}",
+                &text[..offset as usize],
+                &text[offset as usize..]
+            );
+            let reparsed = Source::from_text(source.uri.clone(), None, patched);
+            return members(snapshot, &reparsed, &before, offset);
+        }
         Some(TokenKind::ParameterType | TokenKind::ResultType | TokenKind::VariableType)
         | Some(TokenKind::RBracket) => return base_types(),
         _ => {}

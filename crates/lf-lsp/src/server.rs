@@ -1,7 +1,8 @@
 //! The `LanguageServer` implementation: document lifecycle, snapshots, and one handler per
 //! request. Handlers take a snapshot under a short lock and run the work on a blocking thread.
 
-use crate::analysis;
+use crate::analysis::{self, Change};
+use crate::checker::Checker;
 use crate::convert;
 use crate::resolve::Resolver;
 use crate::source::{uri_path, Source};
@@ -9,6 +10,7 @@ use crate::workspace::{self, Snapshot, Workspace};
 use lf_syntax::{Encoding, Span};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 use tower_lsp_server::jsonrpc::{Error, Result};
 use tower_lsp_server::ls_types::*;
@@ -17,6 +19,8 @@ use tower_lsp_server::{Client, LanguageServer};
 pub struct Server {
     client: Client,
     workspace: Arc<Mutex<Workspace>>,
+    /// lf-check's analysis; locked only on blocking threads.
+    checker: Arc<Mutex<Checker>>,
     encoding: OnceLock<Encoding>,
 }
 
@@ -38,12 +42,26 @@ pub struct DiagramResult {
     pub dot: Option<String>,
 }
 
-fn lock(workspace: &Mutex<Workspace>) -> std::sync::MutexGuard<'_, Workspace> {
-    // A panic while holding the lock cannot leave the map half-updated (every update is one
-    // insert or remove), so a poisoned lock is still usable.
-    workspace
+static SHUTDOWN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether the client sent `shutdown` (before `exit`).
+pub fn shutdown_requested() -> bool {
+    SHUTDOWN.load(std::sync::atomic::Ordering::SeqCst)
+}
+
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    // Updates under these locks are single inserts or whole-value replacements, so a lock
+    // poisoned by a panic elsewhere still holds consistent data.
+    mutex
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// What a diagnostics run reacts to.
+enum Trigger {
+    Buffer(Uri),
+    Closed(PathBuf),
+    Disk(PathBuf),
 }
 
 fn unknown_document(uri: &Uri) -> Error {
@@ -55,6 +73,7 @@ impl Server {
         Server {
             client,
             workspace: Arc::new(Mutex::new(Workspace::default())),
+            checker: Arc::new(Mutex::new(Checker::new(Vec::new(), Vec::new()))),
             encoding: OnceLock::new(),
         }
     }
@@ -102,20 +121,37 @@ impl Server {
             })
     }
 
-    /// Publishes diagnostics for `uri` and the files it affects, each with the version it was
-    /// computed for; results for a superseded version are dropped.
-    fn schedule_diagnostics(&self, uri: Uri) {
+    /// Publishes diagnostics for the trigger's file and the files it affects, each with the
+    /// version it was computed for; results for a superseded version are dropped.
+    fn schedule_diagnostics(&self, trigger: Trigger) {
         let workspace = self.workspace.clone();
+        let checker = self.checker.clone();
         let client = self.client.clone();
         let encoding = self.encoding();
         tokio::spawn(async move {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
-            let target = uri.clone();
+            let state = workspace.clone();
             let Ok(published) = tokio::task::spawn_blocking(move || {
-                let affected = analysis::affected(&snapshot, &target);
-                // Skip work for a version that is already superseded.
-                analysis::publish(&snapshot, &affected, encoding)
+                let mut checker = lock(&checker);
+                match &trigger {
+                    Trigger::Buffer(uri) => {
+                        let Some(source) = snapshot.get(uri) else {
+                            return Vec::new();
+                        };
+                        // A newer edit is already queued behind this one: let it do the work.
+                        if !lock(&state).is_current(uri, source.version) {
+                            return Vec::new();
+                        }
+                        analysis::changed(&mut checker, &snapshot, Change::Buffer(source), encoding)
+                    }
+                    Trigger::Closed(path) => {
+                        analysis::changed(&mut checker, &snapshot, Change::Closed(path), encoding)
+                    }
+                    Trigger::Disk(path) => {
+                        analysis::changed(&mut checker, &snapshot, Change::Disk(path), encoding)
+                    }
+                }
             })
             .await
             else {
@@ -163,6 +199,22 @@ impl LanguageServer for Server {
                 roots.push(path);
             }
         }
+        let mut lib_path: Vec<PathBuf> = params
+            .initialization_options
+            .as_ref()
+            .and_then(|o| o.get("libPath"))
+            .and_then(|v| v.as_array())
+            .map(|list| {
+                list.iter()
+                    .filter_map(|v| v.as_str())
+                    .map(PathBuf::from)
+                    .collect()
+            })
+            .unwrap_or_default();
+        if let Ok(value) = std::env::var("LFC_LIB_PATH") {
+            lib_path.extend(lf_check::paths_from_env(&value));
+        }
+        *lock(&self.checker) = Checker::new(roots.clone(), lib_path);
         {
             let mut workspace = lock(&self.workspace);
             workspace.roots = roots;
@@ -227,21 +279,17 @@ impl LanguageServer for Server {
     }
 
     async fn initialized(&self, _: InitializedParams) {
-        // Publish diagnostics for workspace files that have errors (e.g. invalid UTF-8).
+        // Publish the workspace files' diagnostics (files with errors such as invalid UTF-8
+        // included) once, in the background.
         let workspace = self.workspace.clone();
+        let checker = self.checker.clone();
         let client = self.client.clone();
         let encoding = self.encoding();
         tokio::spawn(async move {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
             let Ok(published) = tokio::task::spawn_blocking(move || {
-                let with_errors: Vec<Arc<Source>> = snapshot
-                    .files
-                    .iter()
-                    .filter(|s| !s.is_open() && s.parse().has_errors())
-                    .cloned()
-                    .collect();
-                analysis::publish(&snapshot, &with_errors, encoding)
+                analysis::initial(&mut lock(&checker), &snapshot, encoding)
             })
             .await
             else {
@@ -258,13 +306,14 @@ impl LanguageServer for Server {
     }
 
     async fn shutdown(&self) -> Result<()> {
+        SHUTDOWN.store(true, std::sync::atomic::Ordering::SeqCst);
         Ok(())
     }
 
     async fn did_open(&self, params: DidOpenTextDocumentParams) {
         let document = params.text_document;
         lock(&self.workspace).open(document.uri.clone(), document.version, document.text);
-        self.schedule_diagnostics(document.uri);
+        self.schedule_diagnostics(Trigger::Buffer(document.uri));
     }
 
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
@@ -288,7 +337,7 @@ impl LanguageServer for Server {
             }
             workspace.open(uri.clone(), params.text_document.version, text);
         }
-        self.schedule_diagnostics(uri);
+        self.schedule_diagnostics(Trigger::Buffer(uri));
     }
 
     async fn did_save(&self, params: DidSaveTextDocumentParams) {
@@ -302,45 +351,26 @@ impl LanguageServer for Server {
             workspace.open(uri.clone(), version, text);
         }
         self.mark_dirty();
-        self.schedule_diagnostics(uri);
+        self.schedule_diagnostics(Trigger::Buffer(uri));
     }
 
     async fn did_close(&self, params: DidCloseTextDocumentParams) {
         let uri = params.text_document.uri;
         lock(&self.workspace).close(&uri);
-        let snapshot = self.snapshot().await;
-        if snapshot.get(&uri).is_some() {
-            // Still a workspace file: its diagnostics now come from disk.
-            self.schedule_diagnostics(uri);
-        } else {
-            self.client.publish_diagnostics(uri, Vec::new(), None).await;
+        match uri_path(&uri) {
+            // The checker reads disk again: diagnostics of the file on disk, or none if it is
+            // gone.
+            Some(path) => self.schedule_diagnostics(Trigger::Closed(path)),
+            None => self.client.publish_diagnostics(uri, Vec::new(), None).await,
         }
     }
 
     async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
         self.mark_dirty();
-        let open: Vec<Uri> = {
-            let snapshot = self.snapshot().await;
-            snapshot
-                .files
-                .iter()
-                .filter(|s| s.is_open())
-                .map(|s| s.uri.clone())
-                .collect()
-        };
         for change in params.changes {
-            if change.typ == FileChangeType::DELETED {
-                if !open.contains(&change.uri) {
-                    self.client
-                        .publish_diagnostics(change.uri, Vec::new(), None)
-                        .await;
-                }
-            } else {
-                self.schedule_diagnostics(change.uri);
+            if let Some(path) = uri_path(&change.uri) {
+                self.schedule_diagnostics(Trigger::Disk(path));
             }
-        }
-        for uri in open {
-            self.schedule_diagnostics(uri);
         }
     }
 

@@ -1,10 +1,11 @@
 //! One file as the server sees it: an open buffer (with its editor version) or a workspace file
 //! read from disk. Its parse is computed once, lazily, off the async runtime.
 
+use lf_check::LinkTarget;
 use lf_syntax::{LineIndex, Parse};
 use std::{
     path::{Path, PathBuf},
-    sync::OnceLock,
+    sync::{Arc, OnceLock},
 };
 use tower_lsp_server::ls_types::Uri;
 
@@ -18,7 +19,9 @@ pub struct Source {
     pub text: String,
     pub line_index: LineIndex,
     invalid_utf8: Option<Vec<u8>>,
-    parse: OnceLock<Parse>,
+    parse: OnceLock<Arc<Parse>>,
+    /// Where each static link leads, as lf-check resolved it for this text.
+    links: OnceLock<Vec<(String, LinkTarget)>>,
 }
 
 impl Source {
@@ -33,6 +36,7 @@ impl Source {
             line_index,
             invalid_utf8: None,
             parse: OnceLock::new(),
+            links: OnceLock::new(),
         }
     }
 
@@ -51,10 +55,30 @@ impl Source {
     }
 
     pub fn parse(&self) -> &Parse {
-        self.parse.get_or_init(|| match &self.invalid_utf8 {
-            Some(bytes) => lf_syntax::parse_bytes(bytes),
-            None => lf_syntax::parse(&self.text),
+        self.parse.get_or_init(|| {
+            Arc::new(match &self.invalid_utf8 {
+                Some(bytes) => lf_syntax::parse_bytes(bytes),
+                None => lf_syntax::parse(&self.text),
+            })
         })
+    }
+
+    /// Takes the checker's parse and link resolutions of this same text, so the text is parsed
+    /// once for diagnostics and navigation alike.
+    pub fn adopt(&self, text: &str, parse: Arc<Parse>, links: Vec<(String, LinkTarget)>) {
+        if text == self.text && self.invalid_utf8.is_none() {
+            let _ = self.parse.set(parse);
+            let _ = self.links.set(links);
+        }
+    }
+
+    /// How lf-check resolved the static link target `name` in this file, once analysed.
+    pub fn link_target(&self, name: &str) -> Option<&LinkTarget> {
+        self.links
+            .get()?
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, t)| t)
     }
 
     /// The file name without `.lf`, which the root must match (LF1001).

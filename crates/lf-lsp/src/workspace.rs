@@ -174,6 +174,20 @@ fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
 }
 
 impl Snapshot {
+    pub fn by_path(&self, path: &Path) -> Option<&Arc<Source>> {
+        self.files.iter().find(|s| s.path.as_deref() == Some(path))
+    }
+
+    /// Where a library machine comes from, if the checker found it on the library path.
+    pub fn library_origin(&self, name: &str, from: &Source) -> Option<String> {
+        match from.link_target(name)? {
+            lf_check::LinkTarget::Library { path, bundle } => Some(match bundle {
+                Some(bundle) => format!("`{}` (bundle `{bundle}`)", path.display()),
+                None => format!("`{}`", path.display()),
+            }),
+            _ => None,
+        }
+    }
     pub fn get(&self, uri: &Uri) -> Option<&Arc<Source>> {
         self.files
             .binary_search_by(|s| s.uri.as_str().cmp(uri.as_str()))
@@ -184,6 +198,13 @@ impl Snapshot {
     /// The workspace file defining state machine `name`, as a link from `from` sees it: a file
     /// named `name.lf` whose root is `name`, preferring one in the same folder.
     pub fn machine(&self, name: &str, from: Option<&Source>) -> Option<&Arc<Source>> {
+        // The checker's resolution (spec §4.4) when the file has been analysed.
+        if let Some(target) = from.and_then(|f| f.link_target(name)) {
+            return match target {
+                lf_check::LinkTarget::File { path, .. } => self.by_path(path),
+                _ => None,
+            };
+        }
         let from_dir = from.and_then(|s| s.path.as_deref()).and_then(Path::parent);
         let mut best: Option<&Arc<Source>> = None;
         for source in &self.files {

@@ -11,6 +11,10 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let _ = args.stdio;
-    lf_lsp::serve_stdio()?;
-    Ok(Outcome::Clean)
+    // LSP: exit code 0 after `shutdown` + `exit`, 1 when `exit` came without `shutdown`.
+    if lf_lsp::serve_stdio()? {
+        Ok(Outcome::Clean)
+    } else {
+        Ok(Outcome::Errors)
+    }
 }

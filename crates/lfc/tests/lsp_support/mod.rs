@@ -247,6 +247,24 @@ impl Client {
     }
 }
 
+impl Client {
+    /// Waits for the process to end after an `exit` sent without `shutdown`.
+    pub fn shutdown_status_after_exit(mut self) -> ExitStatus {
+        drop(self.stdin.take());
+        let deadline = Instant::now() + TIMEOUT;
+        loop {
+            if let Some(status) = self.child.try_wait().expect("wait") {
+                return status;
+            }
+            if Instant::now() > deadline {
+                let _ = self.child.kill();
+                panic!("lfc lsp did not exit");
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
 impl Drop for Client {
     fn drop(&mut self) {
         if let Ok(None) = self.child.try_wait() {
@@ -280,4 +298,59 @@ pub fn position_of(text: &str, needle: &str, n: usize, delta: usize, utf8: bool)
 
 pub fn text_document_position(uri: &str, position: Value) -> Value {
     json!({ "textDocument": { "uri": uri }, "position": position })
+}
+
+pub const APP: &str = r#"-- The app of the navigation tests.
+app {
+  port Success child("work").port("done")
+  port Error child("work").port("failed") or child("wait").port("success")
+  parameterType {
+    float timeout;
+    { float x; float y; } pose;
+  }
+  clientData { type: "app"; name: "App"; }
+
+  --> work <- motion {
+    port done -> wait
+    port failed
+  } where { speed: parameter.timeout; }
+
+  wait {
+    port success result -> work
+    resultType bool
+    entry @{ setResult(true) }@
+  }
+
+  barrier both {
+    -> work
+    -> wait
+  }
+}
+"#;
+
+pub const MOTION: &str = r#"motion {
+  port done child("go").port("ok")
+  port failed false
+  parameterType { float speed; }
+
+  --> go {
+    port ok true
+  }
+}
+"#;
+
+/// A bundle `nav` with `app.lf` and `motion.lf`; returns (folder, app path, motion path).
+pub fn app_workspace(name: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let dir = temp_dir(name);
+    write_files(
+        &dir,
+        &[
+            ("nav/manifest.json", r#"{"version":"1.0"}"#),
+            ("nav/sources/app.lf", APP),
+            ("nav/sources/motion.lf", MOTION),
+        ],
+    );
+    let app = dir.join("nav/sources/app.lf");
+    let motion = dir.join("nav/sources/motion.lf");
+    (dir, app, motion)
 }

@@ -1,0 +1,160 @@
+//! The bridge to lf-check: one `Analysis` over the workspace folders, read through an overlay
+//! of the open buffers (unsaved text wins over disk). A change re-analyses the changed file and
+//! the files whose links see a difference, exactly as `lfc check` would analyse them.
+
+use lf_check::{
+    Analysis, DiskFiles, FileAnalysis, FileId, LinkTarget, MachineInterface, Options, Overlay,
+    Workspace,
+};
+use lf_syntax::Parse;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub struct Checker {
+    overlay: Arc<Overlay<DiskFiles>>,
+    roots: Vec<PathBuf>,
+    lib_path: Vec<PathBuf>,
+    analysis: Option<Analysis>,
+}
+
+/// The analysis of one file, with the text and parse it was computed from.
+pub struct Checked {
+    pub path: PathBuf,
+    pub text: Arc<str>,
+    pub parse: Arc<Parse>,
+    pub analysis: Arc<FileAnalysis>,
+}
+
+impl Checker {
+    pub fn new(roots: Vec<PathBuf>, lib_path: Vec<PathBuf>) -> Checker {
+        Checker {
+            overlay: Arc::new(Overlay::new(DiskFiles)),
+            roots,
+            lib_path,
+            analysis: None,
+        }
+    }
+
+    /// The analysis, loaded on first use. `None` only if not even an empty workspace loads; the
+    /// server then reports syntax diagnostics only.
+    fn analysis(&mut self) -> Option<&mut Analysis> {
+        if self.analysis.is_none() {
+            let options = Options {
+                lib_path: self.lib_path.clone(),
+                read_config_file: true,
+                ..Options::default()
+            };
+            let access: Arc<dyn lf_check::FileAccess> = self.overlay.clone();
+            let workspace = Workspace::load(access.clone(), &self.roots, options.clone())
+                .or_else(|_| Workspace::load(access, &[], options));
+            self.analysis = workspace.ok().map(Analysis::new);
+        }
+        self.analysis.as_mut()
+    }
+
+    /// Sets an open buffer's text; returns the files to re-publish (the buffer's file first).
+    pub fn set_buffer(&mut self, path: &Path, text: &str) -> Vec<PathBuf> {
+        if self.overlay.get(path).as_deref() == Some(text) && self.file_id(path).is_some() {
+            return vec![path.to_path_buf()];
+        }
+        self.overlay.set(path, text);
+        self.reload(path)
+    }
+
+    /// Forgets a buffer: the file is read from disk again (or disappears if deleted).
+    pub fn close_buffer(&mut self, path: &Path) -> Vec<PathBuf> {
+        self.overlay.remove(path);
+        self.reload(path)
+    }
+
+    /// A file changed, appeared or disappeared on disk.
+    pub fn disk_changed(&mut self, path: &Path) -> Vec<PathBuf> {
+        self.reload(path)
+    }
+
+    fn reload(&mut self, path: &Path) -> Vec<PathBuf> {
+        let Some(analysis) = self.analysis() else {
+            return vec![path.to_path_buf()];
+        };
+        let mut stale = analysis.update(path);
+        let known = analysis.workspace().file_id(path).is_some();
+        if !known
+            && path.extension().is_some_and(|e| e == "lf")
+            && analysis.workspace().access().kind(path).is_some()
+        {
+            if let Ok(added) = analysis.add_path(path) {
+                stale.extend(added);
+            }
+        }
+        let workspace = analysis.workspace();
+        let mut paths: Vec<PathBuf> = vec![path.to_path_buf()];
+        for id in stale {
+            if let Some(file) = workspace.file(id) {
+                if !paths.contains(&file.path) {
+                    paths.push(file.path.clone());
+                }
+            }
+        }
+        paths
+    }
+
+    fn file_id(&mut self, path: &Path) -> Option<FileId> {
+        self.analysis()?.workspace().file_id(path)
+    }
+
+    /// The analysis of the file at `path`, if the workspace holds it.
+    pub fn check(&mut self, path: &Path) -> Option<Checked> {
+        let id = self.file_id(path)?;
+        let analysis = self.analysis()?;
+        let result = analysis.file(id);
+        let file = analysis.workspace().file(id)?;
+        Some(Checked {
+            path: file.path.clone(),
+            text: file.text.clone(),
+            parse: file.parse.clone(),
+            analysis: result,
+        })
+    }
+
+    /// Every workspace file with at least one diagnostic (for the first publish).
+    pub fn all_with_diagnostics(&mut self) -> Vec<Checked> {
+        let Some(analysis) = self.analysis() else {
+            return Vec::new();
+        };
+        analysis.analyse_all();
+        let ids: Vec<FileId> = analysis.workspace().files().map(|(id, _)| id).collect();
+        ids.into_iter()
+            .filter_map(|id| {
+                let result = analysis.file(id);
+                if result.diagnostics.is_empty() {
+                    return None;
+                }
+                let file = analysis.workspace().file(id)?;
+                Some(Checked {
+                    path: file.path.clone(),
+                    text: file.text.clone(),
+                    parse: file.parse.clone(),
+                    analysis: result,
+                })
+            })
+            .collect()
+    }
+
+    /// The interface of link target `target` as seen from the file at `from` (library
+    /// machines included).
+    pub fn interface(&mut self, from: &Path, target: &str) -> Option<MachineInterface> {
+        let id = self.file_id(from)?;
+        let analysis = self.analysis()?;
+        let bundle = analysis.workspace().file(id)?.bundle;
+        analysis.lookup(bundle, target)
+    }
+}
+
+/// Where each static link of a file leads, by target name (first resolution wins).
+pub fn link_targets(analysis: &FileAnalysis) -> Vec<(String, LinkTarget)> {
+    analysis
+        .links
+        .iter()
+        .map(|info| (info.link.target.clone(), info.target.clone()))
+        .collect()
+}

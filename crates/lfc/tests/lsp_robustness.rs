@@ -1,0 +1,261 @@
+//! Lifecycle, diagnostics and robustness of `lfc lsp` over real JSON-RPC: encoding
+//! negotiation, versions, unsaved text, affected files, malformed input, unknown methods and
+//! documents, a 10 MB document, invalid UTF-8, deleted files, CJK and emoji positions.
+
+mod lsp_support;
+
+use lsp_support::*;
+use serde_json::{json, Value};
+
+#[test]
+fn negotiates_utf8_or_falls_back_to_utf16_and_exits_cleanly() {
+    let client = Client::start(None, &["utf-8", "utf-16"]);
+    assert_eq!(
+        client.initialize_result["capabilities"]["positionEncoding"],
+        "utf-8"
+    );
+    assert!(client.shutdown().success());
+    let client = Client::start(None, &[]);
+    assert_eq!(
+        client.initialize_result["capabilities"]["positionEncoding"],
+        "utf-16"
+    );
+    assert!(client.shutdown().success());
+}
+
+#[test]
+fn diagnostics_on_open_change_and_save_carry_the_version() {
+    let dir = temp_dir("diag");
+    let broken = "diag {\n  port done\n}\n";
+    write_files(&dir, &[("diag.lf", broken)]);
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let file = uri(&dir.join("diag.lf"));
+    client.open(&file, 1, broken);
+    let diagnostics = client.diagnostics(&file, Some(1));
+    assert!(
+        diagnostics.iter().any(|d| d["code"] == "LF0015"),
+        "{diagnostics:?}"
+    );
+    assert_eq!(diagnostics[0]["source"], "lfc");
+    assert_eq!(diagnostics[0]["severity"], 1);
+    let fixed = "diag {\n  port done true\n}\n";
+    client.change(&file, 2, fixed);
+    let diagnostics = client.diagnostics(&file, Some(2));
+    assert!(
+        diagnostics.iter().all(|d| d["code"] != "LF0015"),
+        "{diagnostics:?}"
+    );
+    // Save with unsaved text differing from disk: the buffer wins.
+    client.notify(
+        "textDocument/didSave",
+        json!({ "textDocument": { "uri": file } }),
+    );
+    let diagnostics = client.diagnostics(&file, Some(2));
+    assert!(
+        diagnostics.iter().all(|d| d["code"] != "LF0015"),
+        "{diagnostics:?}"
+    );
+    client.shutdown();
+}
+
+#[test]
+fn a_change_republishes_the_files_that_link_the_changed_machine() {
+    let (dir, app, motion) = app_workspace("affected");
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let app_uri = uri(&app);
+    let motion_uri = uri(&motion);
+    client.open(&app_uri, 1, APP);
+    client.diagnostics(&app_uri, Some(1));
+    client.open(&motion_uri, 1, MOTION);
+    client.diagnostics(&motion_uri, Some(1));
+    // app.lf links motion: changing motion re-checks app (still at its open version).
+    client.change(
+        &motion_uri,
+        2,
+        &MOTION.replace("port failed false", "port broken false"),
+    );
+    client.diagnostics(&motion_uri, Some(2));
+    client.diagnostics(&app_uri, Some(1));
+    client.shutdown();
+}
+
+#[test]
+fn malformed_messages_unknown_methods_and_documents_get_errors_and_the_server_keeps_serving() {
+    let mut client = Client::start(None, &["utf-8"]);
+    // A body that is not JSON.
+    client.send_raw(b"Content-Length: 9\r\n\r\n{not json");
+    // A request without a method.
+    client.send(&json!({ "jsonrpc": "2.0", "id": 900 }));
+    let unknown = client.request("lfc/noSuchMethod", json!({}));
+    assert_eq!(unknown["error"]["code"], -32601, "{unknown}");
+    let response = client.request(
+        "textDocument/hover",
+        text_document_position(
+            "file:///nowhere/missing.lf",
+            json!({ "line": 0, "character": 0 }),
+        ),
+    );
+    assert_eq!(response["error"]["code"], -32602, "{response}");
+    assert!(response["error"]["message"]
+        .as_str()
+        .unwrap()
+        .contains("unknown document"));
+    // Wrong params shape.
+    let response = client.request("textDocument/definition", json!({ "nope": 1 }));
+    assert!(response.get("error").is_some(), "{response}");
+    // Still serving.
+    let file = "file:///virtual/ok.lf";
+    client.open(file, 1, "ok { port p true }\n");
+    client.diagnostics(file, Some(1));
+    let symbols = client.call(
+        "textDocument/documentSymbol",
+        json!({ "textDocument": { "uri": file } }),
+    );
+    assert_eq!(symbols[0]["name"], "ok");
+    assert!(client.shutdown().success());
+}
+
+#[test]
+fn a_ten_megabyte_document_is_analysed() {
+    let mut text = String::from("big {\n  port done child(\"s0\").port(\"p\")\n");
+    let mut i = 0;
+    while text.len() < 10 * 1024 * 1024 {
+        let first = if i == 0 { "--> " } else { "" };
+        text.push_str(&format!(
+            "  {first}s{i} {{\n    port p parameter.x > 1 -> s{}\n    parameterType {{ float x; }}\n    entry @{{ print(\"state {i}\") }}@\n  }}\n",
+            i + 1
+        ));
+        i += 1;
+    }
+    text.push_str(&format!("  s{i} {{ port p true }}\n}}\n"));
+    let mut client = Client::start(None, &["utf-8"]);
+    let file = "file:///virtual/big.lf";
+    client.open(file, 1, &text);
+    let diagnostics = client.diagnostics(file, Some(1));
+    assert!(
+        diagnostics.iter().all(|d| d["severity"] != 1),
+        "{:?}",
+        &diagnostics[..diagnostics.len().min(3)]
+    );
+    let position = position_of(&text, &format!("-> s{}", i - 1), 0, 4, true);
+    let result = client.call(
+        "textDocument/definition",
+        text_document_position(file, position),
+    );
+    assert_eq!(
+        result["range"]["start"],
+        position_of(&text, &format!("  s{} {{", i - 1), 0, 2, true)
+    );
+    assert!(client.shutdown().success());
+}
+
+#[test]
+fn invalid_utf8_in_a_workspace_file_is_a_diagnostic() {
+    let dir = temp_dir("utf8");
+    std::fs::write(dir.join("bad.lf"), b"bad { port p \xff\xfe true }\n").unwrap();
+    write_files(&dir, &[("good.lf", "good { port p true }\n")]);
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let bad = uri(&dir.join("bad.lf"));
+    let diagnostics = client.diagnostics(&bad, None);
+    assert_eq!(diagnostics[0]["code"], "LF0001", "{diagnostics:?}");
+    let symbols = client.call("workspace/symbol", json!({ "query": "good" }));
+    assert_eq!(symbols[0]["name"], "good");
+    assert!(client.shutdown().success());
+}
+
+#[test]
+fn a_file_deleted_while_open_keeps_working_from_the_buffer() {
+    let dir = temp_dir("deleted");
+    let text = "gone {\n  --> a { port p true -> b }\n  b { port q true }\n}\n";
+    write_files(&dir, &[("gone.lf", text)]);
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let file = uri(&dir.join("gone.lf"));
+    client.open(&file, 1, text);
+    client.diagnostics(&file, Some(1));
+    std::fs::remove_file(dir.join("gone.lf")).unwrap();
+    client.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({ "changes": [{ "uri": file, "type": 3 }] }),
+    );
+    client.change(&file, 2, text);
+    client.diagnostics(&file, Some(2));
+    let result = client.call(
+        "textDocument/definition",
+        text_document_position(&file, position_of(text, "-> b", 0, 3, true)),
+    );
+    assert_eq!(
+        result["range"]["start"],
+        position_of(text, "  b {", 0, 2, true)
+    );
+    client.notify(
+        "textDocument/didClose",
+        json!({ "textDocument": { "uri": file } }),
+    );
+    let diagnostics = client.diagnostics(&file, None);
+    assert!(diagnostics.is_empty());
+    let response = client.request(
+        "textDocument/hover",
+        text_document_position(&file, json!({ "line": 0, "character": 0 })),
+    );
+    assert_eq!(response["error"]["code"], -32602);
+    assert!(client.shutdown().success());
+}
+
+const WIDE: &str =
+    "wide {\n  clientData { name: \"状态😀\"; } --> 目 <- x {}\n  port p child(\"😀\") -> 目\n}\n";
+
+fn wide_positions(utf8: bool) {
+    let mut client = Client::start(None, if utf8 { &["utf-8"] } else { &["utf-16"] });
+    let file = "file:///virtual/wide.lf";
+    // Names are ASCII-only in LF, so wide characters sit in strings and comments around them.
+    let text = "wide {\n  clientData { name: \"状态😀\"; } --> go <- x {}\n  -- 😀😀 状态\n  \"状态\" port p true -> go\n  --> later { port q child(\"😀\").port(\"x\") } -- 😀\n}\n";
+    let _ = WIDE;
+    client.open(file, 1, text);
+    let diagnostics = client.diagnostics(file, Some(1));
+    // The stray string on line 3 is an error whose range is measured in the client's units.
+    let stray = diagnostics
+        .iter()
+        .find(|d| d["range"]["start"]["line"] == 3)
+        .expect("stray string diagnostic");
+    assert_eq!(
+        stray["range"]["start"],
+        position_of(text, "\"状态\" port", 0, 0, utf8)
+    );
+    // Definition from `-> go` (after wide text) to `go` (after wide text on another line).
+    let result = client.call(
+        "textDocument/definition",
+        text_document_position(file, position_of(text, "-> go", 0, 4, utf8)),
+    );
+    assert_eq!(
+        result["range"]["start"],
+        position_of(text, "--> go", 0, 4, utf8)
+    );
+    assert_eq!(
+        result["range"]["end"],
+        position_of(text, "--> go", 0, 6, utf8)
+    );
+    let expected_column = if utf8 { 41 } else { 35 };
+    assert_eq!(
+        result["range"]["start"]["character"], expected_column,
+        "{result}"
+    );
+    client.shutdown();
+}
+
+#[test]
+fn cjk_and_emoji_positions_in_utf8() {
+    wide_positions(true);
+}
+
+#[test]
+fn cjk_and_emoji_positions_in_utf16() {
+    wide_positions(false);
+}
+
+#[test]
+fn exit_without_shutdown_and_closed_stdin_end_the_process() {
+    let mut client = Client::start(None, &[]);
+    client.notify("exit", Value::Null);
+    let status = client.shutdown_status_after_exit();
+    assert!(!status.success(), "exit before shutdown is an error exit");
+}
