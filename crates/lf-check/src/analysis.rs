@@ -82,7 +82,7 @@ impl Report {
 /// edit elsewhere, the cached result stays valid.
 #[derive(Clone, PartialEq, Debug)]
 struct Dependencies {
-    parse: usize,
+    revision: u64,
     bundle_name: String,
     dependencies: Vec<String>,
     resources: Vec<String>,
@@ -210,7 +210,7 @@ impl Analysis {
         let ws = &self.workspace;
         let Some(file) = ws.file(id) else {
             return Dependencies {
-                parse: 0,
+                revision: u64::MAX,
                 bundle_name: String::new(),
                 dependencies: Vec::new(),
                 resources: Vec::new(),
@@ -239,7 +239,7 @@ impl Analysis {
             })
             .collect();
         Dependencies {
-            parse: Arc::as_ptr(&file.parse) as usize,
+            revision: file.revision,
             bundle_name: bundle.name.clone(),
             dependencies: bundle.manifest.dependencies.clone(),
             resources: bundle.resources.clone(),

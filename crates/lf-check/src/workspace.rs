@@ -61,6 +61,8 @@ pub struct SourceFile {
     pub text: Arc<str>,
     pub line_index: Arc<LineIndex>,
     pub parse: Arc<Parse>,
+    /// Changes whenever the text is re-read (unique within the workspace).
+    pub revision: u64,
 }
 
 impl SourceFile {
@@ -112,6 +114,7 @@ pub struct Workspace {
     pub(crate) files: Vec<Option<SourceFile>>,
     pub(crate) bundles: Vec<Bundle>,
     pub(crate) library: Library,
+    pub(crate) next_revision: u64,
 }
 
 const SKIPPED_DIRS: &[&str] = &["target", "node_modules"];
@@ -161,8 +164,10 @@ impl Workspace {
                 path: pending.path,
                 bundle: pending.bundle,
                 requested: pending.requested,
+                revision: index as u64,
             }));
         }
+        let next_revision = files.len() as u64;
 
         let (config_file, mut severities) = if options.read_config_file {
             find_config(access.as_ref(), paths)?
@@ -179,6 +184,7 @@ impl Workspace {
             files,
             bundles,
             library,
+            next_revision,
         })
     }
 
@@ -277,7 +283,9 @@ impl Workspace {
                 let Some((text, parse)) = read_and_parse(self.access.as_ref(), &path) else {
                     return false;
                 };
+                let revision = self.bump();
                 if let Some(file) = self.files[id.0 as usize].as_mut() {
+                    file.revision = revision;
                     file.line_index = Arc::new(LineIndex::new(&text));
                     file.text = text;
                     file.parse = Arc::new(parse);
@@ -293,10 +301,12 @@ impl Workspace {
                 };
                 let id = FileId(self.files.len() as u32);
                 let requested = self.bundles[bundle.0 as usize].requested;
+                let revision = self.bump();
                 self.files.push(Some(SourceFile {
                     path,
                     bundle,
                     requested,
+                    revision,
                     line_index: Arc::new(LineIndex::new(&text)),
                     text,
                     parse: Arc::new(parse),
@@ -338,10 +348,12 @@ impl Workspace {
             };
             let id = FileId(self.files.len() as u32);
             self.bundles[pending.bundle.0 as usize].files.push(id);
+            let revision = self.bump();
             self.files.push(Some(SourceFile {
                 path: pending.path,
                 bundle: pending.bundle,
                 requested: pending.requested,
+                revision,
                 line_index: Arc::new(LineIndex::new(&text)),
                 text,
                 parse: Arc::new(parse),
@@ -349,6 +361,11 @@ impl Workspace {
             added.push(id);
         }
         Ok(added)
+    }
+
+    fn bump(&mut self) -> u64 {
+        self.next_revision += 1;
+        self.next_revision
     }
 
     fn bundle_for_new_file(&self, path: &Path) -> Option<BundleId> {

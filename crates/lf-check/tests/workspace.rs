@@ -1,0 +1,291 @@
+//! The workspace model as the language server uses it: overlays, incremental re-analysis, the
+//! library path (loose JSON, `.bundle` files) and link navigation.
+
+use lf_check::{Analysis, DiskFiles, FileId, LinkTarget, Options, Overlay, Workspace};
+use lf_syntax::Code;
+use std::{
+    path::{Path, PathBuf},
+    sync::Arc,
+};
+
+const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let dir = std::env::temp_dir().join(format!("lf-check-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        TempDir(dir)
+    }
+
+    fn write(&self, path: &str, text: &str) -> PathBuf {
+        let path = self.0.join(path);
+        std::fs::create_dir_all(path.parent().expect("parent")).expect("mkdir");
+        std::fs::write(&path, text).expect("write");
+        path
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn codes(analysis: &mut Analysis, id: FileId) -> Vec<Code> {
+    analysis
+        .file(id)
+        .diagnostics
+        .iter()
+        .map(|d| d.code)
+        .collect()
+}
+
+const WAIT: &str =
+    "wait {\n  parameterType { float seconds; }\n  port done true\n} where { seconds: 1; }\n";
+const APP: &str = "app {\n  port Success child(\"w\").port(\"done\")\n  --> w <- wait {\n    port done -> w\n  } where { seconds: 2; }\n}\n";
+const OTHER: &str = "other {\n  port ok true\n}\n";
+
+fn workspace(dir: &TempDir) -> (Arc<Overlay<DiskFiles>>, Analysis) {
+    dir.write("b/manifest.json", "{\"version\": \"1\"}");
+    dir.write("b/sources/wait.lf", WAIT);
+    dir.write("b/sources/app.lf", APP);
+    dir.write("b/sources/other.lf", OTHER);
+    let files = Arc::new(Overlay::new(DiskFiles));
+    let ws = Workspace::load(files.clone(), &[dir.0.clone()], Options::default()).expect("loads");
+    let mut analysis = Analysis::new(ws);
+    let report = analysis.check();
+    assert!(!report.has_errors(), "{report:#?}");
+    (files, analysis)
+}
+
+#[test]
+fn an_edit_reanalyses_the_file_and_its_dependents_only() {
+    let dir = TempDir::new("incremental");
+    let (files, mut analysis) = workspace(&dir);
+    let id = |a: &Analysis, name: &str| {
+        a.workspace()
+            .file_id(&dir.0.join("b/sources").join(name))
+            .expect("file")
+    };
+    let (wait, app) = (id(&analysis, "wait.lf"), id(&analysis, "app.lf"));
+
+    // A comment in wait.lf changes nothing its dependents see: only wait.lf is stale.
+    files.set(dir.0.join("b/sources/wait.lf"), format!("-- note\n{WAIT}"));
+    let stale = analysis.update(&dir.0.join("b/sources/wait.lf"));
+    assert_eq!(stale, vec![wait]);
+
+    // Renaming wait's port changes its interface: app.lf is re-analysed and reports it.
+    let renamed = WAIT.replace("port done", "port finished");
+    files.set(dir.0.join("b/sources/wait.lf"), renamed);
+    let stale = analysis.update(&dir.0.join("b/sources/wait.lf"));
+    assert_eq!(stale, vec![app, wait]);
+    assert!(codes(&mut analysis, app).contains(&Code::LF1016));
+    assert!(codes(&mut analysis, app).contains(&Code::LF1011));
+
+    // Closing the buffer: the disk text wins again and the error goes away.
+    files.remove(dir.0.join("b/sources/wait.lf"));
+    let stale = analysis.update(&dir.0.join("b/sources/wait.lf"));
+    assert!(stale.contains(&app));
+    assert!(!codes(&mut analysis, app).contains(&Code::LF1016));
+}
+
+#[test]
+fn unsaved_buffers_win_and_new_files_appear() {
+    let dir = TempDir::new("overlay");
+    let (files, mut analysis) = workspace(&dir);
+    let app = analysis
+        .workspace()
+        .file_id(&dir.0.join("b/sources/app.lf"))
+        .expect("app");
+    // A link to a machine that exists only in an unsaved buffer resolves.
+    files.set(
+        dir.0.join("b/sources/app.lf"),
+        APP.replace("<- wait", "<- fresh"),
+    );
+    analysis.update(&dir.0.join("b/sources/app.lf"));
+    assert!(codes(&mut analysis, app).contains(&Code::LF5009));
+    files.set(
+        dir.0.join("b/sources/fresh.lf"),
+        WAIT.replace("wait {", "fresh {"),
+    );
+    let stale = analysis.update(&dir.0.join("b/sources/fresh.lf"));
+    assert!(stale.contains(&app), "{stale:?}");
+    assert!(!codes(&mut analysis, app).contains(&Code::LF5009));
+    let links = &analysis.file(app).links;
+    match &links[0].target {
+        LinkTarget::File { path, root, .. } => {
+            assert!(path.ends_with("fresh.lf"));
+            assert_eq!(root.start, 0);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    // Deleting the buffer-only file unresolves the link again.
+    files.remove(dir.0.join("b/sources/fresh.lf"));
+    let stale = analysis.update(&dir.0.join("b/sources/fresh.lf"));
+    assert!(stale.contains(&app));
+    assert!(codes(&mut analysis, app).contains(&Code::LF5009));
+}
+
+#[test]
+fn a_manifest_change_reaches_the_bundle() {
+    let dir = TempDir::new("manifest");
+    dir.write("lib/manifest.json", "{\"version\": \"1\"}");
+    dir.write("lib/sources/wait.lf", WAIT);
+    dir.write("app/manifest.json", "{\"version\": \"1\"}");
+    dir.write("app/sources/app.lf", APP);
+    let files = Arc::new(Overlay::new(DiskFiles));
+    let ws = Workspace::load(files.clone(), &[dir.0.clone()], Options::default()).expect("loads");
+    let mut analysis = Analysis::new(ws);
+    analysis.check();
+    let app = analysis
+        .workspace()
+        .file_id(&dir.0.join("app/sources/app.lf"))
+        .expect("app");
+    assert!(codes(&mut analysis, app).contains(&Code::LF5010));
+    files.set(
+        dir.0.join("app/manifest.json"),
+        "{\"version\": \"1\", \"dependencies\": [\"lib\"]}",
+    );
+    let stale = analysis.update(&dir.0.join("app/manifest.json"));
+    assert_eq!(stale, vec![app]);
+    assert!(!codes(&mut analysis, app).contains(&Code::LF5010));
+}
+
+fn library_app(dir: &TempDir, where_value: &str) -> PathBuf {
+    let text = format!(
+        "app {{\n  port Success child(\"w\").port(\"success\")\n  port Error child(\"w\").port(\"error\")\n  --> w <- fe_lib_weight__wait {{\n    port success -> w\n  }} where {where_value}\n}}\n"
+    );
+    dir.write("app/app.lf", &text)
+}
+
+fn check_with_library(path: &Path, library: &Path) -> Vec<(Code, String)> {
+    let options = Options {
+        lib_path: vec![library.to_path_buf()],
+        ..Options::default()
+    };
+    let report = lf_check::check_paths(&[path.to_path_buf()], options).expect("loads");
+    report
+        .documents
+        .iter()
+        .flat_map(|d| &d.diagnostics)
+        .map(|d| (d.code, d.message.clone()))
+        .collect()
+}
+
+#[test]
+fn library_interfaces_type_where_values() {
+    let library = PathBuf::from(CORPUS).join("measure_beer/5.3.0/extracted/statemachines");
+    let dir = TempDir::new("library");
+    let wrong = library_app(&dir, "{ timeout: \"5\"; desired_wieght: 0.3; }");
+    let found = check_with_library(&wrong, &library);
+    let has = |code| found.iter().any(|(c, _)| *c == code);
+    assert!(has(Code::LF2001) && has(Code::LF2003), "{found:?}");
+    assert!(!has(Code::LF5009), "{found:?}");
+
+    let right = library_app(&dir, "{ timeout: 5; desired_weight: 0.3; }");
+    let found = check_with_library(&right, &library);
+    assert!(
+        found.iter().all(|(c, _)| !matches!(
+            c,
+            Code::LF2001 | Code::LF2002 | Code::LF2003 | Code::LF5009 | Code::LF1016
+        )),
+        "{found:?}"
+    );
+    // A port the library machine does not have.
+    let typo = dir.write(
+        "app/app.lf",
+        "app {\n  port Success child(\"w\").port(\"sucess\")\n  --> w <- fe_lib_weight__wait {\n    port succes -> w\n  } where { timeout: 5; desired_weight: 0.3; }\n}\n",
+    );
+    let found = check_with_library(&typo, &library);
+    assert!(
+        found
+            .iter()
+            .any(|(c, m)| *c == Code::LF1016 && m.contains("`success`, `error`")),
+        "{found:?}"
+    );
+    assert!(found.iter().any(|(c, _)| *c == Code::LF1011), "{found:?}");
+}
+
+#[test]
+fn bundle_files_on_the_library_path() {
+    let extracted = PathBuf::from(CORPUS).join("measure_beer/5.3.0/extracted");
+    let read = |p: &str| std::fs::read(extracted.join(p)).expect("corpus file");
+    let contents = lf_model::bundle::BundleContents {
+        manifest: serde_json::from_slice(&read("manifest.json")).expect("manifest"),
+        state_machines: vec![
+            (
+                "fe_lib_weight__wait".into(),
+                read("statemachines/fe_lib_weight__wait.json"),
+            ),
+            (
+                "measure_beer".into(),
+                read("statemachines/measure_beer.json"),
+            ),
+        ],
+        resources: Vec::new(),
+    };
+    let bytes = lf_model::bundle::write(&contents).expect("bundle");
+    let dir = TempDir::new("bundle-lib");
+    std::fs::create_dir_all(dir.0.join("lib")).expect("mkdir");
+    std::fs::write(dir.0.join("lib/measure_beer.bundle"), &bytes).expect("write");
+    // A truncated copy is LF5014 and does not hide the good one.
+    std::fs::write(
+        dir.0.join("lib/truncated.bundle"),
+        &bytes[..bytes.len() / 2],
+    )
+    .expect("write");
+    let app = library_app(&dir, "{ timeout: 5; desired_weight: \"heavy\"; }");
+    let found = check_with_library(&app, &dir.0.join("lib"));
+    assert!(found.iter().any(|(c, _)| *c == Code::LF2003), "{found:?}");
+    assert!(
+        found
+            .iter()
+            .any(|(c, m)| *c == Code::LF5014 && m.contains("truncated.bundle")),
+        "{found:?}"
+    );
+    // The machine's bundle is `measure_beer`, which app (a loose file) cannot list: no LF5010.
+    assert!(
+        !found
+            .iter()
+            .any(|(c, _)| matches!(c, Code::LF5009 | Code::LF5010)),
+        "{found:?}"
+    );
+}
+
+#[test]
+fn parallel_results_are_deterministic() {
+    let dir = TempDir::new("order");
+    for i in 0..40 {
+        dir.write(
+            &format!("b/sources/m{i}.lf"),
+            &format!("m{i} {{\n  port ok child(\"a\").port(\"x{i}\")\n  --> a {{\n    port y true -> nowhere\n  }}\n}}\n"),
+        );
+    }
+    dir.write("b/manifest.json", "{\"version\": \"1\"}");
+    let run = || {
+        let report = lf_check::check_paths(&[dir.0.clone()], Options::default()).expect("loads");
+        report
+            .documents
+            .iter()
+            .map(|d| {
+                format!(
+                    "{}: {:?}",
+                    d.path.display(),
+                    d.diagnostics
+                        .iter()
+                        .map(|x| (x.code, x.span))
+                        .collect::<Vec<_>>()
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let first = run();
+    assert_eq!(first.len(), 40);
+    let mut sorted = first.clone();
+    sorted.sort();
+    assert_eq!(first, sorted);
+    assert_eq!(first, run());
+}
