@@ -63,8 +63,12 @@ fn check_state(
                 let name = format!("={}.action#{action_index}", path.join("."));
                 check_script(&action.script, source, &name, diagnostics);
             }
-            Element::TypeDecl(decl) if decl.kind == ast::TypeDeclKind::Parameter => {
-                keyword_fields(&decl.ty, diagnostics);
+            Element::TypeDecl(decl) => {
+                keyword_fields(
+                    &decl.ty,
+                    decl.kind == ast::TypeDeclKind::Parameter,
+                    diagnostics,
+                );
             }
             Element::Child(child) => {
                 path.push(child.name.text.clone());
@@ -76,12 +80,14 @@ fn check_state(
     }
 }
 
-/// LF3003 for struct fields (at any depth of a parameterType) named like a Lua keyword.
-fn keyword_fields(ty: &ast::Type, diagnostics: &mut Vec<Diagnostic>) {
+/// LF3003 for struct fields (at any depth of a parameterType, also of a state interface's
+/// parameterType anywhere) named like a Lua keyword. `read_as_parameter`: whether fields of `ty`
+/// are what a state reads as `parameter`.
+fn keyword_fields(ty: &ast::Type, read_as_parameter: bool, diagnostics: &mut Vec<Diagnostic>) {
     match &ty.kind {
         ast::TypeKind::Struct(fields) => {
             for field in fields {
-                if is_lua_keyword(&field.name.text) {
+                if read_as_parameter && is_lua_keyword(&field.name.text) {
                     let f = &field.name.text;
                     diagnostics.push(Diagnostic::new(
                         Code::LF3003,
@@ -89,11 +95,22 @@ fn keyword_fields(ty: &ast::Type, diagnostics: &mut Vec<Diagnostic>) {
                         format!("field `{f}` is a Lua keyword; scripts need `parameter[\"{f}\"]`"),
                     ));
                 }
-                keyword_fields(&field.ty, diagnostics);
+                keyword_fields(&field.ty, read_as_parameter, diagnostics);
             }
         }
-        ast::TypeKind::Array { element, .. } => keyword_fields(element, diagnostics),
-        _ => {}
+        ast::TypeKind::Array { element, .. } => {
+            keyword_fields(element, read_as_parameter, diagnostics)
+        }
+        // A state interface's own parameterType is read as `parameter` by the linked state.
+        ast::TypeKind::Interface(members) => {
+            for member in members {
+                if let ast::Member::TypeDecl(decl) = member {
+                    let parameter = decl.kind == ast::TypeDeclKind::Parameter;
+                    keyword_fields(&decl.ty, parameter, diagnostics);
+                }
+            }
+        }
+        ast::TypeKind::Base(_) | ast::TypeKind::Error => {}
     }
 }
 
