@@ -303,3 +303,33 @@ fn truncated_corpus_files_never_panic() {
         }
     }
 }
+
+#[test]
+fn dynamic_links_take_their_types_from_the_interface() {
+    let text = "r {\n  port done child(\"g\").port(\"done\")\n  parameterType { { port done parameterType { string name; } resultType { float w; } } greeter; }\n  --> g <- parameter.greeter {} where { name: \"jane\"; }\n  action child(\"g\").result.w > 1 @{ print(1) }@\n}\n";
+    let parse = lf_syntax::parse(text);
+    assert!(!parse.has_errors(), "{:?}", parse.diagnostics);
+    let machines = TestMachines(BTreeMap::new());
+    let Some(scope) = types::scope_of(&parse.file, text, &["r"], &machines) else {
+        panic!("no scope for r");
+    };
+    let Some(g) = scope.child("g") else {
+        panic!("no child g");
+    };
+    assert_eq!(g.kind, types::ChildKind::DynamicLink);
+    assert_eq!(g.parameter.field("name"), Some(&Ty::String));
+    assert_eq!(g.ports.as_deref(), Some(&["done".to_string()][..]));
+    let offset = text.find(".w > 1").map_or(0, |at| at + 1) as u32;
+    let found = types::type_at(&parse.file, text, offset, &machines);
+    assert_eq!(
+        found.map(|(span, ty)| (span.text(text).to_string(), ty)),
+        Some(("child(\"g\").result.w".to_string(), Ty::Float))
+    );
+    // A wrong field in the where value of the dynamic link is found through the interface.
+    let wrong = text.replace("name: \"jane\"", "nam: \"jane\"");
+    let codes: Vec<&str> = check_text(&wrong, &machines)
+        .iter()
+        .map(|d| d.code.as_str())
+        .collect();
+    assert_eq!(codes, vec!["LF2002", "LF2001"]);
+}
