@@ -38,6 +38,12 @@ enum Command {
     Lsp(commands::lsp::Args),
     /// Print a state-machine diagram (Mermaid or DOT).
     Graph(commands::graph::Args),
+    /// Install a bundle (a .bundle file or a bundle folder) on a core.
+    Push(commands::push::Args),
+    /// List, pull or remove the bundles installed on a core.
+    Bundles(commands::bundles::Args),
+    /// Run a local core (`lfc core serve`).
+    Core(commands::core::Args),
 }
 
 /// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
@@ -58,6 +64,9 @@ fn main() -> ExitCode {
         Command::Decompile(args) => commands::decompile::run(args),
         Command::Lsp(args) => commands::lsp::run(args),
         Command::Graph(args) => commands::graph::run(args),
+        Command::Push(args) => commands::push::run(args),
+        Command::Bundles(args) => commands::bundles::run(args),
+        Command::Core(args) => commands::core::run(args),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,

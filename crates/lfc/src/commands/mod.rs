@@ -8,3 +8,6 @@ pub mod explain;
 pub mod graph;
 pub mod lsp;
 pub mod parse;
+pub mod bundles;
+pub mod core;
+pub mod push;

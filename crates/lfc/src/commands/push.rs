@@ -1,0 +1,124 @@
+//! `lfc push PATH`: install a bundle on a core. Also home of the core connection flags shared with
+//! `lfc bundles` and of their resolution: flag > environment (LFC_CORE, LFC_TOKEN) > config file
+//! (`lfc.toml` in the current folder or above, then `$XDG_CONFIG_HOME/lfc/config.toml`) > the
+//! local core `http://127.0.0.1:7878`.
+
+use crate::Outcome;
+use anyhow::{bail, Context};
+use lf_upload::{ConfigFile, CoreClient, HttpCore, HttpCoreOptions, TerminalProgress};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// How to reach the core.
+#[derive(clap::Args, Clone)]
+pub struct CoreArgs {
+    /// The core's URL [default: http://127.0.0.1:7878].
+    #[arg(long, env = "LFC_CORE", value_name = "URL")]
+    pub core: Option<String>,
+    /// Bearer token for the core (prefer LFC_TOKEN: arguments show in `ps`).
+    #[arg(long, env = "LFC_TOKEN", hide_env_values = true, value_name = "TOKEN")]
+    pub token: Option<String>,
+    /// Trust this PEM certificate (e.g. a robot's self-signed one) instead of the system roots.
+    #[arg(long, value_name = "FILE")]
+    pub ca_cert: Option<PathBuf>,
+    /// Do not verify the core's TLS certificate (dangerous; prints a warning).
+    #[arg(long)]
+    pub insecure: bool,
+    /// Seconds a whole request may take.
+    #[arg(long, default_value_t = 300, value_name = "SECONDS")]
+    pub timeout: u64,
+}
+
+impl CoreArgs {
+    /// Resolve flags, environment and config file into a client.
+    pub fn connect(&self) -> anyhow::Result<HttpCore> {
+        let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+        let file = ConfigFile::discover(&cwd)?;
+        let section = file
+            .as_ref()
+            .map(|file| file.push.clone())
+            .unwrap_or_default();
+        let url = self
+            .core
+            .clone()
+            .or(section.core)
+            .unwrap_or_else(|| lf_upload::DEFAULT_CORE.to_owned());
+        let insecure = self.insecure || section.insecure.unwrap_or(false);
+        if insecure {
+            eprintln!(
+                "lfc: WARNING: --insecure: the core's TLS certificate is NOT verified. Anyone on \
+                 the network path can pose as the core and read the token and the bundle. Use \
+                 --ca-cert FILE instead."
+            );
+        }
+        let options = HttpCoreOptions {
+            token: self.token.clone().or(section.token),
+            ca_cert: self.ca_cert.clone().or(section.ca_cert),
+            insecure,
+            timeout: Duration::from_secs(self.timeout.max(1)),
+            ..HttpCoreOptions::default()
+        };
+        Ok(HttpCore::new(&url, options)?)
+    }
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A `.bundle` file, or a bundle folder (checked and built first).
+    path: PathBuf,
+    #[command(flatten)]
+    core: CoreArgs,
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let Some((name, bytes)) = bundle_bytes(&args.path)? else {
+        return Ok(Outcome::Errors);
+    };
+    let core = args.core.connect()?;
+    let progress = TerminalProgress::new(&format!("pushing {name}"));
+    let receipt = core
+        .push(&name, &bytes, &progress)
+        .with_context(|| format!("pushing `{name}` to {}", core.describe()))?;
+    let bundle = &receipt.bundle;
+    match &receipt.replaced {
+        Some(previous) => eprintln!(
+            "pushed {} {} to {} (replaced {previous})",
+            bundle.name,
+            bundle.version,
+            core.describe()
+        ),
+        None => eprintln!(
+            "pushed {} {} to {}",
+            bundle.name,
+            bundle.version,
+            core.describe()
+        ),
+    }
+    Ok(Outcome::Clean)
+}
+
+/// The bundle's name and `.bundle` bytes; `None` when a folder has errors (already rendered).
+fn bundle_bytes(path: &Path) -> anyhow::Result<Option<(String, Vec<u8>)>> {
+    let metadata =
+        std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
+    if metadata.is_dir() {
+        return build_folder(path);
+    }
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let contents = lf_model::bundle::read(&bytes, &lf_model::bundle::Limits::default())
+        .with_context(|| format!("{} is not a valid .bundle", path.display()))?;
+    let Some(name) = contents.name() else {
+        bail!(
+            "{}: manifest.json has no `name`; build the bundle with `lfc bundle`",
+            path.display()
+        );
+    };
+    Ok(Some((name.to_owned(), bytes)))
+}
+
+fn build_folder(path: &Path) -> anyhow::Result<Option<(String, Vec<u8>)>> {
+    bail!(
+        "{} is a folder; build it with `lfc bundle` first and push the .bundle file",
+        path.display()
+    )
+}

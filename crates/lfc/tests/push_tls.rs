@@ -1,0 +1,78 @@
+//! `--ca-cert` against a core serving HTTPS with a self-signed certificate made here with rcgen;
+//! without it the push fails with a clear TLS message.
+
+mod push_support;
+
+use push_support::*;
+
+#[test]
+fn ca_cert_trusts_a_self_signed_core() {
+    let home = tempfile::tempdir().unwrap();
+    let certified =
+        rcgen::generate_simple_self_signed(vec!["127.0.0.1".to_owned(), "localhost".to_owned()])
+            .unwrap();
+    let cert = home.path().join("robot.pem");
+    let key = home.path().join("robot.key");
+    std::fs::write(&cert, certified.cert.pem()).unwrap();
+    std::fs::write(&key, certified.signing_key.serialize_pem()).unwrap();
+
+    let core = CoreProcess::start(
+        home.path(),
+        &home.path().join("core"),
+        &[
+            "--token",
+            "t0ken",
+            "--tls-cert",
+            cert.to_str().unwrap(),
+            "--tls-key",
+            key.to_str().unwrap(),
+        ],
+    );
+    assert!(core.url.starts_with("https://127.0.0.1:"), "{}", core.url);
+    let file = bundle_file(home.path(), "app", "1.0", &[], &[("app", &[])]);
+
+    let untrusted = run(lfc(home.path())
+        .arg("push")
+        .arg(&file)
+        .args(["--core", &core.url])
+        .env("LFC_TOKEN", "t0ken"));
+    assert_eq!(untrusted.code, 2);
+    assert!(
+        untrusted.stderr.contains("TLS failure"),
+        "{}",
+        untrusted.stderr
+    );
+    assert!(
+        untrusted.stderr.contains("--ca-cert"),
+        "{}",
+        untrusted.stderr
+    );
+    assert!(!untrusted.stderr.contains("t0ken"));
+
+    let trusted = run(lfc(home.path())
+        .arg("push")
+        .arg(&file)
+        .args(["--core", &core.url, "--ca-cert"])
+        .arg(&cert)
+        .env("LFC_TOKEN", "t0ken"));
+    assert_eq!(trusted.code, 0, "{}", trusted.stderr);
+
+    let insecure = run(lfc(home.path())
+        .args(["bundles", "list", "--insecure", "--core", &core.url])
+        .env("LFC_TOKEN", "t0ken"));
+    assert_eq!(insecure.code, 0, "{}", insecure.stderr);
+    assert!(insecure.stdout.contains("app"), "{}", insecure.stdout);
+    assert!(insecure.stderr.contains("WARNING"), "{}", insecure.stderr);
+
+    let bad_ca = home.path().join("empty.pem");
+    std::fs::write(&bad_ca, "").unwrap();
+    let unusable = run(lfc(home.path())
+        .args(["bundles", "list", "--core", &core.url, "--ca-cert"])
+        .arg(&bad_ca));
+    assert_eq!(unusable.code, 2);
+    assert!(
+        unusable.stderr.contains("cannot use the CA certificate"),
+        "{}",
+        unusable.stderr
+    );
+}
