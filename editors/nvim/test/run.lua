@@ -63,6 +63,22 @@ local ok, err = pcall(function()
   check("plugin loaded from the runtimepath", vim.g.loaded_lfc == true)
   check(":LfcDiagram exists", vim.fn.exists(":LfcDiagram") == 2)
 
+  -- A missing binary: no start, one message that says how to fix it.
+  local notified = {}
+  local original_notify = vim.notify
+  vim.notify = function(message, level)
+    table.insert(notified, { message = message, level = level })
+  end
+  vim.g.lfc_path = "/nonexistent/lfc"
+  local missing = require("lfc").binary()
+  vim.wait(100, function() return #notified > 0 end, 10)
+  vim.notify = original_notify
+  vim.g.lfc_path = nil
+  check("a bad g:lfc_path gives no binary", missing == nil)
+  check("…and a notification with the fix", #notified == 1 and notified[1].message:find("g:lfc_path", 1, true) ~= nil
+    and notified[1].message:find("cargo install", 1, true) ~= nil, vim.inspect(notified))
+  check("lfc is found on PATH without settings", require("lfc").binary() ~= nil)
+
   -- Filetype detection by content.
   vim.cmd("edit " .. vim.fn.fnameescape(samples .. "/lingua_franca.lf"))
   vim.wait(50)
@@ -72,6 +88,19 @@ local ok, err = pcall(function()
   vim.wait(50)
   check("content wins over another plugin's *.lf autocommand", vim.bo.filetype == "lf", vim.bo.filetype)
   vim.cmd("autocmd! lfc_test_other")
+  local corpus = vim.fn.fnamemodify(here .. "/../../../../shared/corpus/the_reference_platform", ":p")
+  local sources = vim.fn.globpath(corpus, "**/sources/*.lf", false, true)
+  local misjudged = {}
+  for _, source in ipairs(sources) do
+    if require("lfc.ftdetect").classify(vim.fn.readfile(source, "", 50)) ~= "lf" then
+      table.insert(misjudged, source)
+    end
+  end
+  check("all 11 corpus sources are recognised as Lingua Franka", #sources == 11 and #misjudged == 0,
+    #sources .. " found; misjudged: " .. table.concat(misjudged, ", "))
+  check("comments before the root are skipped", require("lfc.ftdetect").classify({ "-- a comment", "", "app {" }) == "lf")
+  check("a root on its own line is recognised", require("lfc.ftdetect").classify({ "app", "{" }) == "lf")
+  check("a comment-only file is undecided", require("lfc.ftdetect").classify({ "-- only a comment" }) == nil)
   local scratch = vim.fn.tempname() .. ".lf"
   vim.cmd("edit " .. vim.fn.fnameescape(scratch))
   check("a new empty .lf file is filetype lf", vim.bo.filetype == "lf", vim.bo.filetype)
@@ -99,6 +128,31 @@ local ok, err = pcall(function()
   syntax_check("number", 11, "1.5", "^lfNumber$")
   syntax_check("bad number", 11, "0x1F", "^lfNumberError$")
   vim.cmd("bwipeout!")
+
+  -- Syntax over the corpus: no error groups in valid files, no script region left open.
+  local errors, leaks = {}, {}
+  for _, source in ipairs(sources) do
+    vim.cmd("edit " .. vim.fn.fnameescape(source))
+    local count = vim.api.nvim_buf_line_count(0)
+    for line = 1, count do
+      local text = vim.api.nvim_buf_get_lines(0, line - 1, line, false)[1]
+      local col = 0
+      while true do
+        col = text:find("[%d\\]", col + 1)
+        if col == nil then break end
+        local name = vim.fn.synIDattr(vim.fn.synID(line, col, 1), "name")
+        if name:match("Error$") then table.insert(errors, vim.fn.fnamemodify(source, ":t") .. ":" .. line .. ":" .. col .. " " .. name) end
+      end
+    end
+    local last = vim.api.nvim_buf_get_lines(0, count - 1, count, false)[1]
+    local names = names_at(count, math.max(1, #last))
+    if has_name(names, "Script") or has_name(names, "^lua") then
+      table.insert(leaks, vim.fn.fnamemodify(source, ":t") .. ": " .. table.concat(names, " "))
+    end
+    vim.cmd("bwipeout!")
+  end
+  check("no error highlight in the valid corpus files", #errors == 0, table.concat(errors, "; "))
+  check("no script region runs to the end of a corpus file", #leaks == 0, table.concat(leaks, "; "))
 
   -- The language server: attaches by itself, publishes diagnostics, answers definition.
   vim.cmd("edit " .. vim.fn.fnameescape(fixture .. "/demo/sources/broken.lf"))

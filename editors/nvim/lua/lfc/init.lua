@@ -12,6 +12,13 @@ local M = {}
 
 local uv = vim.uv or vim.loop
 
+-- Deferred: an error message raised inside a FileType/BufRead autocommand would abort it.
+local function notify(message, level)
+  vim.schedule(function()
+    vim.notify(message, level)
+  end)
+end
+
 local function exists(path)
   return uv.fs_stat(path) ~= nil
 end
@@ -47,7 +54,7 @@ function M.binary()
     if path ~= "" then return path end
     if not warned then
       warned = true
-      vim.notify(
+      notify(
         ("lfc: g:lfc_path is %q, which is not an executable. Fix g:lfc_path or install lfc (cargo install --path crates/lfc)."):format(configured),
         vim.log.levels.ERROR
       )
@@ -58,7 +65,7 @@ function M.binary()
   if path ~= "" then return path end
   if not warned then
     warned = true
-    vim.notify(
+    notify(
       "lfc: `lfc` is not on PATH, so `lfc lsp` cannot start. Install it (cargo install --path crates/lfc) or set vim.g.lfc_path.",
       vim.log.levels.ERROR
     )
@@ -111,7 +118,7 @@ function M.attach(bufnr)
       capabilities = vim.lsp.protocol.make_client_capabilities(),
     })
     if id == nil then
-      vim.notify("lfc: `" .. binary .. " lsp` did not start", vim.log.levels.ERROR)
+      notify("lfc: `" .. binary .. " lsp` did not start", vim.log.levels.ERROR)
       return nil
     end
     clients[root] = id
@@ -207,7 +214,8 @@ function M.setup()
     group = group,
     pattern = "lf",
     callback = function(event)
-      M.attach(event.buf)
+      local ok, err = pcall(M.attach, event.buf)
+      if not ok then notify("lfc: " .. tostring(err), vim.log.levels.ERROR) end
     end,
     desc = "lfc: start lfc lsp and attach it",
   })
