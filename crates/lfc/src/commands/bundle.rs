@@ -2,9 +2,10 @@
 //! packs `<bundle>.bundle` (spec §6.3) next to the folder, or to `-o` (a file for one bundle, a
 //! folder for several). Identical input gives identical bytes. A bundle with errors is not packed.
 
-use super::compile::{compile_file, write_atomic};
+use super::compile::{check, write_atomic, Checked};
 use crate::{render::ColorChoice, Outcome};
 use anyhow::{bail, Context};
+use lf_check::FileId;
 use lf_model::bundle::BundleContents;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -20,23 +21,36 @@ pub struct Args {
     /// Refuse to pack when there are warnings too.
     #[arg(long)]
     deny_warnings: bool,
+    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
+    #[arg(long = "lib-path", value_name = "DIR")]
+    lib_path: Vec<PathBuf>,
     #[arg(long, value_enum, default_value = "auto")]
     color: ColorChoice,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color = args.color.enabled(std::io::stderr().is_terminal());
-    let mut outcome = Outcome::Clean;
-    let mut packed = Vec::new();
     for dir in &args.bundles {
-        match pack(dir, args.deny_warnings, color)? {
-            Some((name, bytes)) => packed.push((dir, name, bytes)),
-            None => outcome = Outcome::Errors,
+        if !dir.is_dir() {
+            bail!("`{}` is not a bundle folder", dir.display());
         }
     }
-    if outcome == Outcome::Errors {
+    // All bundles are checked together, so that links between them resolve.
+    let Some(checked) = check(&args.bundles, &args.lib_path, args.deny_warnings, color)? else {
         eprintln!("lfc: nothing written: a bundle has errors");
-        return Ok(outcome);
+        return Ok(Outcome::Errors);
+    };
+    let mut packed = Vec::new();
+    let mut failed = false;
+    for dir in &args.bundles {
+        match pack(&checked, dir, color)? {
+            Some((name, bytes)) => packed.push((dir, name, bytes)),
+            None => failed = true,
+        }
+    }
+    if failed {
+        eprintln!("lfc: nothing written: a bundle has errors");
+        return Ok(Outcome::Errors);
     }
     if let (Some(out), true) = (&args.output, packed.len() > 1) {
         std::fs::create_dir_all(out)
@@ -51,7 +65,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         write_atomic(&target, bytes)?;
         eprintln!("wrote {}", target.display());
     }
-    Ok(outcome)
+    Ok(Outcome::Clean)
 }
 
 /// The folder holding a bundle folder.
@@ -65,7 +79,7 @@ fn bundle_parent(dir: &Path) -> anyhow::Result<PathBuf> {
 }
 
 /// Compiles one bundle folder into `.bundle` bytes; `None` when it has errors (printed).
-fn pack(dir: &Path, deny_warnings: bool, color: bool) -> anyhow::Result<Option<(String, Vec<u8>)>> {
+fn pack(checked: &Checked, dir: &Path, color: bool) -> anyhow::Result<Option<(String, Vec<u8>)>> {
     let absolute = std::fs::canonicalize(dir)
         .with_context(|| format!("cannot find bundle folder `{}`", dir.display()))?;
     if !absolute.is_dir() {
@@ -89,18 +103,28 @@ fn pack(dir: &Path, deny_warnings: bool, color: bool) -> anyhow::Result<Option<(
         }
     };
 
-    let mut sources: Vec<PathBuf> = match std::fs::read_dir(dir.join("sources")) {
-        Ok(entries) => entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "lf") && p.is_file())
-            .collect(),
-        Err(_) => Vec::new(),
-    };
-    sources.sort();
+    let workspace = checked.analysis.workspace();
+    let files: Vec<FileId> = workspace
+        .bundles()
+        .filter(|(_, bundle)| std::fs::canonicalize(&bundle.dir).ok().as_ref() == Some(&absolute))
+        .flat_map(|(_, bundle)| bundle.files.iter().copied())
+        .collect();
     let mut ok = true;
     let mut state_machines = Vec::new();
-    for source in &sources {
-        match compile_file(source, deny_warnings, color)? {
+    for id in files {
+        let Some(file) = workspace.file(id) else {
+            continue;
+        };
+        // Only `sources/*.lf` compile (§6.1); the checker warns about the rest (LF5013).
+        let in_sources = file
+            .path
+            .parent()
+            .and_then(|p| std::fs::canonicalize(p).ok())
+            .is_some_and(|p| p == absolute.join("sources"));
+        if !in_sources {
+            continue;
+        }
+        match checked.compile(id, color)? {
             Some(compiled) => state_machines.push((compiled.root, compiled.json.into_bytes())),
             None => ok = false,
         }

@@ -7,9 +7,11 @@ use crate::{
     Outcome,
 };
 use anyhow::Context;
+use lf_check::{Analysis, DiskFiles, FileId, Options, Workspace};
 use lf_syntax::{Diagnostic, Severity};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -21,13 +23,17 @@ pub struct Args {
     /// Refuse to compile when there are warnings too.
     #[arg(long)]
     deny_warnings: bool,
+    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
+    #[arg(long = "lib-path", value_name = "DIR")]
+    lib_path: Vec<PathBuf>,
     #[arg(long, value_enum, default_value = "auto")]
     color: ColorChoice,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color = args.color.enabled(std::io::stderr().is_terminal());
-    let Some(compiled) = compile_file(&args.file, args.deny_warnings, color)? else {
+    let Some(compiled) = compile_file(&args.file, &args.lib_path, args.deny_warnings, color)?
+    else {
         return Ok(Outcome::Errors);
     };
     match &args.output {
@@ -48,48 +54,92 @@ pub(crate) struct Compiled {
     pub json: String,
 }
 
-/// Parses, gates on diagnostics (printed to stderr) and lowers one file. `Ok(None)` means the
-/// file was refused and its diagnostics were printed.
+/// The checked sources of a run, ready to be lowered.
+pub(crate) struct Checked {
+    pub analysis: Analysis,
+}
+
+/// Checks `paths` (files or bundle folders) as one workspace with the full checker, prints every
+/// diagnostic to stderr and returns the analysis when nothing blocks compiling.
+pub(crate) fn check(
+    paths: &[PathBuf],
+    lib_path: &[PathBuf],
+    deny_warnings: bool,
+    color: bool,
+) -> anyhow::Result<Option<Checked>> {
+    let mut lib_path = lib_path.to_vec();
+    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
+        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
+    }
+    let options = Options {
+        lib_path,
+        read_config_file: true,
+        ..Options::default()
+    };
+    let workspace = Workspace::load(Arc::new(DiskFiles), paths, options)?;
+    let mut analysis = Analysis::new(workspace);
+    let report = analysis.check();
+    let mut blocking = false;
+    for document in &report.documents {
+        let file = SourceFile::new(
+            document.path.display().to_string(),
+            document.text.to_string(),
+        );
+        if !gate(&file, &document.diagnostics, deny_warnings, color)? {
+            blocking = true;
+        }
+    }
+    Ok((!blocking).then_some(Checked { analysis }))
+}
+
+impl Checked {
+    /// Lowers one checked file; LF5016 diagnostics are printed and give `None`.
+    pub(crate) fn compile(&self, id: FileId, color: bool) -> anyhow::Result<Option<Compiled>> {
+        let Some(source) = self.analysis.workspace().file(id) else {
+            anyhow::bail!("internal: no file {id:?}");
+        };
+        match lf_model::lower(&source.parse.file, &source.text) {
+            Ok(root) => Ok(Some(Compiled {
+                root: source
+                    .root_name()
+                    .unwrap_or_else(|| source.stem())
+                    .to_string(),
+                json: lf_model::to_json(&root),
+            })),
+            Err(error) => {
+                let file =
+                    SourceFile::new(source.path.display().to_string(), source.text.to_string());
+                print_diagnostics(&file, &error.diagnostics, color)?;
+                Ok(None)
+            }
+        }
+    }
+}
+
+/// Checks and compiles one file. `Ok(None)` means it was refused and its diagnostics printed.
 pub(crate) fn compile_file(
     path: &Path,
+    lib_path: &[PathBuf],
     deny_warnings: bool,
     color: bool,
 ) -> anyhow::Result<Option<Compiled>> {
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read `{}`", path.display()))?;
-    let parse = lf_syntax::parse_bytes(&bytes);
-    let file = SourceFile::new(path.display().to_string(), String::from_utf8_lossy(&bytes));
-    let mut diagnostics = parse.diagnostics.clone();
-    if let (Some(root), Some(stem)) = (&parse.file.root, path.file_stem().and_then(|s| s.to_str()))
-    {
-        if root.name.text != stem && !parse.has_errors() {
-            diagnostics.push(Diagnostic::new(
-                lf_syntax::Code::LF1001,
-                root.name.span,
-                format!(
-                    "root `{}` must be named like its file `{stem}`",
-                    root.name.text
-                ),
-            ));
-        }
+    if !path.is_file() {
+        anyhow::bail!("cannot read `{}`: not a file", path.display());
     }
-    if !gate(&file, &diagnostics, deny_warnings, color)? {
+    let Some(checked) = check(&[path.to_path_buf()], lib_path, deny_warnings, color)? else {
         return Ok(None);
-    }
-    match lf_model::lower(&parse.file, &file.text) {
-        Ok(root) => Ok(Some(Compiled {
-            root: parse
-                .file
-                .root
-                .as_ref()
-                .map(|r| r.name.text.clone())
-                .unwrap_or_default(),
-            json: lf_model::to_json(&root),
-        })),
-        Err(error) => {
-            print_diagnostics(&file, &error.diagnostics, color)?;
-            Ok(None)
-        }
-    }
+    };
+    let wanted = std::fs::canonicalize(path)?;
+    let id = checked
+        .analysis
+        .workspace()
+        .files()
+        .find(|(_, file)| {
+            file.requested && std::fs::canonicalize(&file.path).ok().as_ref() == Some(&wanted)
+        })
+        .map(|(id, _)| id)
+        .with_context(|| format!("`{}` is not a .lf file", path.display()))?;
+    checked.compile(id, color)
 }
 
 /// Prints `diagnostics` to stderr and tells whether compiling may go on.

@@ -1,0 +1,168 @@
+//! `lfc compile` run as a real binary: exit code, stdout and stderr.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn lfc() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_lfc"));
+    command.env("NO_COLOR", "1");
+    command
+}
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../lf-model/tests/fixtures"
+    ))
+    .join(name)
+}
+
+fn corpus() -> PathBuf {
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/corpus"
+    ))
+}
+
+/// A fresh, empty folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lfc-compile-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Exit code, stdout and stderr in one text, with `dir` shown as `[DIR]`.
+fn transcript(output: std::process::Output, dir: &Path) -> String {
+    let clean =
+        |bytes: &[u8]| String::from_utf8_lossy(bytes).replace(&dir.display().to_string(), "[DIR]");
+    format!(
+        "exit: {}\n--- stdout\n{}\n--- stderr\n{}",
+        output.status.code().unwrap_or(-1),
+        clean(&output.stdout),
+        clean(&output.stderr)
+    )
+}
+
+#[test]
+fn worked_example_to_stdout_is_the_spec_json() {
+    let output = lfc()
+        .arg("compile")
+        .arg(fixture("wait_closed.lf"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let expected = std::fs::read(fixture("wait_closed.json")).unwrap();
+    assert_eq!(output.stdout, expected);
+}
+
+#[test]
+fn output_file_is_written_atomically() {
+    let dir = scratch("output");
+    let out = dir.join("wait_closed.json");
+    let output = lfc()
+        .arg("compile")
+        .arg(fixture("wait_closed.lf"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(0));
+    assert!(output.stdout.is_empty());
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(fixture("wait_closed.json")).unwrap()
+    );
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 1, "no temporary file left behind: {names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn files_with_errors_are_refused() {
+    let dir = scratch("errors");
+    let source = dir.join("broken.lf");
+    std::fs::write(&source, "broken {\n  port done\n}\n").unwrap();
+    let out = dir.join("broken.json");
+    let output = lfc()
+        .arg("compile")
+        .arg(&source)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!out.exists(), "nothing is written for a file with errors");
+    insta::assert_snapshot!(transcript(output, &dir));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn warnings_block_only_with_deny_warnings() {
+    let dir = scratch("warnings");
+    let source = dir.join("legacy.lf");
+    std::fs::write(
+        &source,
+        "legacy {\n  port done true\n  entry \"print(1)\"\n}\n",
+    )
+    .unwrap();
+    let output = lfc().arg("compile").arg(&source).output().unwrap();
+    assert_eq!(output.status.code(), Some(0));
+    let json = String::from_utf8(output.stdout).unwrap();
+    assert!(json.contains(r#""entry":"print(1)""#), "{json}");
+    assert!(String::from_utf8_lossy(&output.stderr).contains("LF0020"));
+    let output = lfc()
+        .arg("compile")
+        .arg("--deny-warnings")
+        .arg(&source)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    assert!(output.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn every_corpus_source_compiles() {
+    let bundles = corpus().join("the_reference_platform");
+    let mut stack = vec![bundles];
+    let mut count = 0;
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "lf") {
+                let output = lfc().arg("compile").arg(&path).output().unwrap();
+                assert_eq!(
+                    output.status.code(),
+                    Some(0),
+                    "{path:?}: {}",
+                    String::from_utf8_lossy(&output.stderr)
+                );
+                let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+                assert!(json.get("state").is_some());
+                count += 1;
+            }
+        }
+    }
+    assert_eq!(count, 11);
+}
+
+#[test]
+fn a_missing_file_is_a_usage_error() {
+    let output = lfc()
+        .arg("compile")
+        .arg("does/not/exist.lf")
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("cannot read"));
+}
