@@ -175,3 +175,125 @@ fn lfc_output_decompiles_and_compiles_back_to_the_same_bytes() {
         assert_eq!(again, json, "{path:?}\n{decompiled}");
     }
 }
+
+fn json_of(source: &str) -> String {
+    lf_model::to_json(&compile(source, "snippet"))
+}
+
+#[test]
+fn expressions_lower_per_section_5_3() {
+    let json = json_of(
+        "m {\n  port a not (x == -1) and #y > 2 % 3 or z .. \"s\" .. w\n  \
+         port b -(-2) ~= -q[1] + true * false - nil\n}\n",
+    );
+    let root = value(&json);
+    let ports = &root["state"]["ports"];
+    let call = |op: &str, args: serde_json::Value| serde_json::json!({"funcall": {"accessPath": {"identifier": op}, "arguments": args}});
+    let id = |n: &str| serde_json::json!({"accessPath": {"identifier": n}});
+    let num = |v: i64| serde_json::json!({"float": v});
+    let a = call(
+        "or",
+        serde_json::json!([
+            call(
+                "and",
+                serde_json::json!([
+                    call(
+                        "not",
+                        serde_json::json!([call("==", serde_json::json!([id("x"), num(-1)]))])
+                    ),
+                    call(
+                        ">",
+                        serde_json::json!([
+                            call("#", serde_json::json!([id("y")])),
+                            call("%", serde_json::json!([num(2), num(3)]))
+                        ])
+                    )
+                ])
+            ),
+            call(
+                "..",
+                serde_json::json!([
+                    id("z"),
+                    call("..", serde_json::json!([{"string": "s"}, id("w")]))
+                ])
+            )
+        ]),
+    );
+    assert_eq!(ports[0]["condition"], a);
+    let index = serde_json::json!({"accessPath": {"index": num(1), "expression": id("q")}});
+    let b = call(
+        "~=",
+        serde_json::json!([
+            num(2),
+            call(
+                "-",
+                serde_json::json!([
+                    call(
+                        "+",
+                        serde_json::json!([
+                            call("-", serde_json::json!([index])),
+                            call("*", serde_json::json!([{"bool": true}, {"bool": false}]))
+                        ])
+                    ),
+                    null
+                ])
+            )
+        ]),
+    );
+    assert_eq!(ports[1]["condition"], b);
+    assert!(json.contains(r#"{"float":-1}"#), "{json}");
+}
+
+#[test]
+fn a_root_link_compiles_to_a_link_object() {
+    let json = json_of(
+        "app <- lib {\n  clientData {\n    type: \"app\";\n    name: \"A\";\n  }\n} where {\n  t: 1;\n}\n",
+    );
+    assert_eq!(
+        json,
+        r#"{"parameter":{"struct":{"t":{"float":1}}},"link":"lib","clientData":{"type":{"string":"app"},"name":{"string":"A"}}}"#
+    );
+    let root = lf_model::from_json(json.as_bytes()).unwrap();
+    let interface = lf_model::Interface::of(&root);
+    assert_eq!(interface.link.as_deref(), Some("lib"));
+    let back = lf_model::decompile(&root, "app").unwrap();
+    assert_eq!(lf_model::to_json(&compile(&back, "app")), json);
+}
+
+#[test]
+fn newer_constructs_are_lf5016() {
+    for (source, construct) in [
+        (
+            "m {\n  port done child(\"g\").port(\"done\")\n  parameterType { { port done resultType string } s; }\n  --> g <- parameter.s {\n  }\n}\n",
+            "a state interface type",
+        ),
+        (
+            "m {\n  port done true\n  --> g <- parameter.s {\n    port done -> g\n  }\n}\n",
+            "a dynamic link",
+        ),
+    ] {
+        let parse = lf_syntax::parse(source);
+        let error = lf_model::lower(&parse.file, source).unwrap_err();
+        assert!(
+            error.diagnostics.iter().any(|d| d.code == lf_syntax::Code::LF5016
+                && d.message == format!("{construct} cannot be compiled yet")),
+            "{source}: {:#?}",
+            error.diagnostics
+        );
+    }
+    let parse = lf_syntax::parse("");
+    assert!(lf_model::lower(&parse.file, "").is_err());
+}
+
+#[test]
+fn scripts_are_dedented_and_entries_compiled() {
+    let json = json_of(
+        "m {\n  port done true\n  entry @{\n      local a = 1\n        f(a)\n    }@\n  exit @{}@\n  \
+         action true @{ g() }@\n  clientData {\n    html: @{\n      <p>\n        x\n      </p>\n    }@;\n  }\n}\n",
+    );
+    let root = value(&json);
+    assert_eq!(root["state"]["entry"], "local a = 1\n  f(a)");
+    assert_eq!(root["state"]["exit"], "");
+    assert_eq!(root["state"]["actions"][0]["function"], "g()");
+    assert_eq!(root["clientData"]["html"]["string"], "<p>\n  x\n</p>");
+}
