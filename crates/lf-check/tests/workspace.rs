@@ -54,7 +54,12 @@ fn workspace(dir: &TempDir) -> (Arc<Overlay<DiskFiles>>, Analysis) {
     dir.write("b/sources/app.lf", APP);
     dir.write("b/sources/other.lf", OTHER);
     let files = Arc::new(Overlay::new(DiskFiles));
-    let ws = Workspace::load(files.clone(), &[dir.0.clone()], Options::default()).expect("loads");
+    let ws = Workspace::load(
+        files.clone(),
+        std::slice::from_ref(&dir.0),
+        Options::default(),
+    )
+    .expect("loads");
     let mut analysis = Analysis::new(ws);
     let report = analysis.check();
     assert!(!report.has_errors(), "{report:#?}");
@@ -137,7 +142,12 @@ fn a_manifest_change_reaches_the_bundle() {
     dir.write("app/manifest.json", "{\"version\": \"1\"}");
     dir.write("app/sources/app.lf", APP);
     let files = Arc::new(Overlay::new(DiskFiles));
-    let ws = Workspace::load(files.clone(), &[dir.0.clone()], Options::default()).expect("loads");
+    let ws = Workspace::load(
+        files.clone(),
+        std::slice::from_ref(&dir.0),
+        Options::default(),
+    )
+    .expect("loads");
     let mut analysis = Analysis::new(ws);
     analysis.check();
     let app = analysis
@@ -266,7 +276,8 @@ fn parallel_results_are_deterministic() {
     }
     dir.write("b/manifest.json", "{\"version\": \"1\"}");
     let run = || {
-        let report = lf_check::check_paths(&[dir.0.clone()], Options::default()).expect("loads");
+        let report =
+            lf_check::check_paths(std::slice::from_ref(&dir.0), Options::default()).expect("loads");
         report
             .documents
             .iter()
