@@ -131,3 +131,64 @@ fn core_from_environment_and_config_file() {
     assert!(!wrong.stderr.contains("nope") && !wrong.stderr.contains("tok-from-config"));
     assert!(!core.log().contains("tok-from-config"), "{}", core.log());
 }
+
+fn example(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+#[test]
+fn push_checks_and_builds_bundle_folders_in_order() {
+    let home = tempfile::tempdir().unwrap();
+    let core = CoreProcess::start(home.path(), &home.path().join("core"), &["--no-auth"]);
+    let pushed = run(lfc(home.path())
+        .arg("push")
+        .arg(example("motion_lib"))
+        .arg(example("pick_and_place"))
+        .args(["--core", &core.url]));
+    assert_eq!(pushed.code, 0, "{}", pushed.stderr);
+    assert!(
+        pushed.stderr.contains("pushed motion_lib 1.2.0"),
+        "{}",
+        pushed.stderr
+    );
+    assert!(
+        pushed.stderr.contains("pushed pick_and_place 1.0.0"),
+        "{}",
+        pushed.stderr
+    );
+    let json =
+        run(lfc(home.path()).args(["bundles", "list", "--format", "json", "--core", &core.url]));
+    let value: serde_json::Value = serde_json::from_str(&json.stdout).unwrap();
+    assert_eq!(value[1]["name"], "pick_and_place");
+    assert_eq!(value[1]["dependencies"], serde_json::json!(["motion_lib"]));
+}
+
+#[test]
+fn a_folder_with_errors_is_refused_with_diagnostics_and_nothing_is_pushed() {
+    let home = tempfile::tempdir().unwrap();
+    let core = CoreProcess::start(home.path(), &home.path().join("core"), &["--no-auth"]);
+    let good = bundle_file(home.path(), "good", "1.0", &[], &[("good", &[])]);
+    let bad = home.path().join("broken");
+    std::fs::create_dir_all(bad.join("sources")).unwrap();
+    std::fs::write(bad.join("manifest.json"), r#"{"version": "1.0"}"#).unwrap();
+    std::fs::write(bad.join("sources/broken.lf"), "broken {\n  port p\n").unwrap();
+    let result = run(lfc(home.path())
+        .arg("push")
+        .arg(&good)
+        .arg(&bad)
+        .args(["--core", &core.url, "--color", "never"]));
+    assert_eq!(result.code, 1, "{}", result.stderr);
+    assert!(result.stderr.contains("error"), "{}", result.stderr);
+    assert!(result.stderr.contains("broken.lf"), "{}", result.stderr);
+    assert!(
+        result.stderr.contains("nothing pushed"),
+        "{}",
+        result.stderr
+    );
+    // Not even the good file went out.
+    let json =
+        run(lfc(home.path()).args(["bundles", "list", "--format", "json", "--core", &core.url]));
+    assert_eq!(json.stdout.trim(), "[]");
+}

@@ -79,7 +79,11 @@ fn bundle_parent(dir: &Path) -> anyhow::Result<PathBuf> {
 }
 
 /// Compiles one bundle folder into `.bundle` bytes; `None` when it has errors (printed).
-fn pack(checked: &Checked, dir: &Path, color: bool) -> anyhow::Result<Option<(String, Vec<u8>)>> {
+pub(crate) fn pack(
+    checked: &Checked,
+    dir: &Path,
+    color: bool,
+) -> anyhow::Result<Option<(String, Vec<u8>)>> {
     let absolute = std::fs::canonicalize(dir)
         .with_context(|| format!("cannot find bundle folder `{}`", dir.display()))?;
     if !absolute.is_dir() {

@@ -1,11 +1,13 @@
-//! `lfc push PATH`: install a bundle on a core. Also home of the core connection flags shared with
+//! `lfc push PATH…`: install bundles (files, or folders checked and built first) on a core. Also home of the core connection flags shared with
 //! `lfc bundles` and of their resolution: flag > environment (LFC_CORE, LFC_TOKEN) > config file
 //! (`lfc.toml` in the current folder or above, then `$XDG_CONFIG_HOME/lfc/config.toml`) > the
 //! local core `http://127.0.0.1:7878`.
 
+use crate::render::ColorChoice;
 use crate::Outcome;
 use anyhow::{bail, Context};
 use lf_upload::{ConfigFile, CoreClient, HttpCore, HttpCoreOptions, TerminalProgress};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -64,46 +66,84 @@ impl CoreArgs {
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A `.bundle` file, or a bundle folder (checked and built first).
-    path: PathBuf,
+    /// `.bundle` files and/or bundle folders, pushed in the order given. Folders are checked
+    /// together (so links between them resolve) and built first; nothing is pushed when one has
+    /// errors.
+    #[arg(required = true, value_name = "PATH")]
+    paths: Vec<PathBuf>,
+    /// Library folders searched for linked state machines while checking folders (also
+    /// `LFC_LIB_PATH`).
+    #[arg(long = "lib-path", value_name = "DIR")]
+    lib_path: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "auto")]
+    color: ColorChoice,
     #[command(flatten)]
     core: CoreArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let Some((name, bytes)) = bundle_bytes(&args.path)? else {
+    let color = args.color.enabled(std::io::stderr().is_terminal());
+    // Everything is read, checked and built before the first request.
+    let Some(bundles) = bundles(&args.paths, &args.lib_path, color)? else {
+        eprintln!("lfc: nothing pushed: a bundle has errors");
         return Ok(Outcome::Errors);
     };
     let core = args.core.connect()?;
-    let progress = TerminalProgress::new(&format!("pushing {name}"));
-    let receipt = core
-        .push(&name, &bytes, &progress)
-        .with_context(|| format!("pushing `{name}` to {}", core.describe()))?;
-    let bundle = &receipt.bundle;
-    match &receipt.replaced {
-        Some(previous) => eprintln!(
-            "pushed {} {} to {} (replaced {previous})",
-            bundle.name,
-            bundle.version,
-            core.describe()
-        ),
-        None => eprintln!(
-            "pushed {} {} to {}",
-            bundle.name,
-            bundle.version,
-            core.describe()
-        ),
+    for (name, bytes) in &bundles {
+        let progress = TerminalProgress::new(&format!("pushing {name}"));
+        let receipt = core
+            .push(name, bytes, &progress)
+            .with_context(|| format!("pushing `{name}` to {}", core.describe()))?;
+        let bundle = &receipt.bundle;
+        match &receipt.replaced {
+            Some(previous) => eprintln!(
+                "pushed {} {} to {} (replaced {previous})",
+                bundle.name,
+                bundle.version,
+                core.describe()
+            ),
+            None => eprintln!(
+                "pushed {} {} to {}",
+                bundle.name,
+                bundle.version,
+                core.describe()
+            ),
+        }
     }
     Ok(Outcome::Clean)
 }
 
-/// The bundle's name and `.bundle` bytes; `None` when a folder has errors (already rendered).
-fn bundle_bytes(path: &Path) -> anyhow::Result<Option<(String, Vec<u8>)>> {
-    let metadata =
-        std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
-    if metadata.is_dir() {
-        return build_folder(path);
+/// The name and `.bundle` bytes of every path, in order; `None` when a folder has errors
+/// (its diagnostics are printed).
+fn bundles(
+    paths: &[PathBuf],
+    lib_path: &[PathBuf],
+    color: bool,
+) -> anyhow::Result<Option<Vec<(String, Vec<u8>)>>> {
+    let folders: Vec<PathBuf> = paths.iter().filter(|path| path.is_dir()).cloned().collect();
+    let checked = if folders.is_empty() {
+        None
+    } else {
+        match super::compile::check(&folders, lib_path, false, color)? {
+            Some(checked) => Some(checked),
+            None => return Ok(None),
+        }
+    };
+    let mut bundles = Vec::new();
+    for path in paths {
+        match &checked {
+            Some(checked) if path.is_dir() => match super::bundle::pack(checked, path, color)? {
+                Some(bundle) => bundles.push(bundle),
+                None => return Ok(None),
+            },
+            _ => bundles.push(bundle_file(path)?),
+        }
     }
+    Ok(Some(bundles))
+}
+
+/// A `.bundle` file's name (from its manifest) and bytes, checked with lf-model's reader.
+fn bundle_file(path: &Path) -> anyhow::Result<(String, Vec<u8>)> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
     let contents = lf_model::bundle::read(&bytes, &lf_model::bundle::Limits::default())
         .with_context(|| format!("{} is not a valid .bundle", path.display()))?;
@@ -113,12 +153,5 @@ fn bundle_bytes(path: &Path) -> anyhow::Result<Option<(String, Vec<u8>)>> {
             path.display()
         );
     };
-    Ok(Some((name.to_owned(), bytes)))
-}
-
-fn build_folder(path: &Path) -> anyhow::Result<Option<(String, Vec<u8>)>> {
-    bail!(
-        "{} is a folder; build it with `lfc bundle` first and push the .bundle file",
-        path.display()
-    )
+    Ok((name.to_owned(), bytes))
 }
