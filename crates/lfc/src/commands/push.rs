@@ -113,13 +113,16 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     Ok(Outcome::Clean)
 }
 
+/// A bundle name and its `.bundle` bytes.
+type NamedBundle = (String, Vec<u8>);
+
 /// The name and `.bundle` bytes of every path, in order; `None` when a folder has errors
 /// (its diagnostics are printed).
 fn bundles(
     paths: &[PathBuf],
     lib_path: &[PathBuf],
     color: bool,
-) -> anyhow::Result<Option<Vec<(String, Vec<u8>)>>> {
+) -> anyhow::Result<Option<Vec<NamedBundle>>> {
     let folders: Vec<PathBuf> = paths.iter().filter(|path| path.is_dir()).cloned().collect();
     let checked = if folders.is_empty() {
         None
@@ -143,7 +146,7 @@ fn bundles(
 }
 
 /// A `.bundle` file's name (from its manifest) and bytes, checked with lf-model's reader.
-fn bundle_file(path: &Path) -> anyhow::Result<(String, Vec<u8>)> {
+fn bundle_file(path: &Path) -> anyhow::Result<NamedBundle> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
     let contents = lf_model::bundle::read(&bytes, &lf_model::bundle::Limits::default())
         .with_context(|| format!("{} is not a valid .bundle", path.display()))?;
