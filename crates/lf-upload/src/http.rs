@@ -159,18 +159,14 @@ impl HttpCore {
             // A proxy from the environment must not intercept the local core.
             builder = builder.no_proxy();
         }
-        if let Some(path) = &options.ca_cert {
+        if let (Some(path), false) = (&options.ca_cert, options.insecure) {
             let ca_error = |reason: String| UploadError::CaCert {
                 path: path.display().to_string(),
                 reason,
             };
             let pem = std::fs::read(path).map_err(|error| ca_error(error.to_string()))?;
-            let certificates = reqwest::Certificate::from_pem_bundle(&pem)
-                .map_err(|error| ca_error(error_chain(&error)))?;
-            if certificates.is_empty() {
-                return Err(ca_error("no PEM certificate in the file".into()));
-            }
-            builder = builder.tls_certs_only(certificates);
+            let config = crate::pinned::client_config(&pem).map_err(ca_error)?;
+            builder = builder.tls_backend_preconfigured(config);
         }
         if options.insecure {
             builder = builder
@@ -306,6 +302,10 @@ impl HttpCore {
             UploadError::Timeout { url, reason }
         } else if error.is_connect() {
             UploadError::Unreachable { url, reason }
+        } else if self.base.scheme() == "http" && reason.contains("invalid HTTP version") {
+            UploadError::Transfer(format!(
+                "{reason} (the core may speak HTTPS: try an https:// URL)"
+            ))
         } else {
             UploadError::Transfer(reason)
         }
@@ -458,7 +458,8 @@ fn error_chain(error: &(dyn std::error::Error + 'static)) -> String {
     let mut source = error.source();
     while let Some(current) = source {
         let text = current.to_string();
-        if !parts.iter().any(|part| part.contains(&text)) {
+        // hyper-util's "client error (Connect)" wrappers say nothing to a user.
+        if !text.starts_with("client error (") && !parts.iter().any(|part| part.contains(&text)) {
             parts.push(text);
         }
         source = current.source();

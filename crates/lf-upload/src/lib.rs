@@ -6,6 +6,7 @@
 mod config;
 mod error;
 mod http;
+mod pinned;
 mod progress;
 mod types;
 
