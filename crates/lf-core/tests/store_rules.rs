@@ -112,8 +112,11 @@ fn links_must_resolve_against_installed_bundles_and_itself() {
     // A new version of lib without `grip` would break app.
     let lib2 = bundle("lib", "2.0", &[], &[("move", &[])]);
     match client.push("lib", &lib2, &NoProgress) {
-        Err(UploadError::Inconsistent { message, .. }) => {
-            assert!(message.contains("break"), "{message}")
+        Err(UploadError::Inconsistent {
+            message, broken, ..
+        }) => {
+            assert!(message.contains("break"), "{message}");
+            assert_eq!(broken, ["`app` (bundle `app`) links to `grip`"]);
         }
         other => panic!("expected 422, got {other:?}"),
     }

@@ -68,11 +68,13 @@ pub enum UploadError {
         dependants: Vec<String>,
     },
 
-    #[error("{}", inconsistent(links, dependencies, message))]
+    #[error("{}", inconsistent(links, dependencies, broken, message))]
     Inconsistent {
         message: String,
         links: Vec<UnresolvedLink>,
         dependencies: Vec<String>,
+        /// Links of installed bundles that the upload would break, as `bundle/machine → target`.
+        broken: Vec<String>,
     },
 
     #[error("the bundle is too big for the core (HTTP 413): {message}")]
@@ -123,7 +125,12 @@ fn list(items: &[String]) -> String {
         .join(", ")
 }
 
-fn inconsistent(links: &[UnresolvedLink], dependencies: &[String], message: &str) -> String {
+fn inconsistent(
+    links: &[UnresolvedLink],
+    dependencies: &[String],
+    broken: &[String],
+    message: &str,
+) -> String {
     let mut text = format!("the core refused an inconsistent bundle (HTTP 422): {message}");
     if !links.is_empty() {
         text.push_str("\nunresolved links:");
@@ -135,6 +142,12 @@ fn inconsistent(links: &[UnresolvedLink], dependencies: &[String], message: &str
         text.push_str("\ndependencies not installed on the core:");
         for dependency in dependencies {
             text.push_str(&format!("\n  {dependency}"));
+        }
+    }
+    if !broken.is_empty() {
+        text.push_str("\nlinks of installed bundles it would break:");
+        for link in broken {
+            text.push_str(&format!("\n  {link}"));
         }
     }
     text
@@ -215,6 +228,24 @@ pub(crate) fn from_status(status: u16, body: &[u8], name: Option<&str>) -> Uploa
                 .and_then(|v| serde_json::from_value(v.clone()).ok())
                 .unwrap_or_default(),
             dependencies: strings("dependencies"),
+            broken: details
+                .get("broken_links")
+                .and_then(|v| v.as_array())
+                .map(|items| {
+                    items
+                        .iter()
+                        .map(|item| {
+                            let field = |key: &str| item.get(key).and_then(|v| v.as_str());
+                            format!(
+                                "`{}` (bundle `{}`) links to `{}`",
+                                field("statemachine").unwrap_or("?"),
+                                field("bundle").unwrap_or("?"),
+                                field("link").unwrap_or("?")
+                            )
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
         },
         500..=599 => UploadError::Server {
             status,
