@@ -5,6 +5,7 @@
 pub mod ast;
 pub mod codes;
 pub mod diagnostic;
+pub mod format;
 pub mod lexer;
 pub mod line_index;
 mod parser;

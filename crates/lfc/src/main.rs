@@ -28,6 +28,8 @@ enum Command {
     Check(commands::check::Args),
     /// Explain a diagnostic code, like `rustc --explain`.
     Explain(commands::explain::Args),
+    /// Format files in the canonical style (`--check` to only list, `--diff` to show changes).
+    Fmt(commands::fmt::Args),
     /// Compile one `.lf` file to the JSON the core installs.
     Compile(commands::compile::Args),
     /// Compile bundle folders and pack `<bundle>.bundle` files.
@@ -59,6 +61,7 @@ fn main() -> ExitCode {
         Command::Parse(args) => commands::parse::run(args),
         Command::Check(args) => commands::check::run(args),
         Command::Explain(args) => commands::explain::run(args),
+        Command::Fmt(args) => commands::fmt::run(args),
         Command::Compile(args) => commands::compile::run(args),
         Command::Bundle(args) => commands::bundle::run(args),
         Command::Decompile(args) => commands::decompile::run(args),

@@ -11,3 +11,4 @@ pub mod parse;
 pub mod bundles;
 pub mod core;
 pub mod push;
+pub mod fmt;
