@@ -257,7 +257,7 @@ impl HttpCore {
         progress.start(total);
         // The request runs on a scoped thread while this one feeds the progress bar.
         let (done, wait) = mpsc::channel();
-        std::thread::scope(|scope| {
+        let result = std::thread::scope(|scope| {
             scope.spawn(move || {
                 let _ = done.send(self.finish(request.send()));
             });
@@ -275,7 +275,23 @@ impl HttpCore {
                     }
                 }
             }
-        })
+        });
+        match result {
+            Err(UploadError::Transfer(reason)) => Err(self.diagnose(reason)),
+            other => other,
+        }
+    }
+
+    /// reqwest's blocking client reports a streamed body's failure ("receiver is gone") instead
+    /// of the connection's; a bodiless probe finds the real cause (refused, TLS, timeout).
+    fn diagnose(&self, reason: String) -> UploadError {
+        match self.client.get(self.url(&["health"])).send() {
+            Err(error) => match self.transport_error(&error) {
+                UploadError::Transfer(_) => UploadError::Transfer(reason),
+                cause => cause,
+            },
+            Ok(_) => UploadError::Transfer(reason),
+        }
     }
 
     fn finish(

@@ -122,7 +122,7 @@ fn pull(name: &str, output: Option<PathBuf>, args: &CoreArgs) -> anyhow::Result<
         .pull(name)
         .with_context(|| format!("pulling `{name}` from {}", core.describe()))?;
     // Check what came back before writing it anywhere.
-    lf_model::bundle::read(&bytes, &lf_model::bundle::Limits::default()).with_context(|| {
+    lf_model::bundle::read(&bytes, &super::push::client_limits()).with_context(|| {
         format!(
             "malformed answer from {}: the bytes of `{name}` are not a valid .bundle",
             core.describe()

@@ -145,10 +145,20 @@ fn bundles(
     Ok(Some(bundles))
 }
 
+/// Bounds for reading a `.bundle` on the client: generous, since the core applies its own limits
+/// and answers 413 with them.
+pub(crate) fn client_limits() -> lf_model::bundle::Limits {
+    lf_model::bundle::Limits {
+        max_member_size: 4 << 30,
+        max_members: 1_000_000,
+        max_unpacked_size: 16 << 30,
+    }
+}
+
 /// A `.bundle` file's name (from its manifest) and bytes, checked with lf-model's reader.
 fn bundle_file(path: &Path) -> anyhow::Result<NamedBundle> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let contents = lf_model::bundle::read(&bytes, &lf_model::bundle::Limits::default())
+    let contents = lf_model::bundle::read(&bytes, &client_limits())
         .with_context(|| format!("{} is not a valid .bundle", path.display()))?;
     let Some(name) = contents.name() else {
         bail!(
