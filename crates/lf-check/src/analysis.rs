@@ -86,7 +86,8 @@ struct Dependencies {
     bundle_name: String,
     dependencies: Vec<String>,
     resources: Vec<String>,
-    links: Vec<(String, Found, Vec<FileId>, Option<MachineInterface>)>,
+    /// Library machines do not change while a workspace lives, so only files carry one.
+    links: Vec<(String, Found, Vec<FileId>, Option<Arc<MachineInterface>>)>,
     cycles: Vec<Diagnostic>,
 }
 
@@ -226,9 +227,8 @@ impl Analysis {
             .map(|link| {
                 let resolution = self.index.resolve(ws, file.bundle, &link.target);
                 let interface = match &resolution.found {
-                    Found::File(other) => self.index.interface(*other).cloned(),
-                    Found::Library => ws.library.interface(&link.target),
-                    Found::NotFound => None,
+                    Found::File(other) => self.index.shared_interface(*other),
+                    Found::Library | Found::NotFound => None,
                 };
                 (
                     link.target.clone(),
@@ -248,10 +248,38 @@ impl Analysis {
         }
     }
 
+    /// Like [`Analysis::check`], for a one-shot run: the cache is consumed instead of copied.
+    pub fn into_report(mut self) -> Report {
+        self.analyse_all();
+        let results = std::mem::take(&mut self.results);
+        self.report(|index| {
+            results
+                .get(index)
+                .cloned()
+                .flatten()
+                .map(|r| match Arc::try_unwrap(r) {
+                    Ok(analysis) => analysis.diagnostics,
+                    Err(shared) => shared.diagnostics.clone(),
+                })
+                .unwrap_or_default()
+        })
+    }
+
     /// Checks everything that was asked for: every requested file, the manifests of requested
     /// bundles, and the library path.
     pub fn check(&mut self) -> Report {
         self.analyse_all();
+        let results = &self.results;
+        self.report(|index| {
+            results
+                .get(index)
+                .and_then(|r| r.as_ref())
+                .map(|r| r.diagnostics.clone())
+                .unwrap_or_default()
+        })
+    }
+
+    fn report(&self, mut diagnostics_of: impl FnMut(usize) -> Vec<Diagnostic>) -> Report {
         let ws = &self.workspace;
         let mut documents: Vec<Document> = Vec::new();
         let mut files = 0;
@@ -262,10 +290,7 @@ impl Analysis {
             }
             files += 1;
             bundles.insert(file.bundle);
-            let diagnostics = self.results[id.0 as usize]
-                .as_ref()
-                .map(|r| r.diagnostics.clone())
-                .unwrap_or_default();
+            let diagnostics = diagnostics_of(id.0 as usize);
             documents.push(Document {
                 path: file.path.clone(),
                 text: file.text.clone(),

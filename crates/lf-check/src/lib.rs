@@ -41,5 +41,5 @@ use std::{path::PathBuf, sync::Arc};
 /// Loads `paths` from disk as one workspace and checks it: what `lfc check` does.
 pub fn check_paths(paths: &[PathBuf], options: Options) -> Result<Report, LoadError> {
     let workspace = Workspace::load(Arc::new(DiskFiles), paths, options)?;
-    Ok(Analysis::new(workspace).check())
+    Ok(Analysis::new(workspace).into_report())
 }

@@ -7,7 +7,10 @@ use crate::{
     workspace::{BundleId, BundleKind, FileId, Workspace},
 };
 use lf_syntax::{ast, Code, Diagnostic, Span};
-use std::collections::{HashMap, VecDeque};
+use std::{
+    collections::{HashMap, VecDeque},
+    sync::Arc,
+};
 
 /// Where a link target was found.
 #[derive(Clone, PartialEq, Debug)]
@@ -118,7 +121,7 @@ pub struct LinkIndex {
     /// Files by stem, each list in preference order (bundle name, then path).
     by_stem: HashMap<String, Vec<FileId>>,
     /// Per file: its interface, root links followed.
-    interfaces: Vec<Option<MachineInterface>>,
+    interfaces: Vec<Option<Arc<MachineInterface>>>,
     /// Per file: its static links.
     links: Vec<Vec<StaticLink>>,
     /// Per file: LF5012 diagnostics at its links.
@@ -197,7 +200,7 @@ impl LinkIndex {
                     }
                 }
             }
-            index.interfaces[id.0 as usize] = Some(interface);
+            index.interfaces[id.0 as usize] = Some(Arc::new(interface));
         }
         index.find_cycles(ws);
         index
@@ -243,7 +246,12 @@ impl LinkIndex {
 
     /// The interface of a workspace file's machine (root links followed).
     pub fn interface(&self, file: FileId) -> Option<&MachineInterface> {
-        self.interfaces.get(file.0 as usize)?.as_ref()
+        self.interfaces.get(file.0 as usize)?.as_deref()
+    }
+
+    /// The shared interface of a workspace file (cheap to keep).
+    pub(crate) fn shared_interface(&self, file: FileId) -> Option<Arc<MachineInterface>> {
+        self.interfaces.get(file.0 as usize)?.clone()
     }
 
     /// The static links of a file.

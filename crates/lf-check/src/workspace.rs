@@ -32,6 +32,9 @@ pub struct Options {
     pub read_config_file: bool,
     /// Files whose name means nothing (stdin without a name): no file-name rules (LF1001/LF1002).
     pub unnamed: Vec<PathBuf>,
+    /// Forget each file's token stream after parsing (the CLI needs only the AST; the language
+    /// server keeps tokens for highlighting). Saves about half the memory.
+    pub drop_tokens: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -141,7 +144,7 @@ impl Workspace {
             ..
         } = loader;
 
-        let parsed = parse_all(access.as_ref(), &pending);
+        let parsed = parse_all(access.as_ref(), &pending, options.drop_tokens);
         let mut files = Vec::with_capacity(parsed.len());
         for (index, (pending, file)) in pending.into_iter().zip(parsed).enumerate() {
             let Some((text, parse)) = file else {
@@ -713,8 +716,19 @@ fn read_manifest(access: &dyn FileAccess, dir: &Path, name: &str) -> ManifestRea
 }
 
 fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Parse)> {
+    read_and_parse_with(access, path, false)
+}
+
+fn read_and_parse_with(
+    access: &dyn FileAccess,
+    path: &Path,
+    drop_tokens: bool,
+) -> Option<(Arc<str>, Parse)> {
     let bytes = access.read(path).ok()?;
-    let parse = lf_syntax::parse_bytes(&bytes);
+    let mut parse = lf_syntax::parse_bytes(&bytes);
+    if drop_tokens {
+        parse.tokens = Vec::new();
+    }
     let text: Arc<str> = match String::from_utf8(bytes) {
         Ok(text) => text.into(),
         Err(error) => String::from_utf8_lossy(error.as_bytes()).into(),
@@ -723,8 +737,14 @@ fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Par
 }
 
 /// Reads and parses files on all cores, keeping their order.
-fn parse_all(access: &dyn FileAccess, pending: &[PendingFile]) -> Vec<Option<(Arc<str>, Parse)>> {
-    crate::parallel::map(pending, |p| read_and_parse(access, &p.path))
+fn parse_all(
+    access: &dyn FileAccess,
+    pending: &[PendingFile],
+    drop_tokens: bool,
+) -> Vec<Option<(Arc<str>, Parse)>> {
+    crate::parallel::map(pending, |p| {
+        read_and_parse_with(access, &p.path, drop_tokens)
+    })
 }
 
 /// Looks for `lfc.toml` in the first given folder (or a file's folder) and its ancestors.

@@ -70,6 +70,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         severities,
         read_config_file: true,
         unnamed: Vec::new(),
+        drop_tokens: true,
     };
 
     let files = Arc::new(Overlay::new(DiskFiles));
@@ -101,7 +102,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     }
 
     let workspace = Workspace::load(files, &paths, options)?;
-    let report = Analysis::new(workspace).check();
+    let report = Analysis::new(workspace).into_report();
 
     let sources: Vec<SourceFile> = report
         .documents
