@@ -83,7 +83,12 @@ pub fn decompile(root: &Root, name: &str) -> Result<String, DecompileError> {
             printer.link(name, false, target, &[], &root.client_data, &root.parameter)?;
         }
     }
-    Ok(printer.out)
+    // The canonical formatter has the last word on layout; the printer's output is already
+    // close to it and is kept if the formatter refuses it.
+    match lf_syntax::format::format(&printer.out) {
+        Ok(formatted) => Ok(formatted),
+        Err(_) => Ok(printer.out),
+    }
 }
 
 #[derive(Default)]
