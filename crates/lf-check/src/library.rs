@@ -87,6 +87,11 @@ impl Library {
         })
     }
 
+    /// Whether a machine named `name` is on the library path.
+    pub fn contains(&self, name: &str) -> bool {
+        self.by_name.contains_key(name)
+    }
+
     pub fn machines(&self) -> &[LibraryMachine] {
         &self.machines
     }

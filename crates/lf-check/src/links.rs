@@ -232,7 +232,7 @@ impl LinkIndex {
             let ambiguous = if others.len() > 1 { others } else { Vec::new() };
             return Resolution { found, ambiguous };
         }
-        if ws.library.interface(target).is_some() {
+        if ws.library.contains(target) {
             return Resolution {
                 found: Found::Library,
                 ambiguous: Vec::new(),
