@@ -429,7 +429,7 @@ fn first_unknown_escape(text: &str) -> (usize, char) {
 /// unknown escapes keep both characters, spec §2.6).
 pub fn string_value(token_text: &str) -> String {
     let inner = token_text.strip_prefix('"').unwrap_or(token_text);
-    let inner = if inner.len() > 0 && inner.ends_with('"') && !ends_in_escape(inner) {
+    let inner = if !inner.is_empty() && inner.ends_with('"') && !ends_in_escape(inner) {
         &inner[..inner.len() - 1]
     } else {
         inner
