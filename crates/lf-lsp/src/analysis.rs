@@ -81,7 +81,7 @@ pub fn initial(checker: &mut Checker, snapshot: &Snapshot, encoding: Encoding) -
         .collect()
 }
 
-fn syntax_only(source: &Source, encoding: Encoding) -> Published {
+pub fn syntax_only(source: &Source, encoding: Encoding) -> Published {
     let diagnostics = &source.parse().diagnostics;
     Published {
         uri: source.uri.clone(),
@@ -111,6 +111,7 @@ fn publish(snapshot: &Snapshot, checked: Checked, encoding: Encoding) -> Option<
         &checked.text,
         checked.parse.clone(),
         checker::link_targets(&checked.analysis),
+        checked.analysis.diagnostics.clone(),
     );
     let related = |file: &str| related_source(snapshot, file);
     Some(Published {
@@ -149,5 +150,5 @@ fn related_source(snapshot: &Snapshot, file: &str) -> Option<Arc<Source>> {
 /// Every diagnostic lf-check reported for `source`'s current text, for code actions (syntax
 /// only until the file has been analysed).
 pub fn file_diagnostics(_snapshot: &Snapshot, source: &Source) -> Vec<Diagnostic> {
-    source.parse().diagnostics.clone()
+    source.diagnostics()
 }

@@ -67,7 +67,11 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
                 Symbol::State { .. } => state_hover(resolver, &symbol)?,
                 Symbol::Port { .. } => port_hover(resolver, &symbol)?,
                 Symbol::Field { .. } => field_hover(resolver, &symbol)?,
-                Symbol::External { machine, port } => external_hover(machine, port.as_deref()),
+                Symbol::External { machine, port } => external_hover(
+                    machine,
+                    port.as_deref(),
+                    resolver.snapshot.library_origin(machine, source),
+                ),
             }
         }
     };
@@ -234,9 +238,14 @@ pub fn describe_state(
                             }
                         }
                     }
-                    None => out.push_str(
-                        " — not a workspace file: a library machine (compiled JSON on the library path) or not found",
-                    ),
+                    None => match resolver.snapshot.library_origin(&name.text, source) {
+                        Some(origin) => {
+                            out.push_str(&format!(", from the library path: {origin}"))
+                        }
+                        None => out.push_str(
+                            " — not a workspace file: a library machine (compiled JSON on the library path) or not found",
+                        ),
+                    },
                 }
                 let connected: Vec<String> = link
                     .body
@@ -356,11 +365,16 @@ fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
     ))
 }
 
-fn external_hover(machine: &str, port: Option<&str>) -> String {
+fn external_hover(machine: &str, port: Option<&str>, origin: Option<String>) -> String {
     let what = match port {
         Some(port) => format!("**port** `{port}` of `{machine}`"),
         None => format!("**state machine** `{machine}`"),
     };
+    if let Some(origin) = origin {
+        return format!(
+            "{what}\n\nfrom the library path: {origin} (compiled JSON; no source to go to)"
+        );
+    }
     format!(
         "{what}\n\n`{machine}` is not a `.lf` file of the workspace: it comes from the library path (compiled JSON or a `.bundle`), or it is not found"
     )

@@ -57,6 +57,9 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
         .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
+/// Buffers larger than this publish syntax diagnostics before the (slower) workspace analysis.
+const LARGE_FILE: usize = 1024 * 1024;
+
 /// What a diagnostics run reacts to.
 enum Trigger {
     Buffer(Uri),
@@ -132,6 +135,26 @@ impl Server {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
             let state = workspace.clone();
+            // A large buffer gets its syntax diagnostics at once; the workspace analysis follows.
+            if let Trigger::Buffer(uri) = &trigger {
+                if let Some(source) = snapshot
+                    .get(uri)
+                    .filter(|s| s.text.len() > LARGE_FILE)
+                    .cloned()
+                {
+                    let early = tokio::task::spawn_blocking(move || {
+                        analysis::syntax_only(&source, encoding)
+                    })
+                    .await;
+                    if let Ok(item) = early {
+                        if lock(&workspace).is_current(&item.uri, item.version) {
+                            client
+                                .publish_diagnostics(item.uri, item.diagnostics, item.version)
+                                .await;
+                        }
+                    }
+                }
+            }
             let Ok(published) = tokio::task::spawn_blocking(move || {
                 let mut checker = lock(&checker);
                 match &trigger {

@@ -22,6 +22,8 @@ pub struct Source {
     parse: OnceLock<Arc<Parse>>,
     /// Where each static link leads, as lf-check resolved it for this text.
     links: OnceLock<Vec<(String, LinkTarget)>>,
+    /// lf-check's diagnostics for this text, once analysed (code actions read their fixes).
+    checked: OnceLock<Vec<lf_syntax::Diagnostic>>,
 }
 
 impl Source {
@@ -37,6 +39,7 @@ impl Source {
             invalid_utf8: None,
             parse: OnceLock::new(),
             links: OnceLock::new(),
+            checked: OnceLock::new(),
         }
     }
 
@@ -65,10 +68,25 @@ impl Source {
 
     /// Takes the checker's parse and link resolutions of this same text, so the text is parsed
     /// once for diagnostics and navigation alike.
-    pub fn adopt(&self, text: &str, parse: Arc<Parse>, links: Vec<(String, LinkTarget)>) {
+    pub fn adopt(
+        &self,
+        text: &str,
+        parse: Arc<Parse>,
+        links: Vec<(String, LinkTarget)>,
+        diagnostics: Vec<lf_syntax::Diagnostic>,
+    ) {
         if text == self.text && self.invalid_utf8.is_none() {
             let _ = self.parse.set(parse);
             let _ = self.links.set(links);
+            let _ = self.checked.set(diagnostics);
+        }
+    }
+
+    /// lf-check's diagnostics of this text if it has been analysed, else the syntax ones.
+    pub fn diagnostics(&self) -> Vec<lf_syntax::Diagnostic> {
+        match self.checked.get() {
+            Some(diagnostics) => diagnostics.clone(),
+            None => self.parse().diagnostics.clone(),
         }
     }
 

@@ -80,6 +80,39 @@ fn a_change_republishes_the_files_that_link_the_changed_machine() {
 }
 
 #[test]
+fn unsaved_text_wins_over_disk_and_lua_errors_are_reported() {
+    let dir = temp_dir("unsaved");
+    let on_disk = "unsaved {\n  port done true -> nowhere\n}\n";
+    write_files(&dir, &[("unsaved.lf", on_disk)]);
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let file = uri(&dir.join("unsaved.lf"));
+    // The file on disk has LF1006; the buffer does not.
+    let diagnostics = client.diagnostics(&file, None);
+    assert!(
+        diagnostics.iter().any(|d| d["code"] == "LF1006"),
+        "{diagnostics:?}"
+    );
+    let buffer = "unsaved {\n  port done true\n  entry @{ if x then }@\n}\n";
+    client.open(&file, 1, buffer);
+    let diagnostics = client.diagnostics(&file, Some(1));
+    let codes: Vec<&str> = diagnostics
+        .iter()
+        .filter_map(|d| d["code"].as_str())
+        .collect();
+    assert!(!codes.contains(&"LF1006"), "{codes:?}");
+    let lua = diagnostics
+        .iter()
+        .find(|d| d["code"] == "LF3001")
+        .expect("a Lua syntax error");
+    assert_eq!(lua["range"]["start"]["line"], 2, "{lua}");
+    assert!(
+        lua["message"].as_str().unwrap().starts_with("Lua: "),
+        "{lua}"
+    );
+    client.shutdown();
+}
+
+#[test]
 fn malformed_messages_unknown_methods_and_documents_get_errors_and_the_server_keeps_serving() {
     let mut client = Client::start(None, &["utf-8"]);
     // A body that is not JSON.
