@@ -169,6 +169,22 @@ fn closer<'s>(
             None => return Ok(Close::Eof),
             Some(_) => {}
         }
+        // "after an item|where an item starts": the second reading applies right after the
+        // opener or a separator.
+        let expected = match expected.split_once('|') {
+            Some((after_item, at_item_start)) => {
+                let previous = at.checked_sub(1).and_then(|i| kind_at(cx, i));
+                if matches!(
+                    previous,
+                    Some(K::LBrace | K::Semicolon | K::LBracket | K::LParen | K::Comma)
+                ) {
+                    at_item_start
+                } else {
+                    after_item
+                }
+            }
+            None => expected,
+        };
         inp.emit(PError::custom(Diagnostic::new(
             Code::LF0010,
             cx.token_span(at),
@@ -526,7 +542,7 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
             .boxed();
         let array = token(cx, K::LBracket)
             .then(items.clone())
-            .then(closer(cx, K::RBracket, "`,` or `]`"))
+            .then(closer(cx, K::RBracket, "`,` or `]`|an expression or `]`"))
             .validate(move |((open, items), close), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
                 Expr {
@@ -560,7 +576,7 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
                     .repeated()
                     .collect::<Vec<_>>(),
             )
-            .then(closer(cx, K::RBrace, "`;` or `}`"))
+            .then(closer(cx, K::RBrace, "`;` or `}`|a field name or `}`"))
             .validate(move |((open, fields), close), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
                 Expr {
@@ -595,7 +611,7 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
             .boxed();
         let call_rest = quiet(cx, K::LParen)
             .then(items)
-            .then(closer(cx, K::RParen, "`,` or `)`"))
+            .then(closer(cx, K::RParen, "`,` or `)`|an expression or `)`"))
             .validate(move |((open, args), close), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
                 (args, Span::new(open.start, end))
@@ -855,18 +871,31 @@ fn type_parser<'s>(cx: &'s Cx<'s>) -> B<'s, Type> {
                 };
                 ArrayLength { value, span }
             });
+        // `[N]T`: after a broken `[…]` (already reported) the element type is not looked for.
+        let close_bracket = closer(cx, K::RBracket, "`]`|an array length or `]`").boxed();
+        let element_ty = ty.clone().labelled(Label::Type).boxed();
+        let array_rest = custom(move |inp: &mut Inp<'s, '_>| {
+            let close = attempt(inp, &close_bracket)?;
+            let at = index(inp);
+            let missing = Type {
+                kind: TypeKind::Error,
+                span: Span::empty(cx.token_span(at).start),
+            };
+            if matches!(close, Close::Broken(_)) {
+                return Ok(missing);
+            }
+            match attempt(inp, &element_ty) {
+                Ok(element) => Ok(element),
+                Err(error) => {
+                    inp.emit(error);
+                    Ok(missing)
+                }
+            }
+        });
         let array = token(cx, K::LBracket)
             .then(length.or_not())
-            .then(closer(cx, K::RBracket, "an array length or `]`"))
-            .then(
-                ty.clone()
-                    .labelled(Label::Type)
-                    .recover_with(via_parser(empty().map_with(move |_, e| Type {
-                        kind: TypeKind::Error,
-                        span: cx.span(e.span()),
-                    }))),
-            )
-            .map(|(((open, length), _), element)| Type {
+            .then(array_rest)
+            .map(|((open, length), element)| Type {
                 span: open.cover(element.span),
                 kind: TypeKind::Array {
                     length,
@@ -920,7 +949,11 @@ fn type_parser<'s>(cx: &'s Cx<'s>) -> B<'s, Type> {
         // `T name;` — every field ends with `;`, the last too (LF0011).
         let field = ty
             .clone()
-            .then(name(cx, Label::FieldName))
+            .then(
+                name(cx, Label::FieldName)
+                    .map(Some)
+                    .recover_with(via_parser(empty().to(None))),
+            )
             .then(custom(move |inp: &mut Inp<'s, '_>| {
                 let at = index(inp);
                 if kind_at(cx, at) == Some(K::Semicolon) {
@@ -931,6 +964,7 @@ fn type_parser<'s>(cx: &'s Cx<'s>) -> B<'s, Type> {
                 }
             }))
             .validate(|((ty, name), terminated), _, emitter| {
+                let name = name?;
                 let span = ty.span.cover(name.span);
                 if !terminated {
                     emitter.emit(missing_semicolon(
@@ -938,7 +972,7 @@ fn type_parser<'s>(cx: &'s Cx<'s>) -> B<'s, Type> {
                         &format!("the field `{}`", name.text),
                     ));
                 }
-                Field { ty, name, span }
+                Some(Field { ty, name, span })
             });
         let structure = token(cx, K::LBrace)
             .then(field.repeated().collect::<Vec<_>>())
@@ -947,7 +981,7 @@ fn type_parser<'s>(cx: &'s Cx<'s>) -> B<'s, Type> {
                 let end = close_end(cx, open, close, emitter);
                 Type {
                     span: Span::new(open.start, end),
-                    kind: TypeKind::Struct(fields),
+                    kind: TypeKind::Struct(fields.into_iter().flatten().collect()),
                 }
             });
 
@@ -983,7 +1017,7 @@ fn client_data<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, ClientData> {
     quiet(cx, K::ClientData)
         .then(token(cx, K::LBrace))
         .then(entry.repeated().collect::<Vec<_>>())
-        .then(closer(cx, K::RBrace, "`;` or `}`"))
+        .then(closer(cx, K::RBrace, "`;` or `}`|a clientData key or `}`"))
         .validate(move |(((keyword, open), entries), close), _, emitter| {
             let end = close_end(cx, open, close, emitter);
             ClientData {
@@ -1218,7 +1252,10 @@ fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
         guard(cx, |a, b| a == Some(K::Ident) && b == Some(K::LBrace))
             .ignore_then(any())
             .map_with(move |_, e| LinkTarget::Static(cx.name(e.span()))),
-        expr.clone().map(LinkTarget::Dynamic),
+        // `x <- {` lacks its target; the `{` is the body, not an anonymous state.
+        guard(cx, |a, _| a != Some(K::LBrace))
+            .ignore_then(expr.clone())
+            .map(LinkTarget::Dynamic),
     ))
     .labelled(Label::LinkTarget)
     .boxed();
