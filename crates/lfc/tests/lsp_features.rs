@@ -449,3 +449,71 @@ fn graph_cli_prints_mermaid_and_dot() {
         .expect("run lfc graph");
     assert_eq!(output.status.code(), Some(2));
 }
+
+#[test]
+fn formatting_returns_the_formatter_output_and_refuses_broken_files() {
+    let dir = temp_dir("format");
+    let text = "fmt {\nport   done   true\n  --> a {port p true}\n}\n";
+    write_files(&dir, &[("fmt.lf", text)]);
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let file = uri(&dir.join("fmt.lf"));
+    client.open(&file, 1, text);
+    let params = json!({ "textDocument": { "uri": file }, "options": { "tabSize": 2, "insertSpaces": true } });
+    let result = client.call("textDocument/formatting", params.clone());
+    let edits = result.as_array().unwrap();
+    assert_eq!(edits.len(), 1);
+    let expected = lf_syntax_format(text);
+    assert_eq!(edits[0]["newText"], expected);
+    assert_eq!(
+        edits[0]["range"]["start"],
+        json!({ "line": 0, "character": 0 })
+    );
+    // Already formatted: no edits.
+    client.change(&file, 2, &expected);
+    let result = client.call("textDocument/formatting", params.clone());
+    assert_eq!(result, json!([]));
+    client.change(&file, 3, "fmt { port done }\n");
+    let response = client.request("textDocument/formatting", params);
+    assert!(
+        response["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("syntax error"),
+        "{response}"
+    );
+    client.shutdown();
+}
+
+/// The formatter's output for `text` (the one `lfc fmt` uses).
+fn lf_syntax_format(text: &str) -> String {
+    lf_syntax::format::format(text).expect("formattable")
+}
+
+#[test]
+fn hover_on_a_library_machine_says_where_it_comes_from() {
+    let dir = temp_dir("library");
+    let text = "lib_user {\n  --> w <- fe_lib_weight__wait { port success }\n}\n";
+    write_files(&dir, &[("lib_user.lf", text)]);
+    let library = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/corpus/measure_beer/5.3.0/extracted/statemachines");
+    let mut client = Client::start_with_options(
+        Some(&dir),
+        &["utf-8"],
+        json!({ "libPath": [library.to_str().unwrap()] }),
+    );
+    let file = uri(&dir.join("lib_user.lf"));
+    client.open(&file, 1, text);
+    let diagnostics = client.diagnostics(&file, Some(1));
+    assert!(
+        diagnostics.iter().all(|d| d["code"] != "LF5009"),
+        "found on the library path: {diagnostics:?}"
+    );
+    let markdown = hover(&mut client, &file, at(text, "fe_lib_weight", 0, 3));
+    assert!(markdown.contains("fe_lib_weight__wait.json"), "{markdown}");
+    let result = client.call(
+        "textDocument/definition",
+        text_document_position(&file, at(text, "fe_lib_weight", 0, 3)),
+    );
+    assert_eq!(result, Value::Null, "no source to go to");
+    client.shutdown();
+}

@@ -79,6 +79,11 @@ impl Client {
     /// Starts `lfc lsp` and initializes it with `root` as the workspace folder. `encodings`
     /// is what the client offers as `general.positionEncodings`.
     pub fn start(root: Option<&Path>, encodings: &[&str]) -> Client {
+        Client::start_with_options(root, encodings, Value::Null)
+    }
+
+    /// Like [`Client::start`], with `initializationOptions`.
+    pub fn start_with_options(root: Option<&Path>, encodings: &[&str], options: Value) -> Client {
         let mut child = Command::new(env!("CARGO_BIN_EXE_lfc"))
             .arg("lsp")
             .stdin(Stdio::piped())
@@ -116,6 +121,7 @@ impl Client {
                 "rootUri": root.map(uri),
                 "workspaceFolders": folders,
                 "capabilities": { "general": { "positionEncodings": encodings } },
+                "initializationOptions": options,
             }),
         );
         client.initialize_result = response["result"].clone();
