@@ -304,3 +304,26 @@ fn hostile_and_broken_archives_are_rejected_without_writing() {
         "not a usable .bundle",
     );
 }
+
+#[test]
+fn broken_json_is_reported_with_its_place() {
+    let dir = scratch("broken-json");
+    let syntax = dir.join("a.json");
+    std::fs::write(&syntax, "{\n  \"parameter\": ,\n}").unwrap();
+    let output = lfc().arg("decompile").arg(&syntax).output().unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("line 2, column"), "{stderr}");
+    let schema = dir.join("b.json");
+    std::fs::write(
+        &schema,
+        r#"{"parameter":null,"state":{"entry":null,"variableType":{"structType":{}},"children":{},"exit":null,"connections":[],"actions":[],"ports":[{"condition":null,"priority":-1,"name":"p"}],"resultType":{"structType":{}},"parameterType":{"structType":{}},"first":null},"clientData":{}}"#,
+    )
+    .unwrap();
+    let output = lfc().arg("decompile").arg(&schema).output().unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("state.ports[0].priority"), "{stderr}");
+    assert!(output.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
