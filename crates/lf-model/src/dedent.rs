@@ -26,8 +26,7 @@ pub fn dedent(content: &str) -> String {
     let last_is_inline_first = inline_first && lines.len() == 1;
     if !last_is_inline_first && lines.last().is_some_and(|line| is_blank(line)) {
         lines.pop();
-    }
-    if let Some(last) = lines.last_mut() {
+    } else if let Some(last) = lines.last_mut() {
         *last = last.trim_end_matches(is_indent);
     }
     // Rule 4: the common indent of the other non-blank lines.
@@ -93,6 +92,13 @@ mod tests {
             "setResult(1)\nf()\ng()"
         );
         assert_eq!(dedent("x\n  y"), "x\ny");
+    }
+
+    #[test]
+    fn rule_3_drops_or_strips_never_both() {
+        // A dropped blank last line leaves the trailing whitespace of the line before it.
+        assert_eq!(dedent("\n  a  \n"), "a  ");
+        assert_eq!(dedent("\n  a  \n  b \t"), "a  \nb");
     }
 
     #[test]
