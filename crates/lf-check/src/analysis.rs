@@ -87,9 +87,12 @@ struct Dependencies {
     dependencies: Vec<String>,
     resources: Vec<String>,
     /// Library machines do not change while a workspace lives, so only files carry one.
-    links: Vec<(String, Found, Vec<FileId>, Option<Arc<MachineInterface>>)>,
+    links: Vec<LinkKey>,
     cycles: Vec<Diagnostic>,
 }
+
+/// One link as a cache key: target, where it resolved, LF5011 candidates, target interface.
+type LinkKey = (String, Found, Vec<FileId>, Option<Arc<MachineInterface>>);
 
 /// A workspace with its analysis cache.
 pub struct Analysis {
