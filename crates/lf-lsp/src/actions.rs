@@ -1,7 +1,7 @@
 //! Quick fixes: the root named unlike its file, an unknown sibling/child/port with a close match
 //! ("did you mean"), a missing `-->`, and any fix the checker attached to a diagnostic.
 
-use crate::index::{self, FileIndex, Role};
+use crate::index::{self, Role};
 use crate::resolve::Resolver;
 use crate::source::Source;
 use lf_syntax::ast::{self, StateKind};
@@ -86,7 +86,7 @@ pub fn fixes(resolver: &Resolver, source: &Source, range: Span) -> Vec<Fix> {
     }
 
     // Unknown names with a close match.
-    let index = FileIndex::new(file);
+    let index = source.index();
     for occurrence in &index.occurrences {
         if !overlaps(occurrence.span, range) {
             continue;

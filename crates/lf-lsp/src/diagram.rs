@@ -115,13 +115,12 @@ fn mermaid_state(state: &ast::State, path: &[String], depth: usize, out: &mut St
     }
 }
 
+/// Receives (from, to, port) for each edge; `to` is `None` for a port that ends the child.
+type EdgeSink<'a> = dyn FnMut(String, Option<String>, Option<&str>) + 'a;
+
 /// The edges leaving `child` inside its parent at `parent`: port connections, barrier edges
 /// and ports without `->` (which end the child; `to` is `None`).
-fn edges(
-    child: &ast::State,
-    parent: &[String],
-    emit: &mut dyn FnMut(String, Option<String>, Option<&str>),
-) {
+fn edges(child: &ast::State, parent: &[String], emit: &mut EdgeSink) {
     let mut from_path = parent.to_vec();
     from_path.push(child.name.text.clone());
     let from = id(&from_path);

@@ -1,7 +1,7 @@
 //! Hover texts (Markdown): states, links and barriers with their ports and types, builtins, type
 //! declarations and fields.
 
-use crate::index::{self, FileIndex, Role};
+use crate::index::{self, Role};
 use crate::resolve::{Resolver, Symbol};
 use crate::source::Source;
 use lf_syntax::ast::{self, State, StateKind, TypeDeclKind};
@@ -30,7 +30,7 @@ pub fn builtin_doc(name: &str) -> Option<&'static str> {
 
 pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverText> {
     let parse = source.parse();
-    let index = FileIndex::new(&parse.file);
+    let index = source.index();
     let Some(occurrence) = index.at(offset) else {
         return script_builtin(source, offset);
     };

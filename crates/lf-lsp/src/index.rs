@@ -457,7 +457,7 @@ pub fn state_containing(file: &ast::File, offset: u32) -> Option<(Path, &State)>
 
 fn is_closed(state: &State) -> bool {
     // A cursor right after a closing `}` belongs to the parent.
-    state.span.len() > 0
+    !state.span.is_empty()
 }
 
 /// The type a member path leads to inside a declared type, with the field declaration's name.

@@ -19,7 +19,7 @@ pub fn state_kind(state: &State, is_root: bool) -> (SymbolKind, &'static str) {
     }
 }
 
-#[allow(deprecated)]
+#[allow(deprecated, clippy::too_many_arguments)]
 fn symbol(
     source: &Source,
     encoding: Encoding,
@@ -258,7 +258,7 @@ pub fn folding_ranges(source: &Source, encoding: Encoding) -> Vec<FoldingRange> 
                 .line_index
                 .line_col(&source.text, span.start, encoding);
             let end = source.line_index.line_col(&source.text, span.end, encoding);
-            (end.line > start.line).then(|| FoldingRange {
+            (end.line > start.line).then_some(FoldingRange {
                 start_line: start.line,
                 start_character: None,
                 end_line: end.line,

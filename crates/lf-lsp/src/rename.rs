@@ -1,7 +1,7 @@
 //! Rename of states and ports across the workspace, with the checks that keep it safe: a valid
 //! name, no clash with a sibling or another port, nothing defined outside the workspace.
 
-use crate::index::{self, FileIndex};
+use crate::index;
 use crate::resolve::{Resolver, Symbol};
 use crate::source::Source;
 use lf_syntax::Span;
@@ -50,7 +50,7 @@ pub fn prepare(
     source: &Source,
     offset: u32,
 ) -> Result<(Symbol, Span), RenameError> {
-    let index = FileIndex::new(&source.parse().file);
+    let index = source.index();
     let occurrence = index.at(offset).ok_or(RenameError::NotRenamable)?;
     let symbol = resolver
         .symbol(source, &occurrence.role)

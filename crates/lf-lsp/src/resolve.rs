@@ -2,7 +2,7 @@
 //! references and rename targets. Still navigation only: a name that does not resolve is left
 //! for the checker to report.
 
-use crate::index::{self, FileIndex, Occurrence, Path, Role};
+use crate::index::{self, Occurrence, Path, Role};
 use crate::source::Source;
 use crate::workspace::Snapshot;
 use lf_syntax::ast::{self, StateKind, TypeDeclKind};
@@ -212,7 +212,7 @@ impl<'a> Resolver<'a> {
             if !source.text.contains(name) {
                 continue;
             }
-            let index = FileIndex::new(&source.parse().file);
+            let index = source.index();
             let spans: Vec<Span> = index
                 .occurrences
                 .iter()

@@ -2,7 +2,7 @@
 //! names in the AST (state names, ports, fields, builtins, types).
 
 use crate::convert;
-use crate::index::{FileIndex, Role};
+use crate::index::Role;
 use crate::source::Source;
 use lf_syntax::ast::{self, Element, LinkItem, State, StateKind};
 use lf_syntax::{Encoding, Span, TokenKind};
@@ -57,7 +57,7 @@ pub fn legend() -> SemanticTokensLegend {
 pub fn tokens(source: &Source, encoding: Encoding) -> Vec<SemanticToken> {
     let parse = source.parse();
     let mut words: HashMap<u32, (u32, u32)> = HashMap::new();
-    for occurrence in FileIndex::new(&parse.file).occurrences {
+    for occurrence in source.index().occurrences.iter().cloned() {
         let class = match occurrence.role {
             Role::StateDecl(_) => (CLASS, DECLARATION),
             Role::StateRef { .. } => (CLASS, 0),

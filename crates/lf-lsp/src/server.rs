@@ -426,7 +426,7 @@ impl LanguageServer for Server {
             move |snapshot, source, encoding| {
                 let offset = convert::offset(source, position.position, encoding);
                 let resolver = Resolver::new(snapshot);
-                let index = crate::index::FileIndex::new(&source.parse().file);
+                let index = source.index();
                 let occurrence = index.at(offset)?;
                 let symbol = resolver.symbol(source, &occurrence.role)?;
                 let (target, span) = resolver.declaration(&symbol)?;
@@ -447,7 +447,7 @@ impl LanguageServer for Server {
             move |snapshot, source, encoding| {
                 let offset = convert::offset(source, position.position, encoding);
                 let resolver = Resolver::new(snapshot);
-                let index = crate::index::FileIndex::new(&source.parse().file);
+                let index = source.index();
                 let occurrence = index.at(offset)?;
                 let symbol = resolver.symbol(source, &occurrence.role)?;
                 let declaration = resolver.declaration(&symbol);
@@ -482,7 +482,7 @@ impl LanguageServer for Server {
             move |snapshot, source, encoding| {
                 let offset = convert::offset(source, position.position, encoding);
                 let resolver = Resolver::new(snapshot);
-                let index = crate::index::FileIndex::new(&source.parse().file);
+                let index = source.index();
                 let occurrence = index.at(offset)?;
                 let symbol = resolver.symbol(source, &occurrence.role)?;
                 let declaration = resolver.declaration(&symbol);

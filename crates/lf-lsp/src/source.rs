@@ -24,6 +24,7 @@ pub struct Source {
     links: OnceLock<Vec<(String, LinkTarget)>>,
     /// lf-check's diagnostics for this text, once analysed (code actions read their fixes).
     checked: OnceLock<Vec<lf_syntax::Diagnostic>>,
+    index: OnceLock<crate::index::FileIndex>,
 }
 
 impl Source {
@@ -40,6 +41,7 @@ impl Source {
             parse: OnceLock::new(),
             links: OnceLock::new(),
             checked: OnceLock::new(),
+            index: OnceLock::new(),
         }
     }
 
@@ -64,6 +66,12 @@ impl Source {
                 None => lf_syntax::parse(&self.text),
             })
         })
+    }
+
+    /// The name occurrences of this text, computed once.
+    pub fn index(&self) -> &crate::index::FileIndex {
+        self.index
+            .get_or_init(|| crate::index::FileIndex::new(&self.parse().file))
     }
 
     /// Takes the checker's parse and link resolutions of this same text, so the text is parsed

@@ -1,0 +1,106 @@
+//! Latency harness for `lfc lsp` (ignored by default): didChange → publishDiagnostics, hover and
+//! definition on generated 200 KB and 2 MB files (crates/lf-gen), measured over real JSON-RPC.
+//!
+//! ```text
+//! cargo test -p lfc --release --test lsp_bench -- --ignored --nocapture
+//! ```
+
+mod lsp_support;
+
+use lsp_support::*;
+use serde_json::{json, Value};
+use std::time::{Duration, Instant};
+
+fn percentile(samples: &mut [Duration], p: f64) -> Duration {
+    samples.sort();
+    let index = ((samples.len() as f64 - 1.0) * p).round() as usize;
+    samples[index]
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1000.0
+}
+
+/// The position right after the `n`th `needle` whose following text starts a name.
+fn after(text: &str, needle: &str) -> Value {
+    position_of(text, needle, 0, needle.len(), true)
+}
+
+fn run(label: &str, bytes: usize, rounds: usize) {
+    let dir = temp_dir(&format!("bench-{bytes}"));
+    let text = lf_gen::state_machine("bench", bytes, 42);
+    write_files(&dir, &[("bench.lf", &text)]);
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let file = uri(&dir.join("bench.lf"));
+    client.open(&file, 1, &text);
+    let large = text.len() > 1024 * 1024;
+    client.diagnostics(&file, Some(1));
+    if large {
+        client.diagnostics(&file, Some(1));
+    }
+
+    let mut first = Vec::new();
+    let mut full = Vec::new();
+    for round in 0..rounds {
+        let version = round as i64 + 2;
+        let changed = format!("{text}-- edit {round}\n");
+        let start = Instant::now();
+        client.change(&file, version, &changed);
+        client.diagnostics(&file, Some(version));
+        first.push(start.elapsed());
+        if large {
+            client.diagnostics(&file, Some(version));
+        }
+        full.push(start.elapsed());
+    }
+
+    let hover_at = after(&text, "--> ");
+    let definition_at = after(&text, "-> ");
+    let mut hovers = Vec::new();
+    let mut definitions = Vec::new();
+    for _ in 0..rounds * 3 {
+        let start = Instant::now();
+        let result = client.call(
+            "textDocument/hover",
+            text_document_position(&file, hover_at.clone()),
+        );
+        hovers.push(start.elapsed());
+        assert!(result.get("contents").is_some(), "hover answered: {result}");
+        let start = Instant::now();
+        let result = client.call(
+            "textDocument/definition",
+            text_document_position(&file, definition_at.clone()),
+        );
+        definitions.push(start.elapsed());
+        assert!(
+            result.get("range").is_some(),
+            "definition answered: {result}"
+        );
+    }
+    let _ = json!(null);
+    println!(
+        "{label} ({} bytes): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
+         →full analysis p50 {:.1} ms; hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms",
+        text.len(),
+        ms(percentile(&mut first, 0.5)),
+        ms(percentile(&mut first, 0.95)),
+        ms(percentile(&mut full, 0.5)),
+        ms(percentile(&mut hovers, 0.5)),
+        ms(percentile(&mut hovers, 0.95)),
+        ms(percentile(&mut definitions, 0.5)),
+        ms(percentile(&mut definitions, 0.95)),
+    );
+    client.shutdown();
+}
+
+#[test]
+#[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
+fn latency_200_kb() {
+    run("200 KB", 200 * 1024, 20);
+}
+
+#[test]
+#[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
+fn latency_2_mb() {
+    run("2 MB", 2 * 1024 * 1024, 8);
+}
