@@ -150,6 +150,40 @@ impl Checker {
     }
 }
 
+/// A machine on the library path, for completion: name, where it was found, its ports.
+#[derive(Clone, Debug, Default)]
+pub struct LibraryMachine {
+    pub name: String,
+    pub origin: String,
+    pub ports: Vec<String>,
+}
+
+impl Checker {
+    /// The machines of the library path (empty until the workspace is loaded).
+    pub fn library(&mut self) -> Vec<LibraryMachine> {
+        let Some(analysis) = self.analysis() else {
+            return Vec::new();
+        };
+        analysis
+            .workspace()
+            .library()
+            .machines()
+            .iter()
+            .map(|machine| {
+                let origin = match &machine.interface.origin {
+                    lf_check::Origin::Library { path, .. }
+                    | lf_check::Origin::Source { path, .. } => path.display().to_string(),
+                };
+                LibraryMachine {
+                    name: machine.interface.name.clone(),
+                    origin,
+                    ports: machine.interface.ports.clone(),
+                }
+            })
+            .collect()
+    }
+}
+
 /// Where each static link of a file leads, by target name (first resolution wins).
 pub fn link_targets(analysis: &FileAnalysis) -> Vec<(String, LinkTarget)> {
     analysis

@@ -182,7 +182,12 @@ fn enclosing_block(before: &[&Token], source: &str) -> Option<Block> {
     None
 }
 
-pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<CompletionItem> {
+pub fn complete(
+    snapshot: &Snapshot,
+    source: &Source,
+    offset: u32,
+    library: &[crate::checker::LibraryMachine],
+) -> Vec<CompletionItem> {
     let parse = source.parse();
     let text = source.text.as_str();
     let (before, current) = context(&parse.tokens, offset);
@@ -214,7 +219,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
         {
             let child = lf_syntax::lexer::string_value(text_at(4));
             let child = child.trim_matches('"');
-            return port_names(snapshot, source, offset, child);
+            return port_names(snapshot, source, offset, child, library);
         }
         if kind_at(0) == Some(TokenKind::Colon) && text_at(1) == "type" {
             return ["app", "group"]
@@ -227,7 +232,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
 
     match last.map(|t| t.kind) {
         Some(TokenKind::Arrow) => return siblings(source, offset),
-        Some(TokenKind::LinkArrow) => return machines(snapshot, source),
+        Some(TokenKind::LinkArrow) => return machines(snapshot, source, library),
         Some(TokenKind::Dot) => {
             // `parameter.` right before the next line's `parameterType` would parse as one
             // member path; complete against the text with a name typed at the cursor.
@@ -418,6 +423,7 @@ fn port_names(
     source: &Source,
     offset: u32,
     child: &str,
+    library: &[crate::checker::LibraryMachine],
 ) -> Vec<CompletionItem> {
     let file = &source.parse().file;
     let Some(mut path) = scope_at(file, offset) else {
@@ -442,11 +448,18 @@ fn port_names(
                     .flat_map(|root| root.ports())
                     .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
                     .collect(),
-                None => link
-                    .body
-                    .ports()
-                    .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
-                    .collect(),
+                None => match library.iter().find(|m| m.name == target.text) {
+                    Some(machine) => machine
+                        .ports
+                        .iter()
+                        .map(|p| (p.clone(), format!("port of `{}` (library)", target.text)))
+                        .collect(),
+                    None => link
+                        .body
+                        .ports()
+                        .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
+                        .collect(),
+                },
             },
             ast::LinkTarget::Dynamic(_) => Vec::new(),
         },
@@ -480,7 +493,11 @@ fn siblings(source: &Source, offset: u32) -> Vec<CompletionItem> {
         .collect()
 }
 
-fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
+fn machines(
+    snapshot: &Snapshot,
+    source: &Source,
+    library: &[crate::checker::LibraryMachine],
+) -> Vec<CompletionItem> {
     let own = source.machine_name();
     let mut names: Vec<(String, String)> = snapshot
         .files
@@ -497,6 +514,11 @@ fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
             })
         })
         .collect();
+    for machine in library {
+        if !names.iter().any(|(n, _)| n == &machine.name) {
+            names.push((machine.name.clone(), format!("library: {}", machine.origin)));
+        }
+    }
     names.sort();
     names.dedup_by(|a, b| a.0 == b.0);
     names

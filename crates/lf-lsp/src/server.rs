@@ -557,11 +557,17 @@ impl LanguageServer for Server {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let position = params.text_document_position;
+        let checker = self.checker.clone();
         self.with_document(
             &position.text_document.uri,
             move |snapshot, source, encoding| {
                 let offset = convert::offset(source, position.position, encoding);
-                let items = crate::completion::complete(snapshot, source, offset);
+                // Library machines if the checker is free; completion never waits for it.
+                let library = match checker.try_lock() {
+                    Ok(mut checker) => checker.library(),
+                    Err(_) => Vec::new(),
+                };
+                let items = crate::completion::complete(snapshot, source, offset, &library);
                 Some(CompletionResponse::Array(items))
             },
         )

@@ -515,5 +515,22 @@ fn hover_on_a_library_machine_says_where_it_comes_from() {
         text_document_position(&file, at(text, "fe_lib_weight", 0, 3)),
     );
     assert_eq!(result, Value::Null, "no source to go to");
+    // Library machines complete after `<-`, their ports inside `.port("…")`.
+    let linking = "lib_user {\n  port done child(\"w\").port(\"|\")\n  --> w <- fe_lib_weight__wait { port success }\n  x <- | {}\n}\n";
+    let first = linking.replacen("<- | {}", "<- fe_lib_weight__wait {}", 1);
+    assert_eq!(
+        complete(&mut client, &file, 2, &first, "|"),
+        vec!["error", "success"]
+    );
+    let second = linking.replacen("port(\"|\")", "port(\"success\")", 1);
+    let machines = complete(&mut client, &file, 3, &second, "|");
+    assert!(
+        machines.contains(&"fe_lib_weight__wait".to_string()),
+        "{machines:?}"
+    );
+    assert!(
+        machines.contains(&"measure_beer".to_string()),
+        "{machines:?}"
+    );
     client.shutdown();
 }
