@@ -36,6 +36,8 @@ enum Command {
     Bundle(commands::bundle::Args),
     /// Turn a compiled `.json` or a `.bundle` back into `.lf` sources.
     Decompile(commands::decompile::Args),
+    /// Check, build and push a workspace's bundles to a throwaway local core (default `examples`).
+    Demo(commands::demo::Args),
     /// Run the language server on stdin/stdout.
     Lsp(commands::lsp::Args),
     /// Print a state-machine diagram (Mermaid or DOT).
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Compile(args) => commands::compile::run(args),
         Command::Bundle(args) => commands::bundle::run(args),
         Command::Decompile(args) => commands::decompile::run(args),
+        Command::Demo(args) => commands::demo::run(args),
         Command::Lsp(args) => commands::lsp::run(args),
         Command::Graph(args) => commands::graph::run(args),
         Command::Push(args) => commands::push::run(args),

@@ -3,6 +3,7 @@
 pub mod bundle;
 pub mod compile;
 pub mod decompile;
+pub mod demo;
 pub mod check;
 pub mod explain;
 pub mod graph;

@@ -118,7 +118,7 @@ type NamedBundle = (String, Vec<u8>);
 
 /// The name and `.bundle` bytes of every path, in order; `None` when a folder has errors
 /// (its diagnostics are printed).
-fn bundles(
+pub(crate) fn bundles(
     paths: &[PathBuf],
     lib_path: &[PathBuf],
     color: bool,
