@@ -49,6 +49,9 @@ fn main() {
     measure("lex+parse (10 MiB generated)", text.len(), 5, || {
         black_box(lf_syntax::parse(black_box(&text)));
     });
+    measure("format (10 MiB generated)", text.len(), 2, || {
+        black_box(lf_syntax::format::format(black_box(&text)).ok());
+    });
     luac(&text);
 }
 

@@ -129,3 +129,11 @@ mod properties {
         }
     }
 }
+
+#[test]
+fn generated_machines_format_stably() {
+    for seed in 0..8 {
+        let text = lf_gen::state_machine("gen", 20_000, seed);
+        check(&format!("lf-gen seed {seed}"), &text);
+    }
+}

@@ -776,7 +776,6 @@ fn expression<'s>(cx: &'s Cx<'s>, body: B<'s, StateBody>) -> B<'s, Expr> {
             }
             Ok(expr)
         })
-        .labelled(Label::Expression)
         .boxed();
 
         let parts = ExprParts { operand };
