@@ -251,3 +251,18 @@ fn visit<'a>(state: &'a ast::State, f: &mut dyn FnMut(&'a ast::State)) {
 fn overlaps(a: Span, b: Span) -> bool {
     a.start <= b.end && b.start <= a.end
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn transpositions_and_typos_are_close() {
+        assert_eq!(distance("wrok", "work"), 1);
+        assert_eq!(distance("sucess", "success"), 1);
+        assert_eq!(distance("", "abc"), 3);
+        assert_eq!(closest("sucess", ["error", "success"]), Some("success"));
+        assert_eq!(closest("Success", ["success", "error"]), Some("success"));
+        assert_eq!(closest("xyz", ["success", "error"]), None);
+    }
+}

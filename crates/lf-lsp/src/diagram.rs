@@ -299,3 +299,48 @@ fn dot_endpoint(state: &ast::State, path: &[String], attr: &str) -> (String, Str
         (me, String::new())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SOURCE: &str = "m {\n  port done child(\"c\").port(\"ok\")\n  --> a { port go true -> b }\n  barrier b { -> c -> d }\n  c <- lib { port ok }\n  d { port stop true\n    --> e { port p true }\n  }\n}\n";
+
+    #[test]
+    fn mermaid_shows_first_children_connections_forks_and_ends() {
+        let parse = lf_syntax::parse(SOURCE);
+        let text = render(&parse.file, None, Format::Mermaid).unwrap();
+        assert_eq!(
+            text,
+            "stateDiagram-v2\n  state \"m\" as m {\n    [*] --> m__a\n    state \"a\" as m__a\n    state m__b <<fork>>\n    state \"c ← lib\" as m__c\n    state \"d\" as m__d {\n      [*] --> m__d__e\n      state \"e\" as m__d__e\n      m__d__e --> [*] : p\n    }\n    m__a --> m__b : go\n    m__b --> m__c\n    m__b --> m__d\n    m__c --> [*] : ok\n    m__d --> [*] : stop\n  }\n"
+        );
+    }
+
+    #[test]
+    fn a_state_path_selects_a_subtree_with_or_without_the_root_name() {
+        let parse = lf_syntax::parse(SOURCE);
+        let a = render(&parse.file, Some("d"), Format::Mermaid).unwrap();
+        let b = render(&parse.file, Some("m.d"), Format::Mermaid).unwrap();
+        assert_eq!(a, b);
+        assert!(a.contains("state \"d\" as m__d {"));
+        assert_eq!(
+            render(&parse.file, Some("d.x"), Format::Mermaid),
+            Err(DiagramError::NoState("d.x".into()))
+        );
+        assert_eq!(
+            render(&lf_syntax::parse("").file, None, Format::Dot),
+            Err(DiagramError::NoRoot)
+        );
+    }
+
+    #[test]
+    fn dot_uses_clusters_for_composites() {
+        let parse = lf_syntax::parse(SOURCE);
+        let text = render(&parse.file, None, Format::Dot).unwrap();
+        assert!(text.starts_with("digraph \"m\" {\n"));
+        assert!(text.contains("subgraph \"cluster_m__d\" {"));
+        assert!(text.contains("\"m__a\" -> \"m__b\" [label=\"go\"];"));
+        assert!(text.contains("\"m__b\" -> \"m__d__start\" [lhead=\"cluster_m__d\"];"));
+        assert!(text.ends_with("}\n"));
+    }
+}

@@ -477,3 +477,77 @@ pub fn field_in<'a>(ty: &'a ast::Type, fields: &[String]) -> Option<&'a ast::Fie
     }
     found
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn occurrences_know_their_roles_and_scopes() {
+        let text = "r {\n  port ok child(\"a\").port(\"p\") and parameter.x.y\n  parameterType { { float y; } x; }\n  --> a { port p true -> b }\n  b <- lib { port q -> a } where parameter.x\n}\n";
+        let parse = lf_syntax::parse(text);
+        let index = FileIndex::new(&parse.file);
+        let role_at = |needle: &str, delta: usize| {
+            let offset = (text.find(needle).unwrap() + delta) as u32;
+            index.at(offset).map(|o| o.role.clone())
+        };
+        let r = vec!["r".to_string()];
+        assert_eq!(
+            role_at("\"a\"", 1),
+            Some(Role::StateRef {
+                parent: Some(r.clone()),
+                name: "a".into(),
+                via: Via::Child
+            })
+        );
+        assert_eq!(
+            role_at("\"p\"", 1),
+            Some(Role::PortRef {
+                parent: Some(r.clone()),
+                child: "a".into(),
+                name: "p".into()
+            })
+        );
+        assert_eq!(
+            role_at("x.y", 2),
+            Some(Role::Member {
+                scope: Some(r.clone()),
+                decl: TypeDeclKind::Parameter,
+                fields: vec!["x".into(), "y".into()]
+            })
+        );
+        assert_eq!(
+            role_at("-> b", 3),
+            Some(Role::StateRef {
+                parent: Some(r.clone()),
+                name: "b".into(),
+                via: Via::Target
+            })
+        );
+        assert_eq!(
+            role_at("lib", 0),
+            Some(Role::LinkTarget {
+                link: vec!["r".into(), "b".into()],
+                machine: "lib".into()
+            })
+        );
+        assert_eq!(
+            role_at("port q", 5),
+            Some(Role::LinkPort {
+                link: vec!["r".into(), "b".into()],
+                machine: Some("lib".into()),
+                name: "q".into()
+            })
+        );
+        // The `where` of child b is in the parent's scope.
+        assert_eq!(
+            role_at("where parameter.x", 16),
+            Some(Role::Member {
+                scope: Some(r),
+                decl: TypeDeclKind::Parameter,
+                fields: vec!["x".into()]
+            })
+        );
+        assert_eq!(role_at("child", 1), Some(Role::Builtin("child")));
+    }
+}
