@@ -101,13 +101,65 @@ mod properties {
 
     const BASE: &str = "r {\n  port done child(\"a\").port(\"ok\") or x[1] > -2 and not y\n  clientData { name: \"r\"; d: @{ x }@; tags: [\"a\", \"b\"]; }\n  parameterType { []{ [3]float p; } ps; { port done resultType int } s; }\n  --> a <- lib { port ok -> b } where { ps: [1, 2.5]; q: { z: - -1; }; }\n  barrier b { -> c -> a }\n  c { action result == nil @{ f() }@ entry @{ g() }@ } where (1 + 2) * 3 .. \"s\"\n} where { t: 1; }\n";
     const TRIVIA: &[&str] = &[" ", "\n", "\n\n", "-- note\n", "\n  -- own line\n", "\t"];
+    const TOKENS: &[&str] = &[
+        " - ",
+        " not ",
+        " # ",
+        " -1 ",
+        " or ",
+        " and ",
+        " .. ",
+        " + x ",
+        " * 2 ",
+        "(",
+        ")",
+        "[1]",
+        ".m",
+        "(1, 2)",
+        " { a: 1; } ",
+        " [1, 2] ",
+        " ; ",
+        ",",
+        " x ",
+        " 60. ",
+        " \"s\" ",
+        " @{ s }@ ",
+        " port q true ",
+        " --> z { } ",
+        " barrier y { } ",
+        " where 1 ",
+        " <- lib { } ",
+    ];
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 1_000, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig { cases: 2_000, ..ProptestConfig::default() })]
 
         /// Whitespace and comments dropped between random tokens never break the formatter.
         #[test]
         fn comments_anywhere(inserts in prop::collection::vec((0usize..200, prop::sample::select(TRIVIA)), 0..8)) {
+            let parse = lf_syntax::parse(BASE);
+            let boundaries: Vec<u32> = parse.tokens.iter().map(|t| t.span.start).collect();
+            let mut cuts: Vec<(usize, &str)> = inserts
+                .iter()
+                .map(|&(i, s)| (boundaries[i % boundaries.len()] as usize, s))
+                .collect();
+            cuts.sort();
+            let mut text = String::new();
+            let mut last = 0;
+            for (at, s) in cuts {
+                text.push_str(&BASE[last..at]);
+                text.push_str(s);
+                last = at;
+            }
+            text.push_str(&BASE[last..]);
+            if !lf_syntax::parse(&text).has_errors() {
+                check("generated", &text);
+            }
+        }
+
+        /// Tokens spliced in at random: whatever still parses cleanly must format faithfully.
+        #[test]
+        fn tokens_anywhere(inserts in prop::collection::vec((0usize..200, prop::sample::select(TOKENS)), 1..4)) {
             let parse = lf_syntax::parse(BASE);
             let boundaries: Vec<u32> = parse.tokens.iter().map(|t| t.span.start).collect();
             let mut cuts: Vec<(usize, &str)> = inserts

@@ -590,6 +590,10 @@ impl Printer<'_> {
             }
             ExprKind::Member { object, name } => {
                 self.flat_into(object, out);
+                // `2 .m` must not become the malformed number `2.m`.
+                if matches!(object.kind, ExprKind::Number(_)) {
+                    out.push(' ');
+                }
                 out.push('.');
                 out.push_str(&name.text);
             }
@@ -709,6 +713,9 @@ impl Printer<'_> {
             ExprKind::Member { object, name } => {
                 self.expr(object);
                 self.comments_before(name.span.start, true);
+                if matches!(object.kind, ExprKind::Number(_)) {
+                    self.write(" ");
+                }
                 self.write(".");
                 self.write(&name.text);
             }
