@@ -95,14 +95,42 @@ fn collect_comments(text: &str, tokens: &[crate::Token]) -> Vec<Comment> {
     comments
 }
 
-/// Whether the source has an empty line between two offsets (outside any token).
+/// Whether the source has an empty line between two offsets. The gap holds only trivia and
+/// separators; comment text is skipped, so an empty line after a comment counts too.
 fn blank_line_between(text: &str, from: u32, to: u32) -> bool {
-    if from >= to {
-        return false;
+    let gap = text
+        .get(from as usize..to as usize)
+        .unwrap_or("")
+        .as_bytes();
+    let mut newlines = 0;
+    let mut in_comment = false;
+    let mut i = 0;
+    while i < gap.len() {
+        let b = gap[i];
+        if in_comment {
+            if b == b'\n' {
+                in_comment = false;
+                newlines = 1;
+            }
+        } else {
+            match b {
+                b'\n' => {
+                    newlines += 1;
+                    if newlines >= 2 {
+                        return true;
+                    }
+                }
+                b' ' | b'\t' | b'\r' | 0x0B | 0x0C => {}
+                b'-' if gap.get(i + 1) == Some(&b'-') => {
+                    in_comment = true;
+                    newlines = 0;
+                }
+                _ => newlines = 0,
+            }
+        }
+        i += 1;
     }
-    let gap = text.get(from as usize..to as usize).unwrap_or("");
-    // Only whitespace runs count; comments in between are handled by the comment logic.
-    gap.split("--").next().unwrap_or("").matches('\n').count() >= 2
+    false
 }
 
 struct Printer<'a> {
