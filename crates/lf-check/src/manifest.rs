@@ -16,7 +16,17 @@ pub struct Manifest {
 pub fn parse(text: &str, folder: &str) -> (Manifest, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let mut manifest = Manifest::default();
-    let value: serde_json::Value = match serde_json::from_str(text) {
+    // A UTF-8 byte order mark (Windows editors write one) is read as whitespace; spans keep
+    // pointing into the original text because the mark becomes three spaces.
+    let unmarked;
+    let json = match text.strip_prefix('\u{feff}') {
+        Some(rest) => {
+            unmarked = format!("   {rest}");
+            unmarked.as_str()
+        }
+        None => text,
+    };
+    let value: serde_json::Value = match serde_json::from_str(json) {
         Ok(value) => value,
         Err(error) => {
             let offset = json_error_offset(text, error.line(), error.column());
@@ -29,7 +39,7 @@ pub fn parse(text: &str, folder: &str) -> (Manifest, Vec<Diagnostic>) {
             return (manifest, diagnostics);
         }
     };
-    let whole = trimmed_span(text);
+    let whole = trimmed_span(json);
     let Some(object) = value.as_object() else {
         diagnostics.push(Diagnostic::new(
             Code::LF5003,
@@ -301,6 +311,15 @@ mod tests {
             ),
             [(Code::LF5017, "\"a\"".to_string())]
         );
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_whitespace() {
+        let text = "\u{feff}{\"version\": 1}";
+        let (_, diagnostics) = parse(text, "b");
+        assert_eq!(diagnostics.len(), 1);
+        assert_eq!(diagnostics[0].code, Code::LF5004);
+        assert_eq!(diagnostics[0].span.text(text), "1");
     }
 
     #[test]
