@@ -224,3 +224,18 @@ fn default_path_is_the_current_folder() {
         "{out}"
     );
 }
+
+#[test]
+fn the_reference_corpus_has_warnings_only() {
+    let out = lfc(
+        Path::new(CORPUS),
+        &["the_reference_platform", "--format", "human"],
+        None,
+        &[],
+    );
+    assert!(out.starts_with("exit: 0"), "{out}");
+    assert!(
+        out.contains("checked 11 files in 4 bundles: 0 errors, 17 warnings"),
+        "{out}"
+    );
+}
