@@ -8,7 +8,7 @@
 mod lsp_support;
 
 use lsp_support::*;
-use serde_json::{json, Value};
+use serde_json::Value;
 use std::time::{Duration, Instant};
 
 fn percentile(samples: &mut [Duration], p: f64) -> Duration {
@@ -77,7 +77,6 @@ fn run(label: &str, bytes: usize, rounds: usize) {
             "definition answered: {result}"
         );
     }
-    let _ = json!(null);
     println!(
         "{label} ({} bytes): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
          →full analysis p50 {:.1} ms; hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms",

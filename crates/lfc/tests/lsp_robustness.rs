@@ -234,15 +234,11 @@ fn a_file_deleted_while_open_keeps_working_from_the_buffer() {
     assert!(client.shutdown().success());
 }
 
-const WIDE: &str =
-    "wide {\n  clientData { name: \"状态😀\"; } --> 目 <- x {}\n  port p child(\"😀\") -> 目\n}\n";
-
 fn wide_positions(utf8: bool) {
     let mut client = Client::start(None, if utf8 { &["utf-8"] } else { &["utf-16"] });
     let file = "file:///virtual/wide.lf";
     // Names are ASCII-only in LF, so wide characters sit in strings and comments around them.
     let text = "wide {\n  clientData { name: \"状态😀\"; } --> go <- x {}\n  -- 😀😀 状态\n  \"状态\" port p true -> go\n  --> later { port q child(\"😀\").port(\"x\") } -- 😀\n}\n";
-    let _ = WIDE;
     client.open(file, 1, text);
     let diagnostics = client.diagnostics(file, Some(1));
     // The stray string on line 3 is an error whose range is measured in the client's units.
