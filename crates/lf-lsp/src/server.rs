@@ -57,8 +57,9 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
         .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// Buffers larger than this publish syntax diagnostics before the (slower) workspace analysis.
-const LARGE_FILE: usize = 1024 * 1024;
+/// Buffers larger than this publish syntax diagnostics before the (slower) workspace analysis;
+/// the full set (syntax included) follows and replaces them.
+const LARGE_FILE: usize = 128 * 1024;
 
 /// What a diagnostics run reacts to.
 enum Trigger {

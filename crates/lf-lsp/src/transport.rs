@@ -75,10 +75,9 @@ where
             return;
         }
         let body: Vec<u8> = buffer.drain(..length).collect();
-        let valid = matches!(
-            serde_json::from_slice::<serde_json::Value>(&body),
-            Ok(serde_json::Value::Object(_))
-        );
+        // Validate without building a tree: a 10 MB didOpen is checked in one pass.
+        let valid = body.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{')
+            && serde_json::from_slice::<serde::de::IgnoredAny>(&body).is_ok();
         if valid {
             if server.write_all(&frame(&body)).await.is_err() {
                 return;

@@ -33,7 +33,7 @@ fn run(label: &str, bytes: usize, rounds: usize) {
     let mut client = Client::start(Some(&dir), &["utf-8"]);
     let file = uri(&dir.join("bench.lf"));
     client.open(&file, 1, &text);
-    let large = text.len() > 1024 * 1024;
+    let large = text.len() > 128 * 1024;
     client.diagnostics(&file, Some(1));
     if large {
         client.diagnostics(&file, Some(1));
