@@ -59,6 +59,37 @@ fn diagnostics_on_open_change_and_save_carry_the_version() {
 }
 
 #[test]
+fn rapid_edits_publish_in_version_order_and_end_at_the_latest() {
+    let mut client = Client::start(None, &["utf-8"]);
+    let file = "file:///virtual/rapid.lf";
+    client.open(file, 1, "rapid { port p true }\n");
+    for version in 2..=12 {
+        let text = if version % 2 == 0 {
+            "rapid { port p }\n"
+        } else {
+            "rapid { port p true }\n"
+        };
+        client.change(file, version, text);
+    }
+    // Version 12 has the LF0015 error; its diagnostics must arrive and say so.
+    let last = client.diagnostics(file, Some(12));
+    assert!(last.iter().any(|d| d["code"] == "LF0015"), "{last:?}");
+    // Give stragglers a moment, then check nothing older came after it.
+    let _ = client.request("workspace/symbol", json!({ "query": "" }));
+    let versions: Vec<i64> = client
+        .backlog
+        .iter()
+        .filter(|m| m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == file)
+        .filter_map(|m| m["params"]["version"].as_i64())
+        .collect();
+    let mut sorted = versions.clone();
+    sorted.sort();
+    assert_eq!(versions, sorted, "published out of order: {versions:?}");
+    assert!(versions.iter().all(|v| *v <= 12), "{versions:?}");
+    client.shutdown();
+}
+
+#[test]
 fn a_change_republishes_the_files_that_link_the_changed_machine() {
     let (dir, app, motion) = app_workspace("affected");
     let mut client = Client::start(Some(&dir), &["utf-8"]);
