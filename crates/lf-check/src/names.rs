@@ -30,6 +30,7 @@ pub fn check(
     let mut checker = Checker {
         machines,
         out: Vec::new(),
+        child_names: std::collections::HashMap::new(),
     };
     let Some(root) = &file.root else {
         return checker.out;
@@ -54,6 +55,8 @@ pub fn check(
 struct Checker<'a> {
     machines: &'a dyn Machines,
     out: Vec<Diagnostic>,
+    /// The child names of each state (by its span), built once: every port asks its parent.
+    child_names: std::collections::HashMap<Span, std::collections::HashSet<String>>,
 }
 
 /// What an expression is, as far as `child("x")` goes.
@@ -282,7 +285,11 @@ impl<'a> Checker<'a> {
             ));
             return;
         };
-        if parent.children().any(|c| c.name.text == target.name.text) {
+        let siblings = self
+            .child_names
+            .entry(parent.span)
+            .or_insert_with(|| parent.children().map(|c| c.name.text.clone()).collect());
+        if siblings.contains(&target.name.text) {
             return;
         }
         let names: Vec<&str> = parent.children().map(|c| c.name.text.as_str()).collect();
@@ -308,11 +315,15 @@ impl<'a> Checker<'a> {
         if children.is_empty() {
             return;
         }
+        // Name → first child of that name; lookups below must stay O(1) for states with
+        // thousands of children.
+        let mut by_name: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+        let mut duplicate = vec![false; children.len()];
         for (index, child) in children.iter().enumerate() {
-            if let Some(first) = children[..index]
-                .iter()
-                .find(|c| c.name.text == child.name.text)
-            {
+            let first_index = *by_name.entry(child.name.text.as_str()).or_insert(index);
+            if first_index != index {
+                duplicate[index] = true;
+                let first = children[first_index];
                 self.out.push(
                     Diagnostic::new(
                         Code::LF1003,
@@ -360,7 +371,7 @@ impl<'a> Checker<'a> {
             return;
         };
         // LF1012: children reachable from the first one over ports and barrier edges.
-        let position = |name: &str| children.iter().position(|c| c.name.text == name);
+        let position = |name: &str| by_name.get(name).copied();
         let mut reached = vec![false; children.len()];
         let mut queue = Vec::new();
         if let Some(start) = position(&first.name.text) {
@@ -378,10 +389,7 @@ impl<'a> Checker<'a> {
             }
         }
         for (index, child) in children.iter().enumerate() {
-            let duplicate = children[..index]
-                .iter()
-                .any(|c| c.name.text == child.name.text);
-            if !reached[index] && !duplicate {
+            if !reached[index] && !duplicate[index] {
                 self.out.push(Diagnostic::new(
                     Code::LF1012,
                     child.name.span,
