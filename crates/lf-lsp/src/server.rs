@@ -2,7 +2,7 @@
 //! request. Handlers take a snapshot under a short lock and run the work on a blocking thread.
 
 use crate::analysis::{self, Change};
-use crate::checker::Checker;
+use crate::checker::{Checker, LibraryMachine};
 use crate::convert;
 use crate::resolve::Resolver;
 use crate::source::{uri_path, Source};
@@ -21,7 +21,38 @@ pub struct Server {
     workspace: Arc<Mutex<Workspace>>,
     /// lf-check's analysis; locked only on blocking threads.
     checker: Arc<Mutex<Checker>>,
+    /// The library path's machines as of the last finished analysis, so that completion never
+    /// waits for (nor misses them during) a running analysis.
+    library: Arc<Mutex<Vec<LibraryMachine>>>,
+    epochs: Arc<Mutex<Epochs>>,
     encoding: OnceLock<Encoding>,
+}
+
+/// Orders the results of analyses that run concurrently: each analysis takes an epoch when it
+/// is scheduled, and a file's diagnostics are published only if no later-scheduled analysis has
+/// published for that file already (a slow start-up scan must not overwrite what a later
+/// close or edit published).
+#[derive(Default)]
+struct Epochs {
+    next: u64,
+    published: HashMap<String, u64>,
+}
+
+impl Epochs {
+    fn start(&mut self) -> u64 {
+        self.next += 1;
+        self.next
+    }
+
+    /// Whether results of `epoch` for `uri` may be published; records them as the newest.
+    fn claim(&mut self, uri: &Uri, epoch: u64) -> bool {
+        let newest = self.published.entry(uri.as_str().to_string()).or_insert(0);
+        if *newest > epoch {
+            return false;
+        }
+        *newest = epoch;
+        true
+    }
 }
 
 #[derive(Debug, Deserialize, Serialize)]
@@ -78,6 +109,8 @@ impl Server {
             client,
             workspace: Arc::new(Mutex::new(Workspace::default())),
             checker: Arc::new(Mutex::new(Checker::new(Vec::new(), Vec::new()))),
+            library: Arc::new(Mutex::new(Vec::new())),
+            epochs: Arc::new(Mutex::new(Epochs::default())),
             encoding: OnceLock::new(),
         }
     }
@@ -130,6 +163,9 @@ impl Server {
     fn schedule_diagnostics(&self, trigger: Trigger) {
         let workspace = self.workspace.clone();
         let checker = self.checker.clone();
+        let library = self.library.clone();
+        let epochs = self.epochs.clone();
+        let epoch = lock(&self.epochs).start();
         let client = self.client.clone();
         let encoding = self.encoding();
         tokio::spawn(async move {
@@ -148,7 +184,9 @@ impl Server {
                     })
                     .await;
                     if let Ok(item) = early {
-                        if lock(&workspace).is_current(&item.uri, item.version) {
+                        if lock(&workspace).is_current(&item.uri, item.version)
+                            && lock(&epochs).claim(&item.uri, epoch)
+                        {
                             client
                                 .publish_diagnostics(item.uri, item.diagnostics, item.version)
                                 .await;
@@ -158,7 +196,7 @@ impl Server {
             }
             let Ok(published) = tokio::task::spawn_blocking(move || {
                 let mut checker = lock(&checker);
-                match &trigger {
+                let published = match &trigger {
                     Trigger::Buffer(uri) => {
                         let Some(source) = snapshot.get(uri) else {
                             return Vec::new();
@@ -175,7 +213,9 @@ impl Server {
                     Trigger::Disk(path) => {
                         analysis::changed(&mut checker, &snapshot, Change::Disk(path), encoding)
                     }
-                }
+                };
+                *lock(&library) = checker.library();
+                published
             })
             .await
             else {
@@ -183,7 +223,7 @@ impl Server {
             };
             for item in published {
                 let current = lock(&workspace).is_current(&item.uri, item.version);
-                if current {
+                if current && lock(&epochs).claim(&item.uri, epoch) {
                     client
                         .publish_diagnostics(item.uri, item.diagnostics, item.version)
                         .await;
@@ -307,20 +347,28 @@ impl LanguageServer for Server {
         // included) once, in the background.
         let workspace = self.workspace.clone();
         let checker = self.checker.clone();
+        let library = self.library.clone();
+        let epochs = self.epochs.clone();
+        let epoch = lock(&self.epochs).start();
         let client = self.client.clone();
         let encoding = self.encoding();
         tokio::spawn(async move {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
             let Ok(published) = tokio::task::spawn_blocking(move || {
-                analysis::initial(&mut lock(&checker), &snapshot, encoding)
+                let mut checker = lock(&checker);
+                let published = analysis::initial(&mut checker, &snapshot, encoding);
+                *lock(&library) = checker.library();
+                published
             })
             .await
             else {
                 return;
             };
             for item in published {
-                if lock(&workspace).document(&item.uri).is_none() {
+                if lock(&workspace).document(&item.uri).is_none()
+                    && lock(&epochs).claim(&item.uri, epoch)
+                {
                     client
                         .publish_diagnostics(item.uri, item.diagnostics, None)
                         .await;
@@ -558,16 +606,12 @@ impl LanguageServer for Server {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let position = params.text_document_position;
-        let checker = self.checker.clone();
+        let library = self.library.clone();
         self.with_document(
             &position.text_document.uri,
             move |snapshot, source, encoding| {
                 let offset = convert::offset(source, position.position, encoding);
-                // Library machines if the checker is free; completion never waits for it.
-                let library = match checker.try_lock() {
-                    Ok(mut checker) => checker.library(),
-                    Err(_) => Vec::new(),
-                };
+                let library = lock(&library).clone();
                 let items = crate::completion::complete(snapshot, source, offset, &library);
                 Some(CompletionResponse::Array(items))
             },
