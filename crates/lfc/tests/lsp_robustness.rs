@@ -256,7 +256,10 @@ fn a_file_deleted_while_open_keeps_working_from_the_buffer() {
         json!({ "textDocument": { "uri": file } }),
     );
     let diagnostics = client.diagnostics(&file, None);
-    assert!(diagnostics.is_empty(), "a closed, deleted file keeps no diagnostics: {diagnostics:?}");
+    assert!(
+        diagnostics.is_empty(),
+        "a closed, deleted file keeps no diagnostics: {diagnostics:?}"
+    );
     let response = client.request(
         "textDocument/hover",
         text_document_position(&file, json!({ "line": 0, "character": 0 })),
