@@ -4,8 +4,11 @@
 //! diagnostics are snapshotted (code, severity, line:col range, message).
 
 use lf_check::desk::{self, BundleInfo};
-use lf_syntax::{Diagnostic, Encoding, LineIndex};
+use lf_syntax::Diagnostic;
 use std::path::{Path, PathBuf};
+
+mod common;
+use common::render;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/desk");
 const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
@@ -20,29 +23,6 @@ fn fixture_bundle() -> BundleInfo {
             ("other_bundle".into(), vec!["x.svg".into()]),
         ],
     }
-}
-
-fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
-    let index = LineIndex::new(text);
-    let mut out = String::new();
-    for d in diagnostics {
-        let start = index.line_col(text, d.span.start, Encoding::Scalar);
-        let end = index.line_col(text, d.span.end, Encoding::Scalar);
-        out.push_str(&format!(
-            "{} {} {}:{}-{}:{} {}\n",
-            d.code,
-            d.severity,
-            start.line + 1,
-            start.column + 1,
-            end.line + 1,
-            end.column + 1,
-            d.message
-        ));
-    }
-    if out.is_empty() {
-        out.push_str("(no diagnostics)\n");
-    }
-    out
 }
 
 fn check(text: &str, bundle: &BundleInfo) -> Vec<Diagnostic> {

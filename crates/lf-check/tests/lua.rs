@@ -3,33 +3,11 @@
 
 use lf_check::lua;
 use lf_syntax::{Diagnostic, Encoding, LineIndex};
-use std::path::{Path, PathBuf};
+
+mod common;
+use common::{corpus_sources, render};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/lua");
-const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
-
-fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
-    let index = LineIndex::new(text);
-    let mut out = String::new();
-    for d in diagnostics {
-        let start = index.line_col(text, d.span.start, Encoding::Scalar);
-        let end = index.line_col(text, d.span.end, Encoding::Scalar);
-        out.push_str(&format!(
-            "{} {} {}:{}-{}:{} {}\n",
-            d.code,
-            d.severity,
-            start.line + 1,
-            start.column + 1,
-            end.line + 1,
-            end.column + 1,
-            d.message
-        ));
-    }
-    if out.is_empty() {
-        out.push_str("(no diagnostics)\n");
-    }
-    out
-}
 
 fn check(text: &str) -> Vec<Diagnostic> {
     let parse = lf_syntax::parse(text);
@@ -200,23 +178,6 @@ fn checks_run_on_many_threads() {
     for handle in handles {
         assert_eq!(handle.join().ok(), Some(1));
     }
-}
-
-fn corpus_sources() -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "lf") {
-                files.push(path);
-            }
-        }
-    }
-    files.sort();
-    files
 }
 
 #[test]

@@ -5,9 +5,12 @@
 
 use lf_check::types;
 use lf_check::{MachineInterface, Machines, Origin, Ty};
-use lf_syntax::{ast, Diagnostic, Encoding, LineIndex};
+use lf_syntax::{ast, Diagnostic};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+mod common;
+use common::{corpus_sources, render};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/types");
 const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
@@ -65,29 +68,6 @@ fn lf_files(dir: &Path) -> Vec<PathBuf> {
         .unwrap_or_default();
     files.sort();
     files
-}
-
-fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
-    let index = LineIndex::new(text);
-    let mut out = String::new();
-    for d in diagnostics {
-        let start = index.line_col(text, d.span.start, Encoding::Scalar);
-        let end = index.line_col(text, d.span.end, Encoding::Scalar);
-        out.push_str(&format!(
-            "{} {} {}:{}-{}:{} {}\n",
-            d.code,
-            d.severity,
-            start.line + 1,
-            start.column + 1,
-            end.line + 1,
-            end.column + 1,
-            d.message
-        ));
-    }
-    if out.is_empty() {
-        out.push_str("(no diagnostics)\n");
-    }
-    out
 }
 
 fn check_text(text: &str, machines: &TestMachines) -> Vec<Diagnostic> {
@@ -154,25 +134,6 @@ fn every_type_code_has_a_failing_and_a_passing_fixture() {
             "no passing fixture for {code}"
         );
     }
-}
-
-fn corpus_sources() -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "lf")
-                && path.parent().is_some_and(|p| p.ends_with("sources"))
-            {
-                files.push(path);
-            }
-        }
-    }
-    files.sort();
-    files
 }
 
 /// No false positives: the 11 official sources, with each other's interfaces known (the whole
