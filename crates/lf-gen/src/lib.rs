@@ -4,6 +4,15 @@
 //! (structs in arrays in structs), inline children with ports, actions and entry/exit Lua
 //! scripts, links with `where` blocks, barriers, and comments. The same arguments always give the
 //! same text (a xorshift generator, no global state).
+//!
+//! [`state_machine`] and [`workspace`] only promise valid syntax (their names and types are
+//! random, so `lfc check` reports hundreds of diagnostics per 200 KB). [`clean_state_machine`]
+//! and [`clean_workspace`] produce what a finished app looks like: zero diagnostics, which the
+//! language-server latency benchmark needs (it publishes diagnostics on every edit).
+
+mod clean;
+
+pub use clean::{clean_state_machine, clean_workspace};
 
 use std::fmt::Write as _;
 use std::io;

@@ -1,9 +1,10 @@
-//! `lf-gen machine NAME BYTES SEED [OUT]` writes one generated source (to stdout without OUT);
-//! `lf-gen workspace DIR BUNDLES FILES BYTES SEED` writes a workspace of bundles.
+//! `lf-gen machine [--clean] NAME BYTES SEED [OUT]` writes one generated source (to stdout
+//! without OUT); `lf-gen workspace [--clean] DIR BUNDLES FILES BYTES SEED` writes a workspace of
+//! bundles. `--clean` output checks without diagnostics (see `lf_gen::clean_state_machine`).
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage:\n  lf-gen machine NAME BYTES SEED [OUT]\n  lf-gen workspace DIR BUNDLES FILES BYTES_PER_FILE SEED";
+const USAGE: &str = "usage:\n  lf-gen machine [--clean] NAME BYTES SEED [OUT]\n  lf-gen workspace [--clean] DIR BUNDLES FILES BYTES_PER_FILE SEED";
 
 fn number(text: &str, what: &str) -> Result<u64, String> {
     text.parse()
@@ -11,9 +12,25 @@ fn number(text: &str, what: &str) -> Result<u64, String> {
 }
 
 fn run(args: &[String]) -> Result<(), String> {
-    match args {
+    // `--clean` right after the command selects the semantically clean generators.
+    let clean = args.get(1).is_some_and(|a| a == "--clean");
+    let args: Vec<String> = if clean {
+        args.iter()
+            .enumerate()
+            .filter(|(i, _)| *i != 1)
+            .map(|(_, a)| a.clone())
+            .collect()
+    } else {
+        args.to_vec()
+    };
+    match args.as_slice() {
         [cmd, name, bytes, seed, rest @ ..] if cmd == "machine" && rest.len() <= 1 => {
-            let text = lf_gen::state_machine(
+            let generate = if clean {
+                lf_gen::clean_state_machine
+            } else {
+                lf_gen::state_machine
+            };
+            let text = generate(
                 name,
                 number(bytes, "BYTES")? as usize,
                 number(seed, "SEED")?,
@@ -26,7 +43,11 @@ fn run(args: &[String]) -> Result<(), String> {
                 }
             }
         }
-        [cmd, dir, bundles, files, bytes, seed] if cmd == "workspace" => lf_gen::workspace(
+        [cmd, dir, bundles, files, bytes, seed] if cmd == "workspace" => (if clean {
+            lf_gen::clean_workspace
+        } else {
+            lf_gen::workspace
+        })(
             std::path::Path::new(dir),
             number(bundles, "BUNDLES")? as usize,
             number(files, "FILES")? as usize,
