@@ -234,6 +234,14 @@ pub fn complete(
         Some(TokenKind::Arrow) => return siblings(source, offset),
         Some(TokenKind::LinkArrow) => return machines(snapshot, source, library),
         Some(TokenKind::Dot) => {
+            // A cursor right before a name (`result.|name`): the text parses as it is.
+            let at_name = text
+                .get(offset as usize..)
+                .and_then(|rest| rest.chars().next())
+                .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
+            if at_name {
+                return members(snapshot, source, &before, offset);
+            }
             // `parameter.` right before the next line's `parameterType` would parse as one
             // member path; complete against the text with a name typed at the cursor.
             let patched = format!(
@@ -535,7 +543,6 @@ fn members(
     before: &[&Token],
     offset: u32,
 ) -> Vec<CompletionItem> {
-    let _ = snapshot;
     let text = source.text.as_str();
     // Walk back over `word . word [ … ] .` to the chain's start.
     let mut names: Vec<String> = Vec::new();
@@ -569,6 +576,15 @@ fn members(
                     && before[i - 2].kind == TokenKind::LParen
                 {
                     let callee = before[i - 3].span.text(text);
+                    if !names.is_empty() {
+                        // `child("x").result.a.` — names were collected back to front.
+                        names.reverse();
+                        if callee != "child" || names[0] != "result" {
+                            return Vec::new();
+                        }
+                        let child = lf_syntax::lexer::string_value(before[i - 1].span.text(text));
+                        return child_result_fields(snapshot, source, offset, &child, &names[1..]);
+                    }
                     return match callee {
                         "child" => vec![
                             item(
@@ -630,7 +646,33 @@ fn members(
     let Some(declared) = state.type_decl(decl) else {
         return Vec::new();
     };
-    let mut ty = &declared.ty;
+    struct_fields(&declared.ty, fields)
+}
+
+/// Fields of `child("x").result` followed by `fields`: x's resultType, or its linked machine's
+/// (a workspace file), or a dynamic link's interface's.
+fn child_result_fields(
+    snapshot: &Snapshot,
+    source: &Source,
+    offset: u32,
+    child: &str,
+    fields: &[String],
+) -> Vec<CompletionItem> {
+    let Some(scope) = scope_at(&source.parse().file, offset) else {
+        return Vec::new();
+    };
+    let resolver = crate::resolve::Resolver::new(snapshot);
+    match resolver.child_result(source, &scope, child) {
+        Some(crate::resolve::ChildResult::Declared { ty: Some(ty), .. }) => {
+            struct_fields(ty, fields)
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// The fields of the struct that `fields` leads to inside `ty` (through arrays), as items.
+fn struct_fields(ty: &ast::Type, fields: &[String]) -> Vec<CompletionItem> {
+    let mut ty = ty;
     if !fields.is_empty() {
         match index::field_in(ty, fields) {
             Some(field) => ty = &field.ty,

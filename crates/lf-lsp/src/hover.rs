@@ -2,7 +2,7 @@
 //! declarations and fields.
 
 use crate::index::{self, Role};
-use crate::resolve::{Resolver, Symbol};
+use crate::resolve::{ChildResult, Resolver, Symbol};
 use crate::source::Source;
 use lf_syntax::ast::{self, State, StateKind, TypeDeclKind};
 use lf_syntax::Span;
@@ -61,6 +61,11 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
                 scope.as_ref().map(|s| s.join(".")).unwrap_or_default()
             ),
         },
+        Role::ChildResult {
+            parent,
+            child,
+            fields,
+        } => child_result_hover(resolver, source, parent.as_ref()?, child, fields)?,
         role => {
             let symbol = resolver.symbol(source, role)?;
             match &symbol {
@@ -362,6 +367,62 @@ fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
         field.name.text,
         decl.keyword(),
         state.join(".")
+    ))
+}
+
+/// `child("x").result` (its type) and `child("x").result.a.b` (the field's).
+fn child_result_hover(
+    resolver: &Resolver,
+    source: &Source,
+    parent: &[String],
+    child: &str,
+    fields: &[String],
+) -> Option<String> {
+    let path = if fields.is_empty() {
+        format!("child(\"{child}\").result")
+    } else {
+        format!("child(\"{child}\").result.{}", fields.join("."))
+    };
+    let (owner, ty, of) = match resolver.child_result(source, parent, child)? {
+        ChildResult::Declared { owner, ty, of } => (owner, ty, of),
+        ChildResult::External { machine } => {
+            let origin = match resolver.snapshot.library_origin(&machine, source) {
+                Some(origin) => format!("from the library path: {origin}"),
+                None => {
+                    "not a `.lf` file of the workspace (a library machine or not found)".to_string()
+                }
+            };
+            return Some(format!(
+                "`{path}` — the result of `{machine}`, {origin}; its type is not shown here"
+            ));
+        }
+    };
+    let defined_in = match owner {
+        Some((file, _)) if file.uri != source.uri => {
+            format!(", defined in {}", location_note(file))
+        }
+        _ => String::new(),
+    };
+    if fields.is_empty() {
+        let shape = ty.map(display_type).unwrap_or_else(|| "{}".to_string());
+        let note = if ty.is_none() {
+            " (no `resultType`: the empty struct)"
+        } else {
+            ""
+        };
+        return Some(format!(
+            "**result** of child `{child}`\n```lf\nresultType {shape}\n```\nthe resultType of {of}{defined_in}{note}"
+        ));
+    }
+    let Some(field) = ty.and_then(|ty| index::field_in(ty, fields)) else {
+        return Some(format!(
+            "`{path}` — not declared in the resultType of {of}{defined_in}"
+        ));
+    };
+    Some(format!(
+        "**field** `{path}`\n```lf\n{} {};\n```\nin the resultType of {of}{defined_in}",
+        display_type(&field.ty),
+        field.name.text,
     ))
 }
 

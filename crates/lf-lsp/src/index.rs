@@ -44,6 +44,13 @@ pub enum Role {
         decl: TypeDeclKind,
         fields: Vec<String>,
     },
+    /// `child("x").result` (`fields` empty: the word `result`) and `child("x").result.a.b`,
+    /// seen from `parent`; `fields` runs from the first member after `result` to this one.
+    ChildResult {
+        parent: Option<Path>,
+        child: String,
+        fields: Vec<String>,
+    },
     /// A field name in a type declaration of `state`; `fields` is the path through nested
     /// structs.
     FieldDecl {
@@ -312,6 +319,15 @@ impl Walker {
                             fields,
                         },
                     );
+                } else if let Some((child, fields)) = child_result_chain(expr) {
+                    self.push(
+                        name.span,
+                        Role::ChildResult {
+                            parent: scope.cloned(),
+                            child: child.to_string(),
+                            fields,
+                        },
+                    );
                 } else if let Some(word) = builtin(&name.text) {
                     if matches!(word, "port" | "operation" | "event") {
                         self.push(name.span, Role::Builtin(word));
@@ -418,6 +434,25 @@ pub fn member_chain(expr: &ast::Expr) -> Option<(TypeDeclKind, Vec<String>)> {
         }
         ExprKind::Index { object, .. } => member_chain(object),
         ExprKind::Paren(inner) => member_chain(inner),
+        _ => None,
+    }
+}
+
+/// `child("x").result` → (`x`, []); `child("x").result.a[1].b` → (`x`, [a, b]).
+pub fn child_result_chain(expr: &ast::Expr) -> Option<(&str, Vec<String>)> {
+    match &expr.kind {
+        ExprKind::Member { object, name } => {
+            if name.text == "result" {
+                if let Some(child) = child_call(object) {
+                    return Some((child, Vec::new()));
+                }
+            }
+            let (child, mut fields) = child_result_chain(object)?;
+            fields.push(name.text.clone());
+            Some((child, fields))
+        }
+        ExprKind::Index { object, .. } => child_result_chain(object),
+        ExprKind::Paren(inner) => child_result_chain(inner),
         _ => None,
     }
 }

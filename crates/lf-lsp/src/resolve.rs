@@ -51,6 +51,22 @@ impl Symbol {
     }
 }
 
+/// Where the value of `child("x").result` gets its type (spec §4.2: x's resultType; a link's:
+/// the target's; a dynamic link's: its interface's).
+pub enum ChildResult<'x> {
+    Declared {
+        /// The file and state whose `resultType` it is; `None` for a dynamic link, whose type
+        /// is the `resultType` inside an interface type.
+        owner: Option<(&'x Source, Path)>,
+        /// The declared type; `None` when there is no `resultType` (the empty struct).
+        ty: Option<&'x ast::Type>,
+        /// Whose result it is, for hovers (Markdown).
+        of: String,
+    },
+    /// x links a machine that is not a workspace file (library JSON, or not found).
+    External { machine: String },
+}
+
 pub struct Resolver<'a> {
     pub snapshot: &'a Snapshot,
 }
@@ -137,6 +153,30 @@ impl<'a> Resolver<'a> {
                     fields: fields.clone(),
                 })
             }
+            Role::ChildResult {
+                parent,
+                child,
+                fields,
+            } => {
+                if fields.is_empty() {
+                    return None;
+                }
+                let ChildResult::Declared {
+                    owner: Some((owner, state)),
+                    ty: Some(ty),
+                    ..
+                } = self.child_result(source, parent.as_ref()?, child)?
+                else {
+                    return None;
+                };
+                index::field_in(ty, fields)?;
+                Some(Symbol::Field {
+                    uri: owner.uri.clone(),
+                    state,
+                    decl: TypeDeclKind::Result,
+                    fields: fields.clone(),
+                })
+            }
             Role::FieldDecl {
                 state,
                 decl,
@@ -148,6 +188,71 @@ impl<'a> Resolver<'a> {
                 fields: fields.clone(),
             }),
             Role::TypeKeyword { .. } | Role::Builtin(_) => None,
+        }
+    }
+
+    /// The result of child `child` of the state at `parent` in `here`; `None` for a name that
+    /// is not a child, a barrier (which has no result) or an unresolvable dynamic target.
+    pub fn child_result<'x>(
+        &'x self,
+        here: &'x Source,
+        parent: &[String],
+        child: &str,
+    ) -> Option<ChildResult<'x>> {
+        let file = &here.parse().file;
+        let mut path = parent.to_vec();
+        path.push(child.to_string());
+        let state = index::state_at(file, &path)?;
+        match &state.kind {
+            StateKind::Inline(_) => Some(ChildResult::Declared {
+                ty: state.type_decl(TypeDeclKind::Result).map(|d| &d.ty),
+                of: format!("`{}`", path.join(".")),
+                owner: Some((here, path)),
+            }),
+            StateKind::Link(link) => match &link.target {
+                ast::LinkTarget::Static(target) => {
+                    // Link resolution is the checker's, recorded on the snapshot's copy of this
+                    // file (completion passes a re-parsed copy of it).
+                    let from = self
+                        .snapshot
+                        .get(&here.uri)
+                        .map(Arc::as_ref)
+                        .unwrap_or(here);
+                    let Some(machine) = self.snapshot.machine(&target.text, Some(from)) else {
+                        return Some(ChildResult::External {
+                            machine: target.text.clone(),
+                        });
+                    };
+                    let root = machine.parse().file.root.as_ref()?;
+                    Some(ChildResult::Declared {
+                        ty: root.type_decl(TypeDeclKind::Result).map(|d| &d.ty),
+                        of: format!("`{}` (linked by `{child}`)", root.name.text),
+                        owner: Some((machine.as_ref(), vec![root.name.text.clone()])),
+                    })
+                }
+                ast::LinkTarget::Dynamic(expr) => {
+                    let (decl, fields) = index::member_chain(expr)?;
+                    let scope = index::state_at(file, parent)?;
+                    let declared = scope.type_decl(decl)?;
+                    let field = index::field_in(&declared.ty, &fields)?;
+                    let ast::TypeKind::Interface(members) = &field.ty.kind else {
+                        return None;
+                    };
+                    let ty = members.iter().find_map(|m| match m {
+                        ast::Member::TypeDecl(d) if d.kind == TypeDeclKind::Result => Some(&d.ty),
+                        _ => None,
+                    });
+                    Some(ChildResult::Declared {
+                        owner: None,
+                        ty,
+                        of: format!(
+                            "the interface of `{}` (dynamic link `{child}`)",
+                            here.text.get(expr.span.range()).unwrap_or("")
+                        ),
+                    })
+                }
+            },
+            StateKind::Barrier(_) => None,
         }
     }
 

@@ -26,6 +26,8 @@ pub struct Server {
     library: Arc<Mutex<Vec<LibraryMachine>>>,
     epochs: Arc<Mutex<Epochs>>,
     encoding: OnceLock<Encoding>,
+    /// The last semantic-tokens result per document, for deltas.
+    semantic: Arc<crate::semantic::Cache>,
 }
 
 /// Orders the results of analyses that run concurrently: each analysis takes an epoch when it
@@ -112,6 +114,7 @@ impl Server {
             library: Arc::new(Mutex::new(Vec::new())),
             epochs: Arc::new(Mutex::new(Epochs::default())),
             encoding: OnceLock::new(),
+            semantic: Arc::new(crate::semantic::Cache::default()),
         }
     }
 
@@ -330,8 +333,8 @@ impl LanguageServer for Server {
                     SemanticTokensServerCapabilities::SemanticTokensOptions(
                         SemanticTokensOptions {
                             legend: crate::semantic::legend(),
-                            full: Some(SemanticTokensFullOptions::Bool(true)),
-                            range: None,
+                            full: Some(SemanticTokensFullOptions::Delta { delta: Some(true) }),
+                            range: Some(true),
                             ..SemanticTokensOptions::default()
                         },
                     ),
@@ -658,10 +661,52 @@ impl LanguageServer for Server {
         &self,
         params: SemanticTokensParams,
     ) -> Result<Option<SemanticTokensResult>> {
-        self.with_document(&params.text_document.uri, |_, source, encoding| {
+        let cache = self.semantic.clone();
+        self.with_document(&params.text_document.uri, move |_, source, encoding| {
+            let data = crate::semantic::tokens(source, encoding);
+            let result_id = cache.store(source.uri.as_str(), data.clone());
             Some(SemanticTokensResult::Tokens(SemanticTokens {
+                result_id: Some(result_id),
+                data,
+            }))
+        })
+        .await
+    }
+
+    async fn semantic_tokens_full_delta(
+        &self,
+        params: SemanticTokensDeltaParams,
+    ) -> Result<Option<SemanticTokensFullDeltaResult>> {
+        let cache = self.semantic.clone();
+        let previous_id = params.previous_result_id;
+        self.with_document(&params.text_document.uri, move |_, source, encoding| {
+            let uri = source.uri.as_str();
+            let data = crate::semantic::tokens(source, encoding);
+            let previous = cache.previous(uri, &previous_id);
+            let edits = previous.map(|old| crate::semantic::delta(&old, &data));
+            let result_id = Some(cache.store(uri, data.clone()));
+            // An unknown (or superseded) previous id gets the full tokens.
+            Some(match edits {
+                Some(edits) => SemanticTokensFullDeltaResult::TokensDelta(SemanticTokensDelta {
+                    result_id,
+                    edits,
+                }),
+                None => SemanticTokensFullDeltaResult::Tokens(SemanticTokens { result_id, data }),
+            })
+        })
+        .await
+    }
+
+    async fn semantic_tokens_range(
+        &self,
+        params: SemanticTokensRangeParams,
+    ) -> Result<Option<SemanticTokensRangeResult>> {
+        let range = params.range;
+        self.with_document(&params.text_document.uri, move |_, source, encoding| {
+            let data = crate::semantic::tokens(source, encoding);
+            Some(SemanticTokensRangeResult::Tokens(SemanticTokens {
                 result_id: None,
-                data: crate::semantic::tokens(source, encoding),
+                data: crate::semantic::in_range(&data, range),
             }))
         })
         .await
