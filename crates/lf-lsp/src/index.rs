@@ -585,4 +585,35 @@ mod tests {
         );
         assert_eq!(role_at("child", 1), Some(Role::Builtin("child")));
     }
+
+    #[test]
+    fn child_result_paths_through_members_indexes_and_parens() {
+        let text = "r {\n  port ok (child(\"a\").result).p[2].q > 1\n  --> a { port p true }\n  b {} where { v: child(\"a\").result; }\n}\n";
+        let parse = lf_syntax::parse(text);
+        let index = FileIndex::new(&parse.file);
+        let role_at = |needle: &str, delta: usize| {
+            let offset = (text.find(needle).unwrap() + delta) as u32;
+            index.at(offset).map(|o| o.role.clone())
+        };
+        let r = Some(vec!["r".to_string()]);
+        let child_result = |fields: &[&str]| Role::ChildResult {
+            parent: r.clone(),
+            child: "a".into(),
+            fields: fields.iter().map(|f| f.to_string()).collect(),
+        };
+        assert_eq!(role_at("result)", 1), Some(child_result(&[])));
+        assert_eq!(role_at(".p[", 1), Some(child_result(&["p"])));
+        assert_eq!(role_at(".q", 1), Some(child_result(&["p", "q"])));
+        // In the `where` of b: the parent's scope, like every `child()` there.
+        assert_eq!(role_at("result;", 2), Some(child_result(&[])));
+        // `.port` after `child()` stays a builtin, not a result path.
+        let text = "r {\n  port ok child(\"a\").port(\"p\")\n  --> a { port p true }\n}\n";
+        let parse = lf_syntax::parse(text);
+        let index = FileIndex::new(&parse.file);
+        let offset = (text.find(".port").unwrap() + 2) as u32;
+        assert_eq!(
+            index.at(offset).map(|o| o.role.clone()),
+            Some(Role::Builtin("port"))
+        );
+    }
 }

@@ -268,3 +268,30 @@ fn completion_after_child_result_lists_its_fields() {
         s.client.shutdown();
     }
 }
+
+#[test]
+fn references_of_a_result_field_include_child_result_uses_in_other_files() {
+    let mut s = start("refs", &["utf-8"]);
+    let gripper = s.gripper.clone();
+    s.client.open(&gripper, 1, GRIPPER);
+    let params = json!({
+        "textDocument": { "uri": gripper },
+        "position": s.at(GRIPPER, "width;", 0, 1),
+        "context": { "includeDeclaration": true },
+    });
+    let result = s.client.call("textDocument/references", params);
+    let mut found: Vec<(String, Value)> = result
+        .as_array()
+        .expect("locations")
+        .iter()
+        .map(|l| (l["uri"].as_str().unwrap().to_string(), l["range"].clone()))
+        .collect();
+    found.sort_by_key(|(u, r)| (u.clone(), r.to_string()));
+    let mut expected = vec![
+        (s.gripper.clone(), s.range(GRIPPER, "width;", 0, 0, 5)),
+        (s.cell.clone(), s.range(CELL, "result.width", 0, 7, 5)),
+    ];
+    expected.sort_by_key(|(u, r)| (u.clone(), r.to_string()));
+    assert_eq!(found, expected);
+    s.client.shutdown();
+}
