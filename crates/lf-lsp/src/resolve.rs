@@ -22,6 +22,8 @@ pub enum Symbol {
         state: Path,
         name: String,
     },
+    /// A field of a type declaration; with no `fields`, the declaration itself (its keyword is
+    /// where it is declared; it has no name to find references of or to rename).
     Field {
         uri: Uri,
         state: Path,
@@ -158,9 +160,6 @@ impl<'a> Resolver<'a> {
                 child,
                 fields,
             } => {
-                if fields.is_empty() {
-                    return None;
-                }
                 let ChildResult::Declared {
                     owner: Some((owner, state)),
                     ty: Some(ty),
@@ -169,7 +168,10 @@ impl<'a> Resolver<'a> {
                 else {
                     return None;
                 };
-                index::field_in(ty, fields)?;
+                // `child("x").result` itself names x's `resultType`.
+                if !fields.is_empty() {
+                    index::field_in(ty, fields)?;
+                }
                 Some(Symbol::Field {
                     uri: owner.uri.clone(),
                     state,
@@ -301,6 +303,9 @@ impl<'a> Resolver<'a> {
                 let source = self.source(uri)?;
                 let state = index::state_at(&source.parse().file, state)?;
                 let declared = state.type_decl(*decl)?;
+                if fields.is_empty() {
+                    return Some((source.clone(), declared.keyword));
+                }
                 let field = index::field_in(&declared.ty, fields)?;
                 Some((source.clone(), field.name.span))
             }
@@ -312,6 +317,9 @@ impl<'a> Resolver<'a> {
     pub fn references(&self, symbol: &Symbol) -> Vec<(Arc<Source>, Vec<Span>)> {
         let mut out = Vec::new();
         let name = symbol.name();
+        if name.is_empty() {
+            return out;
+        }
         for source in &self.snapshot.files {
             // Cheap filter: the name must appear in the text at all.
             if !source.text.contains(name) {

@@ -153,6 +153,16 @@ fn definition_of_child_result_fields(encodings: &[&str]) {
     let result = s.definition(s.at(CELL, "result.ok", 0, 7));
     assert_eq!(result["uri"], s.gripper.as_str());
     assert_eq!(result["range"], s.range(GRIPPER, "ok;", 0, 0, 2));
+    // `.result` itself: the child's `resultType` declaration (the linked machine's for a link).
+    let result = s.definition(s.at(CELL, "result.pose.x", 0, 3));
+    assert_eq!(result["uri"], s.cell.as_str());
+    assert_eq!(
+        result["range"],
+        s.range(CELL, "resultType {\n      {", 0, 0, 10)
+    );
+    let result = s.definition(s.at(CELL, "result.ok", 0, 6));
+    assert_eq!(result["uri"], s.gripper.as_str());
+    assert_eq!(result["range"], s.range(GRIPPER, "resultType", 0, 0, 10));
     // Not a field of the result: nothing.
     let text = CELL.replace("result.width", "result.widht");
     s.client.change(&s.cell.clone(), 2, &text);
