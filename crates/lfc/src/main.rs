@@ -8,6 +8,10 @@ mod source;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+// See Cargo.toml: the allocator is a measured hot spot of the language server and the checker.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "lfc",
