@@ -4,6 +4,7 @@
 use crate::{
     interface::{MachineInterface, Origin},
     links::{self, BundleMachines, Found, LinkIndex, StaticLink},
+    lua::ScriptCache,
     workspace::{BundleId, BundleKind, FileId, Workspace},
 };
 use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
@@ -100,6 +101,9 @@ pub struct Analysis {
     index: LinkIndex,
     results: Vec<Option<Arc<FileAnalysis>>>,
     dependencies: Vec<Option<Dependencies>>,
+    /// Lua's verdicts on scripts, kept across updates (`None` for a one-shot report, where
+    /// nothing is compiled twice).
+    scripts: Option<ScriptCache>,
 }
 
 impl Analysis {
@@ -111,6 +115,7 @@ impl Analysis {
             index,
             results: vec![None; count],
             dependencies: vec![None; count],
+            scripts: Some(ScriptCache::default()),
         }
     }
 
@@ -180,7 +185,12 @@ impl Analysis {
         if let Some(Some(result)) = self.results.get(id.0 as usize) {
             return result.clone();
         }
-        let result = Arc::new(analyse(&self.workspace, &self.index, id));
+        let result = Arc::new(analyse(
+            &self.workspace,
+            &self.index,
+            self.scripts.as_ref(),
+            id,
+        ));
         self.store(id, result.clone());
         result
     }
@@ -193,8 +203,8 @@ impl Analysis {
             .map(|(id, _)| id)
             .filter(|id| self.results.get(id.0 as usize).is_none_or(Option::is_none))
             .collect();
-        let (workspace, index) = (&self.workspace, &self.index);
-        let results = crate::parallel::map(&pending, |id| analyse(workspace, index, *id));
+        let (workspace, index, scripts) = (&self.workspace, &self.index, self.scripts.as_ref());
+        let results = crate::parallel::map(&pending, |id| analyse(workspace, index, scripts, *id));
         for (id, result) in pending.into_iter().zip(results) {
             self.store(id, Arc::new(result));
         }
@@ -253,6 +263,7 @@ impl Analysis {
 
     /// Like [`Analysis::check`], for a one-shot run: the cache is consumed instead of copied.
     pub fn into_report(mut self) -> Report {
+        self.scripts = None;
         self.analyse_all();
         let results = std::mem::take(&mut self.results);
         self.report(|index| {
@@ -300,16 +311,43 @@ impl Analysis {
                 diagnostics,
             });
         }
+        for (id, bundle) in ws.bundles() {
+            if bundle.requested && bundle.kind == BundleKind::Folder {
+                bundles.insert(id);
+            }
+        }
+        for extra in self.bundle_documents() {
+            match documents.iter_mut().find(|d| d.path == extra.path) {
+                Some(document) => document.diagnostics.extend(extra.diagnostics),
+                None => documents.push(extra),
+            }
+        }
+        documents.retain(|d| !d.diagnostics.is_empty());
+        for document in &mut documents {
+            lf_syntax::diagnostic::sort(&mut document.diagnostics);
+        }
+        documents.sort_by(|a, b| a.path.cmp(&b.path));
+        Report {
+            documents,
+            files,
+            bundles: bundles.len(),
+        }
+    }
+
+    /// The diagnostics that belong to no `.lf` file: each requested bundle's manifest (and its
+    /// folder), and the library path. One document per path, severities configured.
+    pub fn bundle_documents(&self) -> Vec<Document> {
+        let ws = &self.workspace;
         let mut extra: Vec<(PathBuf, Diagnostic)> = Vec::new();
         for (id, bundle) in ws.bundles() {
             if !bundle.requested || bundle.kind != BundleKind::Folder {
                 continue;
             }
-            bundles.insert(id);
             extra.extend(bundle.problems.iter().cloned());
             extra.extend(missing_dependencies(ws, id));
         }
         extra.extend(ws.library.problems.iter().cloned());
+        let mut documents: Vec<Document> = Vec::new();
         for (path, diagnostic) in extra {
             let mut diagnostics = vec![diagnostic];
             ws.severities.apply(&mut diagnostics);
@@ -333,16 +371,10 @@ impl Analysis {
                 }
             }
         }
-        documents.retain(|d| !d.diagnostics.is_empty());
         for document in &mut documents {
             lf_syntax::diagnostic::sort(&mut document.diagnostics);
         }
-        documents.sort_by(|a, b| a.path.cmp(&b.path));
-        Report {
-            documents,
-            files,
-            bundles: bundles.len(),
-        }
+        documents
     }
 }
 
@@ -393,7 +425,12 @@ fn bundle_info(ws: &Workspace, id: BundleId) -> crate::desk::BundleInfo {
 }
 
 /// The per-file pipeline: syntax, names and structure, links, types, Desk, Lua.
-fn analyse(ws: &Workspace, index: &LinkIndex, id: FileId) -> FileAnalysis {
+fn analyse(
+    ws: &Workspace,
+    index: &LinkIndex,
+    scripts: Option<&ScriptCache>,
+    id: FileId,
+) -> FileAnalysis {
     let Some(file) = ws.file(id) else {
         return FileAnalysis::default();
     };
@@ -417,7 +454,10 @@ fn analyse(ws: &Workspace, index: &LinkIndex, id: FileId) -> FileAnalysis {
             &bundle_info(ws, file.bundle),
         ));
         let machine = file.root_name().unwrap_or(file.stem()).to_string();
-        diagnostics.extend(crate::lua::check(ast_file, source, &machine));
+        diagnostics.extend(match scripts {
+            Some(cache) => crate::lua::check_cached(ast_file, source, &machine, cache),
+            None => crate::lua::check(ast_file, source, &machine),
+        });
     }
     ws.severities.apply(&mut diagnostics);
     lf_syntax::diagnostic::sort(&mut diagnostics);

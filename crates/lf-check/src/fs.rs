@@ -1,11 +1,12 @@
 //! File access through one trait: the disk for the CLI, the disk plus open buffers for the
 //! language server (an open buffer's unsaved text wins over the file on disk).
 
+use lf_syntax::Parse;
 use std::{
     collections::BTreeMap,
     io,
     path::{Component, Path, PathBuf},
-    sync::RwLock,
+    sync::{Arc, RwLock},
 };
 
 /// What a path names.
@@ -31,6 +32,12 @@ pub trait FileAccess: Send + Sync {
     fn read_dir(&self, path: &Path) -> io::Result<Vec<DirEntry>>;
     /// Whether `path` is a file or folder; `None` if it does not exist.
     fn kind(&self, path: &Path) -> Option<EntryKind>;
+    /// The text of `path` with a parse of exactly that text, if the implementation already has
+    /// one (the language server parses a buffer before analysing it); the workspace then skips
+    /// parsing it again.
+    fn parsed(&self, _path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
+        None
+    }
 }
 
 /// The real file system. Symbolic links are followed; entries that cannot be read are skipped.
@@ -78,7 +85,14 @@ impl FileAccess for DiskFiles {
 #[derive(Debug)]
 pub struct Overlay<F> {
     base: F,
-    buffers: RwLock<BTreeMap<PathBuf, String>>,
+    buffers: RwLock<BTreeMap<PathBuf, Buffer>>,
+}
+
+#[derive(Debug)]
+struct Buffer {
+    text: Arc<str>,
+    /// A parse of `text`, when the owner of the buffer had one.
+    parse: Option<Arc<Parse>>,
 }
 
 impl<F: FileAccess> Overlay<F> {
@@ -90,23 +104,32 @@ impl<F: FileAccess> Overlay<F> {
     }
 
     /// Sets the text of `path` (an opened or changed buffer).
-    pub fn set(&self, path: impl AsRef<Path>, text: impl Into<String>) {
-        let key = normalize(path.as_ref());
+    pub fn set(&self, path: impl AsRef<Path>, text: impl Into<Arc<str>>) {
+        self.insert(path.as_ref(), text.into(), None);
+    }
+
+    /// Sets the text of `path` with its parse, which the workspace then reuses.
+    pub fn set_parsed(&self, path: impl AsRef<Path>, text: Arc<str>, parse: Arc<Parse>) {
+        self.insert(path.as_ref(), text, Some(parse));
+    }
+
+    fn insert(&self, path: &Path, text: Arc<str>, parse: Option<Arc<Parse>>) {
+        let key = normalize(path);
         if let Ok(mut buffers) = self.buffers.write() {
-            buffers.insert(key, text.into());
+            buffers.insert(key, Buffer { text, parse });
         }
     }
 
     /// Forgets the buffer of `path` (a closed buffer): the disk is read again.
-    pub fn remove(&self, path: impl AsRef<Path>) -> Option<String> {
+    pub fn remove(&self, path: impl AsRef<Path>) -> Option<Arc<str>> {
         let key = normalize(path.as_ref());
-        self.buffers.write().ok()?.remove(&key)
+        self.buffers.write().ok()?.remove(&key).map(|b| b.text)
     }
 
     /// The buffer text of `path`, if one is open.
-    pub fn get(&self, path: impl AsRef<Path>) -> Option<String> {
+    pub fn get(&self, path: impl AsRef<Path>) -> Option<Arc<str>> {
         let key = normalize(path.as_ref());
-        self.buffers.read().ok()?.get(&key).cloned()
+        Some(self.buffers.read().ok()?.get(&key)?.text.clone())
     }
 
     pub fn base(&self) -> &F {
@@ -117,9 +140,15 @@ impl<F: FileAccess> Overlay<F> {
 impl<F: FileAccess> FileAccess for Overlay<F> {
     fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
         if let Some(text) = self.get(path) {
-            return Ok(text.into_bytes());
+            return Ok(text.as_bytes().to_vec());
         }
         self.base.read(path)
+    }
+
+    fn parsed(&self, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
+        let buffers = self.buffers.read().ok()?;
+        let buffer = buffers.get(&normalize(path))?;
+        Some((buffer.text.clone(), buffer.parse.clone()?))
     }
 
     fn read_dir(&self, path: &Path) -> io::Result<Vec<DirEntry>> {
@@ -176,6 +205,9 @@ impl<T: FileAccess + ?Sized> FileAccess for std::sync::Arc<T> {
     }
     fn kind(&self, path: &Path) -> Option<EntryKind> {
         (**self).kind(path)
+    }
+    fn parsed(&self, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
+        (**self).parsed(path)
     }
 }
 

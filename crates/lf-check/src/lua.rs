@@ -11,6 +11,8 @@ use lf_syntax::{Code, Diagnostic, Span};
 use mlua::chunk::ChunkMode;
 use mlua::{Lua, LuaOptions, StdLib};
 use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 thread_local! {
     /// A bare Lua state (no standard library: nothing is ever run) for this thread.
@@ -30,53 +32,126 @@ pub fn is_lua_keyword(word: &str) -> bool {
 /// Checks every script of the file and the parameterType field names (LF3003).
 /// `machine` names the chunks (normally the root's name).
 pub fn check(file: &ast::File, source: &str, machine: &str) -> Vec<Diagnostic> {
+    check_with(file, source, machine, None)
+}
+
+/// Like [`check`], asking `cache` before compiling a script.
+pub fn check_cached(
+    file: &ast::File,
+    source: &str,
+    machine: &str,
+    cache: &ScriptCache,
+) -> Vec<Diagnostic> {
+    check_with(file, source, machine, Some(cache))
+}
+
+fn check_with(
+    file: &ast::File,
+    source: &str,
+    machine: &str,
+    cache: Option<&ScriptCache>,
+) -> Vec<Diagnostic> {
     let mut diagnostics = Vec::new();
     if let Some(root) = &file.root {
         let mut path = vec![machine.to_string()];
-        check_state(root, source, &mut path, &mut diagnostics);
+        let mut scripts = Scripts {
+            source,
+            cache,
+            diagnostics: &mut diagnostics,
+        };
+        scripts.state(root, &mut path);
     }
     diagnostics
 }
 
-fn check_state(
-    state: &ast::State,
-    source: &str,
-    path: &mut Vec<String>,
-    diagnostics: &mut Vec<Diagnostic>,
-) {
-    let StateKind::Inline(body) = &state.kind else {
-        return;
-    };
-    let mut action_index = 0;
-    for element in &body.elements {
-        match element {
-            Element::Entry(script) => {
-                let name = format!("={}.entry", path.join("."));
-                check_script(&script.script, source, &name, diagnostics);
-            }
-            Element::Exit(script) => {
-                let name = format!("={}.exit", path.join("."));
-                check_script(&script.script, source, &name, diagnostics);
-            }
-            Element::Action(action) => {
-                action_index += 1;
-                let name = format!("={}.action#{action_index}", path.join("."));
-                check_script(&action.script, source, &name, diagnostics);
-            }
-            Element::TypeDecl(decl) => {
-                keyword_fields(
-                    &decl.ty,
-                    decl.kind == ast::TypeDeclKind::Parameter,
-                    diagnostics,
-                );
-            }
-            Element::Child(child) => {
-                path.push(child.name.text.clone());
-                check_state(child, source, path, diagnostics);
-                path.pop();
-            }
-            _ => {}
+/// Lua's verdict on each script compiled so far, by chunk name and text. Compiling is most of
+/// the time of a file's analysis, and an edit touches few scripts: the language server keeps
+/// one cache for its whole session. Bounded: cleared when the texts it holds pass
+/// [`ScriptCache::LIMIT`] bytes.
+#[derive(Default, Debug)]
+pub struct ScriptCache {
+    entries: Mutex<CacheEntries>,
+}
+
+#[derive(Default, Debug)]
+struct CacheEntries {
+    verdicts: HashMap<(Box<str>, Box<str>), Option<String>>,
+    bytes: usize,
+}
+
+impl ScriptCache {
+    pub const LIMIT: usize = 64 << 20;
+
+    fn compile(&self, text: &str, chunk_name: &str) -> Option<String> {
+        let key = (Box::<str>::from(chunk_name), Box::<str>::from(text));
+        if let Some(verdict) = self.lock().verdicts.get(&key) {
+            return verdict.clone();
         }
+        let verdict = compile(text, chunk_name);
+        let mut entries = self.lock();
+        entries.bytes += text.len() + chunk_name.len();
+        if entries.bytes > Self::LIMIT {
+            entries.verdicts.clear();
+            entries.bytes = text.len() + chunk_name.len();
+        }
+        entries.verdicts.insert(key, verdict.clone());
+        verdict
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, CacheEntries> {
+        // Entries are inserted whole; a poisoned lock still holds a consistent map.
+        self.entries.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// The walk over a file's states, collecting diagnostics.
+struct Scripts<'a> {
+    source: &'a str,
+    cache: Option<&'a ScriptCache>,
+    diagnostics: &'a mut Vec<Diagnostic>,
+}
+
+impl Scripts<'_> {
+    fn state(&mut self, state: &ast::State, path: &mut Vec<String>) {
+        let StateKind::Inline(body) = &state.kind else {
+            return;
+        };
+        let mut action_index = 0;
+        for element in &body.elements {
+            match element {
+                Element::Entry(script) => {
+                    let name = format!("={}.entry", path.join("."));
+                    self.script(&script.script, &name);
+                }
+                Element::Exit(script) => {
+                    let name = format!("={}.exit", path.join("."));
+                    self.script(&script.script, &name);
+                }
+                Element::Action(action) => {
+                    action_index += 1;
+                    let name = format!("={}.action#{action_index}", path.join("."));
+                    self.script(&action.script, &name);
+                }
+                Element::TypeDecl(decl) => {
+                    let parameter = decl.kind == ast::TypeDeclKind::Parameter;
+                    keyword_fields(&decl.ty, parameter, self.diagnostics);
+                }
+                Element::Child(child) => {
+                    path.push(child.name.text.clone());
+                    self.state(child, path);
+                    path.pop();
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn script(&mut self, script: &ast::Script, chunk_name: &str) {
+        let compile = |text: &str| match self.cache {
+            Some(cache) => cache.compile(text, chunk_name),
+            None => compile(text, chunk_name),
+        };
+        check_script(script, self.source, &compile, self.diagnostics);
     }
 }
 
@@ -114,11 +189,12 @@ fn keyword_fields(ty: &ast::Type, read_as_parameter: bool, diagnostics: &mut Vec
     }
 }
 
-/// Compiles one script and reports LF3001, LF3002 or LF3004.
-pub fn check_script(
+/// Compiles one script (with `compile`, which gives Lua's error) and reports LF3001, LF3002 or
+/// LF3004.
+fn check_script(
     script: &ast::Script,
     source: &str,
-    chunk_name: &str,
+    compile: &dyn Fn(&str) -> Option<String>,
     diagnostics: &mut Vec<Diagnostic>,
 ) {
     let Some(content) = source.get(script.content.range()) else {
@@ -137,7 +213,7 @@ pub fn check_script(
         diagnostics.push(Diagnostic::new(Code::LF3004, script.span, "empty script"));
         return;
     }
-    if let Some(error) = compile(&value, chunk_name) {
+    if let Some(error) = compile(&value) {
         diagnostics.push(map_error(&error, script, source, content));
         return;
     }

@@ -163,7 +163,7 @@ impl Workspace {
             files.push(Some(SourceFile {
                 line_index: Arc::new(LineIndex::new(&text)),
                 text,
-                parse: Arc::new(parse),
+                parse,
                 path: pending.path,
                 bundle: pending.bundle,
                 requested: pending.requested,
@@ -291,7 +291,7 @@ impl Workspace {
                     file.revision = revision;
                     file.line_index = Arc::new(LineIndex::new(&text));
                     file.text = text;
-                    file.parse = Arc::new(parse);
+                    file.parse = parse;
                 }
                 true
             }
@@ -312,7 +312,7 @@ impl Workspace {
                     revision,
                     line_index: Arc::new(LineIndex::new(&text)),
                     text,
-                    parse: Arc::new(parse),
+                    parse,
                 }));
                 let files = &mut self.bundles[bundle.0 as usize].files;
                 files.push(id);
@@ -359,7 +359,7 @@ impl Workspace {
                 revision,
                 line_index: Arc::new(LineIndex::new(&text)),
                 text,
-                parse: Arc::new(parse),
+                parse,
             }));
             added.push(id);
         }
@@ -715,7 +715,7 @@ fn read_manifest(access: &dyn FileAccess, dir: &Path, name: &str) -> ManifestRea
     }
 }
 
-fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Parse)> {
+fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
     read_and_parse_with(access, path, false)
 }
 
@@ -723,7 +723,10 @@ fn read_and_parse_with(
     access: &dyn FileAccess,
     path: &Path,
     drop_tokens: bool,
-) -> Option<(Arc<str>, Parse)> {
+) -> Option<(Arc<str>, Arc<Parse>)> {
+    if let Some(parsed) = access.parsed(path) {
+        return Some(parsed);
+    }
     let bytes = access.read(path).ok()?;
     let mut parse = lf_syntax::parse_bytes(&bytes);
     if drop_tokens {
@@ -733,7 +736,7 @@ fn read_and_parse_with(
         Ok(text) => text.into(),
         Err(error) => String::from_utf8_lossy(error.as_bytes()).into(),
     };
-    Some((text, parse))
+    Some((text, Arc::new(parse)))
 }
 
 /// Reads and parses files on all cores, keeping their order.
@@ -741,7 +744,7 @@ fn parse_all(
     access: &dyn FileAccess,
     pending: &[PendingFile],
     drop_tokens: bool,
-) -> Vec<Option<(Arc<str>, Parse)>> {
+) -> Vec<Option<(Arc<str>, Arc<Parse>)>> {
     crate::parallel::map(pending, |p| {
         read_and_parse_with(access, &p.path, drop_tokens)
     })

@@ -36,7 +36,7 @@ pub fn changed(
 ) -> Vec<Published> {
     let paths: Vec<PathBuf> = match change {
         Change::Buffer(source) => match &source.path {
-            Some(path) => checker.set_buffer(path, &source.text),
+            Some(path) => checker.set_buffer(path, &source.text, source.shared_parse().clone()),
             // Not a file (e.g. `untitled:`): syntax diagnostics only.
             None => return vec![syntax_only(source, encoding)],
         },
@@ -45,6 +45,10 @@ pub fn changed(
     };
     let mut out = Vec::new();
     for path in paths {
+        if is_manifest(&path) {
+            out.extend(publish_bundle_document(checker, &path, encoding));
+            continue;
+        }
         match checker.check(&path) {
             Some(checked) => out.extend(publish(snapshot, checked, encoding)),
             None => {
@@ -72,13 +76,55 @@ pub fn changed(
     out
 }
 
-/// Every workspace file with diagnostics, for the first publish after `initialized`.
+/// Every workspace file with diagnostics, for the first publish after `initialized`: the
+/// `.lf` files, then the manifests and library files with problems.
 pub fn initial(checker: &mut Checker, snapshot: &Snapshot, encoding: Encoding) -> Vec<Published> {
-    checker
+    let mut out: Vec<Published> = checker
         .all_with_diagnostics()
         .into_iter()
         .filter_map(|checked| publish(snapshot, checked, encoding))
-        .collect()
+        .collect();
+    for document in checker.bundle_documents() {
+        out.extend(convert_document(&document, encoding));
+    }
+    out
+}
+
+fn is_manifest(path: &Path) -> bool {
+    path.file_name().is_some_and(|name| name == "manifest.json")
+}
+
+/// A manifest's diagnostics after it changed on disk: its problems, or none (which clears what
+/// was shown).
+fn publish_bundle_document(
+    checker: &mut Checker,
+    path: &Path,
+    encoding: Encoding,
+) -> Option<Published> {
+    let path = lf_check::fs::normalize(path);
+    match checker
+        .bundle_documents()
+        .into_iter()
+        .find(|d| d.path == path)
+    {
+        Some(document) => convert_document(&document, encoding),
+        None => Some(Published {
+            uri: path_uri(&path)?,
+            version: None,
+            diagnostics: Vec::new(),
+        }),
+    }
+}
+
+/// A document that is not a `.lf` file (a manifest, a library bundle), read from disk.
+fn convert_document(document: &lf_check::Document, encoding: Encoding) -> Option<Published> {
+    let uri = path_uri(&document.path)?;
+    let source = Source::from_text(uri, None, document.text.to_string());
+    Some(Published {
+        uri: source.uri.clone(),
+        version: None,
+        diagnostics: convert_all(&source, &document.diagnostics, encoding, &|_| None),
+    })
 }
 
 pub fn syntax_only(source: &Source, encoding: Encoding) -> Published {

@@ -52,12 +52,13 @@ impl Checker {
         self.analysis.as_mut()
     }
 
-    /// Sets an open buffer's text; returns the files to re-publish (the buffer's file first).
-    pub fn set_buffer(&mut self, path: &Path, text: &str) -> Vec<PathBuf> {
+    /// Sets an open buffer's text and its parse; returns the files to re-publish (the buffer's
+    /// file first).
+    pub fn set_buffer(&mut self, path: &Path, text: &str, parse: Arc<Parse>) -> Vec<PathBuf> {
         if self.overlay.get(path).as_deref() == Some(text) && self.file_id(path).is_some() {
             return vec![path.to_path_buf()];
         }
-        self.overlay.set(path, text);
+        self.overlay.set_parsed(path, Arc::from(text), parse);
         self.reload(path)
     }
 
@@ -138,6 +139,13 @@ impl Checker {
                 })
             })
             .collect()
+    }
+
+    /// The diagnostics of bundle manifests and the library path (documents that are not `.lf`).
+    pub fn bundle_documents(&mut self) -> Vec<lf_check::Document> {
+        self.analysis()
+            .map(|analysis| analysis.bundle_documents())
+            .unwrap_or_default()
     }
 
     /// The interface of link target `target` as seen from the file at `from` (library

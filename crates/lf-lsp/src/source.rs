@@ -60,6 +60,11 @@ impl Source {
     }
 
     pub fn parse(&self) -> &Parse {
+        self.shared_parse()
+    }
+
+    /// The parse, shareable (the checker analyses this very parse instead of parsing again).
+    pub fn shared_parse(&self) -> &Arc<Parse> {
         self.parse.get_or_init(|| {
             Arc::new(match &self.invalid_utf8 {
                 Some(bytes) => lf_syntax::parse_bytes(bytes),

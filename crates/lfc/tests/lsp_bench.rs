@@ -8,7 +8,7 @@
 mod lsp_support;
 
 use lsp_support::*;
-use serde_json::Value;
+use serde_json::{json, Value};
 use std::time::{Duration, Instant};
 
 fn percentile(samples: &mut [Duration], p: f64) -> Duration {
@@ -39,19 +39,36 @@ fn run(label: &str, bytes: usize, rounds: usize) {
         client.diagnostics(&file, Some(1));
     }
 
+    // Each edit types a Lua comment into a script in the middle of the file: one script
+    // changes, as when someone is typing.
+    let script = text[text.len() / 2..]
+        .find("@{")
+        .map(|at| text.len() / 2 + at + 2)
+        .expect("a script in the second half");
     let mut first = Vec::new();
     let mut full = Vec::new();
     for round in 0..rounds {
         let version = round as i64 + 2;
-        let changed = format!("{text}-- edit {round}\n");
+        let changed = format!("{} -- edit {round}\n{}", &text[..script], &text[script..]);
+        let message = framed(&json!({
+            "jsonrpc": "2.0",
+            "method": "textDocument/didChange",
+            "params": {
+                "textDocument": { "uri": file, "version": version },
+                "contentChanges": [{ "text": changed }],
+            },
+        }));
+        // From the first byte written to the last byte of the publication read.
         let start = Instant::now();
-        client.change(&file, version, &changed);
-        client.diagnostics(&file, Some(version));
-        first.push(start.elapsed());
-        if large {
-            client.diagnostics(&file, Some(version));
-        }
-        full.push(start.elapsed());
+        client.send_raw(&message);
+        let published = |p: &Value| p["uri"] == file && p["version"] == version;
+        let arrived = client.notification_received("textDocument/publishDiagnostics", published);
+        first.push(arrived.at - start);
+        let arrived = match large {
+            true => client.notification_received("textDocument/publishDiagnostics", published),
+            false => arrived,
+        };
+        full.push(arrived.at - start);
     }
 
     let hover_at = after(&text, "--> ");

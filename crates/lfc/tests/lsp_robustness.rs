@@ -79,6 +79,7 @@ fn rapid_edits_publish_in_version_order_and_end_at_the_latest() {
     let versions: Vec<i64> = client
         .backlog
         .iter()
+        .map(|r| &r.message)
         .filter(|m| m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == file)
         .filter_map(|m| m["params"]["version"].as_i64())
         .collect();
@@ -251,6 +252,9 @@ fn a_file_deleted_while_open_keeps_working_from_the_buffer() {
         result["range"]["start"],
         position_of(text, "  b {", 0, 2, true)
     );
+    // Under load the start-up scan can publish the file as read from disk (version `None`)
+    // before the server sees didOpen; only what comes after the close counts here.
+    client.forget_diagnostics(&file);
     client.notify(
         "textDocument/didClose",
         json!({ "textDocument": { "uri": file } }),

@@ -14,11 +14,18 @@ pub const TIMEOUT: Duration = Duration::from_secs(30);
 pub struct Client {
     child: Child,
     stdin: Option<ChildStdin>,
-    messages: Receiver<Value>,
+    messages: Receiver<Received>,
     next_id: i64,
     /// Notifications (and server requests) received while waiting for something else.
-    pub backlog: Vec<Value>,
+    pub backlog: Vec<Received>,
     pub initialize_result: Value,
+}
+
+/// A message from the server and when its last byte was read (latency measurements end there,
+/// before the client's own JSON parsing).
+pub struct Received {
+    pub at: Instant,
+    pub message: Value,
 }
 
 /// A fresh folder for one test under Cargo's per-target temp dir.
@@ -55,7 +62,7 @@ pub fn uri(path: &Path) -> String {
     out
 }
 
-fn read_message(reader: &mut impl BufRead) -> Option<Value> {
+fn read_message(reader: &mut impl BufRead) -> Option<Received> {
     let mut length = None;
     loop {
         let mut line = String::new();
@@ -72,7 +79,17 @@ fn read_message(reader: &mut impl BufRead) -> Option<Value> {
     }
     let mut body = vec![0; length?];
     reader.read_exact(&mut body).ok()?;
-    serde_json::from_slice(&body).ok()
+    let at = Instant::now();
+    let message = serde_json::from_slice(&body).ok()?;
+    Some(Received { at, message })
+}
+
+/// A message with its Content-Length header, as sent on the wire.
+pub fn framed(message: &Value) -> Vec<u8> {
+    let body = serde_json::to_vec(message).expect("serialize");
+    let mut framed = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
+    framed.extend(body);
+    framed
 }
 
 impl Client {
@@ -136,17 +153,14 @@ impl Client {
     }
 
     pub fn send(&mut self, message: &Value) {
-        let body = serde_json::to_vec(message).expect("serialize");
-        let mut framed = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
-        framed.extend(body);
-        self.send_raw(&framed);
+        self.send_raw(&framed(message));
     }
 
     pub fn notify(&mut self, method: &str, params: Value) {
         self.send(&json!({ "jsonrpc": "2.0", "method": method, "params": params }));
     }
 
-    fn receive(&mut self, deadline: Instant) -> Option<Value> {
+    fn receive(&mut self, deadline: Instant) -> Option<Received> {
         let left = deadline.saturating_duration_since(Instant::now());
         match self.messages.recv_timeout(left) {
             Ok(message) => Some(message),
@@ -164,11 +178,12 @@ impl Client {
 
     pub fn response(&mut self, id: i64) -> Value {
         let deadline = Instant::now() + TIMEOUT;
-        while let Some(message) = self.receive(deadline) {
+        while let Some(received) = self.receive(deadline) {
+            let message = &received.message;
             if message.get("id") == Some(&json!(id)) && message.get("method").is_none() {
-                return message;
+                return received.message;
             }
-            self.backlog.push(message);
+            self.backlog.push(received);
         }
         panic!("no response to request {id}");
     }
@@ -185,24 +200,38 @@ impl Client {
 
     /// Waits for a notification matching `predicate` (looking at the backlog first).
     pub fn notification(&mut self, method: &str, predicate: impl Fn(&Value) -> bool) -> Value {
-        if let Some(i) = self
-            .backlog
-            .iter()
-            .position(|m| m["method"] == method && predicate(&m["params"]))
-        {
-            return self.backlog.remove(i)["params"].clone();
+        let mut received = self.notification_received(method, predicate);
+        received.message["params"].take()
+    }
+
+    /// Like [`Client::notification`], the whole message with its arrival time.
+    pub fn notification_received(
+        &mut self,
+        method: &str,
+        predicate: impl Fn(&Value) -> bool,
+    ) -> Received {
+        let matches = |m: &Value| m["method"] == method && predicate(&m["params"]);
+        if let Some(i) = self.backlog.iter().position(|r| matches(&r.message)) {
+            return self.backlog.remove(i);
         }
         let deadline = Instant::now() + TIMEOUT;
-        while let Some(message) = self.receive(deadline) {
-            if message["method"] == method && predicate(&message["params"]) {
-                return message["params"].clone();
+        while let Some(received) = self.receive(deadline) {
+            if matches(&received.message) {
+                return received;
             }
-            self.backlog.push(message);
+            self.backlog.push(received);
         }
-        panic!(
-            "no {method} notification arrived; backlog: {:?}",
-            self.backlog
-        );
+        let backlog: Vec<&Value> = self.backlog.iter().map(|r| &r.message).collect();
+        panic!("no {method} notification arrived; backlog: {backlog:?}");
+    }
+
+    /// Drops the diagnostics already received for `uri` (so that the next wait sees only
+    /// what the server publishes after this point).
+    pub fn forget_diagnostics(&mut self, uri: &str) {
+        self.backlog.retain(|r| {
+            r.message["method"] != "textDocument/publishDiagnostics"
+                || r.message["params"]["uri"] != uri
+        });
     }
 
     /// The diagnostics published for `uri` at `version` (`None`: files read from disk).
@@ -210,10 +239,13 @@ impl Client {
         let params = self.notification("textDocument/publishDiagnostics", |p| {
             p["uri"] == uri && p.get("version").and_then(Value::as_i64) == version
         });
-        params["diagnostics"]
-            .as_array()
-            .cloned()
-            .unwrap_or_default()
+        match params {
+            Value::Object(mut params) => match params.remove("diagnostics") {
+                Some(Value::Array(diagnostics)) => diagnostics,
+                _ => Vec::new(),
+            },
+            _ => Vec::new(),
+        }
     }
 
     pub fn open(&mut self, uri: &str, version: i64, text: &str) {
