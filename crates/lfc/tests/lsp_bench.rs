@@ -26,9 +26,21 @@ fn after(text: &str, needle: &str) -> Value {
     position_of(text, needle, 0, needle.len(), true)
 }
 
-fn run(label: &str, bytes: usize, rounds: usize) {
-    let dir = temp_dir(&format!("bench-{bytes}"));
-    let text = lf_gen::state_machine("bench", bytes, 42);
+/// What the benchmark edits: a finished app (checks clean) or the syntactic generator's output,
+/// which parses but breaks most rules (about four diagnostics per kilobyte), the worst case for
+/// publishing.
+#[derive(Clone, Copy)]
+enum Input {
+    Clean,
+    Noisy,
+}
+
+fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
+    let dir = temp_dir(&format!("bench-{}", label.replace(' ', "-")));
+    let text = match input {
+        Input::Clean => lf_gen::clean_state_machine("bench", bytes, 42),
+        Input::Noisy => lf_gen::state_machine("bench", bytes, 42),
+    };
     write_files(&dir, &[("bench.lf", &text)]);
     let mut client = Client::start(Some(&dir), &["utf-8"]);
     let file = uri(&dir.join("bench.lf"));
@@ -47,6 +59,7 @@ fn run(label: &str, bytes: usize, rounds: usize) {
         .expect("a script in the second half");
     let mut first = Vec::new();
     let mut full = Vec::new();
+    let mut count = 0;
     for round in 0..rounds {
         let version = round as i64 + 2;
         let changed = format!("{} -- edit {round}\n{}", &text[..script], &text[script..]);
@@ -69,6 +82,9 @@ fn run(label: &str, bytes: usize, rounds: usize) {
             false => arrived,
         };
         full.push(arrived.at - start);
+        count = arrived.message["params"]["diagnostics"]
+            .as_array()
+            .map_or(0, Vec::len);
     }
 
     let hover_at = after(&text, "--> ");
@@ -95,7 +111,7 @@ fn run(label: &str, bytes: usize, rounds: usize) {
         );
     }
     println!(
-        "{label} ({} bytes): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
+        "{label} ({} bytes, {count} diagnostics): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
          →full analysis p50 {:.1} ms; hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms",
         text.len(),
         ms(percentile(&mut first, 0.5)),
@@ -112,11 +128,23 @@ fn run(label: &str, bytes: usize, rounds: usize) {
 #[test]
 #[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
 fn latency_200_kb() {
-    run("200 KB", 200 * 1024, 20);
+    run("200 KB", Input::Clean, 200 * 1024, 20);
 }
 
 #[test]
 #[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
 fn latency_2_mb() {
-    run("2 MB", 2 * 1024 * 1024, 8);
+    run("2 MB", Input::Clean, 2 * 1024 * 1024, 8);
+}
+
+#[test]
+#[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
+fn latency_200_kb_full_of_errors() {
+    run("200 KB noisy", Input::Noisy, 200 * 1024, 20);
+}
+
+#[test]
+#[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
+fn latency_2_mb_full_of_errors() {
+    run("2 MB noisy", Input::Noisy, 2 * 1024 * 1024, 8);
 }
