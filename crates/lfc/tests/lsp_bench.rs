@@ -148,3 +148,9 @@ fn latency_200_kb_full_of_errors() {
 fn latency_2_mb_full_of_errors() {
     run("2 MB noisy", Input::Noisy, 2 * 1024 * 1024, 8);
 }
+
+#[test]
+#[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
+fn latency_10_mb() {
+    run("10 MB", Input::Clean, 10 * 1024 * 1024, 4);
+}
