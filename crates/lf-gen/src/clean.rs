@@ -21,34 +21,12 @@
 //! children with ports, multi-line conditions, barriers, nested first children, entry/exit/action
 //! Lua, comments. The same arguments always give the same text.
 
-use crate::Rng;
+use crate::{Rng, EVENTS, SERVICES, WORDS};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
 
-const WORDS: &[&str] = &[
-    "pose",
-    "force",
-    "speed",
-    "gripper",
-    "width",
-    "offset",
-    "target",
-    "socket",
-    "tolerance",
-    "impedance",
-    "stiffness",
-    "duration",
-    "timeout",
-    "velocity",
-    "frame",
-    "mass",
-    "load",
-    "angle",
-];
-const SERVICES: &[&str] = &["robot", "arm", "gripper", "vision", "safety"];
-const EVENTS: &[&str] = &["sensor_data", "state", "settings", "status", "result"];
 const OPERATIONS: &[&str] = &["move", "grasp", "home", "detect", "stop"];
 const LENGTHS: &[usize] = &[3, 6, 7, 16];
 

@@ -51,7 +51,8 @@ impl Rng {
     }
 }
 
-const WORDS: &[&str] = &[
+/// Field and state name stems (shared with the clean generator).
+pub(crate) const WORDS: &[&str] = &[
     "pose",
     "force",
     "speed",
@@ -71,8 +72,8 @@ const WORDS: &[&str] = &[
     "load",
     "angle",
 ];
-const SERVICES: &[&str] = &["robot", "arm", "gripper", "vision", "safety"];
-const EVENTS: &[&str] = &["sensor_data", "state", "settings", "status", "result"];
+pub(crate) const SERVICES: &[&str] = &["robot", "arm", "gripper", "vision", "safety"];
+pub(crate) const EVENTS: &[&str] = &["sensor_data", "state", "settings", "status", "result"];
 const LIBRARIES: &[&str] = &[
     "fe_lib_robot__wait",
     "fe_lib_robot__move_via",
