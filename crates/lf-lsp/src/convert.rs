@@ -2,7 +2,7 @@
 //! through `lf_syntax::LineIndex` in the encoding negotiated at `initialize`.
 
 use crate::source::Source;
-use lf_syntax::{Diagnostic, Encoding, LineCol, Severity, Span};
+use lf_syntax::{Diagnostic, Encoding, LineCol, LineIndex, Severity, Span};
 use tower_lsp_server::ls_types::{
     self as lsp, DiagnosticRelatedInformation, DiagnosticSeverity, NumberOrString, Position,
     PositionEncodingKind, Range,
@@ -44,6 +44,25 @@ pub fn offset(source: &Source, position: Position, encoding: Encoding) -> u32 {
         },
         encoding,
     )
+}
+
+/// Applies one `didChange` content change to `text`: a range replacement (positions clamped to
+/// the text, an inverted range read as its reverse) or, without a range, the whole new text.
+pub fn apply_change(text: &mut String, range: Option<Range>, new_text: &str, encoding: Encoding) {
+    let Some(range) = range else {
+        new_text.clone_into(text);
+        return;
+    };
+    let index = LineIndex::new(text);
+    let offset = |p: Position| {
+        let at = LineCol {
+            line: p.line,
+            column: p.character,
+        };
+        index.offset(text, at, encoding) as usize
+    };
+    let (start, end) = (offset(range.start), offset(range.end));
+    text.replace_range(start.min(end)..start.max(end), new_text);
 }
 
 pub fn span(source: &Source, range: Range, encoding: Encoding) -> Span {

@@ -297,7 +297,7 @@ impl LanguageServer for Server {
                 text_document_sync: Some(TextDocumentSyncCapability::Options(
                     TextDocumentSyncOptions {
                         open_close: Some(true),
-                        change: Some(TextDocumentSyncKind::FULL),
+                        change: Some(TextDocumentSyncKind::INCREMENTAL),
                         save: Some(TextDocumentSyncSaveOptions::Supported(true)),
                         ..TextDocumentSyncOptions::default()
                     },
@@ -401,14 +401,7 @@ impl LanguageServer for Server {
                 None => String::new(),
             };
             for change in params.content_changes {
-                match change.range {
-                    Some(range) => {
-                        let current = Source::from_text(uri.clone(), None, text.clone());
-                        let span = convert::span(&current, range, self.encoding());
-                        text.replace_range(span.range(), &change.text);
-                    }
-                    None => text = change.text,
-                }
+                convert::apply_change(&mut text, change.range, &change.text, self.encoding());
             }
             workspace.open(uri.clone(), params.text_document.version, text);
         }

@@ -57,18 +57,36 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         .find("@{")
         .map(|at| text.len() / 2 + at + 2)
         .expect("a script in the second half");
+    let at = {
+        let before = &text[..script];
+        let line = before.matches('\n').count();
+        let column = script - before.rfind('\n').map_or(0, |i| i + 1);
+        json!({ "line": line, "character": column })
+    };
     let mut first = Vec::new();
     let mut full = Vec::new();
+    let mut ranged = Vec::new();
     let mut count = 0;
-    for round in 0..rounds {
+    for round in 0..rounds * 2 {
         let version = round as i64 + 2;
-        let changed = format!("{} -- edit {round}\n{}", &text[..script], &text[script..]);
+        // First whole-text changes (full sync), then one-line insertions (incremental sync, what
+        // VS Code and Neovim send), each typed at the same place.
+        let whole = round < rounds;
+        let change = match whole {
+            true => {
+                let changed = format!("{} -- edit {round}\n{}", &text[..script], &text[script..]);
+                json!({ "text": changed })
+            }
+            false => {
+                json!({ "range": { "start": at, "end": at }, "text": format!(" -- edit {round}\n") })
+            }
+        };
         let message = framed(&json!({
             "jsonrpc": "2.0",
             "method": "textDocument/didChange",
             "params": {
                 "textDocument": { "uri": file, "version": version },
-                "contentChanges": [{ "text": changed }],
+                "contentChanges": [change],
             },
         }));
         // From the first byte written to the last byte of the publication read.
@@ -76,12 +94,17 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         client.send_raw(&message);
         let published = |p: &Value| p["uri"] == file && p["version"] == version;
         let arrived = client.notification_received("textDocument/publishDiagnostics", published);
-        first.push(arrived.at - start);
+        if whole {
+            first.push(arrived.at - start);
+        }
         let arrived = match large {
             true => client.notification_received("textDocument/publishDiagnostics", published),
             false => arrived,
         };
-        full.push(arrived.at - start);
+        match whole {
+            true => full.push(arrived.at - start),
+            false => ranged.push(arrived.at - start),
+        }
         count = arrived.message["params"]["diagnostics"]
             .as_array()
             .map_or(0, Vec::len);
@@ -112,11 +135,12 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     }
     println!(
         "{label} ({} bytes, {count} diagnostics): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
-         →full analysis p50 {:.1} ms; hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms",
+         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms",
         text.len(),
         ms(percentile(&mut first, 0.5)),
         ms(percentile(&mut first, 0.95)),
         ms(percentile(&mut full, 0.5)),
+        ms(percentile(&mut ranged, 0.5)),
         ms(percentile(&mut hovers, 0.5)),
         ms(percentile(&mut hovers, 0.95)),
         ms(percentile(&mut definitions, 0.5)),
