@@ -156,6 +156,19 @@ impl Ty {
         }
     }
 
+    /// The type `fields` lead to inside this struct, going through arrays on the way
+    /// (`a[i].b` is the path `a`, `b`).
+    pub fn field_path(&self, fields: &[String]) -> Option<&Ty> {
+        let mut ty = self;
+        for name in fields {
+            while let Ty::Array { element, .. } = ty {
+                ty = element;
+            }
+            ty = ty.field(name)?;
+        }
+        Some(ty)
+    }
+
     /// The fields of a struct (none for other types), for completion.
     pub fn fields(&self) -> &[(String, Ty)] {
         match self {

@@ -158,12 +158,14 @@ impl Checker {
     }
 }
 
-/// A machine on the library path, for completion: name, where it was found, its ports.
-#[derive(Clone, Debug, Default)]
+/// A machine on the library path, for completion and hovers: name, where it was found, its
+/// ports and result type.
+#[derive(Clone, Debug)]
 pub struct LibraryMachine {
     pub name: String,
     pub origin: String,
     pub ports: Vec<String>,
+    pub result: lf_check::Ty,
 }
 
 impl Checker {
@@ -186,6 +188,7 @@ impl Checker {
                     name: machine.interface.name.clone(),
                     origin,
                     ports: machine.interface.ports.clone(),
+                    result: machine.interface.result.clone(),
                 }
             })
             .collect()

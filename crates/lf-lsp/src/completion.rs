@@ -182,12 +182,7 @@ fn enclosing_block(before: &[&Token], source: &str) -> Option<Block> {
     None
 }
 
-pub fn complete(
-    snapshot: &Snapshot,
-    source: &Source,
-    offset: u32,
-    library: &[crate::checker::LibraryMachine],
-) -> Vec<CompletionItem> {
+pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<CompletionItem> {
     let parse = source.parse();
     let text = source.text.as_str();
     let (before, current) = context(&parse.tokens, offset);
@@ -219,7 +214,7 @@ pub fn complete(
         {
             let child = lf_syntax::lexer::string_value(text_at(4));
             let child = child.trim_matches('"');
-            return port_names(snapshot, source, offset, child, library);
+            return port_names(snapshot, source, offset, child);
         }
         if kind_at(0) == Some(TokenKind::Colon) && text_at(1) == "type" {
             return ["app", "group"]
@@ -232,7 +227,7 @@ pub fn complete(
 
     match last.map(|t| t.kind) {
         Some(TokenKind::Arrow) => return siblings(source, offset),
-        Some(TokenKind::LinkArrow) => return machines(snapshot, source, library),
+        Some(TokenKind::LinkArrow) => return machines(snapshot, source),
         Some(TokenKind::Dot) => {
             // A cursor right before a name (`result.|name`): the text parses as it is.
             let at_name = text
@@ -431,7 +426,6 @@ fn port_names(
     source: &Source,
     offset: u32,
     child: &str,
-    library: &[crate::checker::LibraryMachine],
 ) -> Vec<CompletionItem> {
     let file = &source.parse().file;
     let Some(mut path) = scope_at(file, offset) else {
@@ -456,7 +450,7 @@ fn port_names(
                     .flat_map(|root| root.ports())
                     .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
                     .collect(),
-                None => match library.iter().find(|m| m.name == target.text) {
+                None => match snapshot.library.iter().find(|m| m.name == target.text) {
                     Some(machine) => machine
                         .ports
                         .iter()
@@ -501,11 +495,7 @@ fn siblings(source: &Source, offset: u32) -> Vec<CompletionItem> {
         .collect()
 }
 
-fn machines(
-    snapshot: &Snapshot,
-    source: &Source,
-    library: &[crate::checker::LibraryMachine],
-) -> Vec<CompletionItem> {
+fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
     let own = source.machine_name();
     let mut names: Vec<(String, String)> = snapshot
         .files
@@ -522,7 +512,7 @@ fn machines(
             })
         })
         .collect();
-    for machine in library {
+    for machine in snapshot.library.iter() {
         if !names.iter().any(|(n, _)| n == &machine.name) {
             names.push((machine.name.clone(), format!("library: {}", machine.origin)));
         }
@@ -665,6 +655,19 @@ fn child_result_fields(
     match resolver.child_result(source, &scope, child) {
         Some(crate::resolve::ChildResult::Declared { ty: Some(ty), .. }) => {
             struct_fields(ty, fields)
+        }
+        Some(crate::resolve::ChildResult::Library { machine }) => {
+            let mut ty = match machine.result.field_path(fields) {
+                Some(ty) => ty,
+                None => return Vec::new(),
+            };
+            while let lf_check::Ty::Array { element, .. } = ty {
+                ty = element;
+            }
+            ty.fields()
+                .iter()
+                .map(|(name, ty)| item(name, CompletionItemKind::FIELD, Some(ty.display())))
+                .collect()
         }
         _ => Vec::new(),
     }

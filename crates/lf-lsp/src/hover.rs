@@ -385,6 +385,9 @@ fn child_result_hover(
     };
     let (owner, ty, of) = match resolver.child_result(source, parent, child)? {
         ChildResult::Declared { owner, ty, of } => (owner, ty, of),
+        ChildResult::Library { machine } => {
+            return Some(library_result_hover(machine, child, &path, fields));
+        }
         ChildResult::External { machine } => {
             let origin = match resolver.snapshot.library_origin(&machine, source) {
                 Some(origin) => format!("from the library path: {origin}"),
@@ -424,6 +427,32 @@ fn child_result_hover(
         display_type(&field.ty),
         field.name.text,
     ))
+}
+
+/// `child("x").result…` where x links a library machine: the type from its compiled JSON.
+fn library_result_hover(
+    machine: &crate::checker::LibraryMachine,
+    child: &str,
+    path: &str,
+    fields: &[String],
+) -> String {
+    let of = format!(
+        "`{}` (linked by `{child}`), from the library path: `{}` (compiled JSON; no source to go to)",
+        machine.name, machine.origin
+    );
+    let Some(last) = fields.last() else {
+        return format!(
+            "**result** of child `{child}`\n```lf\nresultType {}\n```\nthe resultType of {of}",
+            machine.result.display()
+        );
+    };
+    match machine.result.field_path(fields) {
+        Some(ty) => format!(
+            "**field** `{path}`\n```lf\n{} {last};\n```\nin the resultType of {of}",
+            ty.display()
+        ),
+        None => format!("`{path}` — not declared in the resultType of {of}"),
+    }
 }
 
 fn external_hover(machine: &str, port: Option<&str>, origin: Option<String>) -> String {

@@ -65,7 +65,11 @@ pub enum ChildResult<'x> {
         /// Whose result it is, for hovers (Markdown).
         of: String,
     },
-    /// x links a machine that is not a workspace file (library JSON, or not found).
+    /// x links a machine on the library path (compiled JSON: a type, no source to go to).
+    Library {
+        machine: &'x crate::checker::LibraryMachine,
+    },
+    /// x links a machine that is not found.
     External { machine: String },
 }
 
@@ -221,6 +225,9 @@ impl<'a> Resolver<'a> {
                         .map(Arc::as_ref)
                         .unwrap_or(here);
                     let Some(machine) = self.snapshot.machine(&target.text, Some(from)) else {
+                        if let Some(machine) = self.snapshot.library_machine(&target.text, from) {
+                            return Some(ChildResult::Library { machine });
+                        }
                         return Some(ChildResult::External {
                             machine: target.text.clone(),
                         });

@@ -2,7 +2,7 @@
 //! request. Handlers take a snapshot under a short lock and run the work on a blocking thread.
 
 use crate::analysis::{self, Change};
-use crate::checker::{Checker, LibraryMachine};
+use crate::checker::Checker;
 use crate::convert;
 use crate::resolve::Resolver;
 use crate::source::{uri_path, Source};
@@ -21,9 +21,6 @@ pub struct Server {
     workspace: Arc<Mutex<Workspace>>,
     /// lf-check's analysis; locked only on blocking threads.
     checker: Arc<Mutex<Checker>>,
-    /// The library path's machines as of the last finished analysis, so that completion never
-    /// waits for (nor misses them during) a running analysis.
-    library: Arc<Mutex<Vec<LibraryMachine>>>,
     epochs: Arc<Mutex<Epochs>>,
     encoding: OnceLock<Encoding>,
     /// The last semantic-tokens result per document, for deltas.
@@ -111,7 +108,6 @@ impl Server {
             client,
             workspace: Arc::new(Mutex::new(Workspace::default())),
             checker: Arc::new(Mutex::new(Checker::new(Vec::new(), Vec::new()))),
-            library: Arc::new(Mutex::new(Vec::new())),
             epochs: Arc::new(Mutex::new(Epochs::default())),
             encoding: OnceLock::new(),
             semantic: Arc::new(crate::semantic::Cache::default()),
@@ -166,7 +162,6 @@ impl Server {
     fn schedule_diagnostics(&self, trigger: Trigger) {
         let workspace = self.workspace.clone();
         let checker = self.checker.clone();
-        let library = self.library.clone();
         let epochs = self.epochs.clone();
         let epoch = lock(&self.epochs).start();
         let client = self.client.clone();
@@ -217,7 +212,7 @@ impl Server {
                         analysis::changed(&mut checker, &snapshot, Change::Disk(path), encoding)
                     }
                 };
-                *lock(&library) = checker.library();
+                lock(&state).library = Arc::new(checker.library());
                 published
             })
             .await
@@ -350,7 +345,6 @@ impl LanguageServer for Server {
         // included) once, in the background.
         let workspace = self.workspace.clone();
         let checker = self.checker.clone();
-        let library = self.library.clone();
         let epochs = self.epochs.clone();
         let epoch = lock(&self.epochs).start();
         let client = self.client.clone();
@@ -358,10 +352,11 @@ impl LanguageServer for Server {
         tokio::spawn(async move {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
+            let state = workspace.clone();
             let Ok(published) = tokio::task::spawn_blocking(move || {
                 let mut checker = lock(&checker);
                 let published = analysis::initial(&mut checker, &snapshot, encoding);
-                *lock(&library) = checker.library();
+                lock(&state).library = Arc::new(checker.library());
                 published
             })
             .await
@@ -602,13 +597,11 @@ impl LanguageServer for Server {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let position = params.text_document_position;
-        let library = self.library.clone();
         self.with_document(
             &position.text_document.uri,
             move |snapshot, source, encoding| {
                 let offset = convert::offset(source, position.position, encoding);
-                let library = lock(&library).clone();
-                let items = crate::completion::complete(snapshot, source, offset, &library);
+                let items = crate::completion::complete(snapshot, source, offset);
                 Some(CompletionResponse::Array(items))
             },
         )

@@ -2,6 +2,7 @@
 //! under the workspace folders. Requests work on an immutable [`Snapshot`] taken under a short
 //! lock; disk scans run on a blocking thread and never hold the lock.
 
+use crate::checker::LibraryMachine;
 use crate::source::{path_uri, Source};
 use std::{
     collections::{BTreeMap, HashMap},
@@ -30,6 +31,9 @@ pub struct Workspace {
     disk: BTreeMap<PathBuf, DiskEntry>,
     /// Set when disk may have changed (start, save, watched-file events, close).
     pub dirty: bool,
+    /// The library path's machines as of the last finished analysis, so that requests never
+    /// wait for (nor miss them during) a running analysis.
+    pub library: Arc<Vec<LibraryMachine>>,
 }
 
 /// An immutable view of every known file.
@@ -37,6 +41,7 @@ pub struct Workspace {
 pub struct Snapshot {
     /// Sorted by URI; an open buffer replaces the disk file at the same path.
     pub files: Vec<Arc<Source>>,
+    pub library: Arc<Vec<LibraryMachine>>,
 }
 
 impl Workspace {
@@ -73,6 +78,7 @@ impl Workspace {
         }
         Snapshot {
             files: by_uri.into_values().collect(),
+            library: self.library.clone(),
         }
     }
 
@@ -188,6 +194,18 @@ impl Snapshot {
             _ => None,
         }
     }
+    /// The library machine a static link to `name` from `from` reaches: the checker resolved it
+    /// to the library path (or, before the file was analysed, no workspace file defines it).
+    pub fn library_machine(&self, name: &str, from: &Source) -> Option<&LibraryMachine> {
+        let reaches_library = match from.link_target(name) {
+            Some(target) => matches!(target, lf_check::LinkTarget::Library { .. }),
+            None => self.machine(name, Some(from)).is_none(),
+        };
+        reaches_library
+            .then(|| self.library.iter().find(|m| m.name == name))
+            .flatten()
+    }
+
     pub fn get(&self, uri: &Uri) -> Option<&Arc<Source>> {
         self.files
             .binary_search_by(|s| s.uri.as_str().cmp(uri.as_str()))

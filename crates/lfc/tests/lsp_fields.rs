@@ -305,3 +305,75 @@ fn references_of_a_result_field_include_child_result_uses_in_other_files() {
     assert_eq!(found, expected);
     s.client.shutdown();
 }
+
+/// `child("w").result.f` where w links a machine known only as compiled JSON on the library
+/// path (Franka's `fe_lib_weight__wait`, `resultType { string error_cause; }`).
+#[test]
+fn result_fields_of_a_library_machine_complete_and_hover_from_its_compiled_json() {
+    let dir = temp_dir("fields-library");
+    let text = "weigh {\n  port failed child(\"w\").result.error_cause ~= \"\"\n  --> w <- fe_lib_weight__wait {\n    port success\n  } where { timeout: 5.0; desired_weight: 0.3; }\n}\n";
+    write_files(&dir, &[("weigh.lf", text)]);
+    let library = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/corpus/measure_beer/5.3.0/extracted/statemachines");
+    let mut client = Client::start_with_options(
+        Some(&dir),
+        &["utf-16"],
+        json!({ "libPath": [library.to_str().unwrap()] }),
+    );
+    let file = uri(&dir.join("weigh.lf"));
+    client.open(&file, 1, text);
+    let diagnostics = client.diagnostics(&file, Some(1));
+    assert!(
+        diagnostics.iter().all(|d| d["severity"] == 4),
+        "only hints: {diagnostics:?}"
+    );
+
+    let hover = |client: &mut Client, text: &str, needle: &str, delta: usize| {
+        let position = position_of(text, needle, 0, delta, false);
+        let result = client.call(
+            "textDocument/hover",
+            text_document_position(&file, position),
+        );
+        result["contents"]["value"]
+            .as_str()
+            .unwrap_or_default()
+            .to_string()
+    };
+    let markdown = hover(&mut client, text, "error_cause", 2);
+    assert!(markdown.contains("string error_cause;"), "{markdown}");
+    assert!(markdown.contains("fe_lib_weight__wait.json"), "{markdown}");
+    let markdown = hover(&mut client, text, "result.error", 2);
+    assert!(
+        markdown.contains("resultType { string error_cause; }"),
+        "{markdown}"
+    );
+    let result = client.call(
+        "textDocument/definition",
+        text_document_position(&file, position_of(text, "error_cause", 0, 2, false)),
+    );
+    assert_eq!(result, Value::Null, "compiled JSON has no source to go to");
+
+    let typing = text.replacen(".result.error_cause ~= \"\"", ".result.", 1);
+    client.change(&file, 2, &typing);
+    let position = position_of(&typing, "result.", 0, 7, false);
+    let result = client.call(
+        "textDocument/completion",
+        text_document_position(&file, position),
+    );
+    let items = result
+        .as_array()
+        .or_else(|| result["items"].as_array())
+        .cloned()
+        .unwrap_or_default();
+    let labels: Vec<(&str, &str)> = items
+        .iter()
+        .map(|i| {
+            (
+                i["label"].as_str().unwrap_or(""),
+                i["detail"].as_str().unwrap_or(""),
+            )
+        })
+        .collect();
+    assert_eq!(labels, vec![("error_cause", "string")]);
+    assert!(client.shutdown().success());
+}
