@@ -118,7 +118,7 @@ impl LineIndex {
         }
         let line = self.line_span(position.line, text);
         if encoding == Encoding::Utf8 || !self.is_wide(position.line) {
-            let mut offset = (line.start + position.column).min(line.end);
+            let mut offset = line.start.saturating_add(position.column).min(line.end);
             while !text.is_char_boundary(offset as usize) {
                 offset -= 1;
             }
@@ -244,6 +244,14 @@ mod tests {
             ),
             TEXT.len() as u32
         );
+        // The largest column a client can send: the line's end, not an overflow.
+        for encoding in [Encoding::Utf8, Encoding::Utf16, Encoding::Scalar] {
+            let at = LineCol {
+                line: 1,
+                column: u32::MAX,
+            };
+            assert_eq!(index.offset(TEXT, at, encoding), line1.end, "{encoding:?}");
+        }
         // Inside the emoji's UTF-16 surrogate pair: the emoji's start.
         let emoji = TEXT.find('😀').unwrap() as u32;
         assert_eq!(
