@@ -1,6 +1,10 @@
 //! Lexing and lex+parse throughput on a deterministic generated input of 10 MiB (lf-gen), plus
 //! the corpus as a whole. Run with `cargo bench -p lf-syntax`.
 
+// The allocator `lfc` ships with (see crates/lfc/src/main.rs): the figures are what users get.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 

@@ -3,6 +3,10 @@
 //! the wall clock also counts time the thread spent waiting for a core.
 //! Run with `cargo bench -p lf-syntax --bench throughput`.
 
+// The allocator `lfc` ships with (see crates/lfc/src/main.rs): the figures are what users get.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
