@@ -66,35 +66,7 @@ fn fixtures() {
 
 #[test]
 fn every_lua_code_has_a_failing_and_a_passing_fixture() {
-    let names: Vec<String> = std::fs::read_dir(FIXTURES)
-        .into_iter()
-        .flatten()
-        .flatten()
-        .filter_map(|e| {
-            e.path()
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .map(str::to_string)
-        })
-        .collect();
-    for code in lf_syntax::Code::ALL
-        .iter()
-        .filter(|c| c.as_str().starts_with("LF3"))
-    {
-        let prefix = code.as_str().to_lowercase();
-        assert!(
-            names
-                .iter()
-                .any(|n| n.starts_with(&prefix) && !n.ends_with("_ok")),
-            "{code}"
-        );
-        assert!(
-            names
-                .iter()
-                .any(|n| n.starts_with(&prefix) && n.ends_with("_ok")),
-            "{code}"
-        );
-    }
+    common::assert_fixture_pairs(std::path::Path::new(FIXTURES), "LF3");
 }
 
 #[test]

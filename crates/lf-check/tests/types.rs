@@ -112,28 +112,7 @@ fn fixtures() {
 
 #[test]
 fn every_type_code_has_a_failing_and_a_passing_fixture() {
-    let names: Vec<String> = lf_files(Path::new(FIXTURES))
-        .iter()
-        .filter_map(|p| p.file_stem().and_then(|s| s.to_str()).map(str::to_string))
-        .collect();
-    for code in lf_syntax::Code::ALL
-        .iter()
-        .filter(|c| c.as_str().starts_with("LF2"))
-    {
-        let prefix = code.as_str().to_lowercase();
-        assert!(
-            names
-                .iter()
-                .any(|n| n.starts_with(&prefix) && !n.ends_with("_ok")),
-            "no failing fixture for {code}"
-        );
-        assert!(
-            names
-                .iter()
-                .any(|n| n.starts_with(&prefix) && n.ends_with("_ok")),
-            "no passing fixture for {code}"
-        );
-    }
+    common::assert_fixture_pairs(std::path::Path::new(FIXTURES), "LF2");
 }
 
 /// No false positives: the 11 official sources, with each other's interfaces known (the whole

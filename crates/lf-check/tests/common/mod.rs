@@ -49,3 +49,35 @@ pub fn corpus_sources() -> Vec<PathBuf> {
     files.sort();
     files
 }
+
+/// Asserts that every code starting with `family` (`"LF2"`) has a failing fixture (file stem
+/// `lf2001_…`) and a passing one (`lf2001_…_ok`) in `fixtures` (searched recursively).
+#[allow(dead_code)] // not every test file has a fixture folder
+pub fn assert_fixture_pairs(fixtures: &Path, family: &str) {
+    let mut names = Vec::new();
+    let mut stack = vec![fixtures.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
+                names.push(stem.to_string());
+            }
+        }
+    }
+    assert!(!names.is_empty(), "no fixtures in {}", fixtures.display());
+    for code in lf_syntax::Code::ALL
+        .iter()
+        .filter(|c| c.as_str().starts_with(family))
+    {
+        let prefix = code.as_str().to_lowercase();
+        let fixture = |ok: bool| {
+            names
+                .iter()
+                .any(|n| n.starts_with(&prefix) && n.ends_with("_ok") == ok)
+        };
+        assert!(fixture(false), "no failing fixture for {code}");
+        assert!(fixture(true), "no passing fixture for {code}");
+    }
+}
