@@ -159,7 +159,7 @@ impl Analysis {
 
     /// Rebuilds the link index and drops the cached results that it invalidates.
     pub fn refresh(&mut self) -> Vec<FileId> {
-        self.index = LinkIndex::build(&self.workspace);
+        self.index = LinkIndex::rebuild(&self.workspace, &self.index);
         let count = self.workspace.files.len();
         self.results.resize(count, None);
         self.dependencies.resize(count, None);

@@ -9,6 +9,7 @@ use crate::{
 use lf_syntax::{ast, Code, Diagnostic, Span};
 use std::{
     collections::{HashMap, VecDeque},
+    path::PathBuf,
     sync::Arc,
 };
 
@@ -126,24 +127,66 @@ pub struct LinkIndex {
     links: Vec<Vec<StaticLink>>,
     /// Per file: LF5012 diagnostics at its links.
     cycles: Vec<Vec<Diagnostic>>,
+    /// Per file: what was read off its AST (links, declared interface), with the revision it
+    /// was read from, so that a rebuild after an edit walks only the edited file's AST.
+    read: Vec<Option<FileLinks>>,
+}
+
+/// What one file's AST says about links.
+#[derive(Clone, Debug)]
+struct FileLinks {
+    revision: u64,
+    /// The root's interface as declared, and the machine the root links to (if it is a link).
+    declared: Option<(MachineInterface, Option<String>)>,
 }
 
 impl LinkIndex {
     pub fn build(ws: &Workspace) -> LinkIndex {
+        LinkIndex::rebuild(ws, &LinkIndex::default())
+    }
+
+    /// Like [`LinkIndex::build`], reusing what `previous` read off files that did not change.
+    pub fn rebuild(ws: &Workspace, previous: &LinkIndex) -> LinkIndex {
         let count = ws.files.len();
         let mut index = LinkIndex {
             by_stem: HashMap::new(),
             interfaces: vec![None; count],
             links: vec![Vec::new(); count],
             cycles: vec![Vec::new(); count],
+            read: vec![None; count],
         };
         for (id, file) in ws.files() {
+            let i = id.0 as usize;
             index
                 .by_stem
                 .entry(file.stem().to_string())
                 .or_default()
                 .push(id);
-            index.links[id.0 as usize] = static_links(&file.parse.file);
+            let unchanged = previous
+                .read
+                .get(i)
+                .and_then(Option::as_ref)
+                .filter(|read| read.revision == file.revision);
+            match unchanged {
+                Some(read) => {
+                    index.links[i] = previous.links[i].clone();
+                    index.read[i] = Some(read.clone());
+                }
+                None => {
+                    index.links[i] = static_links(&file.parse.file);
+                    let declared = file.parse.file.root.as_ref().map(|root| {
+                        let origin = Origin::Source {
+                            path: PathBuf::new(),
+                            bundle: None,
+                        };
+                        local_interface(root, &root.name.text, origin)
+                    });
+                    index.read[i] = Some(FileLinks {
+                        revision: file.revision,
+                        declared,
+                    });
+                }
+            }
         }
         for ids in index.by_stem.values_mut() {
             ids.sort_by(|a, b| {
@@ -152,15 +195,17 @@ impl LinkIndex {
                 fa.cmp(&fb)
             });
         }
-        // Interfaces as declared.
+        // Interfaces as declared, from where each file is now (its bundle may have been renamed).
         let mut local: Vec<Option<(MachineInterface, Option<String>)>> = vec![None; count];
         for (id, file) in ws.files() {
-            if let Some(root) = &file.parse.file.root {
-                let origin = Origin::Source {
+            let i = id.0 as usize;
+            if let Some(Some((interface, link))) = index.read[i].as_ref().map(|r| &r.declared) {
+                let mut interface = interface.clone();
+                interface.origin = Origin::Source {
                     path: file.path.clone(),
                     bundle: Some(ws.bundle(file.bundle).name.clone()),
                 };
-                local[id.0 as usize] = Some(local_interface(root, &root.name.text, origin));
+                local[i] = Some((interface, link.clone()));
             }
         }
         // Root links followed, within the workspace and then the library.

@@ -300,3 +300,66 @@ fn parallel_results_are_deterministic() {
     assert_eq!(first, sorted);
     assert_eq!(first, run());
 }
+
+/// The incremental path (overlay edits, `update`, cached links, interfaces and Lua verdicts)
+/// reports exactly what a fresh analysis of the same texts reports, edit after edit.
+#[test]
+fn incremental_results_equal_a_fresh_analysis_after_every_edit() {
+    let dir = TempDir::new("equivalence");
+    lf_gen::clean_workspace(&dir.0, 3, 4, 3_000, 9).expect("workspace");
+    let files = Arc::new(Overlay::new(DiskFiles));
+    let load = |files: &Arc<Overlay<DiskFiles>>| {
+        let access: Arc<dyn lf_check::FileAccess> = files.clone();
+        Workspace::load(access, std::slice::from_ref(&dir.0), Options::default()).expect("loads")
+    };
+    let mut analysis = Analysis::new(load(&files));
+    let render = |report: &lf_check::Report| -> Vec<String> {
+        report
+            .documents
+            .iter()
+            .flat_map(|d| {
+                d.diagnostics.iter().map(move |x| {
+                    format!("{} {} {:?} {}", d.path.display(), x.code, x.span, x.message)
+                })
+            })
+            .collect()
+    };
+    assert!(render(&analysis.check()).is_empty(), "clean to start with");
+    let mut paths: Vec<PathBuf> = analysis
+        .workspace()
+        .files()
+        .map(|(_, f)| f.path.clone())
+        .collect();
+    paths.sort();
+    let mut seen_diagnostics = 0;
+    for (round, path) in paths.iter().cycle().take(24).enumerate() {
+        let text = files
+            .get(path)
+            .map(|t| t.to_string())
+            .unwrap_or_else(|| std::fs::read_to_string(path).expect("read"));
+        // Edits that change interfaces (ports, types), scripts and syntax in turn.
+        let edited = match round % 6 {
+            0 => text.replacen("port ", "port renamed_", 1),
+            1 => text.replacen("float", "string", 1),
+            2 => text.replacen("@{", "@{ local = ", 1),
+            3 => text.replacen("}", "", 1),
+            4 => text.replacen("port renamed_", "port ", 1),
+            _ => format!("-- round {round}\n{text}"),
+        };
+        files.set(path, edited);
+        analysis.update(path);
+        let incremental = render(&analysis.check());
+        let fresh = render(&Analysis::new(load(&files)).check());
+        assert_eq!(
+            incremental,
+            fresh,
+            "after round {round} ({})",
+            path.display()
+        );
+        seen_diagnostics += incremental.len();
+    }
+    assert!(
+        seen_diagnostics > 0,
+        "the edits must produce diagnostics to compare"
+    );
+}

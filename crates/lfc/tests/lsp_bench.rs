@@ -178,3 +178,58 @@ fn latency_2_mb_full_of_errors() {
 fn latency_10_mb() {
     run("10 MB", Input::Clean, 10 * 1024 * 1024, 4);
 }
+
+/// An edit in one file of a 1,000-file workspace (20 bundles × 50 clean files of 23 KB, linked
+/// across bundles): what re-analysis costs when the workspace is large and the file small.
+#[test]
+#[ignore = "benchmark: run with --ignored --nocapture (release build for real figures)"]
+fn latency_in_a_1000_file_workspace() {
+    let dir = temp_dir("bench-workspace");
+    lf_gen::clean_workspace(&dir, 20, 50, 23_000, 1).expect("workspace written");
+    let path = dir.join("bundle_19/sources");
+    let path = std::fs::read_dir(&path)
+        .expect("sources")
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.extension().is_some_and(|e| e == "lf"))
+        .expect("a file");
+    let text = std::fs::read_to_string(&path).expect("read");
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let file = uri(&path);
+    let start = Instant::now();
+    client.open(&file, 1, &text);
+    client.diagnostics(&file, Some(1));
+    let opened = start.elapsed();
+    let script = text.find("@{").expect("a script") + 2;
+    let before = &text[..script];
+    let at = json!({
+        "line": before.matches('\n').count(),
+        "character": script - before.rfind('\n').map_or(0, |i| i + 1),
+    });
+    let mut edits = Vec::new();
+    for round in 0..20 {
+        let version = round + 2;
+        let message = framed(&json!({
+            "jsonrpc": "2.0",
+            "method": "textDocument/didChange",
+            "params": {
+                "textDocument": { "uri": file, "version": version },
+                "contentChanges": [{ "range": { "start": at, "end": at }, "text": format!(" -- {round}\n") }],
+            },
+        }));
+        let start = Instant::now();
+        client.send_raw(&message);
+        let published = |p: &Value| p["uri"] == file && p["version"] == version;
+        let arrived = client.notification_received("textDocument/publishDiagnostics", published);
+        assert_eq!(arrived.message["params"]["diagnostics"], json!([]));
+        edits.push(arrived.at - start);
+    }
+    println!(
+        "1,000-file workspace: first diagnostics after open {:.0} ms (includes the start-up scan); \
+         ranged edit → publishDiagnostics p50 {:.1} ms p95 {:.1} ms",
+        ms(opened),
+        ms(percentile(&mut edits, 0.5)),
+        ms(percentile(&mut edits, 0.95)),
+    );
+    client.shutdown();
+}
