@@ -4,7 +4,7 @@
 use crate::ty::Ty;
 use std::path::PathBuf;
 
-#[derive(Clone, PartialEq, Debug)]
+#[derive(Clone, PartialEq, Eq, Debug)]
 pub struct MachineInterface {
     /// The root state's name (= the link target).
     pub name: String,
@@ -14,7 +14,7 @@ pub struct MachineInterface {
     pub origin: Origin,
 }
 
-#[derive(Clone, PartialEq, Debug)]
+#[derive(Clone, PartialEq, Eq, Debug)]
 pub enum Origin {
     /// A `.lf` file of the workspace, in the bundle named `bundle`.
     Source {

@@ -155,6 +155,7 @@ impl LinkIndex {
             cycles: vec![Vec::new(); count],
             read: vec![None; count],
         };
+        let mut reused = vec![false; count];
         for (id, file) in ws.files() {
             let i = id.0 as usize;
             index
@@ -171,6 +172,7 @@ impl LinkIndex {
                 Some(read) => {
                     index.links[i] = previous.links[i].clone();
                     index.read[i] = Some(read.clone());
+                    reused[i] = true;
                 }
                 None => {
                     index.links[i] = static_links(&file.parse.file);
@@ -195,25 +197,30 @@ impl LinkIndex {
                 fa.cmp(&fb)
             });
         }
-        // Interfaces as declared, from where each file is now (its bundle may have been renamed).
-        let mut local: Vec<Option<(MachineInterface, Option<String>)>> = vec![None; count];
+        // Interfaces: as declared, or with root links followed (within the workspace, then the
+        // library). A file that did not change and is not a link keeps its shared interface, so
+        // comparing it later is a pointer comparison.
+        let mut interfaces = vec![None; count];
         for (id, file) in ws.files() {
             let i = id.0 as usize;
-            if let Some(Some((interface, link))) = index.read[i].as_ref().map(|r| &r.declared) {
-                let mut interface = interface.clone();
-                interface.origin = Origin::Source {
-                    path: file.path.clone(),
-                    bundle: Some(ws.bundle(file.bundle).name.clone()),
-                };
-                local[i] = Some((interface, link.clone()));
-            }
-        }
-        // Root links followed, within the workspace and then the library.
-        for (id, file) in ws.files() {
-            let Some((declared, link)) = &local[id.0 as usize] else {
+            let Some(Some((declared, link))) = index.read[i].as_ref().map(|r| &r.declared) else {
                 continue;
             };
+            let origin = Origin::Source {
+                path: file.path.clone(),
+                bundle: Some(ws.bundle(file.bundle).name.clone()),
+            };
+            let kept = previous
+                .interfaces
+                .get(i)
+                .and_then(Option::as_ref)
+                .filter(|kept| link.is_none() && reused[i] && kept.origin == origin);
+            if let Some(kept) = kept {
+                interfaces[i] = Some(kept.clone());
+                continue;
+            }
             let mut interface = declared.clone();
+            interface.origin = origin;
             let mut next = link.clone();
             let mut bundle = file.bundle;
             let mut seen = vec![id];
@@ -221,7 +228,8 @@ impl LinkIndex {
                 match index.resolve(ws, bundle, &target).found {
                     Found::File(other) if !seen.contains(&other) => {
                         seen.push(other);
-                        if let Some((found, link)) = &local[other.0 as usize] {
+                        let found = index.read[other.0 as usize].as_ref();
+                        if let Some(Some((found, link))) = found.map(|r| &r.declared) {
                             interface.ports = found.ports.clone();
                             interface.parameter = found.parameter.clone();
                             interface.result = found.result.clone();
@@ -245,8 +253,9 @@ impl LinkIndex {
                     }
                 }
             }
-            index.interfaces[id.0 as usize] = Some(Arc::new(interface));
+            interfaces[i] = Some(Arc::new(interface));
         }
+        index.interfaces = interfaces;
         index.find_cycles(ws);
         index
     }

@@ -3,7 +3,7 @@
 
 use lf_syntax::ast;
 
-#[derive(Clone, PartialEq, Debug)]
+#[derive(Clone, PartialEq, Eq, Debug)]
 pub enum Ty {
     Int,
     Float,
@@ -22,7 +22,7 @@ pub enum Ty {
     Unknown,
 }
 
-#[derive(Clone, PartialEq, Debug, Default)]
+#[derive(Clone, PartialEq, Eq, Debug, Default)]
 pub struct InterfaceTy {
     pub ports: Vec<String>,
     pub parameter: Option<Box<Ty>>,
