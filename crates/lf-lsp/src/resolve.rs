@@ -346,6 +346,29 @@ impl<'a> Resolver<'a> {
         }
         out
     }
+
+    /// Every use of `symbol` with whether it is the declaration, file by file.
+    pub fn uses(&self, symbol: &Symbol) -> Vec<(Arc<Source>, Span, bool)> {
+        let declaration = self.declaration(symbol);
+        let is_declaration = |file: &Source, span: Span| {
+            declaration
+                .as_ref()
+                .is_some_and(|(d, s)| d.uri == file.uri && *s == span)
+        };
+        let mut out = Vec::new();
+        for (file, spans) in self.references(symbol) {
+            for span in spans {
+                let declared = is_declaration(&file, span);
+                out.push((file.clone(), span, declared));
+            }
+        }
+        out
+    }
+
+    /// The symbol named at `offset` of `source`, if any.
+    pub fn symbol_at(&self, source: &Source, offset: u32) -> Option<Symbol> {
+        self.symbol(source, &source.index().at(offset)?.role)
+    }
 }
 
 fn occurrence_name<'s>(source: &'s Source, occurrence: &Occurrence) -> &'s str {

@@ -157,6 +157,20 @@ impl Server {
             })
     }
 
+    /// Like [`Server::with_document`], for requests at a position: `work` gets a resolver over
+    /// the snapshot, the document and the byte offset of `position`.
+    async fn at_position<T, F>(&self, uri: &Uri, position: Position, work: F) -> Result<T>
+    where
+        T: Send + 'static,
+        F: FnOnce(&Resolver, &Arc<Source>, u32, Encoding) -> T + Send + 'static,
+    {
+        self.with_document(uri, move |snapshot, source, encoding| {
+            let offset = convert::offset(source, position, encoding);
+            work(&Resolver::new(snapshot), source, offset, encoding)
+        })
+        .await
+    }
+
     /// Publishes diagnostics for the trigger's file and the files it affects, each with the
     /// version it was computed for; results for a superseded version are dropped.
     fn schedule_diagnostics(&self, trigger: Trigger) {
@@ -438,13 +452,12 @@ impl LanguageServer for Server {
     }
 
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
-        let position = params.text_document_position_params;
-        self.with_document(
-            &position.text_document.uri,
-            move |snapshot, source, encoding| {
-                let offset = convert::offset(source, position.position, encoding);
-                let resolver = Resolver::new(snapshot);
-                crate::hover::hover(&resolver, source, offset).map(|hover| Hover {
+        let at = params.text_document_position_params;
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            |resolver, source, offset, encoding| {
+                crate::hover::hover(resolver, source, offset).map(|hover| Hover {
                     contents: HoverContents::Markup(MarkupContent {
                         kind: MarkupKind::Markdown,
                         value: hover.markdown,
@@ -460,15 +473,12 @@ impl LanguageServer for Server {
         &self,
         params: GotoDefinitionParams,
     ) -> Result<Option<GotoDefinitionResponse>> {
-        let position = params.text_document_position_params;
-        self.with_document(
-            &position.text_document.uri,
-            move |snapshot, source, encoding| {
-                let offset = convert::offset(source, position.position, encoding);
-                let resolver = Resolver::new(snapshot);
-                let index = source.index();
-                let occurrence = index.at(offset)?;
-                let symbol = resolver.symbol(source, &occurrence.role)?;
+        let at = params.text_document_position_params;
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            |resolver, source, offset, encoding| {
+                let symbol = resolver.symbol_at(source, offset)?;
                 let (target, span) = resolver.declaration(&symbol)?;
                 Some(GotoDefinitionResponse::Scalar(Location::new(
                     target.uri.clone(),
@@ -480,33 +490,21 @@ impl LanguageServer for Server {
     }
 
     async fn references(&self, params: ReferenceParams) -> Result<Option<Vec<Location>>> {
-        let position = params.text_document_position;
+        let at = params.text_document_position;
         let include_declaration = params.context.include_declaration;
-        self.with_document(
-            &position.text_document.uri,
-            move |snapshot, source, encoding| {
-                let offset = convert::offset(source, position.position, encoding);
-                let resolver = Resolver::new(snapshot);
-                let index = source.index();
-                let occurrence = index.at(offset)?;
-                let symbol = resolver.symbol(source, &occurrence.role)?;
-                let declaration = resolver.declaration(&symbol);
-                let mut out = Vec::new();
-                for (file, spans) in resolver.references(&symbol) {
-                    for span in spans {
-                        let is_declaration = declaration
-                            .as_ref()
-                            .is_some_and(|(d, s)| d.uri == file.uri && *s == span);
-                        if is_declaration && !include_declaration {
-                            continue;
-                        }
-                        out.push(Location::new(
-                            file.uri.clone(),
-                            convert::range(&file, span, encoding),
-                        ));
-                    }
-                }
-                Some(out)
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            move |resolver, source, offset, encoding| {
+                let symbol = resolver.symbol_at(source, offset)?;
+                let uses = resolver.uses(&symbol).into_iter();
+                let uses = uses.filter(|(_, _, declaration)| include_declaration || !declaration);
+                Some(
+                    uses.map(|(file, span, _)| {
+                        Location::new(file.uri.clone(), convert::range(&file, span, encoding))
+                    })
+                    .collect(),
+                )
             },
         )
         .await
@@ -516,36 +514,24 @@ impl LanguageServer for Server {
         &self,
         params: DocumentHighlightParams,
     ) -> Result<Option<Vec<DocumentHighlight>>> {
-        let position = params.text_document_position_params;
-        self.with_document(
-            &position.text_document.uri,
-            move |snapshot, source, encoding| {
-                let offset = convert::offset(source, position.position, encoding);
-                let resolver = Resolver::new(snapshot);
-                let index = source.index();
-                let occurrence = index.at(offset)?;
-                let symbol = resolver.symbol(source, &occurrence.role)?;
-                let declaration = resolver.declaration(&symbol);
-                let mut out = Vec::new();
-                for (file, spans) in resolver.references(&symbol) {
-                    if file.uri != source.uri {
-                        continue;
-                    }
-                    for span in spans {
-                        let is_declaration = declaration
-                            .as_ref()
-                            .is_some_and(|(d, s)| d.uri == file.uri && *s == span);
-                        out.push(DocumentHighlight {
-                            range: convert::range(&file, span, encoding),
-                            kind: Some(if is_declaration {
-                                DocumentHighlightKind::WRITE
-                            } else {
-                                DocumentHighlightKind::READ
-                            }),
-                        });
-                    }
-                }
-                Some(out)
+        let at = params.text_document_position_params;
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            |resolver, source, offset, encoding| {
+                let symbol = resolver.symbol_at(source, offset)?;
+                let uses = resolver.uses(&symbol).into_iter();
+                let here = uses.filter(|(file, _, _)| file.uri == source.uri);
+                Some(
+                    here.map(|(file, span, declaration)| DocumentHighlight {
+                        range: convert::range(&file, span, encoding),
+                        kind: Some(match declaration {
+                            true => DocumentHighlightKind::WRITE,
+                            false => DocumentHighlightKind::READ,
+                        }),
+                    })
+                    .collect(),
+                )
             },
         )
         .await
@@ -555,53 +541,51 @@ impl LanguageServer for Server {
         &self,
         params: TextDocumentPositionParams,
     ) -> Result<Option<PrepareRenameResponse>> {
-        let uri = params.text_document.uri.clone();
-        self.with_document(&uri, move |snapshot, source, encoding| {
-            let offset = convert::offset(source, params.position, encoding);
-            let resolver = Resolver::new(snapshot);
-            match crate::rename::prepare(&resolver, source, offset) {
+        let uri = params.text_document.uri;
+        self.at_position(
+            &uri,
+            params.position,
+            |resolver, source, offset, encoding| match crate::rename::prepare(
+                resolver, source, offset,
+            ) {
                 Ok((symbol, span)) => Ok(Some(PrepareRenameResponse::RangeWithPlaceholder {
                     range: convert::range(source, span, encoding),
                     placeholder: symbol.name().to_string(),
                 })),
                 Err(error) => Err(Error::invalid_params(error.to_string())),
-            }
-        })
+            },
+        )
         .await?
     }
 
     async fn rename(&self, params: RenameParams) -> Result<Option<WorkspaceEdit>> {
-        let position = params.text_document_position;
+        let at = params.text_document_position;
         let new_name = params.new_name;
-        self.with_document(
-            &position.text_document.uri,
-            move |snapshot, source, encoding| {
-                let offset = convert::offset(source, position.position, encoding);
-                let resolver = Resolver::new(snapshot);
-                match crate::rename::rename(&resolver, source, offset, &new_name) {
-                    Ok(edits) => {
-                        let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
-                        for (file, spans) in edits {
-                            let list: Vec<(Span, String)> =
-                                spans.into_iter().map(|s| (s, new_name.clone())).collect();
-                            changes.insert(file.uri.clone(), text_edits(&file, &list, encoding));
-                        }
-                        Ok(Some(WorkspaceEdit::new(changes)))
-                    }
-                    Err(error) => Err(Error::invalid_params(error.to_string())),
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            move |resolver, source, offset, encoding| {
+                let edits = crate::rename::rename(resolver, source, offset, &new_name)
+                    .map_err(|error| Error::invalid_params(error.to_string()))?;
+                let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
+                for (file, spans) in edits {
+                    let list: Vec<(Span, String)> =
+                        spans.into_iter().map(|s| (s, new_name.clone())).collect();
+                    changes.insert(file.uri.clone(), text_edits(&file, &list, encoding));
                 }
+                Ok(Some(WorkspaceEdit::new(changes)))
             },
         )
         .await?
     }
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
-        let position = params.text_document_position;
-        self.with_document(
-            &position.text_document.uri,
-            move |snapshot, source, encoding| {
-                let offset = convert::offset(source, position.position, encoding);
-                let items = crate::completion::complete(snapshot, source, offset);
+        let at = params.text_document_position;
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            |resolver, source, offset, _| {
+                let items = crate::completion::complete(resolver.snapshot, source, offset);
                 Some(CompletionResponse::Array(items))
             },
         )
