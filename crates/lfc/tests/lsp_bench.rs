@@ -135,7 +135,7 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     }
     println!(
         "{label} ({} bytes, {count} diagnostics): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
-         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms",
+         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
         text.len(),
         ms(percentile(&mut first, 0.5)),
         ms(percentile(&mut first, 0.95)),
@@ -145,6 +145,7 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         ms(percentile(&mut hovers, 0.95)),
         ms(percentile(&mut definitions, 0.5)),
         ms(percentile(&mut definitions, 0.95)),
+        client.server_peak_rss_kib().unwrap_or(0) / 1024,
     );
     client.shutdown();
 }
@@ -226,10 +227,11 @@ fn latency_in_a_1000_file_workspace() {
     }
     println!(
         "1,000-file workspace: first diagnostics after open {:.0} ms (includes the start-up scan); \
-         ranged edit → publishDiagnostics p50 {:.1} ms p95 {:.1} ms",
+         ranged edit → publishDiagnostics p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
         ms(opened),
         ms(percentile(&mut edits, 0.5)),
         ms(percentile(&mut edits, 0.95)),
+        client.server_peak_rss_kib().unwrap_or(0) / 1024,
     );
     client.shutdown();
 }

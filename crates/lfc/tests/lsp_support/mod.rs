@@ -262,6 +262,13 @@ impl Client {
         );
     }
 
+    /// The server process's peak resident memory so far, in KiB (Linux: `VmHWM`).
+    pub fn server_peak_rss_kib(&self) -> Option<u64> {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", self.child.id())).ok()?;
+        let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+        line.split_whitespace().nth(1)?.parse().ok()
+    }
+
     /// Ends the session with `shutdown` + `exit` and returns the exit status.
     pub fn shutdown(mut self) -> ExitStatus {
         let response = self.request("shutdown", Value::Null);
