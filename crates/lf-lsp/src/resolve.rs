@@ -365,6 +365,33 @@ impl<'a> Resolver<'a> {
         out
     }
 
+    /// Where `child("x").result.f` at `offset` is declared when x is a dynamic link: the field
+    /// inside the `resultType` of the interface type x's target has (in this same file; the
+    /// word `result`: that type). Such a field is not a symbol of its own, so it has a
+    /// definition but no references or rename.
+    pub fn interface_result_field(&self, source: &Source, offset: u32) -> Option<Span> {
+        let Role::ChildResult {
+            parent,
+            child,
+            fields,
+        } = &source.index().at(offset)?.role
+        else {
+            return None;
+        };
+        let ChildResult::Declared {
+            owner: None,
+            ty: Some(ty),
+            ..
+        } = self.child_result(source, parent.as_ref()?, child)?
+        else {
+            return None;
+        };
+        match fields.is_empty() {
+            true => Some(ty.span),
+            false => Some(index::field_in(ty, fields)?.name.span),
+        }
+    }
+
     /// The symbol named at `offset` of `source`, if any.
     pub fn symbol_at(&self, source: &Source, offset: u32) -> Option<Symbol> {
         self.symbol(source, &source.index().at(offset)?.role)

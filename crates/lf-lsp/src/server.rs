@@ -478,8 +478,13 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             |resolver, source, offset, encoding| {
-                let symbol = resolver.symbol_at(source, offset)?;
-                let (target, span) = resolver.declaration(&symbol)?;
+                let (target, span) = match resolver.symbol_at(source, offset) {
+                    Some(symbol) => resolver.declaration(&symbol)?,
+                    None => (
+                        source.clone(),
+                        resolver.interface_result_field(source, offset)?,
+                    ),
+                };
                 Some(GotoDefinitionResponse::Scalar(Location::new(
                     target.uri.clone(),
                     convert::range(&target, span, encoding),

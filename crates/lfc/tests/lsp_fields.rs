@@ -163,6 +163,16 @@ fn definition_of_child_result_fields(encodings: &[&str]) {
     let result = s.definition(s.at(CELL, "result.ok", 0, 6));
     assert_eq!(result["uri"], s.gripper.as_str());
     assert_eq!(result["range"], s.range(GRIPPER, "resultType", 0, 0, 10));
+    // A dynamic link (`ask <- parameter.asker`): the field inside the interface type's
+    // resultType, and `.result` itself: that type.
+    let result = s.definition(s.at(CELL, "result.name", 0, 8));
+    assert_eq!(result["uri"], s.cell.as_str());
+    assert_eq!(result["range"], s.range(CELL, "name; } } asker", 0, 0, 4));
+    let result = s.definition(s.at(CELL, "result.name", 0, 2));
+    assert_eq!(
+        result["range"],
+        s.range(CELL, "{ string name; }", 0, 0, "{ string name; }".len())
+    );
     // Not a field of the result: nothing.
     let text = CELL.replace("result.width", "result.widht");
     s.client.change(&s.cell.clone(), 2, &text);
