@@ -363,3 +363,32 @@ fn incremental_results_equal_a_fresh_analysis_after_every_edit() {
         "the edits must produce diagnostics to compare"
     );
 }
+
+/// A buffer set with its parse is analysed from that very parse (the language server parses each
+/// edit once), and a buffer set as text alone is parsed by the workspace.
+#[test]
+fn a_buffer_with_its_parse_is_not_parsed_again() {
+    let dir = TempDir::new("parsed");
+    let (files, mut analysis) = workspace(&dir);
+    let path = dir.0.join("b/sources/other.lf");
+    let text = format!("{OTHER}-- edited\n");
+    let parse = Arc::new(lf_syntax::parse(&text));
+    files.set_parsed(&path, Arc::from(text.as_str()), parse.clone());
+    analysis.update(&path);
+    let id = analysis.workspace().file_id(&path).expect("file");
+    let file = analysis.workspace().file(id).expect("file");
+    assert!(
+        Arc::ptr_eq(&file.parse, &parse),
+        "the buffer's parse is used"
+    );
+    assert_eq!(&*file.text, text.as_str());
+
+    files.set(&path, OTHER);
+    analysis.update(&path);
+    let file = analysis.workspace().file(id).expect("file");
+    assert!(
+        !Arc::ptr_eq(&file.parse, &parse),
+        "text alone is parsed afresh"
+    );
+    assert_eq!(&*file.text, OTHER);
+}
