@@ -49,6 +49,10 @@ pub fn changed(
             out.extend(publish_bundle_document(checker, &path, encoding));
             continue;
         }
+        if checker::is_config(&path) {
+            out.extend(publish_config(checker, &path));
+            continue;
+        }
         match checker.check(&path) {
             Some(checked) => out.extend(publish(snapshot, checked, encoding)),
             None => {
@@ -87,7 +91,31 @@ pub fn initial(checker: &mut Checker, snapshot: &Snapshot, encoding: Encoding) -
     for document in checker.bundle_documents() {
         out.extend(convert_document(&document, encoding));
     }
+    if let Some((path, _)) = checker.config_problem() {
+        out.extend(publish_config(checker, &path));
+    }
     out
+}
+
+/// An `lfc.toml`'s problem (at its start: TOML errors carry no span lf-check keeps), or none.
+fn publish_config(checker: &mut Checker, path: &Path) -> Option<Published> {
+    let diagnostics = match checker.config_problem() {
+        Some((problem, message)) if problem == lf_check::fs::normalize(path) => {
+            vec![lsp::Diagnostic {
+                range: lsp::Range::default(),
+                severity: Some(lsp::DiagnosticSeverity::ERROR),
+                source: Some("lfc".to_string()),
+                message,
+                ..lsp::Diagnostic::default()
+            }]
+        }
+        _ => Vec::new(),
+    };
+    Some(Published {
+        uri: path_uri(path)?,
+        version: None,
+        diagnostics,
+    })
 }
 
 fn is_manifest(path: &Path) -> bool {

@@ -3,8 +3,8 @@
 //! the files whose links see a difference, exactly as `lfc check` would analyse them.
 
 use lf_check::{
-    Analysis, DiskFiles, FileAnalysis, FileId, LinkTarget, MachineInterface, Options, Overlay,
-    Workspace,
+    Analysis, DiskFiles, FileAnalysis, FileId, LinkTarget, LoadError, MachineInterface, Options,
+    Overlay, Workspace,
 };
 use lf_syntax::Parse;
 use std::path::{Path, PathBuf};
@@ -15,6 +15,9 @@ pub struct Checker {
     roots: Vec<PathBuf>,
     lib_path: Vec<PathBuf>,
     analysis: Option<Analysis>,
+    /// An `lfc.toml` that could not be read: its path and the problem. The workspace is then
+    /// analysed with the default severities.
+    config_problem: Option<(PathBuf, String)>,
 }
 
 /// The analysis of one file, with the text and parse it was computed from.
@@ -32,6 +35,7 @@ impl Checker {
             roots,
             lib_path,
             analysis: None,
+            config_problem: None,
         }
     }
 
@@ -45,11 +49,29 @@ impl Checker {
                 ..Options::default()
             };
             let access: Arc<dyn lf_check::FileAccess> = self.overlay.clone();
-            let workspace = Workspace::load(access.clone(), &self.roots, options.clone())
-                .or_else(|_| Workspace::load(access, &[], options));
+            self.config_problem = None;
+            let workspace = match Workspace::load(access.clone(), &self.roots, options.clone()) {
+                Err(LoadError::Config { path, error }) => {
+                    self.config_problem =
+                        Some((path, format!("{error}; using the default severities")));
+                    let defaults = Options {
+                        read_config_file: false,
+                        ..options.clone()
+                    };
+                    Workspace::load(access.clone(), &self.roots, defaults)
+                }
+                other => other,
+            };
+            let workspace = workspace.or_else(|_| Workspace::load(access, &[], options));
             self.analysis = workspace.ok().map(Analysis::new);
         }
         self.analysis.as_mut()
+    }
+
+    /// The unreadable `lfc.toml` and why, if there is one.
+    pub fn config_problem(&mut self) -> Option<(PathBuf, String)> {
+        self.analysis();
+        self.config_problem.clone()
     }
 
     /// Sets an open buffer's text and its parse; returns the files to re-publish (the buffer's
@@ -68,8 +90,17 @@ impl Checker {
         self.reload(path)
     }
 
-    /// A file changed, appeared or disappeared on disk.
+    /// A file changed, appeared or disappeared on disk. A changed `lfc.toml` reloads the whole
+    /// workspace (its severities apply everywhere): every file is re-published.
     pub fn disk_changed(&mut self, path: &Path) -> Vec<PathBuf> {
+        if is_config(path) {
+            self.analysis = None;
+            let mut paths = vec![path.to_path_buf()];
+            if let Some(analysis) = self.analysis() {
+                paths.extend(analysis.workspace().files().map(|(_, f)| f.path.clone()));
+            }
+            return paths;
+        }
         self.reload(path)
     }
 
@@ -156,6 +187,11 @@ impl Checker {
         let bundle = analysis.workspace().file(id)?.bundle;
         analysis.lookup(bundle, target)
     }
+}
+
+/// Whether `path` names a configuration file (`lfc.toml`).
+pub fn is_config(path: &Path) -> bool {
+    path.file_name().is_some_and(|name| name == "lfc.toml")
 }
 
 /// A machine on the library path, for completion and hovers: name, where it was found, its
