@@ -42,7 +42,8 @@ pub enum ConfigError {
     UnknownCode(String),
     #[error("`{code}`: unknown level `{level}` (use allow, hint, warn or deny)")]
     UnknownLevel { code: String, level: String },
-    #[error("lfc.toml: {0}")]
+    /// Not valid TOML, or not the expected shape (the message says where).
+    #[error("{0}")]
     Toml(String),
 }
 
@@ -79,7 +80,7 @@ impl Severities {
     pub fn from_toml(text: &str) -> Result<Severities, ConfigError> {
         let table: toml::Table = text
             .parse()
-            .map_err(|e: toml::de::Error| ConfigError::Toml(e.message().to_string()))?;
+            .map_err(|e: toml::de::Error| ConfigError::Toml(located(text, &e)))?;
         let mut severities = Severities::default();
         let Some(lints) = table.get("lints") else {
             return Ok(severities);
@@ -119,6 +120,18 @@ impl Severities {
     }
 }
 
+/// A TOML error as `line L, column C: message` (1-based, scalars), when it has a position.
+fn located(text: &str, error: &toml::de::Error) -> String {
+    let message = error.message().trim_end();
+    let Some(span) = error.span() else {
+        return message.to_string();
+    };
+    let before = text.get(..span.start).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before[before.rfind('\n').map_or(0, |i| i + 1)..].chars().count() + 1;
+    format!("line {line}, column {column}: {message}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,9 +162,11 @@ mod tests {
             Severities::from_toml("[lints]\nLF5009 = \"loud\""),
             Err(ConfigError::UnknownLevel { .. })
         ));
-        assert!(matches!(
-            Severities::from_toml("[lints"),
-            Err(ConfigError::Toml(_))
-        ));
+        match Severities::from_toml("# levels\n[lints") {
+            Err(ConfigError::Toml(message)) => {
+                assert!(message.starts_with("line 2, column "), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }
