@@ -57,12 +57,7 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         .find("@{")
         .map(|at| text.len() / 2 + at + 2)
         .expect("a script in the second half");
-    let at = {
-        let before = &text[..script];
-        let line = before.matches('\n').count();
-        let column = script - before.rfind('\n').map_or(0, |i| i + 1);
-        json!({ "line": line, "character": column })
-    };
+    let at = position_at(&text, script, true);
     let mut first = Vec::new();
     let mut full = Vec::new();
     let mut ranged = Vec::new();
@@ -202,11 +197,7 @@ fn latency_in_a_1000_file_workspace() {
     client.diagnostics(&file, Some(1));
     let opened = start.elapsed();
     let script = text.find("@{").expect("a script") + 2;
-    let before = &text[..script];
-    let at = json!({
-        "line": before.matches('\n').count(),
-        "character": script - before.rfind('\n').map_or(0, |i| i + 1),
-    });
+    let at = position_at(&text, script, true);
     let mut edits = Vec::new();
     for round in 0..20 {
         let version = round + 2;

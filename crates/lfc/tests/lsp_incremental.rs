@@ -8,7 +8,7 @@ mod lsp_support;
 
 use lf_gen::Rng;
 use lsp_support::*;
-use serde_json::{json, Value};
+use serde_json::json;
 
 /// The text inside the script stays opaque to the `.lf` grammar (it never holds `@` or `}`),
 /// so every intermediate text parses and formatting never refuses.
@@ -29,19 +29,6 @@ const PIECES: &[&str] = &[
     "😀😀",
     "\t",
 ];
-
-/// The LSP position of byte `offset` (lines end at `\n`; columns in UTF-8 bytes or UTF-16
-/// units), computed independently of the server's line index.
-fn position(text: &str, offset: usize, utf8: bool) -> Value {
-    let before = &text[..offset];
-    let line = before.matches('\n').count();
-    let start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = match utf8 {
-        true => offset - start,
-        false => text[start..offset].encode_utf16().count(),
-    };
-    json!({ "line": line, "character": column })
-}
 
 /// A char boundary in `lo..=hi`.
 fn boundary(text: &str, rng: &mut Rng, lo: usize, hi: usize) -> usize {
@@ -82,7 +69,7 @@ fn random_edits(utf8: bool, seed: u64) {
             };
             let inserted: String = (0..rng.below(3)).map(|_| rng.pick(PIECES)).collect();
             changes.push(json!({
-                "range": { "start": position(&text, start, utf8), "end": position(&text, end, utf8) },
+                "range": { "start": position_at(&text, start, utf8), "end": position_at(&text, end, utf8) },
                 "text": inserted,
             }));
             text.replace_range(start..end, &inserted);

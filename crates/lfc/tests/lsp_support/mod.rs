@@ -329,7 +329,12 @@ pub fn position_of(text: &str, needle: &str, n: usize, delta: usize, utf8: bool)
         offset = Some(found);
         from = found + needle.len();
     }
-    let offset = offset.expect("needle") + delta;
+    position_at(text, offset.expect("needle") + delta, utf8)
+}
+
+/// The LSP position of byte `offset` (lines end at `\n`; columns in UTF-8 bytes or UTF-16
+/// units), computed independently of the server's line index.
+pub fn position_at(text: &str, offset: usize, utf8: bool) -> Value {
     let before = &text[..offset];
     let line = before.matches('\n').count();
     let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
