@@ -168,9 +168,13 @@ fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
             continue;
         };
         let path = entry.path();
+        // A symbolic link to a `.lf` file counts, as it does for lf-check; links to folders are
+        // not followed (no loops).
+        let is_file = kind.is_file()
+            || (kind.is_symlink() && std::fs::metadata(&path).is_ok_and(|m| m.is_file()));
         if kind.is_dir() {
             walk(&path, depth + 1, out);
-        } else if kind.is_file() && name.ends_with(".lf") {
+        } else if is_file && name.ends_with(".lf") {
             out.push(path);
             if out.len() >= MAX_FILES {
                 return;

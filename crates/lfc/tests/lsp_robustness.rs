@@ -326,3 +326,43 @@ fn exit_without_shutdown_and_closed_stdin_end_the_process() {
     let status = client.shutdown_status_after_exit();
     assert!(!status.success(), "exit before shutdown is an error exit");
 }
+
+/// A symbolic link to a `.lf` file is a workspace file (as for `lfc check`); a link to a folder
+/// that contains the workspace itself is not followed, so nothing is found twice.
+#[cfg(unix)]
+#[test]
+fn symlinked_files_count_and_folder_loops_are_not_followed() {
+    let dir = temp_dir("symlinks");
+    let shared = temp_dir("symlinks-shared");
+    write_files(&shared, &[("helper.lf", "helper {\n  port done true\n}\n")]);
+    write_files(
+        &dir,
+        &[
+            ("b/manifest.json", "{ \"version\": \"1.0\" }\n"),
+            (
+                "b/sources/main.lf",
+                "main {\n  --> h <- helper {\n    port done\n  }\n}\n",
+            ),
+        ],
+    );
+    std::os::unix::fs::symlink(shared.join("helper.lf"), dir.join("b/sources/helper.lf")).unwrap();
+    std::os::unix::fs::symlink(&dir, dir.join("b/loop")).unwrap();
+    let mut client = Client::start(Some(&dir), &["utf-8"]);
+    let symbols = client.call("workspace/symbol", json!({ "query": "helper" }));
+    let roots: Vec<&Value> = symbols
+        .as_array()
+        .expect("symbols")
+        .iter()
+        .filter(|s| s["name"] == "helper")
+        .collect();
+    assert_eq!(roots.len(), 1, "{symbols}");
+    let main = uri(&dir.join("b/sources/main.lf"));
+    let text = "main {\n  --> h <- helper {\n    port done\n  }\n}\n";
+    client.open(&main, 1, text);
+    let diagnostics = client.diagnostics(&main, Some(1));
+    assert!(
+        diagnostics.iter().all(|d| d["code"] != "LF5009"),
+        "the linked machine is found: {diagnostics:?}"
+    );
+    assert!(client.shutdown().success());
+}
