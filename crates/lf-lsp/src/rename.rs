@@ -25,24 +25,14 @@ pub enum RenameError {
     PortClash { state: String, name: String },
 }
 
-const KEYWORDS: &[&str] = &[
-    "port",
-    "entry",
-    "exit",
-    "action",
-    "barrier",
-    "where",
-    "clientData",
-    "parameterType",
-    "resultType",
-    "variableType",
-    "true",
-    "false",
-    "nil",
-    "and",
-    "or",
-    "not",
-];
+/// Whether `name` is a keyword (`port`, `true`, `and` …) rather than an identifier, asked of the
+/// lexer itself so that the two cannot disagree.
+fn is_keyword(name: &str) -> bool {
+    matches!(
+        lf_syntax::lexer::lex(name).tokens.as_slice(),
+        [token] if token.kind.is_word() && token.kind != lf_syntax::TokenKind::Ident
+    )
+}
 
 /// The symbol under the cursor and the span of the name to edit there.
 pub fn prepare(
@@ -79,7 +69,7 @@ pub fn rename(
     }
     match &symbol {
         Symbol::State { uri, path } => {
-            if KEYWORDS.contains(&new_name) {
+            if is_keyword(new_name) {
                 return Err(RenameError::Keyword(new_name.to_string()));
             }
             let owner = resolver.source(uri).ok_or(RenameError::NotRenamable)?;

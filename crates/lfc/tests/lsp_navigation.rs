@@ -242,6 +242,13 @@ fn rename_refuses_clashes_invalid_names_and_outside_names() {
         .as_str()
         .unwrap_or_default()
         .contains("not a valid name"));
+    // Keywords cannot name a state (LF0018), whatever kind of keyword.
+    for keyword in ["barrier", "true", "and"] {
+        params["newName"] = json!(keyword);
+        let response = client.request("textDocument/rename", params.clone());
+        let message = response["error"]["message"].as_str().unwrap_or_default();
+        assert!(message.contains("is a keyword"), "{keyword}: {response}");
+    }
     // Ports clash too.
     let mut params = text_document_position(&app, at(APP, "port Success", 0, 6));
     params["newName"] = json!("Error");
