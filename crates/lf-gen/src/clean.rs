@@ -22,7 +22,6 @@
 //! Lua, comments. The same arguments always give the same text.
 
 use crate::{Rng, EVENTS, SERVICES, WORDS};
-use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
@@ -72,37 +71,12 @@ pub fn clean_workspace(
     bytes_per_file: usize,
     seed: u64,
 ) -> io::Result<()> {
-    let mut rng = Rng::new(seed);
-    let mut earlier: Vec<(usize, Machine)> = Vec::new();
-    for bundle in 0..bundles {
-        let bundle_name = format!("bundle_{bundle}");
-        let sources = dir.join(&bundle_name).join("sources");
-        std::fs::create_dir_all(&sources)?;
-        let mut dependencies = BTreeSet::new();
-        for file in 0..files {
-            let name = format!("machine_{bundle}_{file}");
-            let mut targets: Vec<Machine> = Vec::new();
-            for _ in 0..earlier.len().min(4) {
-                let (target_bundle, target) = &earlier[rng.below(earlier.len())];
-                if !targets.iter().any(|t| t.name == target.name) {
-                    targets.push(target.clone());
-                    if *target_bundle != bundle {
-                        dependencies.insert(format!("bundle_{target_bundle}"));
-                    }
-                }
-            }
-            let (text, param) = sized(&name, bytes_per_file, rng.next_u64(), &targets);
-            std::fs::write(sources.join(format!("{name}.lf")), text)?;
-            earlier.push((bundle, Machine { name, param }));
-        }
-        let deps: Vec<String> = dependencies.iter().map(|d| format!("\"{d}\"")).collect();
-        let manifest = format!(
-            "{{\n  \"version\": \"1.{bundle}\",\n  \"dependencies\": [{}]\n}}\n",
-            deps.join(", ")
-        );
-        std::fs::write(dir.join(&bundle_name).join("manifest.json"), manifest)?;
-    }
-    Ok(())
+    let name = |machine: &Machine| machine.name.clone();
+    crate::write_workspace(dir, bundles, files, seed, name, |name, seed, targets| {
+        let (text, param) = sized(name, bytes_per_file, seed, targets);
+        let name = name.to_string();
+        (text, Machine { name, param })
+    })
 }
 
 /// The static types the generator declares (no interfaces).

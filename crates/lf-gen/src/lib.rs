@@ -99,8 +99,27 @@ pub fn workspace(
     bytes_per_file: usize,
     seed: u64,
 ) -> io::Result<()> {
+    let name = |target: &String| target.clone();
+    write_workspace(dir, bundles, files, seed, name, |name, seed, targets| {
+        let text = machine(name, bytes_per_file, seed, targets);
+        (text, name.to_string())
+    })
+}
+
+/// The layout both workspace generators share: `bundles` folders `bundle_B` of `files` sources
+/// `machine_B_F.lf`. Each machine links up to four machines of earlier files (no cycles), and
+/// each bundle's manifest lists the bundles it links into. `make(name, seed, targets)` writes
+/// one source and returns what later machines link to; `name_of` names such a target.
+pub(crate) fn write_workspace<T: Clone>(
+    dir: &Path,
+    bundles: usize,
+    files: usize,
+    seed: u64,
+    name_of: impl Fn(&T) -> String,
+    mut make: impl FnMut(&str, u64, &[T]) -> (String, T),
+) -> io::Result<()> {
     let mut rng = Rng::new(seed);
-    let mut earlier: Vec<(usize, String)> = Vec::new();
+    let mut earlier: Vec<(usize, T)> = Vec::new();
     for bundle in 0..bundles {
         let bundle_name = format!("bundle_{bundle}");
         let sources = dir.join(&bundle_name).join("sources");
@@ -108,20 +127,19 @@ pub fn workspace(
         let mut dependencies = std::collections::BTreeSet::new();
         for file in 0..files {
             let name = format!("machine_{bundle}_{file}");
-            // Up to four link targets among the earlier machines.
-            let mut targets = Vec::new();
+            let mut targets: Vec<T> = Vec::new();
             for _ in 0..earlier.len().min(4) {
                 let (target_bundle, target) = &earlier[rng.below(earlier.len())];
-                if !targets.contains(target) {
+                if !targets.iter().any(|t| name_of(t) == name_of(target)) {
                     targets.push(target.clone());
                     if *target_bundle != bundle {
                         dependencies.insert(format!("bundle_{target_bundle}"));
                     }
                 }
             }
-            let text = machine(&name, bytes_per_file, rng.next_u64(), &targets);
+            let (text, linkable) = make(&name, rng.next_u64(), &targets);
             std::fs::write(sources.join(format!("{name}.lf")), text)?;
-            earlier.push((bundle, name));
+            earlier.push((bundle, linkable));
         }
         let deps: Vec<String> = dependencies.iter().map(|d| format!("\"{d}\"")).collect();
         let manifest = format!(
