@@ -1,9 +1,8 @@
-//! Helpers for the lf-core tests: in-process cores on free loopback ports, bundles built with
-//! lf-model's writer, and hostile archives built by hand with tar + flate2.
+//! Helpers for the lf-core tests: in-process cores on free loopback ports, valid bundles (from
+//! lf-test-support, shared with lfc's tests), and hostile archives built by hand with tar + flate2.
 #![allow(dead_code)]
 
 use lf_core::{Auth, Background, CoreConfig};
-use lf_model::bundle::BundleContents;
 use lf_upload::{HttpCore, HttpCoreOptions, RetryPolicy};
 use serde_json::json;
 use std::path::Path;
@@ -33,50 +32,7 @@ pub fn client(core: &Background, token: Option<&str>) -> HttpCore {
     HttpCore::new(core.url(), options).expect("client")
 }
 
-/// A compiled state machine whose root state has one child per link target.
-pub fn machine(links: &[&str]) -> Vec<u8> {
-    let empty = json!({"structType": {}});
-    let mut children = serde_json::Map::new();
-    for (index, target) in links.iter().enumerate() {
-        children.insert(
-            format!("c{index}"),
-            json!({"parameter": {"struct": {}}, "link": target, "clientData": {}}),
-        );
-    }
-    let first = if links.is_empty() {
-        json!(null)
-    } else {
-        json!("c0")
-    };
-    serde_json::to_vec(&json!({
-        "parameter": {"struct": {}},
-        "state": {
-            "entry": null, "variableType": empty, "children": children, "exit": null,
-            "connections": [], "actions": [], "ports": [], "resultType": empty,
-            "parameterType": empty, "first": first
-        },
-        "clientData": {}
-    }))
-    .unwrap()
-}
-
-/// A valid `.bundle`: `machines` are `(root name, link targets)`.
-pub fn bundle(
-    name: &str,
-    version: &str,
-    dependencies: &[&str],
-    machines: &[(&str, &[&str])],
-) -> Vec<u8> {
-    let contents = BundleContents {
-        manifest: json!({"dependencies": dependencies, "version": version, "name": name}),
-        state_machines: machines
-            .iter()
-            .map(|(root, links)| (root.to_string(), machine(links)))
-            .collect(),
-        resources: vec![("logo.svg".into(), b"<svg/>".to_vec())],
-    };
-    lf_model::bundle::write(&contents).expect("bundle writes")
-}
+pub use lf_test_support::bundle;
 
 /// A `.bundle` whose inner tar is built by `inner` (raw entries, any header).
 pub fn raw_bundle(inner: impl FnOnce(&mut tar::Builder<Vec<u8>>)) -> Vec<u8> {

@@ -2,8 +2,6 @@
 //! child process on a free loopback port, and bundles written with lf-model.
 #![allow(dead_code)]
 
-use lf_model::bundle::BundleContents;
-use serde_json::json;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -123,64 +121,7 @@ impl Drop for CoreProcess {
     }
 }
 
-/// A compiled state machine whose root has one linked child per target.
-pub fn machine(links: &[&str]) -> Vec<u8> {
-    let empty = json!({"structType": {}});
-    let mut children = serde_json::Map::new();
-    for (index, target) in links.iter().enumerate() {
-        children.insert(
-            format!("c{index}"),
-            json!({"parameter": {"struct": {}}, "link": target, "clientData": {}}),
-        );
-    }
-    let first = if links.is_empty() {
-        json!(null)
-    } else {
-        json!("c0")
-    };
-    serde_json::to_vec(&json!({
-        "parameter": {"struct": {}},
-        "state": {
-            "entry": null, "variableType": empty, "children": children, "exit": null,
-            "connections": [], "actions": [], "ports": [], "resultType": empty,
-            "parameterType": empty, "first": first
-        },
-        "clientData": {}
-    }))
-    .unwrap()
-}
-
-pub fn bundle_bytes(
-    name: &str,
-    version: &str,
-    dependencies: &[&str],
-    machines: &[(&str, &[&str])],
-    padding: usize,
-) -> Vec<u8> {
-    let mut resources = vec![("logo.svg".to_owned(), b"<svg/>".to_vec())];
-    if padding > 0 {
-        // Incompressible filler, for size tests.
-        let mut state = 0x9e37_79b9_u32 ^ padding as u32;
-        let noise = (0..padding)
-            .map(|_| {
-                state ^= state << 13;
-                state ^= state >> 17;
-                state ^= state << 5;
-                state as u8
-            })
-            .collect();
-        resources.push(("noise.bin".to_owned(), noise));
-    }
-    let contents = BundleContents {
-        manifest: json!({"dependencies": dependencies, "version": version, "name": name}),
-        state_machines: machines
-            .iter()
-            .map(|(root, links)| (root.to_string(), machine(links)))
-            .collect(),
-        resources,
-    };
-    lf_model::bundle::write(&contents).expect("bundle writes")
-}
+pub use lf_test_support::padded_bundle as bundle_bytes;
 
 /// Write a `.bundle` into `dir` and return its path.
 pub fn bundle_file(

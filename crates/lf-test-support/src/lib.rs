@@ -1,0 +1,75 @@
+//! Fixtures shared by several crates' test suites (a dev-dependency only): compiled state
+//! machines and `.bundle` archives written with lf-model's bundle writer, for the core's and the
+//! uploader's tests alike.
+
+use lf_model::bundle::BundleContents;
+use serde_json::json;
+
+/// A compiled state machine (spec §5 JSON) whose root has one linked child per target, the
+/// first of them the first child.
+pub fn machine(links: &[&str]) -> Vec<u8> {
+    let empty = json!({"structType": {}});
+    let mut children = serde_json::Map::new();
+    for (index, target) in links.iter().enumerate() {
+        children.insert(
+            format!("c{index}"),
+            json!({"parameter": {"struct": {}}, "link": target, "clientData": {}}),
+        );
+    }
+    let first = match links.is_empty() {
+        true => json!(null),
+        false => json!("c0"),
+    };
+    serde_json::to_vec(&json!({
+        "parameter": {"struct": {}},
+        "state": {
+            "entry": null, "variableType": empty, "children": children, "exit": null,
+            "connections": [], "actions": [], "ports": [], "resultType": empty,
+            "parameterType": empty, "first": first
+        },
+        "clientData": {}
+    }))
+    .expect("JSON serialises")
+}
+
+/// A valid `.bundle`: `machines` are `(root name, link targets)`, with a `logo.svg` resource.
+pub fn bundle(
+    name: &str,
+    version: &str,
+    dependencies: &[&str],
+    machines: &[(&str, &[&str])],
+) -> Vec<u8> {
+    padded_bundle(name, version, dependencies, machines, 0)
+}
+
+/// Like [`bundle`], with `padding` bytes of incompressible filler (`noise.bin`), for size limits.
+pub fn padded_bundle(
+    name: &str,
+    version: &str,
+    dependencies: &[&str],
+    machines: &[(&str, &[&str])],
+    padding: usize,
+) -> Vec<u8> {
+    let mut resources = vec![("logo.svg".to_owned(), b"<svg/>".to_vec())];
+    if padding > 0 {
+        let mut state = 0x9e37_79b9_u32 ^ padding as u32;
+        let noise = (0..padding)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 17;
+                state ^= state << 5;
+                state as u8
+            })
+            .collect();
+        resources.push(("noise.bin".to_owned(), noise));
+    }
+    let contents = BundleContents {
+        manifest: json!({"dependencies": dependencies, "version": version, "name": name}),
+        state_machines: machines
+            .iter()
+            .map(|(root, links)| (root.to_string(), machine(links)))
+            .collect(),
+        resources,
+    };
+    lf_model::bundle::write(&contents).expect("bundle writes")
+}
