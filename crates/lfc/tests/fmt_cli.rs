@@ -1,7 +1,9 @@
 //! `lfc fmt` end to end: exit code + stdout + stderr of the real binary, and the files after.
 
+mod cli_support;
+
+use cli_support::run;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const MESSY: &str = "m{port done result~=nil -- why\n}\n";
 const TIDY: &str = "t {\n  port done true\n}\n";
@@ -15,21 +17,6 @@ fn workdir(name: &str) -> PathBuf {
     std::fs::write(dir.join("t.lf"), TIDY).unwrap();
     std::fs::write(dir.join("b.lf"), BROKEN).unwrap();
     dir
-}
-
-fn run(dir: &Path, args: &[&str]) -> String {
-    let output = Command::new(env!("CARGO_BIN_EXE_lfc"))
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("run lfc");
-    format!(
-        "exit: {:?}\n--- stdout\n{}--- stderr\n{}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    )
 }
 
 fn read(dir: &Path, file: &str) -> String {

@@ -1,6 +1,9 @@
 //! `lfc parse` end to end: the real binary, exit code + stdout + stderr in one snapshot.
 
-use std::path::{Path, PathBuf};
+mod cli_support;
+
+use cli_support::run;
+use std::path::PathBuf;
 use std::process::Command;
 
 fn workdir(name: &str) -> PathBuf {
@@ -21,21 +24,6 @@ fn workdir(name: &str) -> PathBuf {
     std::fs::write(dir.join("utf8.lf"), b"u {\n  port p \xFF\n}\n").unwrap();
     std::fs::write(dir.join("tiny.lf"), "t{}").unwrap();
     dir
-}
-
-fn run(dir: &Path, args: &[&str]) -> String {
-    let output = Command::new(env!("CARGO_BIN_EXE_lfc"))
-        .args(args)
-        .current_dir(dir)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("run lfc");
-    format!(
-        "exit: {:?}\n--- stdout\n{}--- stderr\n{}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    )
 }
 
 #[test]
