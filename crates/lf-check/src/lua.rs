@@ -1,6 +1,6 @@
 //! Lua syntax of `entry`, `exit` and `action` scripts (spec §4.5.4): LF3001–LF3004.
 //!
-//! Each script is compiled, never run, by Lua 5.4 (mlua, vendored) as a chunk named like
+//! Each script is compiled, never run, by Lua 5.3 (mlua, vendored; the robot's version) as a chunk named like
 //! `=plug_in.monitor_pose.action#1`. Lua's one error (line L, `near 'tok'` / `near <eof>`) is
 //! mapped to the `.lf` position: the line of `@{` + L − 1, the column of the first `tok` on that
 //! line (`<eof>`: the `}@`; otherwise the first non-blank). One Lua state per thread: mlua values
@@ -19,7 +19,7 @@ thread_local! {
     static LUA: RefCell<Option<Lua>> = const { RefCell::new(None) };
 }
 
-/// The words Lua 5.4 reserves; a field with one of these names cannot be written `p.name`.
+/// The words Lua reserves; a field with one of these names cannot be written `p.name`.
 pub const LUA_KEYWORDS: &[&str] = &[
     "and", "break", "do", "else", "elseif", "end", "false", "for", "function", "goto", "if", "in",
     "local", "nil", "not", "or", "repeat", "return", "then", "true", "until", "while",
@@ -213,11 +213,16 @@ fn check_script(
         diagnostics.push(Diagnostic::new(Code::LF3004, script.span, "empty script"));
         return;
     }
-    if let Some(error) = compile(&value) {
+    let Some(error) = compile(&value) else {
+        return;
+    };
+    // Lua 5.3 rejects 5.4's `<const>`/`<close>` with a bare syntax error: name the cause.
+    let attributes = attributes_5_4(&value);
+    if attributes.is_empty() {
         diagnostics.push(map_error(&error, script, source, content));
         return;
     }
-    for attribute in attributes_5_4(&value) {
+    for attribute in attributes {
         let span = if script.form == ast::ScriptForm::Block {
             Span::new(
                 script.content.start + attribute.start as u32,

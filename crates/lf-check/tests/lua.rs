@@ -183,3 +183,39 @@ fn an_unclosed_script_is_left_to_the_syntax_error() {
     );
     assert!(lua::check(&parse.file, text, "s").is_empty());
 }
+
+/// lfc and `luac5.3 -p` (Debian `lua5.3`, installed by `.ci/run`) agree on what compiles:
+/// 5.3-only and 5.4-only syntax, integer division, `goto`, bit operators.
+#[test]
+fn agrees_with_luac_5_3() {
+    let scripts = [
+        ("local x = 1 // 2", true),
+        ("local y = 3 & 5 | 1 ~ 2 << 1", true),
+        ("goto done ::done::", true),
+        ("local s <const> = 1", false),
+        ("local f <close> = nil", false),
+        ("if x then", false),
+        ("for i = 1, 3 do print(i) end", true),
+        ("local t = { 1, 2, }; return t", true),
+        ("x = = 1", false),
+    ];
+    let dir = std::env::temp_dir().join(format!("lf-check-luac-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    for (script, compiles) in scripts {
+        let file = dir.join("script.lua");
+        std::fs::write(&file, script).expect("write script");
+        let luac = std::process::Command::new("luac5.3")
+            .arg("-p")
+            .arg(&file)
+            .output()
+            .expect("luac5.3 runs (Debian package lua5.3; .ci/run installs it)");
+        assert_eq!(luac.status.success(), compiles, "luac5.3 on {script:?}");
+        let text = format!("m {{\n  port done true\n  entry @{{ {script} }}@\n}}\n");
+        let errors = check(&text)
+            .iter()
+            .filter(|d| d.severity == lf_syntax::Severity::Error)
+            .count();
+        assert_eq!(errors == 0, compiles, "lfc on {script:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

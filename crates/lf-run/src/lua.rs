@@ -1,0 +1,531 @@
+//! The Lua 5.3 sandbox of spec §7.8: one Lua state per runner, scripts compiled once, each call
+//! in a fresh environment (the state's globals, `parameter` read-only, `result`, `variable`,
+//! `setResult`, `setVariable`, `child`, `service`, `print`, `printf`, `abs`, virtual-clock
+//! `os.time`/`os.clock`). No `io`, `os`, `debug`, `package`, `require`, `load*`, `dofile`.
+//! An instruction budget per call turns an endless loop into an error; a memory limit caps
+//! allocations.
+//!
+//! The natives (`setResult`, `service(…)`, …) reach the run through the Lua state's app data
+//! ([`crate::engine`] moves its mutable state in for the call and takes it back after).
+
+use crate::value::Value;
+use mlua::{Function, HookTriggers, Lua, LuaOptions, MultiValue, StdLib, Table, VmState};
+use std::cell::Cell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// Name of the prelude chunk, never shown as a script position.
+const PRELUDE_CHUNK: &str = "=[lf-run]";
+
+/// Marks an instruction-limit error in Lua's message.
+pub(crate) const INSTRUCTION_LIMIT: &str = "instruction limit";
+
+const PRELUDE: &str = r#"
+local natives = ...
+local base = {}
+for _, name in ipairs({ "assert", "error", "ipairs", "next", "pairs", "pcall", "rawequal",
+    "rawget", "rawlen", "rawset", "select", "setmetatable", "getmetatable", "tonumber",
+    "tostring", "type", "xpcall", "_VERSION" }) do
+  base[name] = _G[name]
+end
+base.string, base.table, base.math, base.utf8, base.coroutine = string, table, math, utf8, coroutine
+base.os = { time = natives.time, clock = natives.clock }
+base.print = natives.print
+base.printf = natives.printf
+base.abs = math.abs
+base.child = function(name)
+  local result = natives.child_result(name)
+  return { result = result, port = function(port) return natives.child_port(name, port) end }
+end
+base.service = function(service)
+  return {
+    event = function(event) return natives.event(service, event) end,
+    operation = function(operation)
+      return setmetatable({ call = function(request) natives.call(service, operation, request) end }, {
+        __index = function(_, key) return natives.operation_field(service, operation, key) end,
+      })
+    end,
+  }
+end
+
+local function readonly(value)
+  if type(value) ~= "table" then return value end
+  return setmetatable({}, {
+    __index = function(_, key) return readonly(value[key]) end,
+    __newindex = function() error("`parameter` is read-only", 2) end,
+    __len = function() return #value end,
+    __pairs = function()
+      return function(_, key)
+        local k, v = next(value, key)
+        return k, readonly(v)
+      end, nil, nil
+    end,
+    __metatable = false,
+  })
+end
+
+local reserved = "`parent` is reserved: its meaning on the robot is unknown (spec §7.8)"
+
+local function environment(specials, globals)
+  return setmetatable(globals, {
+    __index = function(_, key)
+      local v = specials[key]
+      if v ~= nil then return v end
+      if key == "parent" then error(reserved, 2) end
+      return base[key]
+    end,
+    __newindex = function(t, key, v)
+      if key == "parameter" then error("`parameter` is read-only", 2) end
+      if key == "parent" then error(reserved, 2) end
+      if key == "result" then error("`result` cannot be assigned: use setResult(value)", 2) end
+      if key == "variable" then error("`variable` cannot be assigned: use setVariable(value)", 2) end
+      rawset(t, key, v)
+    end,
+  })
+end
+
+-- Runs a state's script; returns its globals table (without the metatable).
+local function run_script(fn, parameter, result, variable, globals)
+  local specials = { parameter = readonly(parameter), result = result, variable = variable }
+  specials.setResult = function(v) natives.set_result(v); specials.result = v end
+  specials.setVariable = function(v) natives.set_variable(v); specials.variable = v end
+  local env = environment(specials, globals)
+  fn(env)
+  return setmetatable(env, nil)
+end
+
+-- Runs a world handler with `inputs` as globals; returns what it returns.
+local function run_handler(fn, inputs)
+  local env = setmetatable({}, { __index = function(_, key)
+    local v = inputs[key]
+    if v ~= nil then return v end
+    return base[key]
+  end })
+  return fn(env)
+end
+
+return run_script, run_handler
+"#;
+
+/// A compiled script or handler.
+#[derive(Clone)]
+pub struct Script(Function);
+
+impl Script {
+    pub fn function(&self) -> Function {
+        self.0.clone()
+    }
+}
+
+/// Limits of the sandbox.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// VM instructions per script call.
+    pub instructions: u64,
+    /// Bytes the Lua state may allocate.
+    pub memory: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            instructions: 10_000_000,
+            memory: 64 << 20,
+        }
+    }
+}
+
+pub struct LuaHost {
+    pub(crate) lua: Lua,
+    run_script: Function,
+    run_handler: Function,
+    scripts: HashMap<String, Script>,
+    budget: Rc<Cell<i64>>,
+    limits: Limits,
+}
+
+impl LuaHost {
+    /// A sandbox whose natives are made by `natives` (given the Lua state).
+    pub fn new(
+        limits: Limits,
+        natives: impl FnOnce(&Lua) -> mlua::Result<Vec<(&'static str, Function)>>,
+    ) -> mlua::Result<LuaHost> {
+        let libs = StdLib::TABLE | StdLib::STRING | StdLib::MATH | StdLib::UTF8 | StdLib::COROUTINE;
+        let lua = Lua::new_with(libs, LuaOptions::default())?;
+        let table = lua.create_table()?;
+        for (name, function) in natives(&lua)? {
+            table.set(name, function)?;
+        }
+        let (run_script, run_handler): (Function, Function) =
+            lua.load(PRELUDE).set_name(PRELUDE_CHUNK).call(table)?;
+        // For handlers called from inside natives (they only have the Lua state).
+        lua.set_named_registry_value("lf_run_handler", run_handler.clone())?;
+        lua.set_memory_limit(limits.memory)?;
+        let budget = Rc::new(Cell::new(limits.instructions as i64));
+        let hook_budget = budget.clone();
+        const EVERY: u32 = 1000;
+        lua.set_hook(
+            HookTriggers::new().every_nth_instruction(EVERY),
+            move |_lua, debug| {
+                let left = hook_budget.get() - i64::from(EVERY);
+                hook_budget.set(left);
+                if left < 0 {
+                    let source = debug.source();
+                    let chunk = source.source.as_deref().unwrap_or("?").trim_start_matches('=');
+                    let line = debug.current_line().unwrap_or(0);
+                    return Err(mlua::Error::RuntimeError(format!(
+                        "{chunk}:{line}: the script ran past the {INSTRUCTION_LIMIT} (an endless loop?)"
+                    )));
+                }
+                Ok(VmState::Continue)
+            },
+        )?;
+        Ok(LuaHost {
+            lua,
+            run_script,
+            run_handler,
+            scripts: HashMap::new(),
+            budget,
+            limits,
+        })
+    }
+
+    /// Compiles `code` once per chunk name (scripts take their environment as `...`).
+    pub fn compile(&mut self, chunk: &str, code: &str) -> mlua::Result<Script> {
+        if let Some(script) = self.scripts.get(chunk) {
+            return Ok(script.clone());
+        }
+        // On the first line, so that Lua's line numbers stay the script's.
+        let text = format!("local _ENV = ...; {code}");
+        let function = self.lua.load(text).set_name(chunk).into_function()?;
+        let script = Script(function);
+        self.scripts.insert(chunk.to_string(), script.clone());
+        Ok(script)
+    }
+
+    fn reset_budget(&self) {
+        self.budget.set(self.limits.instructions as i64);
+    }
+
+    /// Runs a state's script with its data and globals; returns the globals after the call.
+    pub fn run_script(
+        &self,
+        script: &Script,
+        parameter: &Value,
+        result: &Value,
+        variable: &Value,
+        globals: &[(String, Value)],
+    ) -> mlua::Result<Vec<(String, Value)>> {
+        self.reset_budget();
+        let lua = &self.lua;
+        let globals_table = lua.create_table()?;
+        for (name, value) in globals {
+            globals_table.raw_set(name.as_str(), to_lua(lua, value)?)?;
+        }
+        let env: Table = self.run_script.call((
+            script.0.clone(),
+            to_lua(lua, parameter)?,
+            to_lua(lua, result)?,
+            to_lua(lua, variable)?,
+            globals_table,
+        ))?;
+        let mut out = Vec::new();
+        for pair in env.pairs::<mlua::Value, mlua::Value>() {
+            let (key, value) = pair?;
+            let Some(name) = key
+                .as_string()
+                .and_then(|s| s.to_str().ok().map(|s| s.to_string()))
+            else {
+                continue;
+            };
+            match from_lua(&value) {
+                Ok(value) => out.push((name, value)),
+                Err(_) => {
+                    return Err(mlua::Error::RuntimeError(format!(
+                        "global `{name}` holds {}: only data (nil, booleans, numbers, strings, \
+                         tables of them) lives on between scripts; declare it `local`",
+                        value.type_name()
+                    )))
+                }
+            }
+        }
+        out.sort_by(|a, b| a.0.cmp(&b.0));
+        Ok(out)
+    }
+
+    /// Runs a world handler with `inputs` as globals; returns its value.
+    pub fn run_handler(&self, script: &Script, inputs: &[(&str, Value)]) -> mlua::Result<Value> {
+        self.reset_budget();
+        let lua = &self.lua;
+        let table = lua.create_table()?;
+        for (name, value) in inputs {
+            table.raw_set(*name, to_lua(lua, value)?)?;
+        }
+        let returned: MultiValue = self.run_handler.call((script.0.clone(), table))?;
+        match returned.into_iter().next() {
+            Some(value) => from_lua(&value).map_err(mlua::Error::RuntimeError),
+            None => Ok(Value::Nil),
+        }
+    }
+}
+
+/// A value as Lua sees it (§7.6): whole numbers become Lua integers.
+pub fn to_lua(lua: &Lua, value: &Value) -> mlua::Result<mlua::Value> {
+    Ok(match value {
+        Value::Nil => mlua::Value::Nil,
+        Value::Bool(b) => mlua::Value::Boolean(*b),
+        Value::Number(n) => {
+            if n.fract() == 0.0 && n.abs() < 9.0e15 {
+                mlua::Value::Integer(*n as i64)
+            } else {
+                mlua::Value::Number(*n)
+            }
+        }
+        Value::String(s) => mlua::Value::String(lua.create_string(s)?),
+        Value::Array(items) => {
+            let table = lua.create_table_with_capacity(items.len(), 0)?;
+            for (i, item) in items.iter().enumerate() {
+                table.raw_set(i + 1, to_lua(lua, item)?)?;
+            }
+            mlua::Value::Table(table)
+        }
+        Value::Struct(fields) => {
+            let table = lua.create_table_with_capacity(0, fields.len())?;
+            for (name, field) in fields {
+                table.raw_set(name.as_str(), to_lua(lua, field)?)?;
+            }
+            mlua::Value::Table(table)
+        }
+    })
+}
+
+/// A Lua value as a run-time value: a table with keys 1…n is an array, one with string keys a
+/// struct (fields sorted, so that runs are deterministic); anything else is an error message.
+pub fn from_lua(value: &mlua::Value) -> Result<Value, String> {
+    from_lua_depth(value, 0)
+}
+
+fn from_lua_depth(value: &mlua::Value, depth: usize) -> Result<Value, String> {
+    if depth > 64 {
+        return Err("a table nested deeper than 64 levels (a cycle?)".into());
+    }
+    Ok(match value {
+        mlua::Value::Nil => Value::Nil,
+        mlua::Value::Boolean(b) => Value::Bool(*b),
+        mlua::Value::Integer(i) => Value::Number(*i as f64),
+        mlua::Value::Number(n) => Value::Number(*n),
+        mlua::Value::String(s) => Value::String(s.to_string_lossy().to_string()),
+        mlua::Value::Table(table) => {
+            let mut items: Vec<(mlua::Value, mlua::Value)> = Vec::new();
+            for pair in table.clone().pairs::<mlua::Value, mlua::Value>() {
+                items.push(pair.map_err(|e| e.to_string())?);
+            }
+            let n = items.len();
+            let is_array = n > 0
+                && items.iter().all(|(k, _)| match k {
+                    mlua::Value::Integer(i) => *i >= 1 && (*i as usize) <= n,
+                    _ => false,
+                });
+            if is_array {
+                let mut array = vec![Value::Nil; n];
+                for (k, v) in &items {
+                    if let mlua::Value::Integer(i) = k {
+                        array[*i as usize - 1] = from_lua_depth(v, depth + 1)?;
+                    }
+                }
+                Value::Array(array)
+            } else {
+                let mut fields = Vec::new();
+                for (k, v) in &items {
+                    let name = match k {
+                        mlua::Value::String(s) => s.to_string_lossy().to_string(),
+                        other => {
+                            return Err(format!(
+                                "a table mixing array items and fields (key {})",
+                                describe(other)
+                            ))
+                        }
+                    };
+                    let v = from_lua_depth(v, depth + 1)?;
+                    if !v.is_nil() {
+                        fields.push((name, v));
+                    }
+                }
+                fields.sort_by(|a, b| a.0.cmp(&b.0));
+                Value::Struct(fields)
+            }
+        }
+        other => return Err(format!("a Lua {}", other.type_name())),
+    })
+}
+
+fn describe(value: &mlua::Value) -> String {
+    match value {
+        mlua::Value::Integer(i) => i.to_string(),
+        mlua::Value::Number(n) => n.to_string(),
+        other => other.type_name().to_string(),
+    }
+}
+
+/// Lua's syntax error for `code` (line, message), `None` when it compiles.
+pub fn syntax_error(code: &str, chunk: &str) -> Option<(u32, String)> {
+    let lua = Lua::new_with(StdLib::NONE, LuaOptions::default()).ok()?;
+    match lua.load(code).set_name(chunk).into_function() {
+        Ok(_) => None,
+        Err(error) => {
+            let text = match &error {
+                mlua::Error::SyntaxError { message, .. } => message.clone(),
+                other => other.to_string(),
+            };
+            let (line, message) = split_position(&text);
+            Some((line.unwrap_or(1), message.to_string()))
+        }
+    }
+}
+
+/// `chunk:L: message` → (L, message).
+pub fn split_position(text: &str) -> (Option<u32>, &str) {
+    // Chunk names hold no `:` followed by digits and `:` (they are dotted words, `world:key`).
+    let mut search = 0;
+    while let Some(colon) = text[search..].find(':') {
+        let at = search + colon;
+        let rest = &text[at + 1..];
+        let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
+        if !digits.is_empty() && rest[digits.len()..].starts_with(':') {
+            let line = digits.parse().ok();
+            return (line, rest[digits.len() + 1..].trim_start());
+        }
+        search = at + 1;
+    }
+    (None, text)
+}
+
+/// The innermost message of an mlua error (callback errors wrap their cause).
+pub fn root_message(error: &mlua::Error) -> String {
+    match error {
+        mlua::Error::CallbackError { cause, .. } => root_message(cause),
+        mlua::Error::RuntimeError(message) => message.clone(),
+        mlua::Error::SyntaxError { message, .. } => message.clone(),
+        mlua::Error::MemoryError(message) => format!("out of memory ({message})"),
+        mlua::Error::ExternalError(error) => error.to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// The chunk name and line of the innermost script (or world handler) running now.
+pub fn script_position(lua: &Lua) -> Option<(String, u32)> {
+    for level in 0..32 {
+        let found = lua.inspect_stack(level, |debug| {
+            let source = debug.source();
+            let chunk = source.source.as_deref()?.to_string();
+            if chunk == PRELUDE_CHUNK || !chunk.starts_with('=') {
+                return None;
+            }
+            Some((chunk[1..].to_string(), debug.current_line()? as u32))
+        });
+        match found {
+            None => return None,
+            Some(Some(found)) => return Some(found),
+            Some(None) => continue,
+        }
+    }
+    None
+}
+
+/// Text of `print`'s arguments: values as the run shows them, tables as structures.
+pub fn print_text(args: &MultiValue) -> String {
+    args.iter()
+        .map(|v| match v {
+            mlua::Value::String(s) => s.to_string_lossy().to_string(),
+            mlua::Value::Table(_) => from_lua(v).map_or_else(|e| e, |v| v.to_string()),
+            other => lua_tostring(other),
+        })
+        .collect::<Vec<_>>()
+        .join("\t")
+}
+
+fn lua_tostring(value: &mlua::Value) -> String {
+    match value {
+        mlua::Value::Nil => "nil".into(),
+        mlua::Value::Boolean(b) => b.to_string(),
+        mlua::Value::Integer(i) => i.to_string(),
+        mlua::Value::Number(n) => {
+            if n.fract() == 0.0 && n.abs() < 1e15 {
+                format!("{n:.1}")
+            } else {
+                n.to_string()
+            }
+        }
+        mlua::Value::String(s) => s.to_string_lossy().to_string(),
+        other => other.type_name().to_string(),
+    }
+}
+
+/// `printf(fmt, …)`: `%1`, `%2`, … are the arguments after the format; `%%` is `%`.
+pub fn printf_text(args: &MultiValue) -> String {
+    let mut iter = args.iter();
+    let format = iter.next().map(lua_tostring).unwrap_or_default();
+    let rest: Vec<String> = iter
+        .map(|v| match v {
+            mlua::Value::Table(_) => from_lua(v).map_or_else(|e| e, |v| v.to_string()),
+            other => lua_tostring(other),
+        })
+        .collect();
+    let mut out = String::new();
+    let mut chars = format.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '%' {
+            out.push(c);
+            continue;
+        }
+        let mut digits = String::new();
+        while let Some(d) = chars.peek().filter(|d| d.is_ascii_digit()) {
+            digits.push(*d);
+            chars.next();
+        }
+        if digits.is_empty() {
+            if chars.peek() == Some(&'%') {
+                chars.next();
+            }
+            out.push('%');
+        } else {
+            let n: usize = digits.parse().unwrap_or(0);
+            match n.checked_sub(1).and_then(|i| rest.get(i)) {
+                Some(arg) => out.push_str(arg),
+                None => out.push_str("nil"),
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_are_split_off_messages() {
+        assert_eq!(
+            split_position("m.s.action#1:3: attempt to index a nil value"),
+            (Some(3), "attempt to index a nil value")
+        );
+        assert_eq!(split_position("world:stubs.x:2: boom"), (Some(2), "boom"));
+        assert_eq!(split_position("no position"), (None, "no position"));
+    }
+
+    #[test]
+    fn lua_tables_become_arrays_or_structs() {
+        let lua = Lua::new();
+        let v: mlua::Value = lua.load("return { b = 1, a = { 1, 2 } }").eval().unwrap();
+        assert_eq!(from_lua(&v).unwrap().to_string(), r#"{"a":[1,2],"b":1}"#);
+        let f: mlua::Value = lua.load("return print").eval().unwrap();
+        assert!(from_lua(&f).is_err());
+    }
+
+    #[test]
+    fn lua_5_3_is_linked() {
+        let lua = Lua::new();
+        let version: String = lua.load("return _VERSION").eval().unwrap();
+        assert_eq!(version, "Lua 5.3");
+    }
+}

@@ -1,0 +1,231 @@
+//! Where the parts of a compiled machine are written in its `.lf` file: the compiled model has no
+//! positions, so a machine compiled from source keeps a map from each state's path to the
+//! positions of its `where`, port and action conditions and scripts. Run-time errors use it to
+//! name the file, line and column; a machine known only as JSON has no map and errors name the
+//! machine and script instead.
+
+use lf_syntax::ast::{self, Element, StateKind};
+use lf_syntax::line_index::{Encoding, LineIndex};
+use std::collections::HashMap;
+use std::fmt;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A 1-based line and column in a file.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Location {
+    pub file: PathBuf,
+    pub line: u32,
+    pub column: u32,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)
+    }
+}
+
+/// What a run-time error points at.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Place {
+    /// A position in a `.lf` file.
+    Source(Location),
+    /// A part of a machine known only as compiled JSON: `machine`, the part
+    /// (`state.path.action#2`, `state.path.port error`) and the Lua line, if any.
+    Compiled {
+        machine: String,
+        part: String,
+        line: Option<u32>,
+    },
+    /// A world file position.
+    World(Location),
+}
+
+impl fmt::Display for Place {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Place::Source(location) | Place::World(location) => location.fmt(f),
+            Place::Compiled {
+                machine,
+                part,
+                line,
+            } => {
+                write!(f, "{part} (compiled machine `{machine}`")?;
+                if let Some(line) = line {
+                    write!(f, ", Lua line {line}")?;
+                }
+                f.write_str(")")
+            }
+        }
+    }
+}
+
+/// A script's position: the 0-based `.lf` line of its first Lua line.
+#[derive(Clone, Copy, Debug)]
+struct ScriptStart {
+    line: u32,
+    /// The legacy string form: Lua lines are not `.lf` lines, every error points at the string.
+    string_form: bool,
+    offset: u32,
+    /// Where Lua line 1 starts when it shares the line of `@{`.
+    inline_start: Option<u32>,
+}
+
+#[derive(Clone, Default, Debug)]
+struct StatePositions {
+    where_clause: Option<u32>,
+    ports: Vec<u32>,
+    action_conditions: Vec<u32>,
+    actions: Vec<ScriptStart>,
+    entry: Option<ScriptStart>,
+    exit: Option<ScriptStart>,
+}
+
+/// Which part of a state an error is about.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Part {
+    Where,
+    /// The condition of the port with this index (source order = priority order).
+    Port(usize),
+    ActionCondition(usize),
+    Action(usize),
+    Entry,
+    Exit,
+}
+
+impl Part {
+    /// The part's name after the state path: `entry`, `action#2`, `port#1`.
+    pub fn label(self) -> String {
+        match self {
+            Part::Where => "where".into(),
+            Part::Port(i) => format!("port#{}", i + 1),
+            Part::ActionCondition(i) => format!("action#{} condition", i + 1),
+            Part::Action(i) => format!("action#{}", i + 1),
+            Part::Entry => "entry".into(),
+            Part::Exit => "exit".into(),
+        }
+    }
+}
+
+/// The positions of one `.lf` file's states, by dotted state path (`root.child`).
+#[derive(Clone, Debug)]
+pub struct SourceMap {
+    file: PathBuf,
+    text: Arc<str>,
+    index: Arc<LineIndex>,
+    states: HashMap<String, StatePositions>,
+}
+
+impl SourceMap {
+    pub fn new(file: PathBuf, text: Arc<str>, index: Arc<LineIndex>, ast: &ast::File) -> SourceMap {
+        let mut map = SourceMap {
+            file,
+            text,
+            index,
+            states: HashMap::new(),
+        };
+        if let Some(root) = &ast.root {
+            let mut path = vec![root.name.text.clone()];
+            map.walk(root, &mut path);
+        }
+        map
+    }
+
+    fn walk(&mut self, state: &ast::State, path: &mut Vec<String>) {
+        let mut positions = StatePositions {
+            where_clause: state.where_clause.as_ref().map(|w| w.value.span.start),
+            ..StatePositions::default()
+        };
+        if let StateKind::Inline(body) = &state.kind {
+            for element in &body.elements {
+                match element {
+                    Element::Port(port) => positions.ports.push(
+                        port.condition
+                            .as_ref()
+                            .map_or(port.span.start, |c| c.span.start),
+                    ),
+                    Element::Entry(script) if positions.entry.is_none() => {
+                        positions.entry = Some(self.script_start(&script.script))
+                    }
+                    Element::Exit(script) if positions.exit.is_none() => {
+                        positions.exit = Some(self.script_start(&script.script))
+                    }
+                    Element::Action(action) => {
+                        positions.action_conditions.push(
+                            action
+                                .condition
+                                .as_ref()
+                                .map_or(action.span.start, |c| c.span.start),
+                        );
+                        positions.actions.push(self.script_start(&action.script));
+                    }
+                    Element::Child(child) => {
+                        path.push(child.name.text.clone());
+                        self.walk(child, path);
+                        path.pop();
+                    }
+                    _ => {}
+                }
+            }
+        }
+        self.states.insert(path.join("."), positions);
+    }
+
+    fn script_start(&self, script: &ast::Script) -> ScriptStart {
+        let content = self.text.get(script.content.range()).unwrap_or("");
+        let first_line_blank = content
+            .split('\n')
+            .next()
+            .is_some_and(|line| line.trim().is_empty());
+        let line = self
+            .index
+            .line_col(&self.text, script.content.start, Encoding::Scalar)
+            .line;
+        let leading = content.len() - content.trim_start_matches([' ', '\t']).len();
+        ScriptStart {
+            line: line + u32::from(first_line_blank && content.contains('\n')),
+            string_form: script.form == ast::ScriptForm::String,
+            offset: script.span.start,
+            inline_start: (!first_line_blank).then_some(script.content.start + leading as u32),
+        }
+    }
+
+    fn location(&self, offset: u32) -> Location {
+        let at = self.index.line_col(&self.text, offset, Encoding::Scalar);
+        Location {
+            file: self.file.clone(),
+            line: at.line + 1,
+            column: at.column + 1,
+        }
+    }
+
+    /// The position of a part of the state at `state_path`; for scripts, of Lua line
+    /// `lua_line` (1-based), at its first non-blank character.
+    pub fn locate(&self, state_path: &str, part: Part, lua_line: Option<u32>) -> Option<Location> {
+        let state = self.states.get(state_path)?;
+        let script = match part {
+            Part::Where => return state.where_clause.map(|o| self.location(o)),
+            Part::Port(i) => return state.ports.get(i).map(|o| self.location(*o)),
+            Part::ActionCondition(i) => {
+                return state.action_conditions.get(i).map(|o| self.location(*o))
+            }
+            Part::Action(i) => state.actions.get(i).copied()?,
+            Part::Entry => state.entry?,
+            Part::Exit => state.exit?,
+        };
+        if script.string_form {
+            return Some(self.location(script.offset));
+        }
+        let lua_line = lua_line.unwrap_or(1);
+        if let (1, Some(start)) = (lua_line, script.inline_start) {
+            return Some(self.location(start));
+        }
+        let line = script.line + lua_line.saturating_sub(1);
+        let line = line.min(self.index.line_count().saturating_sub(1) as u32);
+        let start = self.index.line_start(line);
+        let text = &self.text[start as usize..];
+        let line_text = text.split('\n').next().unwrap_or("");
+        let blank = line_text.len() - line_text.trim_start().len();
+        Some(self.location(start + blank as u32))
+    }
+}
