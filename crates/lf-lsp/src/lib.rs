@@ -7,7 +7,6 @@ pub mod analysis;
 pub mod checker;
 pub mod completion;
 pub mod convert;
-pub mod diagram;
 pub mod format;
 pub mod hover;
 pub mod index;

@@ -739,11 +739,11 @@ impl Server {
         self.with_document(&uri, move |_, source, _| {
             let file = &source.parse().file;
             let state = params.state.as_deref();
-            let mermaid = crate::diagram::render(file, state, crate::diagram::Format::Mermaid)
+            let mermaid = lf_ide::diagram::render(file, state, lf_ide::diagram::Format::Mermaid)
                 .map_err(|e| Error::invalid_params(e.to_string()))?;
             let dot = match params.format.as_deref() {
                 Some("dot") => Some(
-                    crate::diagram::render(file, state, crate::diagram::Format::Dot)
+                    lf_ide::diagram::render(file, state, lf_ide::diagram::Format::Dot)
                         .map_err(|e| Error::invalid_params(e.to_string()))?,
                 ),
                 _ => None,

@@ -7,7 +7,7 @@ use crate::{
     Outcome,
 };
 use anyhow::Context;
-use lf_lsp::diagram::{self, Format};
+use lf_ide::diagram::{self, Format};
 use std::{io::Write, path::PathBuf};
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
