@@ -155,24 +155,38 @@ fn script(lex: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
     }
 }
 
-/// A string on one line with the escapes `\" \\ \n \t \r` (spec §2.6). The token always ends at
-/// the closing quote or before the line end, so an error never swallows the next line.
+/// A string on one line with the escapes `\" \\ \n \t \r` (spec §2.6). The token ends at the
+/// closing quote or before the line end, so an error never swallows the next line, with one
+/// exception: a `\` right before the line end (a continuation in C, Python or shell) takes the
+/// next line into the same error token, so the mistake is one LF0003 rather than a cascade of
+/// LF0007s for the text and backslashes on the lines after it.
 fn string(lex: &mut logos::Lexer<Raw>) -> Result<(), LexError> {
     let rest = lex.remainder().as_bytes();
     let mut error = None;
+    let mut continued = false;
     let mut i = 0;
     while i < rest.len() {
         match rest[i] {
             b'"' => {
                 lex.bump(i + 1);
+                if continued {
+                    return Err(LexError::UnclosedString);
+                }
                 return error.map_or(Ok(()), Err);
             }
             b'\n' => break,
             b'\r' if rest.get(i + 1) == Some(&b'\n') => break,
             b'\\' => match rest.get(i + 1) {
                 Some(b'"' | b'\\' | b'n' | b't' | b'r') => i += 2,
-                Some(b'\n') | None => i += 1,
-                Some(b'\r') if rest.get(i + 2) == Some(&b'\n') => i += 1,
+                Some(b'\n') => {
+                    continued = true;
+                    i += 2;
+                }
+                Some(b'\r') if rest.get(i + 2) == Some(&b'\n') => {
+                    continued = true;
+                    i += 3;
+                }
+                None => i += 1,
                 Some(_) => {
                     error.get_or_insert(LexError::UnknownEscape);
                     // Step over the whole escaped character, which may be multi-byte.
@@ -330,7 +344,7 @@ pub fn lex_bytes(bytes: &[u8]) -> Lexed {
 }
 
 /// Lexes a whole file. Files over 4 GiB cannot be addressed by [`Span`] and must be rejected by
-/// the caller; this function truncates its view of them.
+/// the caller ([`crate::read_file`] does); this function truncates its view of them.
 pub fn lex(text: &str) -> Lexed {
     let mut tokens = Vec::with_capacity(text.len() / 4);
     let mut diagnostics = Vec::new();
@@ -364,11 +378,24 @@ fn error_diagnostic(error: LexError, span: Span, text: &str) -> Diagnostic {
             "script block is never closed with `}@`",
         )
         .with_help("a script runs from `@{` to the first `}@`"),
-        LexError::UnclosedString => Diagnostic::new(
-            Code::LF0003,
-            span,
-            "string not closed before the end of the line",
-        ),
+        LexError::UnclosedString => match continued_line(text) {
+            // The token runs on over `\`-continued lines; the diagnostic marks the first one.
+            Some(first_line) => Diagnostic::new(
+                Code::LF0003,
+                Span::new(span.start, span.start + first_line as u32),
+                "string not closed before the end of the line: a `\\` at the end does not \
+                 continue it",
+            )
+            .with_help(
+                "strings stay on one line; write multi-line text as a script block `@{ … }@`, \
+                 or join one-line strings with `..`",
+            ),
+            None => Diagnostic::new(
+                Code::LF0003,
+                span,
+                "string not closed before the end of the line",
+            ),
+        },
         LexError::UnknownEscape => {
             let (offset, escape) = first_unknown_escape(text);
             let start = span.start + offset as u32;
@@ -409,6 +436,14 @@ fn error_diagnostic(error: LexError, span: Span, text: &str) -> Diagnostic {
             )
         }
     }
+}
+
+/// For a string token continued with `\` at a line end: the length of its first line, up to and
+/// including the backslash.
+fn continued_line(text: &str) -> Option<usize> {
+    let newline = text.find('\n')?;
+    let line = text[..newline].strip_suffix('\r').unwrap_or(&text[..newline]);
+    line.ends_with('\\').then_some(line.len())
 }
 
 fn first_unknown_escape(text: &str) -> (usize, char) {
@@ -559,6 +594,32 @@ mod tests {
         assert_eq!(escape.diagnostics[0].message, "unknown escape `\\q`");
         assert_eq!(string_value(r#""a\qb\n\"""#), "a\\qb\n\"");
         assert_eq!(string_value(r#""a\\""#), "a\\");
+    }
+
+    #[test]
+    fn backslash_line_end_continues_the_error_token() {
+        let text = "x == \"a \\\n  b \\\r\n  c\" y";
+        let lexed = lex(text);
+        assert_eq!(
+            kinds(text)[4..],
+            [
+                ("ERROR", "\"a \\\n  b \\\r\n  c\""),
+                ("WHITESPACE", " "),
+                ("IDENT", "y")
+            ]
+        );
+        assert_eq!(lexed.diagnostics.len(), 1, "{:?}", lexed.diagnostics);
+        let diagnostic = &lexed.diagnostics[0];
+        assert_eq!(diagnostic.code, crate::Code::LF0003);
+        assert_eq!(diagnostic.span.text(text), "\"a \\");
+        assert!(diagnostic.help.as_deref().unwrap().contains("@{ … }@"));
+        // Without a closing quote the token still ends at the first line not continued.
+        assert_eq!(
+            kinds("\"a \\\nb\nc"),
+            [("ERROR", "\"a \\\nb"), ("WHITESPACE", "\n"), ("IDENT", "c")]
+        );
+        // An escaped backslash before the line end is no continuation.
+        assert_eq!(kinds("\"a\\\\\nb")[0], ("ERROR", "\"a\\\\"));
     }
 
     #[test]
