@@ -119,22 +119,31 @@ fn skip_one(cx: &Cx<'_>, inp: &mut Inp<'_, '_>) {
 
 /// Element recovery: skips at least one token, then up to the next element start, `}` or the
 /// end. Fails (consuming nothing) at `}` or the end, where the enclosing rule takes over.
+///
+/// A `{ … }` group ends the broken element (a state's, barrier's or struct's body closes it)
+/// unless `where` follows: what comes after the group is checked as a new element, so an
+/// independent mistake there (a stray `;`) is reported instead of skipped with it.
 fn skip_element<'s, O: Clone + 's>(
     cx: &'s Cx<'s>,
     value: O,
 ) -> impl Parser<'s, In<'s>, O, Ex> + Clone {
     custom(move |inp: &mut Inp<'s, '_>| {
         let at = index(inp);
-        match kind_at(cx, at) {
+        let mut after_group = match kind_at(cx, at) {
             None | Some(K::RBrace) => return Err(PError::silent(at)),
-            Some(_) => skip_one(cx, inp),
-        }
+            Some(kind) => {
+                skip_one(cx, inp);
+                kind == K::LBrace
+            }
+        };
         loop {
             let at = index(inp);
             let (a, b) = (kind_at(cx, at), kind_at(cx, at + 1));
-            if a.is_none() || a == Some(K::RBrace) || is_element_start(a, b) {
+            let ends = after_group && a != Some(K::Where);
+            if ends || a.is_none() || a == Some(K::RBrace) || is_element_start(a, b) {
                 return Ok(value.clone());
             }
+            after_group = a == Some(K::LBrace);
             skip_one(cx, inp);
         }
     })
