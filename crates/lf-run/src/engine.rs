@@ -482,14 +482,16 @@ impl Runner {
                 let after = match value.field("after") {
                     None => 0.0,
                     Some(Value::Number(n)) if *n >= 0.0 && n.is_finite() => *n,
-                    Some(other) => return Err(self.error(
-                        id,
-                        None,
-                        ErrorKind::TypeMismatch,
-                        format!(
+                    Some(other) => {
+                        return Err(self.error(
+                            id,
+                            None,
+                            ErrorKind::TypeMismatch,
+                            format!(
                             "the stub `{machine}` returned `after = {other}`; seconds ≥ 0 expected"
                         ),
-                    )),
+                        ))
+                    }
                 };
                 Ok(StubEnd {
                     port,
@@ -1310,9 +1312,11 @@ fn reply_from(value: &Value, service: &str, operation: &str) -> Result<Reply, St
     let delay = match value.field("delay") {
         None => 0.0,
         Some(Value::Number(n)) if *n >= 0.0 && n.is_finite() => *n,
-        Some(other) => return Err(format!(
+        Some(other) => {
+            return Err(format!(
             "the handler of {service}.{operation} returned `delay = {other}`; seconds ≥ 0 expected"
-        )),
+        ))
+        }
     };
     let outcome = match (value.field("success"), value.field("error")) {
         (Some(v), None) => Outcome::Success(v.clone()),

@@ -253,6 +253,26 @@ fn fits_at(value: &Value, ty: &Type, nil: Nil, path: &mut String) -> Result<(), 
     }
 }
 
+/// The plainest value of a type: zeros, empty strings, `false`, arrays of their declared length
+/// (unsized ones empty). A starting point for parameters of generated or large machines.
+pub fn zero(ty: &Type) -> Value {
+    match ty {
+        Type::Base(BaseType::Int | BaseType::Float) => Value::Number(0.0),
+        Type::Base(BaseType::String) => Value::String(String::new()),
+        Type::Base(BaseType::Bool) => Value::Bool(false),
+        Type::Array {
+            length,
+            element_type,
+        } => Value::Array(vec![zero(element_type); length.unwrap_or(0) as usize]),
+        Type::Struct(fields) => Value::Struct(
+            fields
+                .iter()
+                .map(|(name, field)| (name.to_string(), zero(field)))
+                .collect(),
+        ),
+    }
+}
+
 /// A type as the language writes it, shortened for messages.
 pub fn type_name(ty: &Type) -> String {
     match ty {
