@@ -21,6 +21,7 @@ use crate::world::{EventSource, OperationSource, Outcome, Reply, StubEnd, StubSo
 use lf_model::model::Type;
 use mlua::{Lua, MultiValue};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::rc::Rc;
 use std::sync::Arc;
 
 /// The switches of spec §7.9 and the run's limits.
@@ -117,7 +118,7 @@ struct Shared {
 
 pub struct Runner {
     host: LuaHost,
-    shared: Arc<Shared>,
+    shared: Rc<Shared>,
     state: RunState,
     user_parameter: Value,
     options: Options,
@@ -161,7 +162,7 @@ impl Runner {
                 .map_err(lua_error)?;
             handlers.insert(handler.chunk.clone(), script);
         }
-        let shared = Arc::new(Shared {
+        let shared = Rc::new(Shared {
             program: program.clone(),
             world,
             handlers,
@@ -286,7 +287,8 @@ impl Runner {
     // Activation (§7.2) and leaving (§7.4).
 
     fn activate_root(&mut self, root: NodeId) -> Result<(), Fail> {
-        let node = self.node(root).clone();
+        let program = self.shared.program.clone();
+        let node = program.node(root);
         let mut parameter = Value::Nil;
         for default in &node.defaults {
             let value = self.eval_constant(root, default)?;
@@ -305,7 +307,8 @@ impl Runner {
     /// Activates child `id` of an active state: its parameter is its `where` in the parent's
     /// scope, merged over the linked machine's defaults.
     fn activate(&mut self, id: NodeId) -> Result<(), Fail> {
-        let node = self.node(id).clone();
+        let program = self.shared.program.clone();
+        let node = program.node(id);
         match &node.kind {
             NodeKind::Barrier { incoming, targets } => {
                 let joined = {
@@ -336,7 +339,8 @@ impl Runner {
     }
 
     fn where_value(&mut self, id: NodeId) -> Result<Value, Fail> {
-        let node = self.node(id).clone();
+        let program = self.shared.program.clone();
+        let node = program.node(id);
         let mut parameter = Value::Nil;
         for default in &node.defaults {
             let value = self.eval_constant(id, default)?;
@@ -356,7 +360,8 @@ impl Runner {
     }
 
     fn enter(&mut self, id: NodeId, parameter: Value, is_root: bool) -> Result<(), Fail> {
-        let node = self.node(id).clone();
+        let program = self.shared.program.clone();
+        let node = program.node(id);
         let step = self.state.snapshot.step;
         // Typed parameter (§7.2.4 for roots and linked machines, §7.6).
         let linked = !node.defaults.is_empty();
@@ -609,7 +614,8 @@ impl Runner {
                 return Ok(());
             }
         }
-        let node = self.node(id).clone();
+        let program = self.shared.program.clone();
+        let node = program.node(id);
         match &node.kind {
             NodeKind::Stub { .. } => {
                 if let Some((at, end)) = self.instance(id).stub.clone() {
@@ -709,7 +715,8 @@ impl Runner {
     // Scripts.
 
     fn run_script(&mut self, id: NodeId, part: Part, code: &str) -> Result<(), Fail> {
-        let node = self.node(id).clone();
+        let program = self.shared.program.clone();
+        let node = program.node(id);
         let machine = &self.shared.program.machines[node.machine].name;
         let chunk = format!(
             "={}.{}",
@@ -763,7 +770,10 @@ impl Runner {
                 } else if text.contains(lua::INSTRUCTION_LIMIT) {
                     ErrorKind::InstructionLimit
                 } else {
-                    classify(text)
+                    match classify(text) {
+                        ErrorKind::Expression => ErrorKind::Lua,
+                        other => other,
+                    }
                 };
                 Err(Box::new(RunError {
                     message: format!("Lua: {text}"),
@@ -1046,8 +1056,8 @@ fn natives(lua: &Lua) -> mlua::Result<Vec<(&'static str, mlua::Function)>> {
     ])
 }
 
-fn shared(lua: &Lua) -> mlua::Result<Arc<Shared>> {
-    lua.app_data_ref::<Arc<Shared>>()
+fn shared(lua: &Lua) -> mlua::Result<Rc<Shared>> {
+    lua.app_data_ref::<Rc<Shared>>()
         .map(|s| s.clone())
         .ok_or_else(|| mlua::Error::RuntimeError("internal: no run".into()))
 }

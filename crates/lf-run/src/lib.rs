@@ -14,6 +14,7 @@ pub mod load;
 pub mod lua;
 pub mod program;
 pub mod source;
+pub mod testing;
 pub mod trace;
 pub mod value;
 pub mod world;

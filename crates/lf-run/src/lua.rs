@@ -402,8 +402,17 @@ pub fn split_position(text: &str) -> (Option<u32>, &str) {
 
 /// The innermost message of an mlua error (callback errors wrap their cause).
 pub fn root_message(error: &mlua::Error) -> String {
+    let message = full_message(error);
+    // mlua appends Lua's traceback; positions are reported separately.
+    match message.find("\nstack traceback:") {
+        Some(at) => message[..at].to_string(),
+        None => message,
+    }
+}
+
+fn full_message(error: &mlua::Error) -> String {
     match error {
-        mlua::Error::CallbackError { cause, .. } => root_message(cause),
+        mlua::Error::CallbackError { cause, .. } => full_message(cause),
         mlua::Error::RuntimeError(message) => message.clone(),
         mlua::Error::SyntaxError { message, .. } => message.clone(),
         mlua::Error::MemoryError(message) => format!("out of memory ({message})"),

@@ -185,7 +185,7 @@ fn plug_in_runs_with_a_world_for_its_services() {
     let bundle = corpus().join("the_reference_platform/2_RIDE/statemachines/bundles/ride_tutorial");
     let workspace = lf_check::Workspace::load(
         Arc::new(lf_check::DiskFiles),
-        &[bundle.clone()],
+        std::slice::from_ref(&bundle),
         lf_check::Options::default(),
     )
     .expect("the bundle loads");

@@ -378,7 +378,7 @@ fn the_sandbox_has_no_io_os_require_load_or_debug_but_a_virtual_clock() {
         let text = format!("m {{\n  port done false\n  entry @{{ {script} }}@\n}}");
         let run = run(&[text.as_str()], "");
         let error = support::error(&run);
-        assert_eq!(error.kind, ErrorKind::Expression, "{script}: {error:?}");
+        assert_eq!(error.kind, ErrorKind::Lua, "{script}: {error:?}");
         assert!(
             error.message.contains(missing),
             "{script}: {}",

@@ -52,6 +52,8 @@ enum Command {
     Bundles(commands::bundles::Args),
     /// Run a local core (`lfc core serve`).
     Core(commands::core::Args),
+    /// Run a state machine offline on a virtual clock, against a world file.
+    Run(commands::run::Args),
 }
 
 /// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
@@ -59,6 +61,8 @@ enum Command {
 pub enum Outcome {
     Clean,
     Errors,
+    /// Another exit code (`lfc run`: 3 when `--max-time` passes).
+    Code(u8),
 }
 
 fn main() -> ExitCode {
@@ -77,10 +81,12 @@ fn main() -> ExitCode {
         Command::Push(args) => commands::push::run(args),
         Command::Bundles(args) => commands::bundles::run(args),
         Command::Core(args) => commands::core::run(args),
+        Command::Run(args) => commands::run::run(args),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,
         Ok(Outcome::Errors) => ExitCode::from(1),
+        Ok(Outcome::Code(code)) => ExitCode::from(code),
         Err(error) => {
             eprintln!("lfc: error: {error:#}");
             ExitCode::from(2)

@@ -306,6 +306,51 @@ pub fn summary(
     )
 }
 
+/// A run-time error of `lfc run` / `lfc test`, in the layout of [`human`]: the position, then
+/// the source line with a caret when the `.lf` (or world) file can be read, then `= state: …`.
+pub fn run_error(out: &mut dyn Write, error: &lf_run::RunError, color: bool) -> io::Result<()> {
+    let style = Style { color };
+    let header = style.paint(
+        style.severity(Severity::Error),
+        &format!("error[run/{}]", error.kind.name()),
+    );
+    let message = style.paint("1", &error.message);
+    match &error.place {
+        Some(lf_run::Place::Source(at)) | Some(lf_run::Place::World(at)) => {
+            writeln!(out, "{}: {header}: {message}", at)?;
+            let text = std::fs::read_to_string(&at.file).unwrap_or_default();
+            if let Some(line) = text.lines().nth(at.line.saturating_sub(1) as usize) {
+                let gutter = at.line.to_string().len();
+                let bar = style.paint("1;34", "|");
+                let before: String = line
+                    .chars()
+                    .take(at.column.saturating_sub(1) as usize)
+                    .collect();
+                let pad = " ".repeat(expand_tabs(&before).width());
+                writeln!(out, "{:gutter$} {bar}", "")?;
+                writeln!(
+                    out,
+                    "{} {bar} {}",
+                    style.paint("1;34", &at.line.to_string()),
+                    expand_tabs(line)
+                )?;
+                writeln!(
+                    out,
+                    "{:gutter$} {bar} {pad}{}",
+                    "",
+                    style.paint(style.severity(Severity::Error), "^")
+                )?;
+            }
+        }
+        Some(place @ lf_run::Place::Compiled { .. }) => {
+            writeln!(out, "{header}: {message}")?;
+            writeln!(out, "  {} in {place}", style.paint("1;34", "="))?;
+        }
+        None => writeln!(out, "{header}: {message}")?,
+    }
+    writeln!(out, "  {} state: {}", style.paint("1;34", "="), error.state)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

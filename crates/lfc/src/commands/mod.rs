@@ -13,3 +13,4 @@ pub mod graph;
 pub mod lsp;
 pub mod parse;
 pub mod push;
+pub mod run;
