@@ -22,6 +22,28 @@ pub(crate) const INSTRUCTION_LIMIT: &str = "instruction limit";
 
 const PRELUDE: &str = r#"
 local natives = ...
+
+-- Read-only views of parameter tables, and the tables they show.
+local originals = setmetatable({}, { __mode = "k" })
+
+-- A value with every read-only view replaced by the data it shows (for natives).
+local function plain(value, depth)
+  if type(value) ~= "table" then return value end
+  local original = originals[value]
+  if original ~= nil then return original end
+  depth = (depth or 0) + 1
+  if depth > 64 then return value end
+  local copy = {}
+  for k, v in next, value do copy[k] = plain(v, depth) end
+  return copy
+end
+
+local function plain_all(...)
+  local values = table.pack(...)
+  for i = 1, values.n do values[i] = plain(values[i]) end
+  return table.unpack(values, 1, values.n)
+end
+
 local base = {}
 for _, name in ipairs({ "assert", "error", "ipairs", "next", "pairs", "pcall", "rawequal",
     "rawget", "rawlen", "rawset", "select", "setmetatable", "getmetatable", "tonumber",
@@ -30,8 +52,8 @@ for _, name in ipairs({ "assert", "error", "ipairs", "next", "pairs", "pcall", "
 end
 base.string, base.table, base.math, base.utf8, base.coroutine = string, table, math, utf8, coroutine
 base.os = { time = natives.time, clock = natives.clock }
-base.print = natives.print
-base.printf = natives.printf
+base.print = function(...) return natives.print(plain_all(...)) end
+base.printf = function(...) return natives.printf(plain_all(...)) end
 base.abs = math.abs
 base.child = function(name)
   local result = natives.child_result(name)
@@ -41,7 +63,7 @@ base.service = function(service)
   return {
     event = function(event) return natives.event(service, event) end,
     operation = function(operation)
-      return setmetatable({ call = function(request) natives.call(service, operation, request) end }, {
+      return setmetatable({ call = function(request) natives.call(service, operation, plain(request)) end }, {
         __index = function(_, key) return natives.operation_field(service, operation, key) end,
       })
     end,
@@ -50,7 +72,9 @@ end
 
 local function readonly(value)
   if type(value) ~= "table" then return value end
-  return setmetatable({}, {
+  local view = {}
+  originals[view] = value
+  return setmetatable(view, {
     __index = function(_, key) return readonly(value[key]) end,
     __newindex = function() error("`parameter` is read-only", 2) end,
     __len = function() return #value end,
@@ -87,8 +111,8 @@ end
 -- Runs a state's script; returns its globals table (without the metatable).
 local function run_script(fn, parameter, result, variable, globals)
   local specials = { parameter = readonly(parameter), result = result, variable = variable }
-  specials.setResult = function(v) natives.set_result(v); specials.result = v end
-  specials.setVariable = function(v) natives.set_variable(v); specials.variable = v end
+  specials.setResult = function(v) v = plain(v); natives.set_result(v); specials.result = v end
+  specials.setVariable = function(v) v = plain(v); natives.set_variable(v); specials.variable = v end
   local env = environment(specials, globals)
   fn(env)
   return setmetatable(env, nil)

@@ -54,6 +54,8 @@ enum Command {
     Core(commands::core::Args),
     /// Run a state machine offline on a virtual clock, against a world file.
     Run(commands::run::Args),
+    /// Run the tests in bundles' `tests/` folders (offline, on a virtual clock).
+    Test(commands::test::Args),
 }
 
 /// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
@@ -82,6 +84,7 @@ fn main() -> ExitCode {
         Command::Bundles(args) => commands::bundles::run(args),
         Command::Core(args) => commands::core::run(args),
         Command::Run(args) => commands::run::run(args),
+        Command::Test(args) => commands::test::run(args),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,

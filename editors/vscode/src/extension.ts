@@ -81,7 +81,7 @@ async function startClient(): Promise<void> {
       { scheme: "untitled", language: "lf" },
     ],
     synchronize: {
-      fileEvents: vscode.workspace.createFileSystemWatcher("**/{*.lf,*.json,*.bundle,lfc.toml}"),
+      fileEvents: vscode.workspace.createFileSystemWatcher("**/{*.lf,*.json,*.bundle,lfc.toml,tests/**/*.toml}"),
     },
     outputChannel: output,
   };

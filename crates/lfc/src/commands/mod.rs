@@ -14,3 +14,4 @@ pub mod lsp;
 pub mod parse;
 pub mod push;
 pub mod run;
+pub mod test;

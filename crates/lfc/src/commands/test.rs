@@ -1,0 +1,347 @@
+//! `lfc test [PATH…] [--format human|json|junit] [--filter TEXT]`: runs the test files in the
+//! `tests/` folders of the given bundles (format: lf-run's README), in parallel, each on its
+//! own deterministic runner. One line per test, failures with expected vs actual and the end of
+//! the trace, then `N passed, M failed`. Exit 0 when all pass, 1 otherwise, 2 for usage errors.
+
+use crate::commands::{compile, run};
+use crate::render::ColorChoice;
+use crate::Outcome;
+use lf_run::load::WorkspaceMachines;
+use lf_run::testing::{self, TestCase, TestResult};
+use lf_run::End;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
+pub enum TestFormat {
+    Human,
+    Json,
+    Junit,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Bundles or workspaces whose `tests/` folders hold test files (default: `.`).
+    paths: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "human")]
+    format: TestFormat,
+    /// Run only tests whose `file: name` contains this text.
+    #[arg(long, value_name = "TEXT")]
+    filter: Option<String>,
+    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
+    #[arg(long = "lib-path", value_name = "DIR")]
+    lib_path: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "auto")]
+    color: ColorChoice,
+}
+
+/// One entry of the report: a test that ran, or a test file that could not be read.
+enum Entry {
+    Ran(Box<TestCase>, Box<TestResult>),
+    Broken { file: PathBuf, message: String },
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let paths = if args.paths.is_empty() {
+        vec![PathBuf::from(".")]
+    } else {
+        args.paths.clone()
+    };
+    let color = args.color.for_stdout();
+    let color_err = args.color.enabled(std::io::stderr().is_terminal());
+    let lib_path = run::lib_path(&args.lib_path);
+    let Some(checked) = compile::check(&paths, &lib_path, false, color_err)? else {
+        return Ok(Outcome::Errors);
+    };
+    let analysis = &checked.analysis;
+    let mut entries = Vec::new();
+    let mut jobs = Vec::new();
+    for (bundle_id, bundle) in analysis.workspace().bundles() {
+        if !bundle.requested {
+            continue;
+        }
+        for file in test_files(&bundle.dir.join("tests")) {
+            let text = match std::fs::read_to_string(&file) {
+                Ok(text) => text,
+                Err(e) => {
+                    entries.push(Entry::Broken {
+                        file: file.clone(),
+                        message: format!("cannot read: {e}"),
+                    });
+                    continue;
+                }
+            };
+            let cases = match testing::parse_file(&file, &text) {
+                Ok(cases) => cases,
+                Err(e) => {
+                    entries.push(Entry::Broken {
+                        file: file.clone(),
+                        message: e.to_string(),
+                    });
+                    continue;
+                }
+            };
+            for case in cases {
+                let label = format!("{}: {}", display(&case.file), case.name);
+                if args
+                    .filter
+                    .as_ref()
+                    .is_some_and(|f| !label.contains(f.as_str()))
+                {
+                    continue;
+                }
+                let machines = WorkspaceMachines {
+                    analysis,
+                    bundle: bundle_id,
+                    stubs: case.world.stubs.keys().cloned().collect(),
+                };
+                match run::build(&case.machine, &machines) {
+                    Ok(program) => jobs.push((case, program)),
+                    Err(e) => entries.push(Entry::Broken {
+                        file: case.file.clone(),
+                        message: format!("test `{}`: {e}", case.name),
+                    }),
+                }
+            }
+        }
+    }
+    // Each test has its own runner (and Lua state): they run in parallel and stay deterministic.
+    let results = run_parallel(jobs);
+    entries.extend(
+        results
+            .into_iter()
+            .map(|(case, result)| Entry::Ran(Box::new(case), Box::new(result))),
+    );
+    let failed = entries
+        .iter()
+        .filter(|e| !matches!(e, Entry::Ran(_, r) if r.passed()))
+        .count();
+    let passed = entries.len() - failed;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match args.format {
+        TestFormat::Human => write_human(&mut out, &entries, passed, failed, color)?,
+        TestFormat::Json => write_json(&mut out, &entries, passed, failed)?,
+        TestFormat::Junit => write_junit(&mut out, &entries, failed)?,
+    }
+    out.flush()?;
+    Ok(if failed == 0 {
+        Outcome::Clean
+    } else {
+        Outcome::Errors
+    })
+}
+
+/// `tests/**/*.toml`, sorted; worlds shared by tests live there too, so a file is a test file
+/// when it holds a `[[test]]` table.
+fn test_files(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "toml")
+                && std::fs::read_to_string(&path)
+                    .is_ok_and(|t| t.lines().any(|l| l.trim() == "[[test]]"))
+            {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
+fn run_parallel(jobs: Vec<(TestCase, lf_run::Program)>) -> Vec<(TestCase, TestResult)> {
+    let threads = std::thread::available_parallelism()
+        .map_or(2, |n| n.get())
+        .min(jobs.len().max(1));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let slots: Vec<std::sync::Mutex<Option<TestResult>>> =
+        jobs.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some((case, program)) = jobs.get(i) else {
+                    break;
+                };
+                let result = testing::run(case, program.clone());
+                if let Ok(mut slot) = slots[i].lock() {
+                    *slot = Some(result);
+                }
+            });
+        }
+    });
+    jobs.into_iter()
+        .zip(slots)
+        .filter_map(|((case, _), slot)| Some((case, slot.into_inner().ok()??)))
+        .collect()
+}
+
+fn display(path: &Path) -> String {
+    let cwd = std::env::current_dir().ok();
+    let relative = cwd
+        .as_ref()
+        .and_then(|c| path.strip_prefix(c).ok())
+        .unwrap_or(path);
+    relative.display().to_string()
+}
+
+fn paint(color: bool, code: &str, text: &str) -> String {
+    if color {
+        format!("\x1b[{code}m{text}\x1b[0m")
+    } else {
+        text.to_string()
+    }
+}
+
+fn write_human(
+    out: &mut dyn Write,
+    entries: &[Entry],
+    passed: usize,
+    failed: usize,
+    color: bool,
+) -> std::io::Result<()> {
+    for entry in entries {
+        match entry {
+            Entry::Ran(case, result) => {
+                let status = if result.passed() {
+                    paint(color, "1;32", "PASS")
+                } else {
+                    paint(color, "1;31", "FAIL")
+                };
+                writeln!(
+                    out,
+                    "{status} {}:{}  {}  ({:.3} s virtual)",
+                    display(&case.file),
+                    case.line,
+                    case.name,
+                    lf_run::trace::seconds(result.time_ms)
+                )?;
+                if !result.passed() {
+                    for failure in &result.failures {
+                        writeln!(out, "     {failure}")?;
+                    }
+                    let tail = result.trace.len().saturating_sub(8);
+                    writeln!(
+                        out,
+                        "     trace (last {} events):",
+                        result.trace.len() - tail
+                    )?;
+                    for event in &result.trace[tail..] {
+                        writeln!(out, "     {event}")?;
+                    }
+                }
+            }
+            Entry::Broken { message, .. } => {
+                // The message names the file (and the position, when there is one).
+                writeln!(out, "{} {message}", paint(color, "1;31", "FAIL"))?;
+            }
+        }
+    }
+    let summary = format!("{passed} passed, {failed} failed");
+    let code = if failed == 0 { "1;32" } else { "1;31" };
+    writeln!(out, "{}", paint(color, code, &summary))
+}
+
+fn end_json(result: &TestResult) -> serde_json::Value {
+    run::end_json(&result.end, result.time_ms, result.steps)
+}
+
+fn write_json(
+    out: &mut dyn Write,
+    entries: &[Entry],
+    passed: usize,
+    failed: usize,
+) -> std::io::Result<()> {
+    for entry in entries {
+        let object = match entry {
+            Entry::Ran(case, result) => serde_json::json!({
+                "file": display(&case.file),
+                "line": case.line,
+                "name": case.name,
+                "passed": result.passed(),
+                "failures": result.failures,
+                "end": end_json(result),
+            }),
+            Entry::Broken { file, message } => serde_json::json!({
+                "file": display(file),
+                "passed": false,
+                "failures": [message],
+            }),
+        };
+        writeln!(out, "{object}")?;
+    }
+    writeln!(
+        out,
+        "{}",
+        serde_json::json!({ "summary": { "passed": passed, "failed": failed } })
+    )
+}
+
+fn xml(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn write_junit(out: &mut dyn Write, entries: &[Entry], failed: usize) -> std::io::Result<()> {
+    writeln!(out, r#"<?xml version="1.0" encoding="UTF-8"?>"#)?;
+    writeln!(
+        out,
+        r#"<testsuites name="lfc test" tests="{}" failures="{failed}">"#,
+        entries.len()
+    )?;
+    writeln!(
+        out,
+        r#"  <testsuite name="lfc test" tests="{}" failures="{failed}">"#,
+        entries.len()
+    )?;
+    for entry in entries {
+        match entry {
+            Entry::Ran(case, result) => {
+                write!(
+                    out,
+                    r#"    <testcase classname="{}" name="{}" time="{:.3}""#,
+                    xml(&display(&case.file)),
+                    xml(&case.name),
+                    lf_run::trace::seconds(result.time_ms)
+                )?;
+                if result.passed() {
+                    writeln!(out, "/>")?;
+                } else {
+                    let mut details = result.failures.join("\n");
+                    if let End::Error(error) = &result.end {
+                        details.push_str(&format!("\nstate: {}", error.state));
+                    }
+                    writeln!(out, ">")?;
+                    writeln!(
+                        out,
+                        r#"      <failure message="{}">{}</failure>"#,
+                        xml(result.failures.first().map_or("", String::as_str)),
+                        xml(&details)
+                    )?;
+                    writeln!(out, "    </testcase>")?;
+                }
+            }
+            Entry::Broken { file, message } => {
+                writeln!(
+                    out,
+                    r#"    <testcase classname="{}" name="(test file)">"#,
+                    xml(&display(file))
+                )?;
+                writeln!(out, r#"      <error message="{}"/>"#, xml(message))?;
+                writeln!(out, "    </testcase>")?;
+            }
+        }
+    }
+    writeln!(out, "  </testsuite>")?;
+    writeln!(out, "</testsuites>")
+}
