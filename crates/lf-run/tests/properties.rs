@@ -1,0 +1,68 @@
+//! Property test: random clean machines from lf-gen with a random world never panic the
+//! runner, and two runs with the same inputs give identical traces.
+
+mod support;
+
+use lf_run::{End, Options};
+use proptest::prelude::*;
+
+const SERVICES: &[&str] = &["robot", "arm", "gripper", "vision", "safety"];
+const EVENTS: &[&str] = &["sensor_data", "state", "settings", "status", "result"];
+const OPERATIONS: &[&str] = &["move", "grasp", "home", "detect", "stop"];
+
+/// A world defining every service lf-gen uses, with values and delays from `seed`.
+fn random_world(seed: u64) -> String {
+    let mut rng = lf_gen::Rng::new(seed);
+    let mut text = String::new();
+    for service in SERVICES {
+        for event in EVENTS {
+            let value = match rng.below(4) {
+                0 => format!("{}", rng.below(100) as f64 / 10.0),
+                1 => "true".to_string(),
+                2 => format!("{{ x = {}, ok = false }}", rng.below(10)),
+                _ => format!("\"{}\"", rng.pick(&["idle", "busy", "error"])),
+            };
+            text.push_str(&format!(
+                "[events.{service}.{event}]\nat = [{{ t = {}, value = {value} }}]\n",
+                rng.below(50) as f64 / 1000.0
+            ));
+        }
+        for operation in OPERATIONS {
+            let outcome = if rng.chance(70) { "success" } else { "error" };
+            text.push_str(&format!(
+                "[operations.{service}.{operation}]\ndelay = {}\n{outcome} = {{ x = {} }}\n",
+                rng.below(40) as f64 / 1000.0,
+                rng.below(5)
+            ));
+        }
+    }
+    text
+}
+
+fn run_once(source: &str, world: &str) -> (End, Vec<String>) {
+    let options = Options {
+        max_time_ms: 300,
+        limits: lf_run::lua::Limits {
+            instructions: 200_000,
+            ..Default::default()
+        },
+        ..Options::default()
+    };
+    let run = support::run_with(&[source], world, serde_json::json!({}), options);
+    (run.end, run.lines)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn generated_machines_run_deterministically(seed in any::<u64>(), size in 2_000usize..6_000) {
+        let source = lf_gen::clean_state_machine("generated", size, seed);
+        let world = random_world(seed ^ 0x5EED);
+        let first = run_once(&source, &world);
+        let second = run_once(&source, &world);
+        prop_assert_eq!(&first.0, &second.0);
+        prop_assert_eq!(&first.1, &second.1);
+        prop_assert!(!first.1.is_empty(), "the root is activated at least");
+    }
+}
