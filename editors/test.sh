@@ -32,7 +32,7 @@ test -s lfc.vsix
 # The zip's central directory names its members in plain text.
 node -e '
   const data = require("fs").readFileSync("lfc.vsix");
-  for (const member of ["extension/dist/extension.js", "extension/media/mermaid.min.js", "extension/syntaxes/lf.tmLanguage.json", "extension/language-configuration.json"]) {
+  for (const member of ["extension/dist/extension.js", "extension/media/mermaid.min.js", "extension/media/diagram.js", "extension/media/diagram.css", "extension/syntaxes/lf.tmLanguage.json", "extension/language-configuration.json"]) {
     if (!data.includes(Buffer.from(member))) { console.error(`${member} is missing from lfc.vsix`); process.exit(1); }
   }'
 rm -f lfc.vsix

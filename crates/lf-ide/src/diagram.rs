@@ -1,15 +1,23 @@
 //! State-machine diagrams from the AST: Mermaid `stateDiagram-v2` (the `lfc/stateMachineDiagram`
-//! request, parity with RIDE's Mermaid view) and Graphviz DOT (`lfc graph --format dot`).
-//! States nest as composites, `-->` becomes `[*] -->`, port connections are labelled edges, a
-//! barrier is a fork with an edge to each target, and a child's ports without `->` end it.
+//! request and `lfc graph`), Graphviz DOT, and a self-contained HTML page that draws the Mermaid
+//! text offline. [`model`] decides what is drawn (every state, every port once); the other
+//! modules only write it down.
 
-use lf_syntax::ast::{self, StateKind};
-use std::fmt::Write;
+pub mod dot;
+pub mod html;
+pub mod mermaid;
+pub mod model;
+
+pub use model::{LinkedMachines, NoLinks};
+
+use lf_syntax::ast;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Format {
     Mermaid,
     Dot,
+    /// The HTML page (with the Mermaid text inside).
+    Html,
 }
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
@@ -45,302 +53,97 @@ pub fn find<'a>(
     Ok((full, state))
 }
 
+/// The diagram of `file` (or of the state at `path` in it) in `format`; `links` tells the ports
+/// of linked machines.
 pub fn render(
     file: &ast::File,
     path: Option<&str>,
     format: Format,
+    links: &dyn LinkedMachines,
 ) -> Result<String, DiagramError> {
     let (full, state) = find(file, path)?;
+    let top = model::build(state, &full, links);
     Ok(match format {
-        Format::Mermaid => mermaid(state, &full),
-        Format::Dot => dot(state, &full),
+        Format::Mermaid => mermaid::render(&top),
+        Format::Dot => dot::render(&top),
+        Format::Html => html::page(&full.join("."), &mermaid::render(&top)),
     })
-}
-
-fn id(path: &[String]) -> String {
-    path.join("__")
-}
-
-fn label(state: &ast::State) -> String {
-    match &state.kind {
-        StateKind::Link(link) => match &link.target {
-            ast::LinkTarget::Static(target) => format!("{} ← {}", state.name.text, target.text),
-            ast::LinkTarget::Dynamic(_) => format!("{} ← (dynamic)", state.name.text),
-        },
-        _ => state.name.text.clone(),
-    }
-}
-
-/// Mermaid text for `state` (whose path from the root is `path`).
-pub fn mermaid(state: &ast::State, path: &[String]) -> String {
-    let mut out = String::from("stateDiagram-v2\n");
-    mermaid_state(state, path, 1, &mut out);
-    out
-}
-
-fn mermaid_state(state: &ast::State, path: &[String], depth: usize, out: &mut String) {
-    let indent = "  ".repeat(depth);
-    let me = id(path);
-    let quoted = label(state).replace('"', "'");
-    match &state.kind {
-        StateKind::Barrier(_) => {
-            let _ = writeln!(out, "{indent}state {me} <<fork>>");
-        }
-        StateKind::Inline(body) if body.children().next().is_some() => {
-            let _ = writeln!(out, "{indent}state \"{quoted}\" as {me} {{");
-            let inner = "  ".repeat(depth + 1);
-            for child in body.children() {
-                let mut child_path = path.to_vec();
-                child_path.push(child.name.text.clone());
-                if child.first.is_some() {
-                    let _ = writeln!(out, "{inner}[*] --> {}", id(&child_path));
-                }
-                mermaid_state(child, &child_path, depth + 1, out);
-            }
-            for child in body.children() {
-                edges(child, path, &mut |from, to, port| {
-                    let _ = match (to, port) {
-                        (Some(to), Some(port)) => writeln!(out, "{inner}{from} --> {to} : {port}"),
-                        (Some(to), None) => writeln!(out, "{inner}{from} --> {to}"),
-                        (None, Some(port)) => writeln!(out, "{inner}{from} --> [*] : {port}"),
-                        (None, None) => Ok(()),
-                    };
-                });
-            }
-            let _ = writeln!(out, "{indent}}}");
-        }
-        _ => {
-            let _ = writeln!(out, "{indent}state \"{quoted}\" as {me}");
-        }
-    }
-}
-
-/// Receives (from, to, port) for each edge; `to` is `None` for a port that ends the child.
-type EdgeSink<'a> = dyn FnMut(String, Option<String>, Option<&str>) + 'a;
-
-/// The edges leaving `child` inside its parent at `parent`: port connections, barrier edges
-/// and ports without `->` (which end the child; `to` is `None`).
-fn edges(child: &ast::State, parent: &[String], emit: &mut EdgeSink) {
-    let mut from_path = parent.to_vec();
-    from_path.push(child.name.text.clone());
-    let from = id(&from_path);
-    let sibling = |name: &str| {
-        let mut p = parent.to_vec();
-        p.push(name.to_string());
-        id(&p)
-    };
-    match &child.kind {
-        StateKind::Barrier(barrier) => {
-            for target in &barrier.targets {
-                emit(from.clone(), Some(sibling(&target.name.text)), None);
-            }
-        }
-        _ => {
-            for port in child.ports() {
-                let to = port.target.as_ref().map(|t| sibling(&t.name.text));
-                emit(from.clone(), to, Some(&port.name.text));
-            }
-        }
-    }
-}
-
-fn dot_quote(text: &str) -> String {
-    format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
-}
-
-/// Graphviz DOT for `state`: composites are clusters entered through their start point.
-pub fn dot(state: &ast::State, path: &[String]) -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "digraph {} {{", dot_quote(&id(path)));
-    out.push_str("  compound=true;\n  node [shape=box, style=rounded];\n");
-    dot_state(state, path, 1, &mut out);
-    out.push_str("}\n");
-    out
-}
-
-fn is_composite(state: &ast::State) -> bool {
-    state.body().is_some_and(|b| b.children().next().is_some())
-}
-
-fn dot_state(state: &ast::State, path: &[String], depth: usize, out: &mut String) {
-    let indent = "  ".repeat(depth);
-    let me = id(path);
-    match &state.kind {
-        StateKind::Barrier(_) => {
-            let _ = writeln!(
-                out,
-                "{indent}{} [shape=box, style=filled, fillcolor=black, fontcolor=white, height=0.2, label={}];",
-                dot_quote(&me),
-                dot_quote(&state.name.text)
-            );
-        }
-        StateKind::Inline(body) if is_composite(state) => {
-            let _ = writeln!(
-                out,
-                "{indent}subgraph {} {{",
-                dot_quote(&format!("cluster_{me}"))
-            );
-            let inner = "  ".repeat(depth + 1);
-            let _ = writeln!(out, "{inner}label={};", dot_quote(&label(state)));
-            let start = format!("{me}__start");
-            let _ = writeln!(
-                out,
-                "{inner}{} [shape=point, label=\"\"];",
-                dot_quote(&start)
-            );
-            for child in body.children() {
-                let mut child_path = path.to_vec();
-                child_path.push(child.name.text.clone());
-                dot_state(child, &child_path, depth + 1, out);
-                if child.first.is_some() {
-                    let (target, attrs) = dot_endpoint(child, &child_path, "lhead");
-                    let _ = writeln!(
-                        out,
-                        "{inner}{} -> {}{};",
-                        dot_quote(&start),
-                        dot_quote(&target),
-                        attrs
-                    );
-                }
-            }
-            let mut end_needed = false;
-            for child in body.children() {
-                let mut child_path = path.to_vec();
-                child_path.push(child.name.text.clone());
-                let (from, from_attr) = dot_endpoint(child, &child_path, "ltail");
-                edges(child, path, &mut |_, to, port| {
-                    let mut attrs: Vec<String> = Vec::new();
-                    if !from_attr.is_empty() {
-                        attrs.push(
-                            from_attr
-                                .trim_start_matches(" [")
-                                .trim_end_matches(']')
-                                .to_string(),
-                        );
-                    }
-                    let target = match &to {
-                        Some(to) => {
-                            let name = to.rsplit("__").next().unwrap_or(to);
-                            match body.children().find(|c| c.name.text == name) {
-                                Some(target_state) => {
-                                    let (t, a) = dot_endpoint(
-                                        target_state,
-                                        &{
-                                            let mut p = path.to_vec();
-                                            p.push(name.to_string());
-                                            p
-                                        },
-                                        "lhead",
-                                    );
-                                    if !a.is_empty() {
-                                        attrs.push(
-                                            a.trim_start_matches(" [")
-                                                .trim_end_matches(']')
-                                                .to_string(),
-                                        );
-                                    }
-                                    t
-                                }
-                                None => to.clone(),
-                            }
-                        }
-                        None => {
-                            end_needed = true;
-                            format!("{me}__end")
-                        }
-                    };
-                    if let Some(port) = port {
-                        attrs.push(format!("label={}", dot_quote(port)));
-                    }
-                    let attrs = if attrs.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" [{}]", attrs.join(", "))
-                    };
-                    let _ = writeln!(
-                        out,
-                        "{inner}{} -> {}{};",
-                        dot_quote(&from),
-                        dot_quote(&target),
-                        attrs
-                    );
-                });
-            }
-            if end_needed {
-                let _ = writeln!(
-                    out,
-                    "{inner}{} [shape=doublecircle, label=\"\", width=0.15];",
-                    dot_quote(&format!("{me}__end"))
-                );
-            }
-            let _ = writeln!(out, "{indent}}}");
-        }
-        _ => {
-            let _ = writeln!(
-                out,
-                "{indent}{} [label={}];",
-                dot_quote(&me),
-                dot_quote(&label(state))
-            );
-        }
-    }
-}
-
-/// The node an edge attaches to: a composite's start point (with `lhead`/`ltail`), else the
-/// state's own node.
-fn dot_endpoint(state: &ast::State, path: &[String], attr: &str) -> (String, String) {
-    let me = id(path);
-    if is_composite(state) {
-        (
-            format!("{me}__start"),
-            format!(" [{attr}={}]", dot_quote(&format!("cluster_{me}"))),
-        )
-    } else {
-        (me, String::new())
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const SOURCE: &str = "m {\n  port done child(\"c\").port(\"ok\")\n  --> a { port go true -> b }\n  barrier b { -> c -> d }\n  c <- lib { port ok }\n  d { port stop true\n    --> e { port p true }\n  }\n}\n";
+    const SOURCE: &str = "m {\n  port done child(\"c\").port(\"ok\")\n  --> a { port go true -> b }\n  barrier b { -> c -> d }\n  c <- lib { port ok }\n  d { port stop child(\"e\").port(\"p\")\n    --> e { port p true }\n  }\n}\n";
+
+    struct Lib;
+    impl LinkedMachines for Lib {
+        fn ports(&self, target: &str) -> Option<Vec<String>> {
+            (target == "lib").then(|| vec!["ok".to_string(), "error".to_string()])
+        }
+    }
 
     #[test]
-    fn mermaid_shows_first_children_connections_forks_and_ends() {
+    fn mermaid_draws_every_port_once() {
         let parse = lf_syntax::parse(SOURCE);
-        let text = render(&parse.file, None, Format::Mermaid).unwrap();
+        let text = render(&parse.file, None, Format::Mermaid, &Lib).unwrap();
+        let body: String = text
+            .lines()
+            .filter(|l| !l.contains("classDef"))
+            .map(|l| format!("{l}\n"))
+            .collect();
         assert_eq!(
-            text,
-            "stateDiagram-v2\n  state \"m\" as m {\n    [*] --> m__a\n    state \"a\" as m__a\n    state m__b <<fork>>\n    state \"c ← lib\" as m__c\n    state \"d\" as m__d {\n      [*] --> m__d__e\n      state \"e\" as m__d__e\n      m__d__e --> [*] : p\n    }\n    m__a --> m__b : go\n    m__b --> m__c\n    m__b --> m__d\n    m__c --> [*] : ok\n    m__d --> [*] : stop\n  }\n"
+            body,
+            "stateDiagram-v2\n  state \"m\" as m {\n    [*] --> m__a\n    state \"a\" as m__a\n    state \"b\" as m__b\n    state \"c ← lib\" as m__c\n    state \"d\" as m__d {\n      [*] --> m__d__e\n      state \"e\" as m__d__e\n      state \"stop\" as m__d__port__stop\n      m__d__e --> m__d__port__stop : p\n    }\n    state \"done\" as m__port__done\n    m__a --> m__b : go\n    m__b --> m__c\n    m__b --> m__d\n    m__c --> m__port__done : ok\n    m__c --> [*] : error\n    m__d --> [*] : stop\n  }\n  class m__port__done,m__d__port__stop port\n  class m__b barrier\n  class m__c link\n"
         );
+    }
+
+    #[test]
+    fn without_the_linked_machine_a_link_shows_its_body_ports() {
+        let parse = lf_syntax::parse(SOURCE);
+        let text = render(&parse.file, None, Format::Mermaid, &NoLinks).unwrap();
+        assert!(text.contains("m__c --> m__port__done : ok"));
+        assert!(!text.contains(": error"));
     }
 
     #[test]
     fn a_state_path_selects_a_subtree_with_or_without_the_root_name() {
         let parse = lf_syntax::parse(SOURCE);
-        let a = render(&parse.file, Some("d"), Format::Mermaid).unwrap();
-        let b = render(&parse.file, Some("m.d"), Format::Mermaid).unwrap();
+        let a = render(&parse.file, Some("d"), Format::Mermaid, &NoLinks).unwrap();
+        let b = render(&parse.file, Some("m.d"), Format::Mermaid, &NoLinks).unwrap();
         assert_eq!(a, b);
         assert!(a.contains("state \"d\" as m__d {"));
+        assert!(a.contains("m__d__e --> m__d__port__stop : p"));
         assert_eq!(
-            render(&parse.file, Some("d.x"), Format::Mermaid),
+            render(&parse.file, Some("d.x"), Format::Mermaid, &NoLinks),
             Err(DiagramError::NoState("d.x".into()))
         );
         assert_eq!(
-            render(&lf_syntax::parse("").file, None, Format::Dot),
+            render(&lf_syntax::parse("").file, None, Format::Dot, &NoLinks),
             Err(DiagramError::NoRoot)
+        );
+    }
+
+    #[test]
+    fn a_leaf_on_its_own_shows_its_ports_as_exits() {
+        let parse = lf_syntax::parse("m {\n  --> a { port go true }\n}\n");
+        let text = render(&parse.file, Some("a"), Format::Mermaid, &NoLinks).unwrap();
+        assert!(
+            text.contains("state \"a\" as m__a {\n    state \"go\" as m__a__port__go\n  }"),
+            "{text}"
         );
     }
 
     #[test]
     fn dot_uses_clusters_for_composites() {
         let parse = lf_syntax::parse(SOURCE);
-        let text = render(&parse.file, None, Format::Dot).unwrap();
+        let text = render(&parse.file, None, Format::Dot, &Lib).unwrap();
         assert!(text.starts_with("digraph \"m\" {\n"));
         assert!(text.contains("subgraph \"cluster_m__d\" {"));
         assert!(text.contains("\"m__a\" -> \"m__b\" [label=\"go\"];"));
         assert!(text.contains("\"m__b\" -> \"m__d__start\" [lhead=\"cluster_m__d\"];"));
+        assert!(text.contains("\"m__c\" -> \"m__port__done\" [label=\"ok\"];"));
+        assert!(text.contains("\"m__port__done\" [shape=cds, label=\"done\"];"));
         assert!(text.ends_with("}\n"));
     }
 }

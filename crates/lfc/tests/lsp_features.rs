@@ -389,17 +389,26 @@ fn state_machine_diagram_request() {
         mermaid.contains("app__work --> app__wait : done"),
         "{mermaid}"
     );
-    assert!(mermaid.contains("state app__both <<fork>>"), "{mermaid}");
+    assert!(mermaid.contains("class app__both barrier"), "{mermaid}");
     assert!(mermaid.contains("app__both --> app__work"), "{mermaid}");
     assert!(mermaid.contains("app__both --> app__wait"), "{mermaid}");
-    assert!(mermaid.contains("app__work --> [*] : failed"), "{mermaid}");
+    // Ports without `->` end in the root's ports that read them.
+    assert!(
+        mermaid.contains("state \"Error\" as app__port__Error"),
+        "{mermaid}"
+    );
+    assert!(
+        mermaid.contains("app__work --> app__port__Error : failed"),
+        "{mermaid}"
+    );
     let sub = client.call(
         "lfc/stateMachineDiagram",
         json!({ "textDocument": { "uri": app }, "state": "wait" }),
     );
-    assert_eq!(
-        sub["mermaid"],
-        "stateDiagram-v2\n  state \"wait\" as app__wait\n"
+    let sub = sub["mermaid"].as_str().unwrap();
+    assert!(
+        sub.contains("  state \"wait\" as app__wait {\n    state \"success\" as app__wait__port__success\n  }\n"),
+        "{sub}"
     );
     let missing = client.request(
         "lfc/stateMachineDiagram",

@@ -28,6 +28,7 @@ await build({
 });
 
 // Mermaid runs inside the diagram webview; it is shipped in the extension, never loaded from a CDN.
+// The copy is committed (lfc graph --format html inlines it from there); npm keeps it current.
 mkdirSync(join(root, "media"), { recursive: true });
 copyFileSync(
   join(dirname(require.resolve("mermaid/package.json")), "dist/mermaid.min.js"),

@@ -97,9 +97,34 @@ export class DiagramController {
   }
 }
 
-/** The webview page: strict CSP, scripts only from the extension with a nonce. */
-export function diagramHtml(options: { cspSource: string; nonce: string; mermaidUri: string; scriptUri: string }): string {
-  const { cspSource, nonce, mermaidUri, scriptUri } = options;
+/**
+ * Between the controller and the webview: a message posted before the webview's script listens
+ * is lost, so nothing is sent until the script says `ready`; then (and on every later `ready`, as
+ * after a reload of the webview) the latest message is sent.
+ */
+export class WebviewChannel {
+  private ready = false;
+  private latest: DiagramMessage | undefined;
+
+  constructor(private readonly send: (message: DiagramMessage) => void) {}
+
+  post(message: DiagramMessage): void {
+    this.latest = message;
+    if (this.ready) this.send(message);
+  }
+
+  /** A message from the webview. */
+  received(message: unknown): void {
+    if (message === null || typeof message !== "object" || (message as { type?: unknown }).type !== "ready") return;
+    this.ready = true;
+    if (this.latest !== undefined) this.send(this.latest);
+  }
+}
+
+/** The webview page: strict CSP, scripts only from the extension with a nonce. Same markup and
+ * style sheet as the page of `lfc graph --format html`. */
+export function diagramHtml(options: { cspSource: string; nonce: string; mermaidUri: string; scriptUri: string; styleUri: string }): string {
+  const { cspSource, nonce, mermaidUri, scriptUri, styleUri } = options;
   return `<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -107,19 +132,12 @@ export function diagramHtml(options: { cspSource: string; nonce: string; mermaid
 <meta http-equiv="Content-Security-Policy" content="default-src 'none'; img-src ${cspSource} data:; style-src ${cspSource} 'unsafe-inline'; font-src ${cspSource}; script-src 'nonce-${nonce}';">
 <meta name="viewport" content="width=device-width, initial-scale=1.0">
 <title>State machine diagram</title>
-<style>
-  body { padding: 0.5rem 1rem; color: var(--vscode-foreground); background: var(--vscode-editor-background); font-family: var(--vscode-font-family); }
-  #title { font-weight: 600; margin-bottom: 0.5rem; }
-  #error { display: none; color: var(--vscode-errorForeground); white-space: pre-wrap; margin-bottom: 0.5rem; }
-  #diagram svg { max-width: 100%; height: auto; }
-  details { margin-top: 1rem; }
-  pre { white-space: pre-wrap; font-family: var(--vscode-editor-font-family); }
-</style>
+<link rel="stylesheet" href="${styleUri}">
 </head>
 <body>
-<div id="title">Waiting for lfc lsp…</div>
+<div id="toolbar"><span id="title">Waiting for lfc lsp…</span><span id="controls"><button id="zoom-out" title="Zoom out (-)">−</button><button id="zoom-fit" title="Fit to the panel (0)">Fit</button><button id="zoom-in" title="Zoom in (+)">+</button></span></div>
 <div id="error"></div>
-<div id="diagram"></div>
+<div id="viewport"><div id="diagram"></div></div>
 <details><summary>Mermaid source</summary><pre id="source"></pre></details>
 <script nonce="${nonce}" src="${mermaidUri}"></script>
 <script nonce="${nonce}" src="${scriptUri}"></script>

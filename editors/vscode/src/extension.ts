@@ -5,7 +5,7 @@ import * as vscode from "vscode";
 import { LanguageClient, type LanguageClientOptions, type ServerOptions } from "vscode-languageclient/node";
 import { serverEnvironment, type Invocation, type Settings } from "./cli";
 import { registerCommands, type Host } from "./commands";
-import { DIAGRAM_REQUEST, DiagramController, diagramHtml, makeNonce, type DiagramParams, type DiagramResult } from "./diagram";
+import { DIAGRAM_REQUEST, DiagramController, WebviewChannel, diagramHtml, makeNonce, type DiagramParams, type DiagramResult } from "./diagram";
 import { notFoundAdvice, resolveLfc, type Resolution } from "./resolve";
 
 let client: LanguageClient | undefined;
@@ -168,7 +168,9 @@ async function showDiagram(state?: string): Promise<void> {
       nonce: makeNonce(),
       mermaidUri: webview.asWebviewUri(vscode.Uri.joinPath(media, "mermaid.min.js")).toString(),
       scriptUri: webview.asWebviewUri(vscode.Uri.joinPath(media, "diagram.js")).toString(),
+      styleUri: webview.asWebviewUri(vscode.Uri.joinPath(media, "diagram.css")).toString(),
     });
+    const channel = new WebviewChannel((message) => void webview.postMessage(message));
     const controller = new DiagramController(
       {
         request: (params: DiagramParams) => {
@@ -176,9 +178,10 @@ async function showDiagram(state?: string): Promise<void> {
           return client.sendRequest<DiagramResult>(DIAGRAM_REQUEST, params);
         },
       },
-      (message) => void webview.postMessage(message),
+      (message) => channel.post(message),
     );
     const subscriptions = [
+      webview.onDidReceiveMessage((message: unknown) => channel.received(message)),
       vscode.workspace.onDidChangeTextDocument((event) => controller.changed(event.document.uri.toString())),
       vscode.window.onDidChangeActiveTextEditor((active) => {
         if (active?.document.languageId === "lf") void controller.show(active.document.uri.toString());

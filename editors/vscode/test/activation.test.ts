@@ -80,7 +80,9 @@ class FakeTask {
 class FakePanel {
   posted: unknown[] = [];
   disposeHandlers: Handler[] = [];
+  receiveHandlers: Handler[] = [];
   webview = {
+    onDidReceiveMessage: (handler: Handler) => (this.receiveHandlers.push(handler), disposable),
     html: "",
     cspSource: "vscode-webview://fake",
     asWebviewUri: (uri: FakeUri) => `vscode-webview://fake${uri.fsPath}`,
@@ -268,6 +270,10 @@ describe("extension activation", { skip: process.platform === "win32" }, () => {
     assert.deepEqual(recorded.clients[0].requests, [
       { method: "lfc/stateMachineDiagram", params: { textDocument: { uri: "file:///ws/app.lf" } } },
     ]);
+    // The answer came before the webview's script listened: it waits for "ready".
+    assert.deepEqual(panel.posted, []);
+    panel.receiveHandlers.forEach((handler) => handler({ type: "ready" }));
     assert.deepEqual(panel.posted, [{ type: "diagram", title: "app.lf", mermaid: "stateDiagram-v2\n  [*] --> start" }]);
+    assert.match(panel.webview.html, /href="vscode-webview:\/\/fake\/ext\/media\/diagram\.css"/);
   });
 });

@@ -1,6 +1,9 @@
 import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { dirname, join } from "node:path";
 import { describe, it, mock } from "node:test";
-import { DiagramController, diagramHtml, diagramParams, makeNonce, type DiagramMessage, type DiagramParams } from "../src/diagram";
+import { DiagramController, WebviewChannel, diagramHtml, diagramParams, makeNonce, type DiagramMessage, type DiagramParams } from "../src/diagram";
+import { extensionRoot } from "./textmate";
 
 function flush(): Promise<void> {
   return new Promise((resolve) => setImmediate(resolve));
@@ -89,7 +92,42 @@ describe("diagram controller", () => {
   });
 });
 
+describe("webview channel", () => {
+  const diagram = (mermaid: string): DiagramMessage => ({ type: "diagram", title: "a.lf", mermaid });
+
+  it("holds messages until the webview is ready, then sends the latest", () => {
+    const sent: DiagramMessage[] = [];
+    const channel = new WebviewChannel((message) => sent.push(message));
+    channel.post(diagram("v1"));
+    channel.post(diagram("v2"));
+    assert.deepEqual(sent, [], "nothing reaches a webview that does not listen yet");
+    channel.received({ type: "other" });
+    channel.received(null);
+    assert.deepEqual(sent, []);
+    channel.received({ type: "ready" });
+    assert.deepEqual(sent, [diagram("v2")]);
+    channel.post(diagram("v3"));
+    assert.deepEqual(sent, [diagram("v2"), diagram("v3")], "once ready, messages go straight through");
+  });
+
+  it("sends the latest again when a reloaded webview says ready", () => {
+    const sent: DiagramMessage[] = [];
+    const channel = new WebviewChannel((message) => sent.push(message));
+    channel.received({ type: "ready" });
+    assert.deepEqual(sent, [], "nothing to send yet");
+    channel.post(diagram("v1"));
+    channel.received({ type: "ready" });
+    assert.deepEqual(sent, [diagram("v1"), diagram("v1")]);
+  });
+});
+
 describe("diagram page", () => {
+  it("ships the mermaid of the npm package (lfc graph --format html inlines the same file)", () => {
+    const shipped = readFileSync(join(extensionRoot, "media", "mermaid.min.js"), "utf8");
+    const packaged = readFileSync(join(dirname(require.resolve("mermaid/package.json")), "dist", "mermaid.min.js"), "utf8");
+    assert.ok(shipped === packaged, "media/mermaid.min.js differs from node_modules/mermaid: run npm run build and commit it");
+  });
+
   it("loads mermaid and its script from the extension under a nonce, nothing remote", () => {
     const nonce = makeNonce();
     assert.match(nonce, /^[A-Za-z0-9]{32}$/);
@@ -98,10 +136,13 @@ describe("diagram page", () => {
       nonce,
       mermaidUri: "vscode-webview://x/media/mermaid.min.js",
       scriptUri: "vscode-webview://x/media/diagram.js",
+      styleUri: "vscode-webview://x/media/diagram.css",
     });
     assert.match(html, new RegExp(`script-src 'nonce-${nonce}'`));
     assert.match(html, /default-src 'none'/);
     assert.match(html, /<script nonce="[^"]+" src="vscode-webview:\/\/x\/media\/mermaid\.min\.js"><\/script>/);
+    assert.match(html, /<link rel="stylesheet" href="vscode-webview:\/\/x\/media\/diagram\.css">/);
+    assert.match(html, /id="viewport"/);
     assert.doesNotMatch(html, /https?:\/\//, "no CDN or other remote resource");
   });
 });

@@ -1,9 +1,10 @@
-// The diagram page for real: media/diagram.js with the mermaid that the extension ships, in
-// headless Chromium, drawing what `lfc graph` (the same diagram code as lfc/stateMachineDiagram)
-// makes of every corpus source. Skipped without Chromium or an lfc binary.
+// The diagram page for real: the page of `lfc graph --format html` (media/diagram.js, diagram.css
+// and the mermaid that the extension ships, inlined; the same diagram code as
+// lfc/stateMachineDiagram) in headless Chromium, for every corpus source. Skipped without
+// Chromium or an lfc binary.
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
-import { existsSync, mkdtempSync, readdirSync, statSync, writeFileSync } from "node:fs";
+import { existsSync, mkdtempSync, readdirSync, statSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { basename, dirname, join } from "node:path";
 import { pathToFileURL } from "node:url";
@@ -43,33 +44,35 @@ function corpusSources(): string[] {
 }
 
 describe("diagram page in Chromium", { skip }, () => {
-  const mermaid = join(dirname(require.resolve("mermaid/package.json")), "dist", "mermaid.min.js");
-  const script = join(extensionRoot, "media", "diagram.js");
   const work = mkdtempSync(join(tmpdir(), "lfc-render-"));
   for (const source of corpusSources()) {
     const name = basename(source, ".lf");
     it(`draws ${name}`, () => {
-      const text = execFileSync(lfc as string, ["graph", source], { encoding: "utf8" });
-      assert.match(text, /^stateDiagram/);
       const page = join(work, `${name}.html`);
-      writeFileSync(
-        page,
-        `<!DOCTYPE html><html><head><meta charset="UTF-8"></head><body class="vscode-light">
-<div id="title"></div><div id="error"></div><div id="diagram"></div><pre id="source"></pre>
-<script src="${pathToFileURL(mermaid)}"></script><script src="${pathToFileURL(script)}"></script>
-<script>window.postMessage(${JSON.stringify({ type: "diagram", title: name, mermaid: text })}, "*");</script>
-</body></html>`,
-      );
+      execFileSync(lfc as string, ["graph", source, "--format", "html", "-o", page], { encoding: "utf8" });
       const dom = execFileSync(
         chromium as string,
-        ["--headless", "--no-sandbox", "--disable-gpu", "--allow-file-access-from-files", "--virtual-time-budget=10000", "--dump-dom", pathToFileURL(page).toString()],
-        { encoding: "utf8", timeout: 60000, stdio: ["ignore", "pipe", "ignore"] },
+        [
+          "--headless",
+          "--no-sandbox",
+          "--disable-gpu",
+          "--disable-background-networking",
+          "--disable-component-update",
+          "--disable-sync",
+          "--no-first-run",
+          `--user-data-dir=${mkdtempSync(join(work, "profile-"))}`,
+          "--virtual-time-budget=10000",
+          "--dump-dom",
+          pathToFileURL(page).toString(),
+        ],
+        // The DOM holds the inlined mermaid (~3 MB).
+        { encoding: "utf8", timeout: 60000, maxBuffer: 64 << 20, stdio: ["ignore", "pipe", "ignore"] },
       );
       const error = /<div id="error"[^>]*>([\s\S]*?)<\/div>/.exec(dom)?.[1] ?? "";
       assert.equal(error, "", "the page shows no error");
-      const diagram = /<div id="diagram">([\s\S]*?)<\/div>\s*<pre/.exec(dom)?.[1] ?? "";
+      const diagram = /<div id="diagram"[^>]*>([\s\S]*?)<\/div>\s*<\/div>\s*<details/.exec(dom)?.[1] ?? "";
       assert.match(diagram, /^<svg/, "mermaid drew an SVG");
-      assert.ok(diagram.includes(name), "the SVG names the root state");
+      assert.ok(diagram.includes(`>${name}<`), "the SVG names the root state");
     });
   }
 });

@@ -29,14 +29,21 @@ function element(id: string): FakeElement {
   };
 }
 
-function loadWebview(render: (id: string, text: string) => Promise<{ svg: string }>) {
+function loadWebview(
+  render: (id: string, text: string) => Promise<{ svg: string }>,
+  host: { vscode?: boolean; bodyClass?: string; source?: string; title?: string } = { vscode: true },
+) {
   const elements = new Map(["title", "error", "diagram", "source"].map((id) => [id, element(id)]));
+  (elements.get("source") as FakeElement).textContent = host.source ?? "";
+  (elements.get("title") as FakeElement).textContent = host.title ?? "";
   let listener: ((event: { data: unknown }) => Promise<void>) | undefined;
   const initialized: unknown[] = [];
-  const context = {
+  const toExtension: unknown[] = [];
+  const bodyClass = host.bodyClass ?? "vscode-dark";
+  const context: Record<string, unknown> = {
     document: {
       getElementById: (id: string) => elements.get(id) ?? null,
-      body: { classList: { contains: (name: string) => name === "vscode-dark" } },
+      body: { classList: { contains: (name: string) => name === bodyClass, add() {}, remove() {} } },
     },
     window: {
       addEventListener: (type: string, handler: typeof listener) => {
@@ -45,11 +52,13 @@ function loadWebview(render: (id: string, text: string) => Promise<{ svg: string
     },
     mermaid: { initialize: (config: unknown) => initialized.push(config), render },
   };
+  if (host.vscode) context.acquireVsCodeApi = () => ({ postMessage: (message: unknown) => toExtension.push(message) });
   vm.runInNewContext(readFileSync(join(extensionRoot, "media", "diagram.js"), "utf8"), context);
   assert.ok(listener, "the script listens for messages");
   return {
     elements,
     initialized,
+    toExtension,
     post: (data: unknown) => (listener as NonNullable<typeof listener>)({ data }),
   };
 }
@@ -87,6 +96,26 @@ describe("diagram webview script", () => {
     await view.post({ type: "diagram", title: "a.lf", mermaid: "fixed" });
     assert.equal(view.elements.get("diagram")?.innerHTML, "<svg>fixed</svg>");
     assert.equal(view.elements.get("error")?.style.display, "none");
+  });
+
+  it("tells the extension it is ready once it listens", () => {
+    const view = loadWebview(async () => ({ svg: "<svg/>" }));
+    // objects made inside the VM have its prototypes: compare their JSON
+    assert.deepEqual(JSON.parse(JSON.stringify(view.toExtension)), [{ type: "ready" }]);
+  });
+
+  it("on the page of lfc graph, draws the source the page carries", async () => {
+    const calls: string[] = [];
+    const view = loadWebview(async (_id, text) => (calls.push(text), { svg: `<svg>${text}</svg>` }), {
+      bodyClass: "lfc-page",
+      source: "stateDiagram-v2\n  [*] --> a",
+      title: "app",
+    });
+    await new Promise((resolve) => setImmediate(resolve));
+    assert.deepEqual(calls, ["stateDiagram-v2\n  [*] --> a"]);
+    assert.equal(view.elements.get("diagram")?.innerHTML, "<svg>stateDiagram-v2\n  [*] --> a</svg>");
+    assert.deepEqual(view.toExtension, [], "no extension to talk to");
+    assert.deepEqual(JSON.parse(JSON.stringify(view.initialized)), [{ startOnLoad: false, securityLevel: "strict", theme: "default" }]);
   });
 
   it("ignores messages that are not diagrams or errors", async () => {

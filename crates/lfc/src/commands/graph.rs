@@ -1,5 +1,7 @@
-//! `lfc graph FILE [--state PATH] [--format mermaid|dot]`: the state-machine diagram that the
-//! language server's `lfc/stateMachineDiagram` request returns, on stdout.
+//! `lfc graph FILE [--state PATH] [--format mermaid|dot|html] [-o OUT]`: the state-machine
+//! diagram that the language server's `lfc/stateMachineDiagram` request returns, on stdout or in
+//! a file. Links show their machine's ports, looked up as `lfc check` does (the file's bundle,
+//! its declared dependencies beside it, the library path).
 
 use crate::{
     render::{self, FileDiagnostics},
@@ -7,8 +9,13 @@ use crate::{
     Outcome,
 };
 use anyhow::Context;
-use lf_ide::diagram::{self, Format};
-use std::{io::Write, path::PathBuf};
+use lf_check::{Analysis, BundleId, DiskFiles, Options, Workspace};
+use lf_ide::diagram::{self, Format, LinkedMachines};
+use std::{
+    io::Write,
+    path::{Path, PathBuf},
+    sync::Arc,
+};
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
 pub enum GraphFormat {
@@ -16,6 +23,9 @@ pub enum GraphFormat {
     Mermaid,
     /// Graphviz DOT.
     Dot,
+    /// A self-contained HTML page that draws the diagram offline (zoom with the wheel, pan by
+    /// dragging).
+    Html,
 }
 
 #[derive(clap::Args)]
@@ -27,6 +37,12 @@ pub struct Args {
     state: Option<String>,
     #[arg(long, value_enum, default_value = "mermaid")]
     format: GraphFormat,
+    /// Write the diagram to this file (replaced whole) instead of stdout.
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// A library folder to resolve links in (repeatable; LFC_LIB_PATH, `:`-separated, follows).
+    #[arg(long = "lib-path", value_name = "DIR")]
+    lib_path: Vec<PathBuf>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
@@ -36,6 +52,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let format = match args.format {
         GraphFormat::Mermaid => Format::Mermaid,
         GraphFormat::Dot => Format::Dot,
+        GraphFormat::Html => Format::Html,
     };
     let mut outcome = Outcome::Clean;
     if parse.has_errors() {
@@ -56,10 +73,90 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         )?;
         outcome = Outcome::Errors;
     }
-    let text = diagram::render(&parse.file, args.state.as_deref(), format)
+    let mut lib_path = args.lib_path.clone();
+    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
+        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
+    }
+    let links = Links::load(&args.file, lib_path);
+    let text = diagram::render(&parse.file, args.state.as_deref(), format, &links)
         .with_context(|| format!("cannot draw `{}`", args.file.display()))?;
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    out.write_all(text.as_bytes())?;
+    match &args.output {
+        Some(path) => write_whole(path, text.as_bytes())
+            .with_context(|| format!("cannot write `{}`", path.display()))?,
+        None => std::io::stdout().lock().write_all(text.as_bytes())?,
+    }
     Ok(outcome)
+}
+
+/// Writes a temporary file beside `path` and renames it over `path`, so that a failed run never
+/// leaves half a page behind.
+fn write_whole(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    let result = std::fs::write(&temp, bytes).and_then(|()| std::fs::rename(&temp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    result
+}
+
+/// The ports of linked machines as `lfc check` finds them from the file's bundle. A workspace
+/// that cannot be loaded leaves every link with the ports its body names.
+struct Links {
+    found: Option<(Analysis, BundleId)>,
+}
+
+impl Links {
+    fn load(file: &Path, lib_path: Vec<PathBuf>) -> Links {
+        let options = Options {
+            lib_path,
+            drop_tokens: true,
+            ..Options::default()
+        };
+        let load = |paths: &[PathBuf]| {
+            let workspace = Workspace::load(Arc::new(DiskFiles), paths, options.clone()).ok()?;
+            let id = workspace.file_id(&lf_check::fs::normalize(file))?;
+            let bundle = workspace.file(id)?.bundle;
+            Some((workspace, bundle))
+        };
+        let Some((workspace, bundle)) = load(&[file.to_path_buf()]) else {
+            return Links { found: None };
+        };
+        // The bundle's declared dependencies beside it in the workspace folder.
+        let own = workspace.bundle(bundle);
+        let beside: Vec<PathBuf> = own
+            .dir
+            .parent()
+            .map(|parent| {
+                own.manifest
+                    .dependencies
+                    .iter()
+                    .map(|dependency| parent.join(dependency))
+                    .filter(|dir| dir.is_dir())
+                    .collect()
+            })
+            .unwrap_or_default();
+        let found = if beside.is_empty() {
+            Some((workspace, bundle))
+        } else {
+            let mut paths = vec![file.to_path_buf()];
+            paths.extend(beside);
+            load(&paths).or(Some((workspace, bundle)))
+        };
+        Links {
+            found: found.map(|(workspace, bundle)| (Analysis::new(workspace), bundle)),
+        }
+    }
+}
+
+impl LinkedMachines for Links {
+    fn ports(&self, target: &str) -> Option<Vec<String>> {
+        let (analysis, bundle) = self.found.as_ref()?;
+        analysis
+            .lookup(*bundle, target)
+            .map(|machine| machine.ports)
+    }
 }
