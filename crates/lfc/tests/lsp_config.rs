@@ -7,7 +7,7 @@ mod lsp_support;
 use lsp_support::*;
 use serde_json::{json, Value};
 
-const MACHINE: &str = "tool {\n  --> a { port done true }\n}\n";
+const MACHINE: &str = "tool {\n  --> a { port done \"yes\" }\n}\n";
 
 fn severities_of(diagnostics: &[Value], code: &str) -> Vec<i64> {
     diagnostics

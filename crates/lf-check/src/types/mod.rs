@@ -127,17 +127,21 @@ fn state(state_node: &ast::State, inferer: &mut Inferer) {
     }
 }
 
-/// LF2017: a port condition that is a literal other than `nil`/`false` (Lua truthiness).
+/// LF2017: a port condition that is a literal other than `nil`/`false` (Lua truthiness). The
+/// literal `true` is left alone: `port done true` is how Franka's own files leave a state at once,
+/// so it is meant, not a slip (a constant such as `"yes"` or `1` is the suspicious case).
 fn always_true(condition: &Expr) -> bool {
-    matches!(
-        condition.unparen().kind,
-        ExprKind::Number(_)
-            | ExprKind::String(_)
-            | ExprKind::Script(_)
-            | ExprKind::Bool(true)
-            | ExprKind::Struct(_)
-            | ExprKind::Array(_)
-    )
+    let literal_true = matches!(condition.kind, ExprKind::Bool(true));
+    !literal_true
+        && matches!(
+            condition.unparen().kind,
+            ExprKind::Number(_)
+                | ExprKind::String(_)
+                | ExprKind::Script(_)
+                | ExprKind::Bool(true)
+                | ExprKind::Struct(_)
+                | ExprKind::Array(_)
+        )
 }
 
 /// LF2015: the outermost non-constant parts of the root's `where`.
