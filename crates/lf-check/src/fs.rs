@@ -46,7 +46,8 @@ pub struct DiskFiles;
 
 impl FileAccess for DiskFiles {
     fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
-        std::fs::read(path)
+        // Refuses files over 4 GiB from their length, before reading (spans are u32).
+        lf_syntax::read_file(path)
     }
 
     fn read_dir(&self, path: &Path) -> io::Result<Vec<DirEntry>> {

@@ -147,15 +147,22 @@ impl Workspace {
         let parsed = parse_all(access.as_ref(), &pending, options.drop_tokens);
         let mut files = Vec::with_capacity(parsed.len());
         for (index, (pending, file)) in pending.into_iter().zip(parsed).enumerate() {
-            let Some((text, parse)) = file else {
-                if pending.requested {
+            let (text, parse) = match file {
+                Ok(file) => file,
+                // A file too large to address is refused even inside a folder: skipping it
+                // would check the workspace without it and say nothing.
+                Err(error)
+                    if pending.requested || error.kind() == std::io::ErrorKind::FileTooLarge =>
+                {
                     return Err(LoadError::Io {
                         path: pending.path.clone(),
-                        error: std::io::Error::other("the file could not be read"),
+                        error,
                     });
                 }
-                files.push(None);
-                continue;
+                Err(_) => {
+                    files.push(None);
+                    continue;
+                }
             };
             bundles[pending.bundle.0 as usize]
                 .files
@@ -716,18 +723,18 @@ fn read_manifest(access: &dyn FileAccess, dir: &Path, name: &str) -> ManifestRea
 }
 
 fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
-    read_and_parse_with(access, path, false)
+    read_and_parse_with(access, path, false).ok()
 }
 
 fn read_and_parse_with(
     access: &dyn FileAccess,
     path: &Path,
     drop_tokens: bool,
-) -> Option<(Arc<str>, Arc<Parse>)> {
+) -> std::io::Result<(Arc<str>, Arc<Parse>)> {
     if let Some(parsed) = access.parsed(path) {
-        return Some(parsed);
+        return Ok(parsed);
     }
-    let bytes = access.read(path).ok()?;
+    let bytes = access.read(path)?;
     let mut parse = lf_syntax::parse_bytes(&bytes);
     if drop_tokens {
         parse.tokens = Vec::new();
@@ -736,7 +743,7 @@ fn read_and_parse_with(
         Ok(text) => text.into(),
         Err(error) => String::from_utf8_lossy(error.as_bytes()).into(),
     };
-    Some((text, Arc::new(parse)))
+    Ok((text, Arc::new(parse)))
 }
 
 /// Reads and parses files on all cores, keeping their order.
@@ -744,7 +751,7 @@ fn parse_all(
     access: &dyn FileAccess,
     pending: &[PendingFile],
     drop_tokens: bool,
-) -> Vec<Option<(Arc<str>, Arc<Parse>)>> {
+) -> Vec<std::io::Result<(Arc<str>, Arc<Parse>)>> {
     crate::parallel::map(pending, |p| {
         read_and_parse_with(access, &p.path, drop_tokens)
     })

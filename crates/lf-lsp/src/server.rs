@@ -403,7 +403,7 @@ impl LanguageServer for Server {
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         // Applied before any `.await`, so later requests see this text.
         let uri = params.text_document.uri;
-        {
+        let too_large = {
             let mut workspace = lock(&self.workspace);
             let mut text = match workspace.document(&uri) {
                 Some(source) => source.text.clone(),
@@ -412,7 +412,23 @@ impl LanguageServer for Server {
             for change in params.content_changes {
                 convert::apply_change(&mut text, change.range, &change.text, self.encoding());
             }
-            workspace.open(uri.clone(), params.text_document.version, text);
+            // Each message is at most 256 MiB, but edits can grow a buffer past what a span
+            // addresses (4 GiB); such a buffer is left at its last text rather than lexed.
+            let too_large = text.len() as u64 > lf_syntax::MAX_FILE_LEN;
+            if !too_large {
+                workspace.open(uri.clone(), params.text_document.version, text);
+            }
+            too_large
+        };
+        if too_large {
+            let message = format!(
+                "lfc: {} is over 4 GiB; its edits are not analysed",
+                uri.as_str()
+            );
+            self.client
+                .show_message(tower_lsp_server::ls_types::MessageType::ERROR, message)
+                .await;
+            return;
         }
         self.schedule_diagnostics(Trigger::Buffer(uri));
     }

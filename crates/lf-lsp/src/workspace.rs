@@ -14,6 +14,8 @@ use tower_lsp_server::ls_types::Uri;
 
 /// Workspace files larger than this are skipped by scans (open buffers have no limit).
 const MAX_DISK_FILE: u64 = 64 * 1024 * 1024;
+// Spans address at most 4 GiB (lf_syntax::read_file's limit); scans stay well below it.
+const _: () = assert!(MAX_DISK_FILE <= lf_syntax::MAX_FILE_LEN);
 const MAX_FILES: usize = 20_000;
 const MAX_DEPTH: usize = 12;
 

@@ -9,12 +9,14 @@ pub mod format;
 pub mod lexer;
 pub mod line_index;
 mod parser;
+pub mod read;
 pub mod span;
 pub mod token;
 
 pub use codes::Code;
 pub use diagnostic::{Diagnostic, Severity};
 pub use line_index::{Encoding, LineCol, LineIndex};
+pub use read::{read_file, MAX_FILE_LEN};
 pub use span::Span;
 pub use token::{Token, TokenKind};
 

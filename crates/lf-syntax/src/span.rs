@@ -4,7 +4,8 @@ use serde::Serialize;
 
 /// A half-open byte range `start..end` into one source file.
 ///
-/// `u32` keeps AST nodes small; files over 4 GiB are rejected before lexing.
+/// `u32` keeps AST nodes small; files over 4 GiB are rejected before lexing ([`crate::read_file`]
+/// checks the length from the metadata).
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize)]
 pub struct Span {
     pub start: u32,

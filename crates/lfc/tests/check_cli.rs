@@ -239,3 +239,32 @@ fn the_reference_corpus_has_warnings_only() {
         "{out}"
     );
 }
+
+#[test]
+fn files_over_4_gib_are_refused_before_reading() {
+    // A sparse file: its length says 4 GiB + 1, no byte of it is stored or read.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let bundle = dir.path().join("big/sources");
+    std::fs::create_dir_all(&bundle).expect("bundle folder");
+    std::fs::write(
+        dir.path().join("big/manifest.json"),
+        "{ \"version\": \"1.0\" }\n",
+    )
+    .unwrap();
+    let huge = bundle.join("big.lf");
+    let file = std::fs::File::create(&huge).expect("create");
+    file.set_len(lf_syntax::MAX_FILE_LEN + 1).expect("set_len");
+    drop(file);
+    for (path, shown) in [
+        ("big/sources/big.lf", "big/sources/big.lf"),
+        ("big", "big/sources/big.lf"),
+    ] {
+        let out = lfc(dir.path(), &[path], None, &[]);
+        assert!(out.starts_with("exit: 2"), "{out}");
+        assert!(
+            out.contains(&format!("cannot read `{shown}`"))
+                && out.contains("4294967296 bytes long; lfc reads source files up to 4 GiB"),
+            "{out}"
+        );
+    }
+}

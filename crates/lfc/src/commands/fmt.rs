@@ -113,7 +113,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     for path in &files {
         let shown = path.strip_prefix(".").unwrap_or(path);
         let display = shown.display().to_string();
-        let bytes = std::fs::read(path).with_context(|| format!("cannot read `{display}`"))?;
+        let bytes =
+            lf_syntax::read_file(path).with_context(|| format!("cannot read `{display}`"))?;
         let Ok(text) = String::from_utf8(bytes.clone()) else {
             let parse = lf_syntax::parse_bytes(&bytes);
             let file = SourceFile::new(display.clone(), String::from_utf8_lossy(&bytes));

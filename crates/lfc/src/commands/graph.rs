@@ -30,7 +30,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let bytes = std::fs::read(&args.file)
+    let bytes = lf_syntax::read_file(&args.file)
         .with_context(|| format!("cannot read `{}`", args.file.display()))?;
     let parse = lf_syntax::parse_bytes(&bytes);
     let format = match args.format {

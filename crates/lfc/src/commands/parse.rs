@@ -40,8 +40,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let mut out = stdout.lock();
     let color = args.color.for_stdout();
     for path in &args.files {
-        let bytes =
-            std::fs::read(path).with_context(|| format!("cannot read `{}`", path.display()))?;
+        let bytes = lf_syntax::read_file(path)
+            .with_context(|| format!("cannot read `{}`", path.display()))?;
         let parse = lf_syntax::parse_bytes(&bytes);
         if parse.has_errors() {
             outcome = Outcome::Errors;
