@@ -442,7 +442,9 @@ fn error_diagnostic(error: LexError, span: Span, text: &str) -> Diagnostic {
 /// including the backslash.
 fn continued_line(text: &str) -> Option<usize> {
     let newline = text.find('\n')?;
-    let line = text[..newline].strip_suffix('\r').unwrap_or(&text[..newline]);
+    let line = text[..newline]
+        .strip_suffix('\r')
+        .unwrap_or(&text[..newline]);
     line.ends_with('\\').then_some(line.len())
 }
 
