@@ -27,7 +27,7 @@ pub fn page(title: &str, mermaid: &str) -> String {
 </style>
 </head>
 <body class="lfc-page">
-<div id="toolbar"><span id="title">{title}</span><span id="controls"><button id="zoom-out" title="Zoom out">−</button><button id="zoom-fit" title="Fit to the window">Fit</button><button id="zoom-in" title="Zoom in">+</button></span></div>
+<div id="toolbar"><span id="title">{title}</span><span id="legend" title="What the shapes mean"><span class="key first">● first child</span><span class="key link">link ← machine</span><span class="key barrier">barrier</span><span class="key port">port</span></span><span id="controls"><button id="zoom-out" title="Zoom out">−</button><button id="zoom-fit" title="Fit to the window">Fit</button><button id="zoom-in" title="Zoom in">+</button></span></div>
 <div id="error"></div>
 <div id="viewport"><div id="diagram"></div></div>
 <details><summary>Mermaid source</summary><pre id="source">{source}</pre></details>
