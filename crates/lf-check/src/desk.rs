@@ -34,20 +34,23 @@ impl Kind {
     }
 }
 
-/// The clientData fields Desk knows, and the shape each needs.
-const KNOWN_FIELDS: &[&str] = &[
-    "type",
-    "name",
-    "color",
-    "image",
-    "description",
-    "contextMenu",
-    "components",
-    "tags",
-    "hiddenInLibrary",
-    "requiredParameters",
-    "containers",
-    "executionDashboard",
+/// The clientData fields Desk knows, each with the shape it needs (shown by completion).
+pub const KNOWN_FIELDS: &[(&str, &str)] = &[
+    ("type", "`\"app\"` or `\"group\"` (required for Desk)"),
+    ("name", "the name Desk shows"),
+    ("color", "string or script"),
+    ("image", "string or script"),
+    ("description", "string or script"),
+    ("contextMenu", "string or script"),
+    ("components", "string or script"),
+    ("tags", "array of strings"),
+    ("hiddenInLibrary", "`true` or `false`"),
+    (
+        "requiredParameters",
+        "array of `{ source: N; localParameter: N; }`",
+    ),
+    ("containers", "groups only: state paths from the root"),
+    ("executionDashboard", "experimental (groups)"),
 ];
 
 pub fn check(file: &ast::File, source: &str, bundle: &BundleInfo) -> Vec<Diagnostic> {
@@ -163,7 +166,7 @@ fn desk_rules(root: &ast::State, data: &ClientData, diagnostics: &mut Vec<Diagno
                 None
             }
             _ => {
-                if !KNOWN_FIELDS.contains(&key) {
+                if !KNOWN_FIELDS.iter().any(|(known, _)| *known == key) {
                     diagnostics.push(Diagnostic::new(
                         Code::LF4004,
                         field.key.span,

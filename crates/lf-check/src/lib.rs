@@ -12,6 +12,7 @@
 //! `workspace` own the other LF5xxx; `types` owns LF2xxx, `desk` LF4xxx, `lua` LF3xxx.
 
 pub mod analysis;
+pub mod builtins;
 pub mod config;
 pub mod desk;
 pub mod fs;

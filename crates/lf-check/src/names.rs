@@ -9,16 +9,6 @@
 use crate::interface::Machines;
 use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
 
-/// Names every condition and non-root `where` may start with (spec §4.1).
-pub const KNOWN_NAMES: &[&str] = &[
-    "parameter",
-    "result",
-    "variable",
-    "child",
-    "service",
-    "parent",
-];
-
 /// Runs every LF1xxx check on one file. `stem` is the file name without `.lf` (None: unnamed
 /// input, no file-name rules).
 pub fn check(
@@ -95,7 +85,7 @@ impl<'a> Checker<'a> {
                     ),
                 )
                 .with_fix(
-                    format!("rename the root to `{stem}`"),
+                    format!("Rename the state to `{stem}` (the file's name)"),
                     root.name.span,
                     stem,
                 ),
@@ -302,9 +292,7 @@ impl<'a> Checker<'a> {
             ),
         );
         if let Some(close) = closest(&target.name.text, &names) {
-            diagnostic = diagnostic
-                .with_help(format!("did you mean `{close}`?"))
-                .with_fix(format!("change to `{close}`"), target.name.span, close);
+            diagnostic = diagnostic.did_you_mean(&target.name.text, close, target.name.span);
         }
         self.out.push(diagnostic);
     }
@@ -363,7 +351,10 @@ impl<'a> Checker<'a> {
                     children[0].name.text
                 ))
                 .with_fix(
-                    format!("mark `{}` as the first child", children[0].name.text),
+                    format!(
+                        "Mark `{}` as the first child (`-->`)",
+                        children[0].name.text
+                    ),
                     Span::empty(children[0].span.start),
                     "--> ",
                 ),
@@ -449,9 +440,8 @@ impl<'a> Checker<'a> {
                         ),
                     );
                     if let Some(close) = closest(&port.name.text, &names) {
-                        diagnostic = diagnostic
-                            .with_help(format!("did you mean `{close}`?"))
-                            .with_fix(format!("change to `{close}`"), port.name.span, close);
+                        diagnostic =
+                            diagnostic.did_you_mean(&port.name.text, close, port.name.span);
                     }
                     self.out.push(diagnostic);
                 }
@@ -492,9 +482,7 @@ impl<'a> Checker<'a> {
                 format!("barrier target `{}` is not a sibling", target.name.text),
             );
             if let Some(close) = closest(&target.name.text, &names) {
-                diagnostic = diagnostic
-                    .with_help(format!("did you mean `{close}`?"))
-                    .with_fix(format!("change to `{close}`"), target.name.span, close);
+                diagnostic = diagnostic.did_you_mean(&target.name.text, close, target.name.span);
             }
             self.out.push(diagnostic);
         }
@@ -504,16 +492,15 @@ impl<'a> Checker<'a> {
     fn expr(&mut self, expr: &ast::Expr, scope: &Scope) {
         match &expr.kind {
             ast::ExprKind::Name(name) => {
-                if !KNOWN_NAMES.contains(&name.text.as_str()) {
+                if !crate::builtins::is_root(&name.text) {
                     let mut diagnostic = Diagnostic::new(
                         Code::LF1015,
                         name.span,
                         format!("unknown name `{}`", name.text),
                     );
-                    if let Some(close) = closest(&name.text, KNOWN_NAMES) {
-                        diagnostic = diagnostic
-                            .with_help(format!("did you mean `{close}`?"))
-                            .with_fix(format!("change to `{close}`"), name.span, close);
+                    let roots: Vec<&str> = crate::builtins::roots().map(|b| b.name).collect();
+                    if let Some(close) = closest(&name.text, &roots) {
+                        diagnostic = diagnostic.did_you_mean(&name.text, close, name.span);
                     }
                     self.out.push(diagnostic);
                 }
@@ -628,13 +615,7 @@ impl<'a> Checker<'a> {
         }
         let mut diagnostic = Diagnostic::new(Code::LF1010, arg.span, message);
         if let Some(close) = closest(wanted, &names) {
-            diagnostic = diagnostic
-                .with_help(format!("did you mean `{close}`?"))
-                .with_fix(
-                    format!("change to `{close}`"),
-                    arg.span,
-                    format!("\"{close}\""),
-                );
+            diagnostic = diagnostic.did_you_mean(wanted, close, string_inner(arg.span));
         }
         self.out.push(diagnostic);
         ChildRef::Unresolved
@@ -680,13 +661,7 @@ impl<'a> Checker<'a> {
             ),
         );
         if let Some(close) = closest(wanted, &names) {
-            diagnostic = diagnostic
-                .with_help(format!("did you mean `{close}`?"))
-                .with_fix(
-                    format!("change to `{close}`"),
-                    arg.span,
-                    format!("\"{close}\""),
-                );
+            diagnostic = diagnostic.did_you_mean(wanted, close, string_inner(arg.span));
         }
         self.out.push(diagnostic);
     }
@@ -724,6 +699,31 @@ pub fn is_valid_name(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
+/// "Did you mean": the help line and the fix replacing `span` (the misspelt name, inside the
+/// quotes for a string) with `close`.
+trait DidYouMean {
+    fn did_you_mean(self, wanted: &str, close: &str, span: Span) -> Self;
+}
+
+impl DidYouMean for Diagnostic {
+    fn did_you_mean(self, wanted: &str, close: &str, span: Span) -> Diagnostic {
+        self.with_help(format!("did you mean `{close}`?")).with_fix(
+            format!("Did you mean `{close}`? (`{wanted}` → `{close}`)"),
+            span,
+            close,
+        )
+    }
+}
+
+/// The span inside a string literal's quotes.
+fn string_inner(span: Span) -> Span {
+    if span.len() >= 2 {
+        Span::new(span.start + 1, span.end - 1)
+    } else {
+        span
+    }
+}
+
 /// "`a`, `b`" or "no ports".
 fn list(names: &[&str]) -> String {
     if names.is_empty() {
@@ -736,36 +736,20 @@ fn list(names: &[&str]) -> String {
         .join(", ")
 }
 
-/// The candidate closest to `name` when it is close enough to be a typo.
+/// The candidate closest to `name` when it is close enough to be a typo: at most a third of
+/// its length (1 to 3) edits, case ignored, an adjacent transposition counting as one edit
+/// (`wrok` is one edit from `work`). Ties go to the first candidate. This is the one "did you
+/// mean" of the toolchain: the language server's quick fixes are these diagnostics' fixes.
 pub fn closest<'n>(name: &str, candidates: &[&'n str]) -> Option<&'n str> {
     let limit = (name.chars().count() / 3).clamp(1, 3);
+    let lower = name.to_lowercase();
     candidates
         .iter()
         .filter(|c| **c != name)
-        .map(|c| (edit_distance(&name.to_lowercase(), &c.to_lowercase()), *c))
+        .map(|c| (strsim::osa_distance(&lower, &c.to_lowercase()), *c))
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut previous = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let current = row[j + 1];
-            row[j + 1] = if ca == cb {
-                previous
-            } else {
-                1 + previous.min(row[j]).min(row[j + 1])
-            };
-            previous = current;
-        }
-    }
-    row[b.len()]
 }
 
 #[cfg(test)]
@@ -780,6 +764,11 @@ mod tests {
         assert!(!is_valid_name("1st"));
         assert_eq!(closest("sucess", &["success", "error"]), Some("success"));
         assert_eq!(closest("zzz", &["success"]), None);
-        assert_eq!(closest("paramter", KNOWN_NAMES), Some("parameter"));
+        assert_eq!(
+            closest("paramter", &["parameter", "result"]),
+            Some("parameter")
+        );
+        assert_eq!(closest("wrok", &["error", "work"]), Some("work"));
+        assert_eq!(closest("Success", &["error", "success"]), Some("success"));
     }
 }

@@ -37,6 +37,21 @@ pub struct Options {
     pub drop_tokens: bool,
 }
 
+impl Options {
+    /// Options whose library path is `lib_path` (the command line's or the editor's folders)
+    /// followed by the folders of `LFC_LIB_PATH`: the one place the environment is read.
+    pub fn from_env(lib_path: Vec<PathBuf>) -> Options {
+        let mut lib_path = lib_path;
+        if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
+            lib_path.extend(crate::library::paths_from_env(&value.to_string_lossy()));
+        }
+        Options {
+            lib_path,
+            ..Options::default()
+        }
+    }
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     #[error("`{0}` does not exist")]
@@ -189,6 +204,26 @@ impl Workspace {
             library,
             next_revision,
         })
+    }
+
+    /// The `.lf` files that [`Workspace::load`] of `paths` would hold, found by the same walk
+    /// (bundles' `sources/`, loose folders, the same skipped folders and depth) without parsing
+    /// them: the language server's file set for navigation, so that it and the diagnostics see
+    /// the same files. Paths that do not exist are skipped. Sorted.
+    pub fn source_paths(access: &dyn FileAccess, paths: &[PathBuf]) -> Vec<PathBuf> {
+        let mut loader = Loader {
+            access,
+            bundles: Vec::new(),
+            pending: Vec::new(),
+        };
+        for path in paths {
+            // A missing or unreadable root contributes nothing; load() reports it.
+            let _ = loader.add(&normalize(path));
+        }
+        let mut found: Vec<PathBuf> = loader.pending.into_iter().map(|p| p.path).collect();
+        found.sort();
+        found.dedup();
+        found
     }
 
     /// The file access the workspace reads through.

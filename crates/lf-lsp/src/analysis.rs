@@ -4,8 +4,9 @@
 
 use crate::checker::{self, Checked, Checker};
 use crate::convert;
-use crate::source::{path_uri, Source};
-use crate::workspace::Snapshot;
+use crate::snapshot::Snapshot;
+use crate::source::Source;
+use crate::uri::{self, path_uri};
 use lf_syntax::{Diagnostic, Encoding};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -59,11 +60,11 @@ pub fn changed(
                 // No longer part of the workspace (deleted): clear what was shown.
                 let uri = snapshot
                     .by_path(&path)
-                    .map(|s| s.uri.clone())
+                    .map(|s| uri::of(s))
                     .or_else(|| path_uri(&path));
                 if let Some(uri) = uri {
-                    if snapshot.get(&uri).is_some_and(|s| s.is_open()) {
-                        if let Some(source) = snapshot.get(&uri) {
+                    if snapshot.get(uri.as_str()).is_some_and(|s| s.is_open()) {
+                        if let Some(source) = snapshot.get(uri.as_str()) {
                             out.push(syntax_only(source, encoding));
                         }
                     } else {
@@ -147,9 +148,9 @@ fn publish_bundle_document(
 /// A document that is not a `.lf` file (a manifest, a library bundle), read from disk.
 fn convert_document(document: &lf_check::Document, encoding: Encoding) -> Option<Published> {
     let uri = path_uri(&document.path)?;
-    let source = Source::from_text(uri, None, document.text.to_string());
+    let source = uri::buffer(&uri, None, document.text.to_string());
     Some(Published {
-        uri: source.uri.clone(),
+        uri,
         version: None,
         diagnostics: convert_all(&source, &document.diagnostics, encoding, &|_| None),
     })
@@ -158,7 +159,7 @@ fn convert_document(document: &lf_check::Document, encoding: Encoding) -> Option
 pub fn syntax_only(source: &Source, encoding: Encoding) -> Published {
     let diagnostics = &source.parse().diagnostics;
     Published {
-        uri: source.uri.clone(),
+        uri: uri::of(source),
         version: source.version,
         diagnostics: convert_all(source, diagnostics, encoding, &|_| None),
     }
@@ -175,10 +176,10 @@ fn publish(snapshot: &Snapshot, checked: Checked, encoding: Encoding) -> Option<
         None => {
             let uri = snapshot
                 .by_path(&checked.path)
-                .map(|s| s.uri.clone())
+                .map(|s| uri::of(s))
                 .or_else(|| path_uri(&checked.path));
             let uri = uri?;
-            Arc::new(Source::from_text(uri, None, checked.text.to_string()))
+            Arc::new(uri::buffer(&uri, None, checked.text.to_string()))
         }
     };
     source.adopt(
@@ -189,7 +190,7 @@ fn publish(snapshot: &Snapshot, checked: Checked, encoding: Encoding) -> Option<
     );
     let related = |file: &str| related_source(snapshot, file);
     Some(Published {
-        uri: source.uri.clone(),
+        uri: uri::of(&source),
         version: source.version,
         diagnostics: convert_all(&source, &checked.analysis.diagnostics, encoding, &related),
     })
@@ -219,10 +220,4 @@ fn related_source(snapshot: &Snapshot, file: &str) -> Option<Arc<Source>> {
                 .is_some_and(|p| p == path || p.ends_with(path))
         })
         .cloned()
-}
-
-/// Every diagnostic lf-check reported for `source`'s current text, for code actions (syntax
-/// only until the file has been analysed).
-pub fn file_diagnostics(_snapshot: &Snapshot, source: &Source) -> Vec<Diagnostic> {
-    source.diagnostics()
 }

@@ -2,6 +2,7 @@
 //! of the open buffers (unsaved text wins over disk). A change re-analyses the changed file and
 //! the files whose links see a difference, exactly as `lfc check` would analyse them.
 
+use crate::snapshot::LibraryMachine;
 use lf_check::{
     Analysis, DiskFiles, FileAnalysis, FileId, LinkTarget, LoadError, MachineInterface, Options,
     Overlay, Workspace,
@@ -192,16 +193,6 @@ impl Checker {
 /// Whether `path` names a configuration file (`lfc.toml`).
 pub fn is_config(path: &Path) -> bool {
     path.file_name().is_some_and(|name| name == "lfc.toml")
-}
-
-/// A machine on the library path, for completion and hovers: name, where it was found, its
-/// ports and result type.
-#[derive(Clone, Debug)]
-pub struct LibraryMachine {
-    pub name: String,
-    pub origin: String,
-    pub ports: Vec<String>,
-    pub result: lf_check::Ty,
 }
 
 impl Checker {

@@ -2,11 +2,10 @@
 //! text is half-typed); names come from the AST and the workspace.
 
 use crate::index::{self, Path};
+use crate::snapshot::Snapshot;
 use crate::source::Source;
-use crate::workspace::Snapshot;
 use lf_syntax::ast::{self, StateKind, TypeDeclKind};
 use lf_syntax::{Token, TokenKind};
-use tower_lsp_server::ls_types::{CompletionItem, CompletionItemKind, InsertTextFormat};
 
 const ELEMENTS: &[(&str, &str, &str)] = &[
     (
@@ -45,42 +44,84 @@ const ELEMENTS: &[(&str, &str, &str)] = &[
     ("-->", "--> ", "mark the first child"),
 ];
 
-const CLIENT_DATA_KEYS: &[(&str, &str)] = &[
-    ("type", "`\"app\"` or `\"group\"` (required for Desk)"),
-    ("name", "the name Desk shows"),
-    ("color", "string or script"),
-    ("image", "string or script"),
-    ("description", "string or script"),
-    ("contextMenu", "string or script"),
-    ("components", "string or script"),
-    ("tags", "array of strings"),
-    ("hiddenInLibrary", "`true` or `false`"),
-    (
-        "requiredParameters",
-        "array of `{ source: N; localParameter: N; }`",
-    ),
-    ("containers", "groups only: state paths from the root"),
-    ("executionDashboard", "experimental (groups)"),
-];
+/// The keywords an expression may start with, after the built-in names.
+const EXPRESSION_KEYWORDS: &[&str] = &["not", "true", "false", "nil"];
 
-const EXPRESSION_STARTS: &[&str] = &[
-    "parameter",
-    "result",
-    "variable",
-    "child",
-    "service",
-    "not",
-    "true",
-    "false",
-    "nil",
-];
+/// One completion, in plain terms; the language server maps `kind` to its protocol's kinds.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CompletionItem {
+    pub label: String,
+    pub kind: CompletionKind,
+    /// A short description (Markdown for built-ins, plain for types and places).
+    pub detail: Option<String>,
+    /// What to insert instead of the label.
+    pub insert: Option<Insert>,
+}
 
-fn item(label: &str, kind: CompletionItemKind, detail: Option<String>) -> CompletionItem {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompletionKind {
+    Keyword,
+    Value,
+    Property,
+    Function,
+    Type,
+    State,
+    Machine,
+    Method,
+    Field,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Insert {
+    Text(String),
+    /// A snippet with tab stops (`${1:name}`, `$0`), for clients that support snippets.
+    Snippet(String),
+}
+
+impl CompletionItem {
+    /// The text to insert for a client without snippet support: tab stops dropped, each
+    /// placeholder replaced by its default text (`port ${1:name}` → `port name`).
+    pub fn plain_insert(&self) -> Option<String> {
+        match self.insert.as_ref()? {
+            Insert::Text(text) => Some(text.clone()),
+            Insert::Snippet(snippet) => Some(plain_snippet(snippet)),
+        }
+    }
+}
+
+/// `${N:default}` → `default`, `$N` → nothing; any other `$` is kept.
+fn plain_snippet(snippet: &str) -> String {
+    let mut out = String::with_capacity(snippet.len());
+    let mut rest = snippet;
+    while let Some(at) = rest.find('$') {
+        out.push_str(&rest[..at]);
+        rest = &rest[at + 1..];
+        if let Some(inner) = rest.strip_prefix('{') {
+            let Some(end) = inner.find('}') else {
+                out.push('$');
+                continue;
+            };
+            let body = &inner[..end];
+            out.push_str(body.split_once(':').map(|(_, d)| d).unwrap_or(""));
+            rest = &inner[end + 1..];
+        } else {
+            let digits = rest.len() - rest.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+            if digits == 0 {
+                out.push('$');
+            }
+            rest = &rest[digits..];
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+fn item(label: &str, kind: CompletionKind, detail: Option<String>) -> CompletionItem {
     CompletionItem {
         label: label.to_string(),
-        kind: Some(kind),
+        kind,
         detail,
-        ..CompletionItem::default()
+        insert: None,
     }
 }
 
@@ -219,7 +260,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
         if kind_at(0) == Some(TokenKind::Colon) && text_at(1) == "type" {
             return ["app", "group"]
                 .iter()
-                .map(|v| item(v, CompletionItemKind::VALUE, Some("Desk kind".into())))
+                .map(|v| item(v, CompletionKind::Value, Some("Desk kind".into())))
                 .collect();
         }
         return Vec::new();
@@ -244,7 +285,8 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
                 &text[..offset as usize],
                 &text[offset as usize..]
             );
-            let reparsed = Source::from_text(source.uri.clone(), None, patched);
+            let reparsed =
+                Source::from_text(source.key.clone(), source.path.clone(), None, patched);
             return members(snapshot, &reparsed, &before, offset);
         }
         Some(TokenKind::ParameterType | TokenKind::ResultType | TokenKind::VariableType)
@@ -258,11 +300,11 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
                 last.map(|t| t.kind),
                 Some(TokenKind::LBrace | TokenKind::Semicolon)
             ) {
-                return CLIENT_DATA_KEYS
+                return lf_check::desk::KNOWN_FIELDS
                     .iter()
                     .map(|(key, doc)| CompletionItem {
-                        insert_text: Some(format!("{key}: ")),
-                        ..item(key, CompletionItemKind::PROPERTY, Some(doc.to_string()))
+                        insert: Some(Insert::Text(format!("{key}: "))),
+                        ..item(key, CompletionKind::Property, Some(doc.to_string()))
                     })
                     .collect();
             }
@@ -270,11 +312,11 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
                 return match text_at(1) {
                     "type" => ["\"app\"", "\"group\""]
                         .iter()
-                        .map(|v| item(v, CompletionItemKind::VALUE, Some("Desk kind".into())))
+                        .map(|v| item(v, CompletionKind::Value, Some("Desk kind".into())))
                         .collect(),
                     "hiddenInLibrary" => ["true", "false"]
                         .iter()
-                        .map(|v| item(v, CompletionItemKind::VALUE, None))
+                        .map(|v| item(v, CompletionKind::Value, None))
                         .collect(),
                     _ => Vec::new(),
                 };
@@ -291,7 +333,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
                     for word in ["port", "parameterType", "resultType", "variableType"] {
                         items.push(item(
                             word,
-                            CompletionItemKind::KEYWORD,
+                            CompletionKind::Keyword,
                             Some("state interface".into()),
                         ));
                     }
@@ -303,7 +345,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
         Some(Block::LinkBody) if at_element_start(last) => {
             return ["port", "clientData"]
                 .iter()
-                .map(|k| item(k, CompletionItemKind::KEYWORD, None))
+                .map(|k| item(k, CompletionKind::Keyword, None))
                 .collect();
         }
         _ => {}
@@ -335,30 +377,21 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
         _ => false,
     };
     if expression_start {
-        return EXPRESSION_STARTS
+        let builtins = lf_check::builtins::roots()
+            .filter(|b| b.completes)
+            .map(|b| item(b.name, CompletionKind::Function, Some(b.doc.to_string())));
+        let keywords = EXPRESSION_KEYWORDS
             .iter()
-            .map(|word| {
-                let kind = if matches!(*word, "not" | "true" | "false" | "nil") {
-                    CompletionItemKind::KEYWORD
-                } else {
-                    CompletionItemKind::FUNCTION
-                };
-                item(
-                    word,
-                    kind,
-                    crate::hover::builtin_doc(word).map(str::to_string),
-                )
-            })
-            .collect();
+            .map(|word| item(word, CompletionKind::Keyword, None));
+        return builtins.chain(keywords).collect();
     }
 
     if at_element_start(last) {
         return ELEMENTS
             .iter()
             .map(|(label, snippet, doc)| CompletionItem {
-                insert_text: Some(snippet.to_string()),
-                insert_text_format: Some(InsertTextFormat::SNIPPET),
-                ..item(label, CompletionItemKind::KEYWORD, Some(doc.to_string()))
+                insert: Some(Insert::Snippet(snippet.to_string())),
+                ..item(label, CompletionKind::Keyword, Some(doc.to_string()))
             })
             .collect();
     }
@@ -390,13 +423,7 @@ fn at_element_start(last: Option<&Token>) -> bool {
 fn base_types() -> Vec<CompletionItem> {
     ["int", "float", "string", "bool"]
         .iter()
-        .map(|t| {
-            item(
-                t,
-                CompletionItemKind::TYPE_PARAMETER,
-                Some("base type".into()),
-            )
-        })
+        .map(|t| item(t, CompletionKind::Type, Some("base type".into())))
         .collect()
 }
 
@@ -414,7 +441,7 @@ fn child_names(source: &Source, offset: u32) -> Vec<CompletionItem> {
             let (_, kind) = crate::outline::state_kind(child, false);
             item(
                 &child.name.text,
-                CompletionItemKind::CLASS,
+                CompletionKind::State,
                 Some(kind.to_string()),
             )
         })
@@ -469,7 +496,7 @@ fn port_names(
     };
     names
         .into_iter()
-        .map(|(name, detail)| item(&name, CompletionItemKind::PROPERTY, Some(detail)))
+        .map(|(name, detail)| item(&name, CompletionKind::Property, Some(detail)))
         .collect()
 }
 
@@ -488,7 +515,7 @@ fn siblings(source: &Source, offset: u32) -> Vec<CompletionItem> {
             let (_, kind) = crate::outline::state_kind(child, false);
             item(
                 &child.name.text,
-                CompletionItemKind::CLASS,
+                CompletionKind::State,
                 Some(kind.to_string()),
             )
         })
@@ -507,7 +534,7 @@ fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
                     .path
                     .as_ref()
                     .map(|p| p.display().to_string())
-                    .unwrap_or_else(|| file.uri.as_str().to_string());
+                    .unwrap_or_else(|| file.key.clone());
                 (name.to_string(), at)
             })
         })
@@ -521,7 +548,7 @@ fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
     names.dedup_by(|a, b| a.0 == b.0);
     names
         .into_iter()
-        .map(|(name, at)| item(&name, CompletionItemKind::MODULE, Some(at)))
+        .map(|(name, at)| item(&name, CompletionKind::Machine, Some(at)))
         .collect()
 }
 
@@ -579,24 +606,24 @@ fn members(
                         "child" => vec![
                             item(
                                 "port",
-                                CompletionItemKind::METHOD,
+                                CompletionKind::Method,
                                 crate::hover::builtin_doc("port").map(Into::into),
                             ),
                             item(
                                 "result",
-                                CompletionItemKind::FIELD,
+                                CompletionKind::Field,
                                 Some("the child's result".into()),
                             ),
                         ],
                         "service" => vec![
                             item(
                                 "operation",
-                                CompletionItemKind::METHOD,
+                                CompletionKind::Method,
                                 crate::hover::builtin_doc("operation").map(Into::into),
                             ),
                             item(
                                 "event",
-                                CompletionItemKind::METHOD,
+                                CompletionKind::Method,
                                 crate::hover::builtin_doc("event").map(Into::into),
                             ),
                         ],
@@ -666,7 +693,7 @@ fn child_result_fields(
             }
             ty.fields()
                 .iter()
-                .map(|(name, ty)| item(name, CompletionItemKind::FIELD, Some(ty.display())))
+                .map(|(name, ty)| item(name, CompletionKind::Field, Some(ty.display())))
                 .collect()
         }
         _ => Vec::new(),
@@ -692,7 +719,7 @@ fn struct_fields(ty: &ast::Type, fields: &[String]) -> Vec<CompletionItem> {
         .map(|field| {
             item(
                 &field.name.text,
-                CompletionItemKind::FIELD,
+                CompletionKind::Field,
                 Some(crate::hover::display_type(&field.ty)),
             )
         })

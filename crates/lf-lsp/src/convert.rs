@@ -103,7 +103,7 @@ pub fn diagnostic(
             let target = target.as_deref().unwrap_or(source);
             Some(DiagnosticRelatedInformation {
                 location: lsp::Location::new(
-                    target.uri.clone(),
+                    crate::uri::of(target),
                     range(target, item.span, encoding),
                 ),
                 message: item.label.clone(),
@@ -120,5 +120,52 @@ pub fn diagnostic(
         related_information: (!related_information.is_empty()).then_some(related_information),
         tags: None,
         data: None,
+    }
+}
+
+/// A completion in LSP terms. Snippets are sent only to clients that declared
+/// `snippetSupport`; others get the snippet's plain text.
+pub fn completion(item: crate::completion::CompletionItem, snippets: bool) -> lsp::CompletionItem {
+    use crate::completion::{CompletionKind as K, Insert};
+    let kind = match item.kind {
+        K::Keyword => lsp::CompletionItemKind::KEYWORD,
+        K::Value => lsp::CompletionItemKind::VALUE,
+        K::Property => lsp::CompletionItemKind::PROPERTY,
+        K::Function => lsp::CompletionItemKind::FUNCTION,
+        K::Type => lsp::CompletionItemKind::TYPE_PARAMETER,
+        K::State => lsp::CompletionItemKind::CLASS,
+        K::Machine => lsp::CompletionItemKind::MODULE,
+        K::Method => lsp::CompletionItemKind::METHOD,
+        K::Field => lsp::CompletionItemKind::FIELD,
+    };
+    let (insert_text, insert_text_format) = match &item.insert {
+        Some(Insert::Snippet(snippet)) if snippets => {
+            (Some(snippet.clone()), Some(lsp::InsertTextFormat::SNIPPET))
+        }
+        Some(_) => (item.plain_insert(), None),
+        None => (None, None),
+    };
+    lsp::CompletionItem {
+        label: item.label,
+        kind: Some(kind),
+        detail: item.detail,
+        insert_text,
+        insert_text_format,
+        ..lsp::CompletionItem::default()
+    }
+}
+
+/// A hover's Markdown as the client reads it: Markdown if it declared so, else plain text.
+pub fn markup(markdown: String, markdown_ok: bool) -> lsp::MarkupContent {
+    if markdown_ok {
+        lsp::MarkupContent {
+            kind: lsp::MarkupKind::Markdown,
+            value: markdown,
+        }
+    } else {
+        lsp::MarkupContent {
+            kind: lsp::MarkupKind::PlainText,
+            value: crate::markup::plain(&markdown),
+        }
     }
 }

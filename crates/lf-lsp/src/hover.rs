@@ -12,20 +12,9 @@ pub struct HoverText {
     pub span: Span,
 }
 
+/// The hover text of a built-in name (lf-check's table).
 pub fn builtin_doc(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "child" => "`child(\"x\")` — the child state `x` of the current scope. Use `.port(\"p\")` to test whether its port `p` fired and `.result` to read its result.",
-        "port" => "`.port(\"p\")` — `true` once port `p` of the child fired (a `bool`).",
-        "service" => "`service(\"s\")` — an external service node; `.operation(\"o\")` starts a call, `.event(\"e\")` reads its latest event. Types come from RaceCom descriptors and are not checked.",
-        "operation" => "`service(s).operation(\"o\")` — an operation of a service; `.call(req)` in Lua starts it, `.status`, `.result` and `.error` observe it.",
-        "event" => "`service(s).event(\"e\")` — the latest value a service published on event `e`, or `nil`.",
-        "setResult" => "`setResult(v)` (Lua) — sets the state's `result`; `nil` clears it.",
-        "parameter" => "`parameter` — the state's input, of its `parameterType`, given by the `where` after it. Read-only.",
-        "result" => "`result` — the state's output, of its `resultType`, set from Lua with `setResult(v)`.",
-        "variable" => "`variable` — the state's private value, of its `variableType`; survives re-activation.",
-        "parent" => "`parent` — listed by Franka's editor grammar; its meaning is unknown and it is not typed.",
-        _ => return None,
-    })
+    lf_check::builtins::builtin(name).map(|b| b.doc)
 }
 
 pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverText> {
@@ -163,15 +152,15 @@ fn lf_type(ty: &ast::Type) -> String {
 fn location_note(source: &Source) -> String {
     match &source.path {
         Some(path) => format!("`{}`", path.display()),
-        None => format!("`{}`", source.uri.as_str()),
+        None => format!("`{}`", source.key),
     }
 }
 
 fn state_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
-    let Symbol::State { uri, path } = symbol else {
+    let Symbol::State { key, path } = symbol else {
         return None;
     };
-    let source = resolver.source(uri)?;
+    let source = resolver.source(key)?;
     let state = index::state_at(&source.parse().file, path)?;
     Some(describe_state(resolver, source, state, path))
 }
@@ -328,10 +317,10 @@ fn port_line(source: &Source, port: &ast::Port) -> String {
 }
 
 fn port_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
-    let Symbol::Port { uri, state, name } = symbol else {
+    let Symbol::Port { key, state, name } = symbol else {
         return None;
     };
-    let source = resolver.source(uri)?;
+    let source = resolver.source(key)?;
     let state_node = index::state_at(&source.parse().file, state)?;
     let port = state_node
         .ports()
@@ -347,7 +336,7 @@ fn port_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
 
 fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
     let Symbol::Field {
-        uri,
+        key,
         state,
         decl,
         fields,
@@ -355,7 +344,7 @@ fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
     else {
         return None;
     };
-    let source = resolver.source(uri)?;
+    let source = resolver.source(key)?;
     let state_node = index::state_at(&source.parse().file, state)?;
     let declared = state_node.type_decl(*decl)?;
     let field = index::field_in(&declared.ty, fields)?;
@@ -401,7 +390,7 @@ fn child_result_hover(
         }
     };
     let defined_in = match owner {
-        Some((file, _)) if file.uri != source.uri => {
+        Some((file, _)) if file.key != source.key => {
             format!(", defined in {}", location_note(file))
         }
         _ => String::new(),
@@ -431,7 +420,7 @@ fn child_result_hover(
 
 /// `child("x").result…` where x links a library machine: the type from its compiled JSON.
 fn library_result_hover(
-    machine: &crate::checker::LibraryMachine,
+    machine: &crate::snapshot::LibraryMachine,
     child: &str,
     path: &str,
     fields: &[String],

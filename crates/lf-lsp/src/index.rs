@@ -119,21 +119,9 @@ impl FileIndex {
     }
 }
 
-pub const BUILTINS: &[&str] = &[
-    "child",
-    "port",
-    "service",
-    "operation",
-    "event",
-    "setResult",
-    "parameter",
-    "result",
-    "variable",
-    "parent",
-];
-
+/// The built-in called `word` (lf-check's table), as a `'static` name.
 pub fn builtin(word: &str) -> Option<&'static str> {
-    BUILTINS.iter().copied().find(|b| *b == word)
+    lf_check::builtins::builtin(word).map(|b| b.name)
 }
 
 struct Walker {

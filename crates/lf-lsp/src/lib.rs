@@ -5,19 +5,24 @@
 pub mod actions;
 pub mod analysis;
 pub mod checker;
+pub mod client;
 pub mod completion;
 pub mod convert;
 pub mod diagram;
 pub mod format;
+pub mod highlight;
 pub mod hover;
 pub mod index;
+pub mod markup;
 pub mod outline;
 pub mod rename;
 pub mod resolve;
 pub mod semantic;
 mod server;
+pub mod snapshot;
 pub mod source;
 mod transport;
+pub mod uri;
 pub mod workspace;
 
 pub use server::{DiagramParams, DiagramResult, Server};

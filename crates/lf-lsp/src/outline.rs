@@ -2,8 +2,8 @@
 //! and folding ranges (states, script blocks, type blocks, comment runs).
 
 use crate::convert;
+use crate::snapshot::Snapshot;
 use crate::source::Source;
-use crate::workspace::Snapshot;
 use lf_syntax::ast::{self, Element, LinkItem, State, StateKind};
 use lf_syntax::{Encoding, Span, TokenKind};
 use tower_lsp_server::ls_types::{
@@ -201,7 +201,7 @@ pub fn workspace_symbols(
                     tags: None,
                     container_name: container.clone(),
                     location: OneOf::Left(Location::new(
-                        source.uri.clone(),
+                        crate::uri::of(source),
                         convert::range(source, state.name.span, encoding),
                     )),
                     data: None,

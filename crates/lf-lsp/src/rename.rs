@@ -64,15 +64,15 @@ pub fn rename(
     new_name: &str,
 ) -> Result<Edits, RenameError> {
     let (symbol, _) = prepare(resolver, source, offset)?;
-    if !is_valid_name(new_name) {
+    if !lf_check::names::is_valid_name(new_name) {
         return Err(RenameError::InvalidName(new_name.to_string()));
     }
     match &symbol {
-        Symbol::State { uri, path } => {
+        Symbol::State { key, path } => {
             if is_keyword(new_name) {
                 return Err(RenameError::Keyword(new_name.to_string()));
             }
-            let owner = resolver.source(uri).ok_or(RenameError::NotRenamable)?;
+            let owner = resolver.source(key).ok_or(RenameError::NotRenamable)?;
             let parent_path = &path[..path.len() - 1];
             let parent = index::state_at(&owner.parse().file, parent_path)
                 .ok_or(RenameError::NotRenamable)?;
@@ -85,8 +85,8 @@ pub fn rename(
                 });
             }
         }
-        Symbol::Port { uri, state, name } => {
-            let owner = resolver.source(uri).ok_or(RenameError::NotRenamable)?;
+        Symbol::Port { key, state, name } => {
+            let owner = resolver.source(key).ok_or(RenameError::NotRenamable)?;
             let node =
                 index::state_at(&owner.parse().file, state).ok_or(RenameError::NotRenamable)?;
             if new_name != name && node.ports().iter().any(|p| p.name.text == new_name) {
@@ -99,10 +99,4 @@ pub fn rename(
         _ => return Err(RenameError::NotRenamable),
     }
     Ok(resolver.references(&symbol))
-}
-
-pub fn is_valid_name(name: &str) -> bool {
-    let mut chars = name.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic())
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }

@@ -3,29 +3,28 @@
 //! for the checker to report.
 
 use crate::index::{self, Occurrence, Path, Role};
+use crate::snapshot::Snapshot;
 use crate::source::Source;
-use crate::workspace::Snapshot;
 use lf_syntax::ast::{self, StateKind, TypeDeclKind};
 use lf_syntax::Span;
 use std::sync::Arc;
-use tower_lsp_server::ls_types::Uri;
 
 /// What a name denotes, independent of where it is written.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum Symbol {
     State {
-        uri: Uri,
+        key: String,
         path: Path,
     },
     Port {
-        uri: Uri,
+        key: String,
         state: Path,
         name: String,
     },
     /// A field of a type declaration; with no `fields`, the declaration itself (its keyword is
     /// where it is declared; it has no name to find references of or to rename).
     Field {
-        uri: Uri,
+        key: String,
         state: Path,
         decl: TypeDeclKind,
         fields: Vec<String>,
@@ -67,7 +66,7 @@ pub enum ChildResult<'x> {
     },
     /// x links a machine on the library path (compiled JSON: a type, no source to go to).
     Library {
-        machine: &'x crate::checker::LibraryMachine,
+        machine: &'x crate::snapshot::LibraryMachine,
     },
     /// x links a machine that is not found.
     External { machine: String },
@@ -85,20 +84,20 @@ impl<'a> Resolver<'a> {
     /// The symbol an occurrence in `source` names, if it resolves.
     pub fn symbol(&self, source: &Source, role: &Role) -> Option<Symbol> {
         let file = &source.parse().file;
-        let uri = source.uri.clone();
+        let key = source.key.clone();
         match role {
             Role::StateDecl(path) => Some(Symbol::State {
-                uri,
+                key,
                 path: path.clone(),
             }),
             Role::StateRef { parent, name, .. } => {
                 let mut path = parent.clone()?;
                 path.push(name.clone());
                 index::state_at(file, &path)?;
-                Some(Symbol::State { uri, path })
+                Some(Symbol::State { key, path })
             }
             Role::PortDecl { state, name } => Some(Symbol::Port {
-                uri,
+                key,
                 state: state.clone(),
                 name: name.clone(),
             }),
@@ -114,7 +113,7 @@ impl<'a> Resolver<'a> {
                     StateKind::Inline(_) => {
                         state.ports().iter().find(|p| &p.name.text == name)?;
                         Some(Symbol::Port {
-                            uri,
+                            key,
                             state: path,
                             name: name.clone(),
                         })
@@ -134,7 +133,7 @@ impl<'a> Resolver<'a> {
             Role::LinkTarget { machine, .. } => {
                 match self.snapshot.machine(machine, Some(source)) {
                     Some(target) => Some(Symbol::State {
-                        uri: target.uri.clone(),
+                        key: target.key.clone(),
                         path: vec![machine.clone()],
                     }),
                     None => Some(Symbol::External {
@@ -153,7 +152,7 @@ impl<'a> Resolver<'a> {
                 let declared = state.type_decl(*decl)?;
                 index::field_in(&declared.ty, fields)?;
                 Some(Symbol::Field {
-                    uri,
+                    key,
                     state: scope,
                     decl: *decl,
                     fields: fields.clone(),
@@ -177,7 +176,7 @@ impl<'a> Resolver<'a> {
                     index::field_in(ty, fields)?;
                 }
                 Some(Symbol::Field {
-                    uri: owner.uri.clone(),
+                    key: owner.key.clone(),
                     state,
                     decl: TypeDeclKind::Result,
                     fields: fields.clone(),
@@ -188,7 +187,7 @@ impl<'a> Resolver<'a> {
                 decl,
                 fields,
             } => Some(Symbol::Field {
-                uri,
+                key,
                 state: state.clone(),
                 decl: *decl,
                 fields: fields.clone(),
@@ -221,7 +220,7 @@ impl<'a> Resolver<'a> {
                     // file (completion passes a re-parsed copy of it).
                     let from = self
                         .snapshot
-                        .get(&here.uri)
+                        .get(&here.key)
                         .map(Arc::as_ref)
                         .unwrap_or(here);
                     let Some(machine) = self.snapshot.machine(&target.text, Some(from)) else {
@@ -271,7 +270,7 @@ impl<'a> Resolver<'a> {
                 let root = target.parse().file.root.as_ref()?;
                 root.ports().iter().find(|p| p.name.text == port)?;
                 Some(Symbol::Port {
-                    uri: target.uri.clone(),
+                    key: target.key.clone(),
                     state: vec![machine.to_string()],
                     name: port.to_string(),
                 })
@@ -283,31 +282,31 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    pub fn source(&self, uri: &Uri) -> Option<&Arc<Source>> {
-        self.snapshot.get(uri)
+    pub fn source(&self, key: &str) -> Option<&Arc<Source>> {
+        self.snapshot.get(key)
     }
 
     /// Where a symbol is declared: its file and the name's span.
     pub fn declaration(&self, symbol: &Symbol) -> Option<(Arc<Source>, Span)> {
         match symbol {
-            Symbol::State { uri, path } => {
-                let source = self.source(uri)?;
+            Symbol::State { key, path } => {
+                let source = self.source(key)?;
                 let state = index::state_at(&source.parse().file, path)?;
                 Some((source.clone(), state.name.span))
             }
-            Symbol::Port { uri, state, name } => {
-                let source = self.source(uri)?;
+            Symbol::Port { key, state, name } => {
+                let source = self.source(key)?;
                 let state = index::state_at(&source.parse().file, state)?;
                 let port = state.ports().into_iter().find(|p| &p.name.text == name)?;
                 Some((source.clone(), port.name.span))
             }
             Symbol::Field {
-                uri,
+                key,
                 state,
                 decl,
                 fields,
             } => {
-                let source = self.source(uri)?;
+                let source = self.source(key)?;
                 let state = index::state_at(&source.parse().file, state)?;
                 let declared = state.type_decl(*decl)?;
                 if fields.is_empty() {
@@ -353,7 +352,7 @@ impl<'a> Resolver<'a> {
         let is_declaration = |file: &Source, span: Span| {
             declaration
                 .as_ref()
-                .is_some_and(|(d, s)| d.uri == file.uri && *s == span)
+                .is_some_and(|(d, s)| d.key == file.key && *s == span)
         };
         let mut out = Vec::new();
         for (file, spans) in self.references(symbol) {

@@ -3,10 +3,13 @@
 
 use crate::analysis::{self, Change};
 use crate::checker::Checker;
+use crate::client::ClientSupport;
 use crate::convert;
 use crate::resolve::Resolver;
-use crate::source::{uri_path, Source};
-use crate::workspace::{self, Snapshot, Workspace};
+use crate::snapshot::Snapshot;
+use crate::source::Source;
+use crate::uri::uri_path;
+use crate::workspace::{self, Workspace};
 use lf_syntax::{Encoding, Span};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -22,7 +25,8 @@ pub struct Server {
     /// lf-check's analysis; locked only on blocking threads.
     checker: Arc<Mutex<Checker>>,
     epochs: Arc<Mutex<Epochs>>,
-    encoding: OnceLock<Encoding>,
+    /// What the client declared at `initialize`.
+    client_support: OnceLock<ClientSupport>,
     /// The last semantic-tokens result per document, for deltas.
     semantic: Arc<crate::semantic::Cache>,
 }
@@ -109,13 +113,17 @@ impl Server {
             workspace: Arc::new(Mutex::new(Workspace::default())),
             checker: Arc::new(Mutex::new(Checker::new(Vec::new(), Vec::new()))),
             epochs: Arc::new(Mutex::new(Epochs::default())),
-            encoding: OnceLock::new(),
+            client_support: OnceLock::new(),
             semantic: Arc::new(crate::semantic::Cache::default()),
         }
     }
 
+    fn support(&self) -> ClientSupport {
+        self.client_support.get().copied().unwrap_or_default()
+    }
+
     fn encoding(&self) -> Encoding {
-        self.encoding.get().copied().unwrap_or(Encoding::Utf16)
+        self.support().encoding
     }
 
     /// Rescans the workspace folders if disk may have changed, off the runtime.
@@ -144,7 +152,7 @@ impl Server {
         F: FnOnce(&Snapshot, &Arc<Source>, Encoding) -> T + Send + 'static,
     {
         let snapshot = self.snapshot().await;
-        let Some(source) = snapshot.get(uri).cloned() else {
+        let Some(source) = snapshot.get(uri.as_str()).cloned() else {
             return Err(unknown_document(uri));
         };
         let encoding = self.encoding();
@@ -187,7 +195,7 @@ impl Server {
             // A large buffer gets its syntax diagnostics at once; the workspace analysis follows.
             if let Trigger::Buffer(uri) = &trigger {
                 if let Some(source) = snapshot
-                    .get(uri)
+                    .get(uri.as_str())
                     .filter(|s| s.text.len() > LARGE_FILE)
                     .cloned()
                 {
@@ -210,7 +218,7 @@ impl Server {
                 let mut checker = lock(&checker);
                 let published = match &trigger {
                     Trigger::Buffer(uri) => {
-                        let Some(source) = snapshot.get(uri) else {
+                        let Some(source) = snapshot.get(uri.as_str()) else {
                             return Vec::new();
                         };
                         // A newer edit is already queued behind this one: let it do the work.
@@ -258,13 +266,9 @@ fn text_edits(source: &Source, edits: &[(Span, String)], encoding: Encoding) -> 
 
 impl LanguageServer for Server {
     async fn initialize(&self, params: InitializeParams) -> Result<InitializeResult> {
-        let offered = params
-            .capabilities
-            .general
-            .as_ref()
-            .and_then(|g| g.position_encodings.as_deref());
-        let encoding = convert::negotiate(offered);
-        let _ = self.encoding.set(encoding);
+        let support = ClientSupport::new(&params.capabilities);
+        let encoding = support.encoding;
+        let _ = self.client_support.set(support);
         let mut roots = Vec::new();
         if let Some(folders) = &params.workspace_folders {
             roots.extend(folders.iter().filter_map(|f| uri_path(&f.uri)));
@@ -275,7 +279,7 @@ impl LanguageServer for Server {
                 roots.push(path);
             }
         }
-        let mut lib_path: Vec<PathBuf> = params
+        let lib_path: Vec<PathBuf> = params
             .initialization_options
             .as_ref()
             .and_then(|o| o.get("libPath"))
@@ -287,10 +291,8 @@ impl LanguageServer for Server {
                     .collect()
             })
             .unwrap_or_default();
-        if let Ok(value) = std::env::var("LFC_LIB_PATH") {
-            lib_path.extend(lf_check::paths_from_env(&value));
-        }
-        *lock(&self.checker) = Checker::new(roots.clone(), lib_path);
+        let options = lf_check::Options::from_env(lib_path);
+        *lock(&self.checker) = Checker::new(roots.clone(), options.lib_path);
         {
             let mut workspace = lock(&self.workspace);
             workspace.roots = roots;
@@ -453,15 +455,13 @@ impl LanguageServer for Server {
 
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
         let at = params.text_document_position_params;
+        let markdown_ok = self.support().hover_markdown;
         self.at_position(
             &at.text_document.uri,
             at.position,
-            |resolver, source, offset, encoding| {
+            move |resolver, source, offset, encoding| {
                 crate::hover::hover(resolver, source, offset).map(|hover| Hover {
-                    contents: HoverContents::Markup(MarkupContent {
-                        kind: MarkupKind::Markdown,
-                        value: hover.markdown,
-                    }),
+                    contents: HoverContents::Markup(convert::markup(hover.markdown, markdown_ok)),
                     range: Some(convert::range(source, hover.span, encoding)),
                 })
             },
@@ -486,7 +486,7 @@ impl LanguageServer for Server {
                     ),
                 };
                 Some(GotoDefinitionResponse::Scalar(Location::new(
-                    target.uri.clone(),
+                    crate::uri::of(&target),
                     convert::range(&target, span, encoding),
                 )))
             },
@@ -506,7 +506,7 @@ impl LanguageServer for Server {
                 let uses = uses.filter(|(_, _, declaration)| include_declaration || !declaration);
                 Some(
                     uses.map(|(file, span, _)| {
-                        Location::new(file.uri.clone(), convert::range(&file, span, encoding))
+                        Location::new(crate::uri::of(&file), convert::range(&file, span, encoding))
                     })
                     .collect(),
                 )
@@ -526,7 +526,7 @@ impl LanguageServer for Server {
             |resolver, source, offset, encoding| {
                 let symbol = resolver.symbol_at(source, offset)?;
                 let uses = resolver.uses(&symbol).into_iter();
-                let here = uses.filter(|(file, _, _)| file.uri == source.uri);
+                let here = uses.filter(|(file, _, _)| file.key == source.key);
                 Some(
                     here.map(|(file, span, declaration)| DocumentHighlight {
                         range: convert::range(&file, span, encoding),
@@ -576,7 +576,7 @@ impl LanguageServer for Server {
                 for (file, spans) in edits {
                     let list: Vec<(Span, String)> =
                         spans.into_iter().map(|s| (s, new_name.clone())).collect();
-                    changes.insert(file.uri.clone(), text_edits(&file, &list, encoding));
+                    changes.insert(crate::uri::of(&file), text_edits(&file, &list, encoding));
                 }
                 Ok(Some(WorkspaceEdit::new(changes)))
             },
@@ -586,12 +586,16 @@ impl LanguageServer for Server {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let at = params.text_document_position;
+        let snippets = self.support().snippets;
         self.at_position(
             &at.text_document.uri,
             at.position,
-            |resolver, source, offset, _| {
+            move |resolver, source, offset, _| {
                 let items = crate::completion::complete(resolver.snapshot, source, offset);
-                Some(CompletionResponse::Array(items))
+                let items = items
+                    .into_iter()
+                    .map(|item| convert::completion(item, snippets));
+                Some(CompletionResponse::Array(items.collect()))
             },
         )
         .await
@@ -639,7 +643,7 @@ impl LanguageServer for Server {
         let cache = self.semantic.clone();
         self.with_document(&params.text_document.uri, move |_, source, encoding| {
             let data = crate::semantic::tokens(source, encoding);
-            let result_id = cache.store(source.uri.as_str(), data.clone());
+            let result_id = cache.store(source.key.as_str(), data.clone());
             Some(SemanticTokensResult::Tokens(SemanticTokens {
                 result_id: Some(result_id),
                 data,
@@ -655,7 +659,7 @@ impl LanguageServer for Server {
         let cache = self.semantic.clone();
         let previous_id = params.previous_result_id;
         self.with_document(&params.text_document.uri, move |_, source, encoding| {
-            let uri = source.uri.as_str();
+            let uri = source.key.as_str();
             let data = crate::semantic::tokens(source, encoding);
             let previous = cache.previous(uri, &previous_id);
             let edits = previous.map(|old| crate::semantic::delta(&old, &data));
@@ -696,10 +700,9 @@ impl LanguageServer for Server {
 
     async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {
         let uri = params.text_document.uri.clone();
-        self.with_document(&uri, move |snapshot, source, encoding| {
+        self.with_document(&uri, move |_, source, encoding| {
             let range = convert::span(source, params.range, encoding);
-            let resolver = Resolver::new(snapshot);
-            let fixes = crate::actions::fixes(&resolver, source, range);
+            let fixes = crate::actions::fixes(source, range);
             let actions: Vec<CodeActionOrCommand> = fixes
                 .into_iter()
                 .map(|fix| {
@@ -715,7 +718,10 @@ impl LanguageServer for Server {
                         .cloned()
                         .collect();
                     let mut changes = HashMap::new();
-                    changes.insert(source.uri.clone(), text_edits(source, &fix.edits, encoding));
+                    changes.insert(
+                        crate::uri::of(source),
+                        text_edits(source, &fix.edits, encoding),
+                    );
                     CodeActionOrCommand::CodeAction(CodeAction {
                         title: fix.title,
                         kind: Some(CodeActionKind::QUICKFIX),

@@ -1,17 +1,19 @@
-//! One file as the server sees it: an open buffer (with its editor version) or a workspace file
-//! read from disk. Its parse is computed once, lazily, off the async runtime.
+//! One file as the editor features see it: an open buffer (with its editor version) or a
+//! workspace file read from disk. Its parse is computed once, lazily, off the async runtime.
+//! A file is named by an opaque `key` (the language server uses the document's URI) and, when
+//! it is a file on disk, its `path`.
 
 use lf_check::LinkTarget;
 use lf_syntax::{LineIndex, Parse};
 use std::{
-    path::{Path, PathBuf},
+    path::PathBuf,
     sync::{Arc, OnceLock},
 };
-use tower_lsp_server::ls_types::Uri;
 
 pub struct Source {
-    pub uri: Uri,
-    /// The file's path for `file:` URIs.
+    /// What the editor calls the document (its URI); unique among the files of a snapshot.
+    pub key: String,
+    /// The file's path, if it is a file (an `untitled:` buffer is not).
     pub path: Option<PathBuf>,
     /// The editor's version for open documents; `None` for files read from disk.
     pub version: Option<i32>,
@@ -28,11 +30,15 @@ pub struct Source {
 }
 
 impl Source {
-    pub fn from_text(uri: Uri, version: Option<i32>, text: String) -> Source {
-        let path = uri_path(&uri);
+    pub fn from_text(
+        key: String,
+        path: Option<PathBuf>,
+        version: Option<i32>,
+        text: String,
+    ) -> Source {
         let line_index = LineIndex::new(&text);
         Source {
-            uri,
+            key,
             path,
             version,
             text,
@@ -46,13 +52,13 @@ impl Source {
     }
 
     /// A file read from disk; bytes that are not UTF-8 keep their LF0001 diagnostic.
-    pub fn from_bytes(uri: Uri, bytes: Vec<u8>) -> Source {
+    pub fn from_bytes(key: String, path: PathBuf, bytes: Vec<u8>) -> Source {
         match String::from_utf8(bytes) {
-            Ok(text) => Source::from_text(uri, None, text),
+            Ok(text) => Source::from_text(key, Some(path), None, text),
             Err(error) => {
                 let bytes = error.into_bytes();
                 let text = String::from_utf8_lossy(&bytes).into_owned();
-                let mut source = Source::from_text(uri, None, text);
+                let mut source = Source::from_text(key, Some(path), None, text);
                 source.invalid_utf8 = Some(bytes);
                 source
             }
@@ -116,7 +122,7 @@ impl Source {
     pub fn stem(&self) -> Option<String> {
         let name = match &self.path {
             Some(path) => path.file_name()?.to_string_lossy().into_owned(),
-            None => self.uri.as_str().rsplit('/').next()?.to_string(),
+            None => self.key.rsplit('/').next()?.to_string(),
         };
         Some(name.strip_suffix(".lf").unwrap_or(&name).to_string())
     }
@@ -133,15 +139,4 @@ impl Source {
     pub fn is_open(&self) -> bool {
         self.version.is_some()
     }
-}
-
-pub fn uri_path(uri: &Uri) -> Option<PathBuf> {
-    if !uri.as_str().starts_with("file:") {
-        return None;
-    }
-    uri.to_file_path().map(|path| path.into_owned())
-}
-
-pub fn path_uri(path: &Path) -> Option<Uri> {
-    Uri::from_file_path(path)
 }

@@ -1,12 +1,13 @@
-//! The files the server knows: open buffers (which always win over disk) and the `.lf` files
-//! under the workspace folders. Requests work on an immutable [`Snapshot`] taken under a short
-//! lock; disk scans run on a blocking thread and never hold the lock.
+//! The document store: open buffers (which always win over disk) and the `.lf` files of the
+//! workspace folders (lf-check's walk finds them). Requests work on an immutable [`Snapshot`]
+//! taken under a short lock; disk scans run on a blocking thread and never hold the lock.
 
-use crate::checker::LibraryMachine;
-use crate::source::{path_uri, Source};
+use crate::snapshot::{LibraryMachine, Snapshot};
+use crate::source::Source;
+use crate::uri::{self, path_uri};
 use std::{
     collections::{BTreeMap, HashMap},
-    path::{Path, PathBuf},
+    path::PathBuf,
     sync::Arc,
     time::SystemTime,
 };
@@ -15,7 +16,6 @@ use tower_lsp_server::ls_types::Uri;
 /// Workspace files larger than this are skipped by scans (open buffers have no limit).
 const MAX_DISK_FILE: u64 = 64 * 1024 * 1024;
 const MAX_FILES: usize = 20_000;
-const MAX_DEPTH: usize = 12;
 
 #[derive(Clone)]
 struct DiskEntry {
@@ -36,17 +36,9 @@ pub struct Workspace {
     pub library: Arc<Vec<LibraryMachine>>,
 }
 
-/// An immutable view of every known file.
-#[derive(Clone, Default)]
-pub struct Snapshot {
-    /// Sorted by URI; an open buffer replaces the disk file at the same path.
-    pub files: Vec<Arc<Source>>,
-    pub library: Arc<Vec<LibraryMachine>>,
-}
-
 impl Workspace {
     pub fn open(&mut self, uri: Uri, version: i32, text: String) -> Arc<Source> {
-        let source = Arc::new(Source::from_text(uri.clone(), Some(version), text));
+        let source = Arc::new(uri::buffer(&uri, Some(version), text));
         self.open.insert(uri, source.clone());
         source
     }
@@ -71,10 +63,10 @@ impl Workspace {
     pub fn snapshot(&self) -> Snapshot {
         let mut by_uri: BTreeMap<String, Arc<Source>> = BTreeMap::new();
         for entry in self.disk.values() {
-            by_uri.insert(entry.source.uri.as_str().to_string(), entry.source.clone());
+            by_uri.insert(entry.source.key.clone(), entry.source.clone());
         }
         for source in self.open.values() {
-            by_uri.insert(source.uri.as_str().to_string(), source.clone());
+            by_uri.insert(source.key.clone(), source.clone());
         }
         Snapshot {
             files: by_uri.into_values().collect(),
@@ -105,15 +97,12 @@ pub struct ScanOutput {
     disk: BTreeMap<PathBuf, DiskEntry>,
 }
 
-/// Walks the workspace folders for `.lf` files, rereading only files whose size or mtime
-/// changed. Unreadable files and folders are skipped.
+/// The workspace folders' `.lf` files, as lf-check's walk finds them (the same files the
+/// diagnostics cover), rereading only files whose size or mtime changed. Unreadable files are
+/// skipped.
 pub fn scan(input: ScanInput) -> ScanOutput {
-    let mut paths = Vec::new();
-    for root in &input.roots {
-        walk(root, 0, &mut paths);
-    }
-    paths.sort();
-    paths.dedup();
+    let mut paths = lf_check::Workspace::source_paths(&lf_check::DiskFiles, &input.roots);
+    paths.truncate(MAX_FILES);
     let mut disk = BTreeMap::new();
     for path in paths {
         let Ok(metadata) = std::fs::metadata(&path) else {
@@ -136,7 +125,7 @@ pub fn scan(input: ScanInput) -> ScanOutput {
         let Some(uri) = path_uri(&path) else {
             continue;
         };
-        let source = Arc::new(Source::from_bytes(uri, bytes));
+        let source = Arc::new(uri::disk_file(&uri, path.clone(), bytes));
         disk.insert(
             path,
             DiskEntry {
@@ -147,101 +136,4 @@ pub fn scan(input: ScanInput) -> ScanOutput {
         );
     }
     ScanOutput { disk }
-}
-
-fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
-    if depth > MAX_DEPTH || out.len() >= MAX_FILES {
-        return;
-    }
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    let mut entries: Vec<_> = entries.filter_map(Result::ok).collect();
-    entries.sort_by_key(|e| e.file_name());
-    for entry in entries {
-        let name = entry.file_name();
-        let name = name.to_string_lossy();
-        if name.starts_with('.') || name == "target" || name == "node_modules" {
-            continue;
-        }
-        let Ok(kind) = entry.file_type() else {
-            continue;
-        };
-        let path = entry.path();
-        // A symbolic link to a `.lf` file counts, as it does for lf-check; links to folders are
-        // not followed (no loops).
-        let is_file = kind.is_file()
-            || (kind.is_symlink() && std::fs::metadata(&path).is_ok_and(|m| m.is_file()));
-        if kind.is_dir() {
-            walk(&path, depth + 1, out);
-        } else if is_file && name.ends_with(".lf") {
-            out.push(path);
-            if out.len() >= MAX_FILES {
-                return;
-            }
-        }
-    }
-}
-
-impl Snapshot {
-    pub fn by_path(&self, path: &Path) -> Option<&Arc<Source>> {
-        self.files.iter().find(|s| s.path.as_deref() == Some(path))
-    }
-
-    /// Where a library machine comes from, if the checker found it on the library path.
-    pub fn library_origin(&self, name: &str, from: &Source) -> Option<String> {
-        match from.link_target(name)? {
-            lf_check::LinkTarget::Library { path, bundle } => Some(match bundle {
-                Some(bundle) => format!("`{}` (bundle `{bundle}`)", path.display()),
-                None => format!("`{}`", path.display()),
-            }),
-            _ => None,
-        }
-    }
-    /// The library machine a static link to `name` from `from` reaches: the checker resolved it
-    /// to the library path (or, before the file was analysed, no workspace file defines it).
-    pub fn library_machine(&self, name: &str, from: &Source) -> Option<&LibraryMachine> {
-        let reaches_library = match from.link_target(name) {
-            Some(target) => matches!(target, lf_check::LinkTarget::Library { .. }),
-            None => self.machine(name, Some(from)).is_none(),
-        };
-        reaches_library
-            .then(|| self.library.iter().find(|m| m.name == name))
-            .flatten()
-    }
-
-    pub fn get(&self, uri: &Uri) -> Option<&Arc<Source>> {
-        self.files
-            .binary_search_by(|s| s.uri.as_str().cmp(uri.as_str()))
-            .ok()
-            .map(|i| &self.files[i])
-    }
-
-    /// The workspace file defining state machine `name`, as a link from `from` sees it: a file
-    /// named `name.lf` whose root is `name`, preferring one in the same folder.
-    pub fn machine(&self, name: &str, from: Option<&Source>) -> Option<&Arc<Source>> {
-        // The checker's resolution (spec §4.4) when the file has been analysed.
-        if let Some(target) = from.and_then(|f| f.link_target(name)) {
-            return match target {
-                lf_check::LinkTarget::File { path, .. } => self.by_path(path),
-                _ => None,
-            };
-        }
-        let from_dir = from.and_then(|s| s.path.as_deref()).and_then(Path::parent);
-        let mut best: Option<&Arc<Source>> = None;
-        for source in &self.files {
-            if source.stem().as_deref() != Some(name) || source.machine_name() != Some(name) {
-                continue;
-            }
-            let same_dir =
-                from_dir.is_some() && source.path.as_deref().and_then(Path::parent) == from_dir;
-            if same_dir {
-                return Some(source);
-            }
-            if best.is_none() {
-                best = Some(source);
-            }
-        }
-        best
-    }
 }

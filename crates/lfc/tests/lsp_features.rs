@@ -323,6 +323,8 @@ fn code_actions_fix_root_name_typos_and_missing_first_child() {
     let mut client = Client::start(Some(&dir), &["utf-8"]);
     let file = uri(&dir.join("hello.lf"));
     client.open(&file, 1, text);
+    // Fixes are the analysis's: ask once its diagnostics are out, as editors do.
+    client.diagnostics(&file, Some(1));
     let point = |needle: &str, delta: usize| {
         let p = at(text, needle, 0, delta);
         json!({ "start": p, "end": p })
@@ -338,6 +340,7 @@ fn code_actions_fix_root_name_typos_and_missing_first_child() {
         .find(|a| a["title"].as_str().unwrap().starts_with("Rename"))
         .unwrap();
     assert_eq!(fix["edit"]["changes"][&file][0]["newText"], "hello");
+    assert_one_fix_per_edit(&root, &file);
 
     let typo = actions(&mut client, &file, point("wrok", 1));
     let fix = typo
@@ -346,10 +349,12 @@ fn code_actions_fix_root_name_typos_and_missing_first_child() {
         .expect("did you mean work");
     assert_eq!(fix["title"], "Did you mean `work`? (`wrok` → `work`)");
     assert_eq!(fix["edit"]["changes"][&file][0]["newText"], "work");
+    assert_one_fix_per_edit(&typo, &file);
 
     // With the child name fixed, the port typo gets its own suggestion.
     let fixed = text.replace("wrok", "work");
     client.change(&file, 2, &fixed);
+    client.diagnostics(&file, Some(2));
     let p = at(&fixed, "sucess", 0, 2);
     let port = actions(&mut client, &file, json!({ "start": p, "end": p }));
     assert!(
@@ -358,7 +363,8 @@ fn code_actions_fix_root_name_typos_and_missing_first_child() {
         "{port:?}"
     );
 
-    let p = at(&fixed, "work {", 0, 1);
+    // LF1005 is reported at the state whose children lack `-->`: its fix is offered there.
+    let p = at(&fixed, "Hello", 0, 1);
     let first = actions(&mut client, &file, json!({ "start": p, "end": p }));
     let fix = first
         .iter()
@@ -367,7 +373,25 @@ fn code_actions_fix_root_name_typos_and_missing_first_child() {
     let edit = &fix["edit"]["changes"][&file][0];
     assert_eq!(edit["newText"], "--> ");
     assert_eq!(edit["range"]["start"], at(&fixed, "work {", 0, 0));
+    assert_one_fix_per_edit(&first, &file);
     client.shutdown();
+}
+
+/// No problem is offered twice: the server once recomputed lf-check's fixes beside the ones
+/// lf-check attached, so a root named unlike its file offered two renames.
+fn assert_one_fix_per_edit(actions: &[Value], file: &str) {
+    let mut edits: Vec<String> = actions
+        .iter()
+        .map(|a| a["edit"]["changes"][file].to_string())
+        .collect();
+    let count = edits.len();
+    edits.sort();
+    edits.dedup();
+    assert_eq!(
+        edits.len(),
+        count,
+        "the same edit offered twice: {actions:#?}"
+    );
 }
 
 #[test]

@@ -61,16 +61,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             severities.set_named(code, level)?;
         }
     }
-    let mut lib_path = args.lib_path.clone();
-    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
-        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
-    }
     let options = Options {
-        lib_path,
         severities,
         read_config_file: true,
         unnamed: Vec::new(),
         drop_tokens: true,
+        ..Options::from_env(args.lib_path.clone())
     };
 
     let files = Arc::new(Overlay::new(DiskFiles));

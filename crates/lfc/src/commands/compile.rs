@@ -67,14 +67,9 @@ pub(crate) fn check(
     deny_warnings: bool,
     color: bool,
 ) -> anyhow::Result<Option<Checked>> {
-    let mut lib_path = lib_path.to_vec();
-    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
-        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
-    }
     let options = Options {
-        lib_path,
         read_config_file: true,
-        ..Options::default()
+        ..Options::from_env(lib_path.to_vec())
     };
     let workspace = Workspace::load(Arc::new(DiskFiles), paths, options)?;
     let mut analysis = Analysis::new(workspace);

@@ -137,7 +137,14 @@ impl Client {
                 "processId": null,
                 "rootUri": root.map(uri),
                 "workspaceFolders": folders,
-                "capabilities": { "general": { "positionEncodings": encodings } },
+                // Snippets and Markdown hovers, as VS Code and Neovim declare them.
+                "capabilities": {
+                    "general": { "positionEncodings": encodings },
+                    "textDocument": {
+                        "completion": { "completionItem": { "snippetSupport": true } },
+                        "hover": { "contentFormat": ["markdown", "plaintext"] },
+                    },
+                },
                 "initializationOptions": options,
             }),
         );

@@ -1,0 +1,88 @@
+//! An immutable view of every file the editor features may look at (open buffers over the
+//! workspace's files) and the library path's machines: what each request works on.
+
+use crate::source::Source;
+use std::path::Path;
+use std::sync::Arc;
+
+/// An immutable view of every known file.
+#[derive(Clone, Default)]
+pub struct Snapshot {
+    /// Sorted by key; an open buffer replaces the disk file at the same path.
+    pub files: Vec<Arc<Source>>,
+    pub library: Arc<Vec<LibraryMachine>>,
+}
+
+/// A machine on the library path, for completion and hovers: name, where it was found, its
+/// ports and result type.
+#[derive(Clone, Debug)]
+pub struct LibraryMachine {
+    pub name: String,
+    pub origin: String,
+    pub ports: Vec<String>,
+    pub result: lf_check::Ty,
+}
+
+impl Snapshot {
+    pub fn by_path(&self, path: &Path) -> Option<&Arc<Source>> {
+        self.files.iter().find(|s| s.path.as_deref() == Some(path))
+    }
+
+    /// Where a library machine comes from, if the checker found it on the library path.
+    pub fn library_origin(&self, name: &str, from: &Source) -> Option<String> {
+        match from.link_target(name)? {
+            lf_check::LinkTarget::Library { path, bundle } => Some(match bundle {
+                Some(bundle) => format!("`{}` (bundle `{bundle}`)", path.display()),
+                None => format!("`{}`", path.display()),
+            }),
+            _ => None,
+        }
+    }
+    /// The library machine a static link to `name` from `from` reaches: the checker resolved it
+    /// to the library path (or, before the file was analysed, no workspace file defines it).
+    pub fn library_machine(&self, name: &str, from: &Source) -> Option<&LibraryMachine> {
+        let reaches_library = match from.link_target(name) {
+            Some(target) => matches!(target, lf_check::LinkTarget::Library { .. }),
+            None => self.machine(name, Some(from)).is_none(),
+        };
+        reaches_library
+            .then(|| self.library.iter().find(|m| m.name == name))
+            .flatten()
+    }
+
+    /// The file whose key is `key`.
+    pub fn get(&self, key: &str) -> Option<&Arc<Source>> {
+        self.files
+            .binary_search_by(|s| s.key.as_str().cmp(key))
+            .ok()
+            .map(|i| &self.files[i])
+    }
+
+    /// The workspace file defining state machine `name`, as a link from `from` sees it: a file
+    /// named `name.lf` whose root is `name`, preferring one in the same folder.
+    pub fn machine(&self, name: &str, from: Option<&Source>) -> Option<&Arc<Source>> {
+        // The checker's resolution (spec §4.4) when the file has been analysed.
+        if let Some(target) = from.and_then(|f| f.link_target(name)) {
+            return match target {
+                lf_check::LinkTarget::File { path, .. } => self.by_path(path),
+                _ => None,
+            };
+        }
+        let from_dir = from.and_then(|s| s.path.as_deref()).and_then(Path::parent);
+        let mut best: Option<&Arc<Source>> = None;
+        for source in &self.files {
+            if source.stem().as_deref() != Some(name) || source.machine_name() != Some(name) {
+                continue;
+            }
+            let same_dir =
+                from_dir.is_some() && source.path.as_deref().and_then(Path::parent) == from_dir;
+            if same_dir {
+                return Some(source);
+            }
+            if best.is_none() {
+                best = Some(source);
+            }
+        }
+        best
+    }
+}
