@@ -8,7 +8,6 @@ pub mod checker;
 pub mod client;
 pub mod completion;
 pub mod convert;
-pub mod diagram;
 pub mod format;
 pub mod highlight;
 pub mod hover;

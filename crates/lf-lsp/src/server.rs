@@ -405,7 +405,7 @@ impl LanguageServer for Server {
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         // Applied before any `.await`, so later requests see this text.
         let uri = params.text_document.uri;
-        {
+        let too_large = {
             let mut workspace = lock(&self.workspace);
             let mut text = match workspace.document(&uri) {
                 Some(source) => source.text.clone(),
@@ -414,7 +414,23 @@ impl LanguageServer for Server {
             for change in params.content_changes {
                 convert::apply_change(&mut text, change.range, &change.text, self.encoding());
             }
-            workspace.open(uri.clone(), params.text_document.version, text);
+            // Each message is at most 256 MiB, but edits can grow a buffer past what a span
+            // addresses (4 GiB); such a buffer is left at its last text rather than lexed.
+            let too_large = text.len() as u64 > lf_syntax::MAX_FILE_LEN;
+            if !too_large {
+                workspace.open(uri.clone(), params.text_document.version, text);
+            }
+            too_large
+        };
+        if too_large {
+            let message = format!(
+                "lfc: {} is over 4 GiB; its edits are not analysed",
+                uri.as_str()
+            );
+            self.client
+                .show_message(tower_lsp_server::ls_types::MessageType::ERROR, message)
+                .await;
+            return;
         }
         self.schedule_diagnostics(Trigger::Buffer(uri));
     }
@@ -745,11 +761,11 @@ impl Server {
         self.with_document(&uri, move |_, source, _| {
             let file = &source.parse().file;
             let state = params.state.as_deref();
-            let mermaid = crate::diagram::render(file, state, crate::diagram::Format::Mermaid)
+            let mermaid = lf_ide::diagram::render(file, state, lf_ide::diagram::Format::Mermaid)
                 .map_err(|e| Error::invalid_params(e.to_string()))?;
             let dot = match params.format.as_deref() {
                 Some("dot") => Some(
-                    crate::diagram::render(file, state, crate::diagram::Format::Dot)
+                    lf_ide::diagram::render(file, state, lf_ide::diagram::Format::Dot)
                         .map_err(|e| Error::invalid_params(e.to_string()))?,
                 ),
                 _ => None,

@@ -7,7 +7,7 @@ use crate::{
     Outcome,
 };
 use anyhow::Context;
-use lf_lsp::diagram::{self, Format};
+use lf_ide::diagram::{self, Format};
 use std::{io::Write, path::PathBuf};
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
@@ -30,7 +30,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let bytes = std::fs::read(&args.file)
+    let bytes = lf_syntax::read_file(&args.file)
         .with_context(|| format!("cannot read `{}`", args.file.display()))?;
     let parse = lf_syntax::parse_bytes(&bytes);
     let format = match args.format {
