@@ -37,6 +37,21 @@ pub struct Options {
     pub drop_tokens: bool,
 }
 
+impl Options {
+    /// Options whose library path is `lib_path` (the command line's or the editor's folders)
+    /// followed by the folders of `LFC_LIB_PATH`: the one place the environment is read.
+    pub fn from_env(lib_path: Vec<PathBuf>) -> Options {
+        let mut lib_path = lib_path;
+        if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
+            lib_path.extend(crate::library::paths_from_env(&value.to_string_lossy()));
+        }
+        Options {
+            lib_path,
+            ..Options::default()
+        }
+    }
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     #[error("`{0}` does not exist")]
@@ -147,15 +162,22 @@ impl Workspace {
         let parsed = parse_all(access.as_ref(), &pending, options.drop_tokens);
         let mut files = Vec::with_capacity(parsed.len());
         for (index, (pending, file)) in pending.into_iter().zip(parsed).enumerate() {
-            let Some((text, parse)) = file else {
-                if pending.requested {
+            let (text, parse) = match file {
+                Ok(file) => file,
+                // A file too large to address is refused even inside a folder: skipping it
+                // would check the workspace without it and say nothing.
+                Err(error)
+                    if pending.requested || error.kind() == std::io::ErrorKind::FileTooLarge =>
+                {
                     return Err(LoadError::Io {
                         path: pending.path.clone(),
-                        error: std::io::Error::other("the file could not be read"),
+                        error,
                     });
                 }
-                files.push(None);
-                continue;
+                Err(_) => {
+                    files.push(None);
+                    continue;
+                }
             };
             bundles[pending.bundle.0 as usize]
                 .files
@@ -189,6 +211,26 @@ impl Workspace {
             library,
             next_revision,
         })
+    }
+
+    /// The `.lf` files that [`Workspace::load`] of `paths` would hold, found by the same walk
+    /// (bundles' `sources/`, loose folders, the same skipped folders and depth) without parsing
+    /// them: the language server's file set for navigation, so that it and the diagnostics see
+    /// the same files. Paths that do not exist are skipped. Sorted.
+    pub fn source_paths(access: &dyn FileAccess, paths: &[PathBuf]) -> Vec<PathBuf> {
+        let mut loader = Loader {
+            access,
+            bundles: Vec::new(),
+            pending: Vec::new(),
+        };
+        for path in paths {
+            // A missing or unreadable root contributes nothing; load() reports it.
+            let _ = loader.add(&normalize(path));
+        }
+        let mut found: Vec<PathBuf> = loader.pending.into_iter().map(|p| p.path).collect();
+        found.sort();
+        found.dedup();
+        found
     }
 
     /// The file access the workspace reads through.
@@ -716,18 +758,18 @@ fn read_manifest(access: &dyn FileAccess, dir: &Path, name: &str) -> ManifestRea
 }
 
 fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
-    read_and_parse_with(access, path, false)
+    read_and_parse_with(access, path, false).ok()
 }
 
 fn read_and_parse_with(
     access: &dyn FileAccess,
     path: &Path,
     drop_tokens: bool,
-) -> Option<(Arc<str>, Arc<Parse>)> {
+) -> std::io::Result<(Arc<str>, Arc<Parse>)> {
     if let Some(parsed) = access.parsed(path) {
-        return Some(parsed);
+        return Ok(parsed);
     }
-    let bytes = access.read(path).ok()?;
+    let bytes = access.read(path)?;
     let mut parse = lf_syntax::parse_bytes(&bytes);
     if drop_tokens {
         parse.tokens = Vec::new();
@@ -736,7 +778,7 @@ fn read_and_parse_with(
         Ok(text) => text.into(),
         Err(error) => String::from_utf8_lossy(error.as_bytes()).into(),
     };
-    Some((text, Arc::new(parse)))
+    Ok((text, Arc::new(parse)))
 }
 
 /// Reads and parses files on all cores, keeping their order.
@@ -744,7 +786,7 @@ fn parse_all(
     access: &dyn FileAccess,
     pending: &[PendingFile],
     drop_tokens: bool,
-) -> Vec<Option<(Arc<str>, Arc<Parse>)>> {
+) -> Vec<std::io::Result<(Arc<str>, Arc<Parse>)>> {
     crate::parallel::map(pending, |p| {
         read_and_parse_with(access, &p.path, drop_tokens)
     })

@@ -3,10 +3,13 @@
 
 use crate::analysis::{self, Change};
 use crate::checker::Checker;
+use crate::client::ClientSupport;
 use crate::convert;
 use crate::resolve::Resolver;
-use crate::source::{uri_path, Source};
-use crate::workspace::{self, Snapshot, Workspace};
+use crate::snapshot::Snapshot;
+use crate::source::Source;
+use crate::uri::uri_path;
+use crate::workspace::{self, Workspace};
 use lf_syntax::{Encoding, Span};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -22,7 +25,8 @@ pub struct Server {
     /// lf-check's analysis; locked only on blocking threads.
     checker: Arc<Mutex<Checker>>,
     epochs: Arc<Mutex<Epochs>>,
-    encoding: OnceLock<Encoding>,
+    /// What the client declared at `initialize`.
+    client_support: OnceLock<ClientSupport>,
     /// The last semantic-tokens result per document, for deltas.
     semantic: Arc<crate::semantic::Cache>,
 }
@@ -109,13 +113,17 @@ impl Server {
             workspace: Arc::new(Mutex::new(Workspace::default())),
             checker: Arc::new(Mutex::new(Checker::new(Vec::new(), Vec::new()))),
             epochs: Arc::new(Mutex::new(Epochs::default())),
-            encoding: OnceLock::new(),
+            client_support: OnceLock::new(),
             semantic: Arc::new(crate::semantic::Cache::default()),
         }
     }
 
+    fn support(&self) -> ClientSupport {
+        self.client_support.get().copied().unwrap_or_default()
+    }
+
     fn encoding(&self) -> Encoding {
-        self.encoding.get().copied().unwrap_or(Encoding::Utf16)
+        self.support().encoding
     }
 
     /// Rescans the workspace folders if disk may have changed, off the runtime.
@@ -144,7 +152,7 @@ impl Server {
         F: FnOnce(&Snapshot, &Arc<Source>, Encoding) -> T + Send + 'static,
     {
         let snapshot = self.snapshot().await;
-        let Some(source) = snapshot.get(uri).cloned() else {
+        let Some(source) = snapshot.get(uri.as_str()).cloned() else {
             return Err(unknown_document(uri));
         };
         let encoding = self.encoding();
@@ -187,7 +195,7 @@ impl Server {
             // A large buffer gets its syntax diagnostics at once; the workspace analysis follows.
             if let Trigger::Buffer(uri) = &trigger {
                 if let Some(source) = snapshot
-                    .get(uri)
+                    .get(uri.as_str())
                     .filter(|s| s.text.len() > LARGE_FILE)
                     .cloned()
                 {
@@ -210,7 +218,7 @@ impl Server {
                 let mut checker = lock(&checker);
                 let published = match &trigger {
                     Trigger::Buffer(uri) => {
-                        let Some(source) = snapshot.get(uri) else {
+                        let Some(source) = snapshot.get(uri.as_str()) else {
                             return Vec::new();
                         };
                         // A newer edit is already queued behind this one: let it do the work.
@@ -258,13 +266,9 @@ fn text_edits(source: &Source, edits: &[(Span, String)], encoding: Encoding) -> 
 
 impl LanguageServer for Server {
     async fn initialize(&self, params: InitializeParams) -> Result<InitializeResult> {
-        let offered = params
-            .capabilities
-            .general
-            .as_ref()
-            .and_then(|g| g.position_encodings.as_deref());
-        let encoding = convert::negotiate(offered);
-        let _ = self.encoding.set(encoding);
+        let support = ClientSupport::new(&params.capabilities);
+        let encoding = support.encoding;
+        let _ = self.client_support.set(support);
         let mut roots = Vec::new();
         if let Some(folders) = &params.workspace_folders {
             roots.extend(folders.iter().filter_map(|f| uri_path(&f.uri)));
@@ -275,7 +279,7 @@ impl LanguageServer for Server {
                 roots.push(path);
             }
         }
-        let mut lib_path: Vec<PathBuf> = params
+        let lib_path: Vec<PathBuf> = params
             .initialization_options
             .as_ref()
             .and_then(|o| o.get("libPath"))
@@ -287,10 +291,8 @@ impl LanguageServer for Server {
                     .collect()
             })
             .unwrap_or_default();
-        if let Ok(value) = std::env::var("LFC_LIB_PATH") {
-            lib_path.extend(lf_check::paths_from_env(&value));
-        }
-        *lock(&self.checker) = Checker::new(roots.clone(), lib_path);
+        let options = lf_check::Options::from_env(lib_path);
+        *lock(&self.checker) = Checker::new(roots.clone(), options.lib_path);
         {
             let mut workspace = lock(&self.workspace);
             workspace.roots = roots;
@@ -403,7 +405,7 @@ impl LanguageServer for Server {
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         // Applied before any `.await`, so later requests see this text.
         let uri = params.text_document.uri;
-        {
+        let too_large = {
             let mut workspace = lock(&self.workspace);
             let mut text = match workspace.document(&uri) {
                 Some(source) => source.text.clone(),
@@ -412,7 +414,23 @@ impl LanguageServer for Server {
             for change in params.content_changes {
                 convert::apply_change(&mut text, change.range, &change.text, self.encoding());
             }
-            workspace.open(uri.clone(), params.text_document.version, text);
+            // Each message is at most 256 MiB, but edits can grow a buffer past what a span
+            // addresses (4 GiB); such a buffer is left at its last text rather than lexed.
+            let too_large = text.len() as u64 > lf_syntax::MAX_FILE_LEN;
+            if !too_large {
+                workspace.open(uri.clone(), params.text_document.version, text);
+            }
+            too_large
+        };
+        if too_large {
+            let message = format!(
+                "lfc: {} is over 4 GiB; its edits are not analysed",
+                uri.as_str()
+            );
+            self.client
+                .show_message(tower_lsp_server::ls_types::MessageType::ERROR, message)
+                .await;
+            return;
         }
         self.schedule_diagnostics(Trigger::Buffer(uri));
     }
@@ -453,15 +471,13 @@ impl LanguageServer for Server {
 
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
         let at = params.text_document_position_params;
+        let markdown_ok = self.support().hover_markdown;
         self.at_position(
             &at.text_document.uri,
             at.position,
-            |resolver, source, offset, encoding| {
+            move |resolver, source, offset, encoding| {
                 crate::hover::hover(resolver, source, offset).map(|hover| Hover {
-                    contents: HoverContents::Markup(MarkupContent {
-                        kind: MarkupKind::Markdown,
-                        value: hover.markdown,
-                    }),
+                    contents: HoverContents::Markup(convert::markup(hover.markdown, markdown_ok)),
                     range: Some(convert::range(source, hover.span, encoding)),
                 })
             },
@@ -486,7 +502,7 @@ impl LanguageServer for Server {
                     ),
                 };
                 Some(GotoDefinitionResponse::Scalar(Location::new(
-                    target.uri.clone(),
+                    crate::uri::of(&target),
                     convert::range(&target, span, encoding),
                 )))
             },
@@ -506,7 +522,7 @@ impl LanguageServer for Server {
                 let uses = uses.filter(|(_, _, declaration)| include_declaration || !declaration);
                 Some(
                     uses.map(|(file, span, _)| {
-                        Location::new(file.uri.clone(), convert::range(&file, span, encoding))
+                        Location::new(crate::uri::of(&file), convert::range(&file, span, encoding))
                     })
                     .collect(),
                 )
@@ -526,7 +542,7 @@ impl LanguageServer for Server {
             |resolver, source, offset, encoding| {
                 let symbol = resolver.symbol_at(source, offset)?;
                 let uses = resolver.uses(&symbol).into_iter();
-                let here = uses.filter(|(file, _, _)| file.uri == source.uri);
+                let here = uses.filter(|(file, _, _)| file.key == source.key);
                 Some(
                     here.map(|(file, span, declaration)| DocumentHighlight {
                         range: convert::range(&file, span, encoding),
@@ -576,7 +592,7 @@ impl LanguageServer for Server {
                 for (file, spans) in edits {
                     let list: Vec<(Span, String)> =
                         spans.into_iter().map(|s| (s, new_name.clone())).collect();
-                    changes.insert(file.uri.clone(), text_edits(&file, &list, encoding));
+                    changes.insert(crate::uri::of(&file), text_edits(&file, &list, encoding));
                 }
                 Ok(Some(WorkspaceEdit::new(changes)))
             },
@@ -586,12 +602,16 @@ impl LanguageServer for Server {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let at = params.text_document_position;
+        let snippets = self.support().snippets;
         self.at_position(
             &at.text_document.uri,
             at.position,
-            |resolver, source, offset, _| {
+            move |resolver, source, offset, _| {
                 let items = crate::completion::complete(resolver.snapshot, source, offset);
-                Some(CompletionResponse::Array(items))
+                let items = items
+                    .into_iter()
+                    .map(|item| convert::completion(item, snippets));
+                Some(CompletionResponse::Array(items.collect()))
             },
         )
         .await
@@ -639,7 +659,7 @@ impl LanguageServer for Server {
         let cache = self.semantic.clone();
         self.with_document(&params.text_document.uri, move |_, source, encoding| {
             let data = crate::semantic::tokens(source, encoding);
-            let result_id = cache.store(source.uri.as_str(), data.clone());
+            let result_id = cache.store(source.key.as_str(), data.clone());
             Some(SemanticTokensResult::Tokens(SemanticTokens {
                 result_id: Some(result_id),
                 data,
@@ -655,7 +675,7 @@ impl LanguageServer for Server {
         let cache = self.semantic.clone();
         let previous_id = params.previous_result_id;
         self.with_document(&params.text_document.uri, move |_, source, encoding| {
-            let uri = source.uri.as_str();
+            let uri = source.key.as_str();
             let data = crate::semantic::tokens(source, encoding);
             let previous = cache.previous(uri, &previous_id);
             let edits = previous.map(|old| crate::semantic::delta(&old, &data));
@@ -696,10 +716,9 @@ impl LanguageServer for Server {
 
     async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {
         let uri = params.text_document.uri.clone();
-        self.with_document(&uri, move |snapshot, source, encoding| {
+        self.with_document(&uri, move |_, source, encoding| {
             let range = convert::span(source, params.range, encoding);
-            let resolver = Resolver::new(snapshot);
-            let fixes = crate::actions::fixes(&resolver, source, range);
+            let fixes = crate::actions::fixes(source, range);
             let actions: Vec<CodeActionOrCommand> = fixes
                 .into_iter()
                 .map(|fix| {
@@ -715,7 +734,10 @@ impl LanguageServer for Server {
                         .cloned()
                         .collect();
                     let mut changes = HashMap::new();
-                    changes.insert(source.uri.clone(), text_edits(source, &fix.edits, encoding));
+                    changes.insert(
+                        crate::uri::of(source),
+                        text_edits(source, &fix.edits, encoding),
+                    );
                     CodeActionOrCommand::CodeAction(CodeAction {
                         title: fix.title,
                         kind: Some(CodeActionKind::QUICKFIX),
@@ -733,23 +755,43 @@ impl LanguageServer for Server {
 }
 
 impl Server {
-    /// `lfc/stateMachineDiagram`: Mermaid (and on request DOT) text of a document's machine.
+    /// `lfc/stateMachineDiagram`: Mermaid (and on request DOT) text of a document's machine;
+    /// links show their machine's ports as the snapshot resolves them (workspace or library).
     pub async fn state_machine_diagram(&self, params: DiagramParams) -> Result<DiagramResult> {
         let uri = params.text_document.uri.clone();
-        self.with_document(&uri, move |_, source, _| {
+        self.with_document(&uri, move |snapshot, source, _| {
             let file = &source.parse().file;
             let state = params.state.as_deref();
-            let mermaid = lf_ide::diagram::render(file, state, lf_ide::diagram::Format::Mermaid)
-                .map_err(|e| Error::invalid_params(e.to_string()))?;
+            let links = DiagramLinks { snapshot, source };
+            let render = |format| {
+                lf_ide::diagram::render(file, state, format, &links)
+                    .map_err(|e| Error::invalid_params(e.to_string()))
+            };
+            let mermaid = render(lf_ide::diagram::Format::Mermaid)?;
             let dot = match params.format.as_deref() {
-                Some("dot") => Some(
-                    lf_ide::diagram::render(file, state, lf_ide::diagram::Format::Dot)
-                        .map_err(|e| Error::invalid_params(e.to_string()))?,
-                ),
+                Some("dot") => Some(render(lf_ide::diagram::Format::Dot)?),
                 _ => None,
             };
             Ok(DiagramResult { mermaid, dot })
         })
         .await?
+    }
+}
+
+/// The ports of the machines that a document's links name, for its diagram.
+struct DiagramLinks<'a> {
+    snapshot: &'a Snapshot,
+    source: &'a Source,
+}
+
+impl lf_ide::diagram::LinkedMachines for DiagramLinks<'_> {
+    fn ports(&self, target: &str) -> Option<Vec<String>> {
+        if let Some(machine) = self.snapshot.machine(target, Some(self.source)) {
+            let root = machine.parse().file.root.as_ref()?;
+            return Some(root.ports().iter().map(|p| p.name.text.clone()).collect());
+        }
+        self.snapshot
+            .library_machine(target, self.source)
+            .map(|machine| machine.ports.clone())
     }
 }
