@@ -467,3 +467,67 @@ fn snapshots_replay_the_same_steps() {
     let again: Vec<_> = (0..5).flat_map(|_| runner.step()).collect();
     assert_eq!(ahead, again);
 }
+
+#[test]
+fn parameter_tables_reach_operations_and_results_as_data() {
+    let world = "[operations.arm.move]\nsuccess = {}\n";
+    let run = run(
+        &[r#"m {
+  port done service("arm").operation("move").status == "success"
+  parameterType { [3]float q; }
+  resultType { [3]float q; }
+  entry @{
+    service("arm").operation("move").call({ q = parameter.q })
+    setResult({ q = parameter.q })
+  }@
+} where { q: [1, 2.5, 3]; }"#],
+        world,
+    );
+    assert_eq!(
+        lines_with(&run, r#"call arm.move({"q":[1,2.5,3]})"#).len(),
+        1,
+        "{}",
+        run.lines.join("\n")
+    );
+    match &run.end {
+        End::Port { result, .. } => assert_eq!(result.to_string(), r#"{"q":[1,2.5,3]}"#),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_lua_error_in_a_compiled_machine_names_the_machine_and_script() {
+    // A machine known only as JSON: no `.lf` positions.
+    let json = r#"{"parameter":{"struct":{}},"state":{"entry":"local x = nil\nprint(x.y)","variableType":{"structType":{}},"children":{},"exit":null,"connections":[],"actions":[],"ports":[],"resultType":{"structType":{}},"parameterType":{"structType":{}},"first":null},"clientData":{}}"#;
+    let root = lf_model::from_json(json.as_bytes()).expect("reads");
+    struct One(lf_model::Root);
+    impl lf_run::Machines for One {
+        fn load(&self, _: &str) -> Result<Option<lf_run::Loaded>, String> {
+            Ok(Some(lf_run::Loaded {
+                root: self.0.clone(),
+                file: None,
+                source: None,
+            }))
+        }
+    }
+    let program = lf_run::Program::build("lib", &One(root)).expect("builds");
+    let mut runner = lf_run::Runner::new(
+        std::sync::Arc::new(program),
+        std::sync::Arc::new(lf_run::World::default()),
+        lf_run::Value::Nil,
+        Options::default(),
+    )
+    .expect("runner");
+    let end = runner.run(&mut |_| {});
+    let End::Error(error) = end else {
+        panic!("{end:?}")
+    };
+    assert_eq!(
+        error.place,
+        Some(Place::Compiled {
+            machine: "lib".into(),
+            part: "lib.entry".into(),
+            line: Some(2)
+        })
+    );
+}
