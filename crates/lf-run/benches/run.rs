@@ -1,6 +1,7 @@
 //! criterion: a 120-second virtual run of Franka's measure_beer (5.3.0) whose weight never
 //! arrives (so it runs the full timeout: 121,005 steps at Δ = 1 ms), and the same run at
-//! Δ = 10 ms. `cargo bench -p lf-run`; figures in BENCHMARKS.md.
+//! Δ = 10 ms. The 1 ms run is timed once (it takes seconds); criterion samples the 10 ms run.
+//! `cargo bench -p lf-run`; figures in BENCHMARKS.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lf_run::load::CompiledMachines;
@@ -40,17 +41,19 @@ fn run(program: &Arc<Program>, world: &Arc<World>, step_ms: u64) -> (End, u64) {
 fn bench(c: &mut Criterion) {
     let (program, world) = setup();
     let (program, world) = (Arc::new(program), Arc::new(world));
+    let started = std::time::Instant::now();
     let (end, steps) = run(&program, &world, 1);
+    let wall = started.elapsed().as_secs_f64();
     assert!(
         matches!(end, End::Port { ref port, .. } if port == "Error"),
         "{end:?}"
     );
-    eprintln!("measure_beer timeout run: {steps} steps");
+    eprintln!(
+        "measure_beer, 121 s virtual at 1 ms: {steps} steps in {wall:.2} s wall ({:.0} steps/s)",
+        steps as f64 / wall
+    );
     let mut group = c.benchmark_group("measure_beer");
     group.sample_size(10);
-    group.bench_function("120 s virtual, 1 ms steps", |b| {
-        b.iter(|| run(&program, &world, 1))
-    });
     group.bench_function("120 s virtual, 10 ms steps", |b| {
         b.iter(|| run(&program, &world, 10))
     });
