@@ -4,9 +4,9 @@
 
 use crate::checker::{self, Checked, Checker};
 use crate::convert;
-use crate::snapshot::Snapshot;
-use crate::source::Source;
 use crate::uri::{self, path_uri};
+use lf_ide::snapshot::Snapshot;
+use lf_ide::source::Source;
 use lf_syntax::{Diagnostic, Encoding};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -182,12 +182,7 @@ fn publish(snapshot: &Snapshot, checked: Checked, encoding: Encoding) -> Option<
             Arc::new(uri::buffer(&uri, None, checked.text.to_string()))
         }
     };
-    source.adopt(
-        &checked.text,
-        checked.parse.clone(),
-        checker::link_targets(&checked.analysis),
-        checked.analysis.diagnostics.clone(),
-    );
+    source.adopt_analysis(&checked.text, checked.parse.clone(), &checked.analysis);
     let related = |file: &str| related_source(snapshot, file);
     Some(Published {
         uri: uri::of(&source),

@@ -2,11 +2,11 @@
 //! of the open buffers (unsaved text wins over disk). A change re-analyses the changed file and
 //! the files whose links see a difference, exactly as `lfc check` would analyse them.
 
-use crate::snapshot::LibraryMachine;
 use lf_check::{
-    Analysis, DiskFiles, FileAnalysis, FileId, LinkTarget, LoadError, MachineInterface, Options,
-    Overlay, Workspace,
+    Analysis, DiskFiles, FileAnalysis, FileId, LoadError, MachineInterface, Options, Overlay,
+    Workspace,
 };
+use lf_ide::snapshot::LibraryMachine;
 use lf_syntax::Parse;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -220,13 +220,4 @@ impl Checker {
             })
             .collect()
     }
-}
-
-/// Where each static link of a file leads, by target name (first resolution wins).
-pub fn link_targets(analysis: &FileAnalysis) -> Vec<(String, LinkTarget)> {
-    analysis
-        .links
-        .iter()
-        .map(|info| (info.link.target.clone(), info.target.clone()))
-        .collect()
 }

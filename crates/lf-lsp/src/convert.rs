@@ -1,7 +1,7 @@
 //! Conversions between lf-syntax data (byte spans, diagnostics) and LSP types. Every position goes
 //! through `lf_syntax::LineIndex` in the encoding negotiated at `initialize`.
 
-use crate::source::Source;
+use lf_ide::source::Source;
 use lf_syntax::{Diagnostic, Encoding, LineCol, LineIndex, Severity, Span};
 use tower_lsp_server::ls_types::{
     self as lsp, DiagnosticRelatedInformation, DiagnosticSeverity, NumberOrString, Position,
@@ -125,8 +125,8 @@ pub fn diagnostic(
 
 /// A completion in LSP terms. Snippets are sent only to clients that declared
 /// `snippetSupport`; others get the snippet's plain text.
-pub fn completion(item: crate::completion::CompletionItem, snippets: bool) -> lsp::CompletionItem {
-    use crate::completion::{CompletionKind as K, Insert};
+pub fn completion(item: lf_ide::completion::CompletionItem, snippets: bool) -> lsp::CompletionItem {
+    use lf_ide::completion::{CompletionKind as K, Insert};
     let kind = match item.kind {
         K::Keyword => lsp::CompletionItemKind::KEYWORD,
         K::Value => lsp::CompletionItemKind::VALUE,
@@ -165,7 +165,74 @@ pub fn markup(markdown: String, markdown_ok: bool) -> lsp::MarkupContent {
     } else {
         lsp::MarkupContent {
             kind: lsp::MarkupKind::PlainText,
-            value: crate::markup::plain(&markdown),
+            value: lf_ide::markup::plain(&markdown),
         }
+    }
+}
+
+fn symbol_kind(kind: lf_ide::outline::SymbolKind) -> lsp::SymbolKind {
+    use lf_ide::outline::SymbolKind as K;
+    match kind {
+        K::Machine => lsp::SymbolKind::MODULE,
+        K::State => lsp::SymbolKind::CLASS,
+        K::Link => lsp::SymbolKind::INTERFACE,
+        K::Barrier => lsp::SymbolKind::EVENT,
+        K::Port => lsp::SymbolKind::PROPERTY,
+        K::TypeDecl => lsp::SymbolKind::STRUCT,
+        K::Field => lsp::SymbolKind::FIELD,
+    }
+}
+
+#[allow(deprecated)] // `deprecated` is a required field of the LSP struct
+pub fn document_symbol(
+    source: &Source,
+    symbol: lf_ide::outline::DocumentSymbol,
+    encoding: Encoding,
+) -> lsp::DocumentSymbol {
+    let children: Vec<lsp::DocumentSymbol> = symbol
+        .children
+        .into_iter()
+        .map(|child| document_symbol(source, child, encoding))
+        .collect();
+    lsp::DocumentSymbol {
+        name: symbol.name,
+        detail: symbol.detail,
+        kind: symbol_kind(symbol.kind),
+        tags: None,
+        deprecated: None,
+        range: range(source, symbol.span, encoding),
+        selection_range: range(source, symbol.selection, encoding),
+        children: (!children.is_empty()).then_some(children),
+    }
+}
+
+pub fn workspace_symbol(
+    symbol: lf_ide::outline::WorkspaceSymbol,
+    encoding: Encoding,
+) -> lsp::WorkspaceSymbol {
+    lsp::WorkspaceSymbol {
+        name: symbol.name,
+        kind: symbol_kind(symbol.kind),
+        tags: None,
+        container_name: symbol.container,
+        location: lsp::OneOf::Left(lsp::Location::new(
+            crate::uri::of(&symbol.file),
+            range(&symbol.file, symbol.span, encoding),
+        )),
+        data: None,
+    }
+}
+
+pub fn folding_range(fold: lf_ide::outline::Fold) -> lsp::FoldingRange {
+    lsp::FoldingRange {
+        start_line: fold.start_line,
+        start_character: None,
+        end_line: fold.end_line,
+        end_character: None,
+        kind: fold.kind.map(|kind| match kind {
+            lf_ide::outline::FoldKind::Region => lsp::FoldingRangeKind::Region,
+            lf_ide::outline::FoldKind::Comment => lsp::FoldingRangeKind::Comment,
+        }),
+        collapsed_text: None,
     }
 }

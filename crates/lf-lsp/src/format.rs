@@ -3,7 +3,7 @@
 //! errors is refused with an error answer, as `lfc fmt` refuses it.
 
 use crate::convert;
-use crate::source::Source;
+use lf_ide::source::Source;
 use lf_syntax::{Encoding, Span};
 use tower_lsp_server::jsonrpc::{Error, Result};
 use tower_lsp_server::ls_types::TextEdit;

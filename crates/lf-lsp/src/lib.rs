@@ -2,24 +2,13 @@
 //! conversions to LSP types; parsing and checking come from lf-syntax and lf-check. See
 //! README.md for the map of modules.
 
-pub mod actions;
 pub mod analysis;
 pub mod checker;
 pub mod client;
-pub mod completion;
 pub mod convert;
 pub mod format;
-pub mod highlight;
-pub mod hover;
-pub mod index;
-pub mod markup;
-pub mod outline;
-pub mod rename;
-pub mod resolve;
 pub mod semantic;
 mod server;
-pub mod snapshot;
-pub mod source;
 mod transport;
 pub mod uri;
 pub mod workspace;

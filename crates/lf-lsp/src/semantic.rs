@@ -3,8 +3,8 @@
 //! the cache keeps only the last result of each document.
 
 use crate::convert;
-use crate::highlight::TokenClass;
-use crate::source::Source;
+use lf_ide::highlight::TokenClass;
+use lf_ide::source::Source;
 use lf_syntax::{Encoding, Span};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -60,7 +60,7 @@ pub fn legend() -> SemanticTokensLegend {
 pub fn tokens(source: &Source, encoding: Encoding) -> Vec<SemanticToken> {
     let mut out = Vec::new();
     let mut previous = (0u32, 0u32);
-    for highlight in crate::highlight::highlights(source) {
+    for highlight in lf_ide::highlight::highlights(source) {
         let modifiers = if highlight.declaration {
             DECLARATION
         } else {

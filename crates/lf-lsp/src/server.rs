@@ -5,11 +5,11 @@ use crate::analysis::{self, Change};
 use crate::checker::Checker;
 use crate::client::ClientSupport;
 use crate::convert;
-use crate::resolve::Resolver;
-use crate::snapshot::Snapshot;
-use crate::source::Source;
 use crate::uri::uri_path;
 use crate::workspace::{self, Workspace};
+use lf_ide::resolve::Resolver;
+use lf_ide::snapshot::Snapshot;
+use lf_ide::source::Source;
 use lf_syntax::{Encoding, Span};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -476,7 +476,7 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             move |resolver, source, offset, encoding| {
-                crate::hover::hover(resolver, source, offset).map(|hover| Hover {
+                lf_ide::hover::hover(resolver, source, offset).map(|hover| Hover {
                     contents: HoverContents::Markup(convert::markup(hover.markdown, markdown_ok)),
                     range: Some(convert::range(source, hover.span, encoding)),
                 })
@@ -494,13 +494,7 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             |resolver, source, offset, encoding| {
-                let (target, span) = match resolver.symbol_at(source, offset) {
-                    Some(symbol) => resolver.declaration(&symbol)?,
-                    None => (
-                        source.clone(),
-                        resolver.interface_result_field(source, offset)?,
-                    ),
-                };
+                let (target, span) = lf_ide::navigation::definition(resolver, source, offset)?;
                 Some(GotoDefinitionResponse::Scalar(Location::new(
                     crate::uri::of(&target),
                     convert::range(&target, span, encoding),
@@ -517,14 +511,17 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             move |resolver, source, offset, encoding| {
-                let symbol = resolver.symbol_at(source, offset)?;
-                let uses = resolver.uses(&symbol).into_iter();
-                let uses = uses.filter(|(_, _, declaration)| include_declaration || !declaration);
+                let uses =
+                    lf_ide::navigation::references(resolver, source, offset, include_declaration)?;
                 Some(
-                    uses.map(|(file, span, _)| {
-                        Location::new(crate::uri::of(&file), convert::range(&file, span, encoding))
-                    })
-                    .collect(),
+                    uses.into_iter()
+                        .map(|u| {
+                            Location::new(
+                                crate::uri::of(&u.file),
+                                convert::range(&u.file, u.span, encoding),
+                            )
+                        })
+                        .collect(),
                 )
             },
         )
@@ -540,18 +537,17 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             |resolver, source, offset, encoding| {
-                let symbol = resolver.symbol_at(source, offset)?;
-                let uses = resolver.uses(&symbol).into_iter();
-                let here = uses.filter(|(file, _, _)| file.key == source.key);
+                let here = lf_ide::navigation::highlights(resolver, source, offset)?;
                 Some(
-                    here.map(|(file, span, declaration)| DocumentHighlight {
-                        range: convert::range(&file, span, encoding),
-                        kind: Some(match declaration {
-                            true => DocumentHighlightKind::WRITE,
-                            false => DocumentHighlightKind::READ,
-                        }),
-                    })
-                    .collect(),
+                    here.into_iter()
+                        .map(|u| DocumentHighlight {
+                            range: convert::range(&u.file, u.span, encoding),
+                            kind: Some(match u.declaration {
+                                true => DocumentHighlightKind::WRITE,
+                                false => DocumentHighlightKind::READ,
+                            }),
+                        })
+                        .collect(),
                 )
             },
         )
@@ -566,7 +562,7 @@ impl LanguageServer for Server {
         self.at_position(
             &uri,
             params.position,
-            |resolver, source, offset, encoding| match crate::rename::prepare(
+            |resolver, source, offset, encoding| match lf_ide::rename::prepare(
                 resolver, source, offset,
             ) {
                 Ok((symbol, span)) => Ok(Some(PrepareRenameResponse::RangeWithPlaceholder {
@@ -586,7 +582,7 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             move |resolver, source, offset, encoding| {
-                let edits = crate::rename::rename(resolver, source, offset, &new_name)
+                let edits = lf_ide::rename::rename(resolver, source, offset, &new_name)
                     .map_err(|error| Error::invalid_params(error.to_string()))?;
                 let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
                 for (file, spans) in edits {
@@ -607,7 +603,7 @@ impl LanguageServer for Server {
             &at.text_document.uri,
             at.position,
             move |resolver, source, offset, _| {
-                let items = crate::completion::complete(resolver.snapshot, source, offset);
+                let items = lf_ide::completion::complete(resolver.snapshot, source, offset);
                 let items = items
                     .into_iter()
                     .map(|item| convert::completion(item, snippets));
@@ -622,8 +618,11 @@ impl LanguageServer for Server {
         params: DocumentSymbolParams,
     ) -> Result<Option<DocumentSymbolResponse>> {
         self.with_document(&params.text_document.uri, |_, source, encoding| {
+            let symbols = lf_ide::outline::document_symbols(source).into_iter();
             Some(DocumentSymbolResponse::Nested(
-                crate::outline::document_symbols(source, encoding),
+                symbols
+                    .map(|symbol| convert::document_symbol(source, symbol, encoding))
+                    .collect(),
             ))
         })
         .await
@@ -637,8 +636,11 @@ impl LanguageServer for Server {
         let encoding = self.encoding();
         let query = params.query;
         tokio::task::spawn_blocking(move || {
+            let symbols = lf_ide::outline::workspace_symbols(&snapshot, &query).into_iter();
             Some(WorkspaceSymbolResponse::Nested(
-                crate::outline::workspace_symbols(&snapshot, &query, encoding),
+                symbols
+                    .map(|symbol| convert::workspace_symbol(symbol, encoding))
+                    .collect(),
             ))
         })
         .await
@@ -646,8 +648,9 @@ impl LanguageServer for Server {
     }
 
     async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
-        self.with_document(&params.text_document.uri, |_, source, encoding| {
-            Some(crate::outline::folding_ranges(source, encoding))
+        self.with_document(&params.text_document.uri, |_, source, _| {
+            let folds = lf_ide::outline::folding_ranges(source).into_iter();
+            Some(folds.map(convert::folding_range).collect())
         })
         .await
     }
@@ -718,7 +721,7 @@ impl LanguageServer for Server {
         let uri = params.text_document.uri.clone();
         self.with_document(&uri, move |_, source, encoding| {
             let range = convert::span(source, params.range, encoding);
-            let fixes = crate::actions::fixes(source, range);
+            let fixes = lf_ide::actions::fixes(source, range);
             let actions: Vec<CodeActionOrCommand> = fixes
                 .into_iter()
                 .map(|fix| {

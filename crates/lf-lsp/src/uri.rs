@@ -1,7 +1,7 @@
 //! Documents are named by URI on the wire and by key (the URI's text) and path in the editor
 //! features: the conversions between them.
 
-use crate::source::Source;
+use lf_ide::source::Source;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use tower_lsp_server::ls_types::Uri;

@@ -2,9 +2,9 @@
 //! workspace folders (lf-check's walk finds them). Requests work on an immutable [`Snapshot`]
 //! taken under a short lock; disk scans run on a blocking thread and never hold the lock.
 
-use crate::snapshot::{LibraryMachine, Snapshot};
-use crate::source::Source;
 use crate::uri::{self, path_uri};
+use lf_ide::snapshot::{LibraryMachine, Snapshot};
+use lf_ide::source::Source;
 use std::{
     collections::{BTreeMap, HashMap},
     path::PathBuf,
@@ -73,6 +73,7 @@ impl Workspace {
         Snapshot {
             files: by_uri.into_values().collect(),
             library: self.library.clone(),
+            roots: self.roots.clone(),
         }
     }
 

@@ -101,6 +101,16 @@ impl Source {
         }
     }
 
+    /// Takes lf-check's analysis of this same text (see [`Source::adopt`]).
+    pub fn adopt_analysis(&self, text: &str, parse: Arc<Parse>, analysis: &lf_check::FileAnalysis) {
+        let links = analysis
+            .links
+            .iter()
+            .map(|info| (info.link.target.clone(), info.target.clone()))
+            .collect();
+        self.adopt(text, parse, links, analysis.diagnostics.clone());
+    }
+
     /// lf-check's diagnostics of this text if it has been analysed, else the syntax ones.
     pub fn diagnostics(&self) -> Vec<lf_syntax::Diagnostic> {
         match self.checked.get() {

@@ -1,28 +1,69 @@
 //! The file's outline: document symbols (the state tree with ports and types), workspace symbols
 //! and folding ranges (states, script blocks, type blocks, comment runs).
 
-use crate::convert;
 use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_syntax::ast::{self, Element, LinkItem, State, StateKind};
 use lf_syntax::{Encoding, Span, TokenKind};
-use tower_lsp_server::ls_types::{
-    DocumentSymbol, FoldingRange, FoldingRangeKind, Location, OneOf, SymbolKind, WorkspaceSymbol,
-};
+use std::sync::Arc;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SymbolKind {
+    /// The root: the state machine.
+    Machine,
+    State,
+    Link,
+    Barrier,
+    Port,
+    TypeDecl,
+    Field,
+}
+
+/// One entry of a file's outline: byte spans of the whole element and of its name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DocumentSymbol {
+    pub name: String,
+    pub detail: Option<String>,
+    pub kind: SymbolKind,
+    pub span: Span,
+    pub selection: Span,
+    pub children: Vec<DocumentSymbol>,
+}
+
+/// A state anywhere in the workspace whose name matches a query.
+pub struct WorkspaceSymbol {
+    pub name: String,
+    pub kind: SymbolKind,
+    /// The parent state's name.
+    pub container: Option<String>,
+    pub file: Arc<Source>,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FoldKind {
+    Region,
+    Comment,
+}
+
+/// A foldable range of lines (0-based, `end_line` included).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Fold {
+    pub start_line: u32,
+    pub end_line: u32,
+    pub kind: Option<FoldKind>,
+}
 
 pub fn state_kind(state: &State, is_root: bool) -> (SymbolKind, &'static str) {
     match &state.kind {
-        StateKind::Inline(_) if is_root => (SymbolKind::MODULE, "state machine"),
-        StateKind::Inline(_) => (SymbolKind::CLASS, "state"),
-        StateKind::Link(_) => (SymbolKind::INTERFACE, "link"),
-        StateKind::Barrier(_) => (SymbolKind::EVENT, "barrier"),
+        StateKind::Inline(_) if is_root => (SymbolKind::Machine, "state machine"),
+        StateKind::Inline(_) => (SymbolKind::State, "state"),
+        StateKind::Link(_) => (SymbolKind::Link, "link"),
+        StateKind::Barrier(_) => (SymbolKind::Barrier, "barrier"),
     }
 }
 
-#[allow(deprecated, clippy::too_many_arguments)]
 fn symbol(
-    source: &Source,
-    encoding: Encoding,
     name: String,
     detail: Option<String>,
     kind: SymbolKind,
@@ -34,27 +75,20 @@ fn symbol(
         name: if name.is_empty() { "?".into() } else { name },
         detail,
         kind,
-        tags: None,
-        deprecated: None,
-        range: convert::range(source, span, encoding),
-        selection_range: convert::range(source, selection, encoding),
-        children: (!children.is_empty()).then_some(children),
+        span,
+        selection,
+        children,
     }
 }
 
-pub fn document_symbols(source: &Source, encoding: Encoding) -> Vec<DocumentSymbol> {
+pub fn document_symbols(source: &Source) -> Vec<DocumentSymbol> {
     match &source.parse().file.root {
-        Some(root) => vec![state_symbol(source, encoding, root, true)],
+        Some(root) => vec![state_symbol(source, root, true)],
         None => Vec::new(),
     }
 }
 
-fn state_symbol(
-    source: &Source,
-    encoding: Encoding,
-    state: &State,
-    is_root: bool,
-) -> DocumentSymbol {
+fn state_symbol(source: &Source, state: &State, is_root: bool) -> DocumentSymbol {
     let (kind, label) = state_kind(state, is_root);
     let mut children = Vec::new();
     let mut detail = label.to_string();
@@ -62,22 +96,18 @@ fn state_symbol(
         StateKind::Inline(body) => {
             for element in &body.elements {
                 match element {
-                    Element::Port(port) => children.push(port_symbol(source, encoding, port)),
+                    Element::Port(port) => children.push(port_symbol(port)),
                     Element::TypeDecl(decl) => {
                         children.push(symbol(
-                            source,
-                            encoding,
                             decl.kind.keyword().to_string(),
                             Some(lf_check_display(&decl.ty, source)),
-                            SymbolKind::STRUCT,
+                            SymbolKind::TypeDecl,
                             decl.span,
                             decl.keyword,
-                            field_symbols(source, encoding, &decl.ty),
+                            field_symbols(source, &decl.ty),
                         ));
                     }
-                    Element::Child(child) => {
-                        children.push(state_symbol(source, encoding, child, false))
-                    }
+                    Element::Child(child) => children.push(state_symbol(source, child, false)),
                     _ => {}
                 }
             }
@@ -88,7 +118,7 @@ fn state_symbol(
             }
             for item in &link.body.items {
                 if let LinkItem::Port(port) = item {
-                    children.push(port_symbol(source, encoding, port));
+                    children.push(port_symbol(port));
                 }
             }
         }
@@ -105,8 +135,6 @@ fn state_symbol(
         detail.push_str(" (first)");
     }
     symbol(
-        source,
-        encoding,
         state.name.text.clone(),
         Some(detail),
         kind,
@@ -116,21 +144,19 @@ fn state_symbol(
     )
 }
 
-fn port_symbol(source: &Source, encoding: Encoding, port: &ast::Port) -> DocumentSymbol {
+fn port_symbol(port: &ast::Port) -> DocumentSymbol {
     let detail = port.target.as_ref().map(|t| format!("→ {}", t.name.text));
     symbol(
-        source,
-        encoding,
         port.name.text.clone(),
         detail,
-        SymbolKind::PROPERTY,
+        SymbolKind::Port,
         port.span,
         port.name.span,
         Vec::new(),
     )
 }
 
-fn field_symbols(source: &Source, encoding: Encoding, ty: &ast::Type) -> Vec<DocumentSymbol> {
+fn field_symbols(source: &Source, ty: &ast::Type) -> Vec<DocumentSymbol> {
     let mut ty = ty;
     while let ast::TypeKind::Array { element, .. } = &ty.kind {
         ty = element;
@@ -142,14 +168,12 @@ fn field_symbols(source: &Source, encoding: Encoding, ty: &ast::Type) -> Vec<Doc
         .iter()
         .map(|field| {
             symbol(
-                source,
-                encoding,
                 field.name.text.clone(),
                 Some(field.ty.span.text(&source.text).to_string()),
-                SymbolKind::FIELD,
+                SymbolKind::Field,
                 field.span,
                 field.name.span,
-                field_symbols(source, encoding, &field.ty),
+                field_symbols(source, &field.ty),
             )
         })
         .collect()
@@ -180,11 +204,7 @@ pub fn fuzzy_match(query: &str, name: &str) -> bool {
         .all(|q| chars.any(|c| c == q))
 }
 
-pub fn workspace_symbols(
-    snapshot: &Snapshot,
-    query: &str,
-    encoding: Encoding,
-) -> Vec<WorkspaceSymbol> {
+pub fn workspace_symbols(snapshot: &Snapshot, query: &str) -> Vec<WorkspaceSymbol> {
     const LIMIT: usize = 1000;
     let mut out = Vec::new();
     for source in &snapshot.files {
@@ -198,13 +218,9 @@ pub fn workspace_symbols(
                 out.push(WorkspaceSymbol {
                     name: state.name.text.clone(),
                     kind,
-                    tags: None,
-                    container_name: container.clone(),
-                    location: OneOf::Left(Location::new(
-                        crate::uri::of(source),
-                        convert::range(source, state.name.span, encoding),
-                    )),
-                    data: None,
+                    container: container.clone(),
+                    file: source.clone(),
+                    span: state.name.span,
                 });
                 if out.len() >= LIMIT {
                     return out;
@@ -218,8 +234,8 @@ pub fn workspace_symbols(
     out
 }
 
-pub fn folding_ranges(source: &Source, encoding: Encoding) -> Vec<FoldingRange> {
-    let mut spans: Vec<(Span, Option<FoldingRangeKind>)> = Vec::new();
+pub fn folding_ranges(source: &Source) -> Vec<Fold> {
+    let mut spans: Vec<(Span, Option<FoldKind>)> = Vec::new();
     let parse = source.parse();
     if let Some(root) = &parse.file.root {
         fold_state(root, &mut spans);
@@ -239,7 +255,7 @@ pub fn folding_ranges(source: &Source, encoding: Encoding) -> Vec<FoldingRange> 
                 comment_run = match comment_run {
                     Some((run, last)) if last + 1 == line => Some((run.cover(token.span), line)),
                     Some((run, _)) => {
-                        spans.push((run, Some(FoldingRangeKind::Comment)));
+                        spans.push((run, Some(FoldKind::Comment)));
                         Some((token.span, line))
                     }
                     None => Some((token.span, line)),
@@ -249,22 +265,22 @@ pub fn folding_ranges(source: &Source, encoding: Encoding) -> Vec<FoldingRange> 
         }
     }
     if let Some((run, _)) = comment_run {
-        spans.push((run, Some(FoldingRangeKind::Comment)));
+        spans.push((run, Some(FoldKind::Comment)));
     }
-    let mut out: Vec<FoldingRange> = spans
+    let line = |offset: u32| {
+        source
+            .line_index
+            .line_col(&source.text, offset, Encoding::Utf8)
+            .line
+    };
+    let mut out: Vec<Fold> = spans
         .into_iter()
         .filter_map(|(span, kind)| {
-            let start = source
-                .line_index
-                .line_col(&source.text, span.start, encoding);
-            let end = source.line_index.line_col(&source.text, span.end, encoding);
-            (end.line > start.line).then_some(FoldingRange {
-                start_line: start.line,
-                start_character: None,
-                end_line: end.line,
-                end_character: None,
+            let (start_line, end_line) = (line(span.start), line(span.end));
+            (end_line > start_line).then_some(Fold {
+                start_line,
+                end_line,
                 kind,
-                collapsed_text: None,
             })
         })
         .collect();
@@ -273,10 +289,10 @@ pub fn folding_ranges(source: &Source, encoding: Encoding) -> Vec<FoldingRange> 
     out
 }
 
-fn fold_state(state: &State, out: &mut Vec<(Span, Option<FoldingRangeKind>)>) {
+fn fold_state(state: &State, out: &mut Vec<(Span, Option<FoldKind>)>) {
     match &state.kind {
         StateKind::Inline(body) => {
-            out.push((state.span, Some(FoldingRangeKind::Region)));
+            out.push((state.span, Some(FoldKind::Region)));
             for element in &body.elements {
                 match element {
                     Element::TypeDecl(decl) => out.push((decl.span, None)),
@@ -288,12 +304,11 @@ fn fold_state(state: &State, out: &mut Vec<(Span, Option<FoldingRangeKind>)>) {
         }
         StateKind::Link(link) => out.push((
             link.body.span.cover(state.name.span),
-            Some(FoldingRangeKind::Region),
+            Some(FoldKind::Region),
         )),
-        StateKind::Barrier(barrier) => out.push((
-            barrier.body.cover(state.name.span),
-            Some(FoldingRangeKind::Region),
-        )),
+        StateKind::Barrier(barrier) => {
+            out.push((barrier.body.cover(state.name.span), Some(FoldKind::Region)))
+        }
     }
     if let Some(where_clause) = &state.where_clause {
         out.push((where_clause.span, None));

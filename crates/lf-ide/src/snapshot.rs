@@ -2,7 +2,7 @@
 //! workspace's files) and the library path's machines: what each request works on.
 
 use crate::source::Source;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// An immutable view of every known file.
@@ -11,6 +11,8 @@ pub struct Snapshot {
     /// Sorted by key; an open buffer replaces the disk file at the same path.
     pub files: Vec<Arc<Source>>,
     pub library: Arc<Vec<LibraryMachine>>,
+    /// The workspace folders, for naming files relative to them.
+    pub roots: Vec<PathBuf>,
 }
 
 /// A machine on the library path, for completion and hovers: name, where it was found, its
@@ -24,6 +26,24 @@ pub struct LibraryMachine {
 }
 
 impl Snapshot {
+    /// `path` relative to the workspace folder holding it (`/`-separated), else as it is.
+    pub fn relative_path(&self, path: &Path) -> String {
+        let relative = self
+            .roots
+            .iter()
+            .find_map(|root| path.strip_prefix(root).ok())
+            .unwrap_or(path);
+        let parts: Vec<String> = relative
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        if relative.is_absolute() {
+            relative.display().to_string()
+        } else {
+            parts.join("/")
+        }
+    }
+
     pub fn by_path(&self, path: &Path) -> Option<&Arc<Source>> {
         self.files.iter().find(|s| s.path.as_deref() == Some(path))
     }

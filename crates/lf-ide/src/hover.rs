@@ -3,6 +3,7 @@
 
 use crate::index::{self, Role};
 use crate::resolve::{ChildResult, Resolver, Symbol};
+use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_syntax::ast::{self, State, StateKind, TypeDeclKind};
 use lf_syntax::Span;
@@ -149,11 +150,30 @@ fn lf_type(ty: &ast::Type) -> String {
     }
 }
 
-fn location_note(source: &Source) -> String {
-    match &source.path {
-        Some(path) => format!("`{}`", path.display()),
-        None => format!("`{}`", source.key),
-    }
+/// A Markdown link to line `offset` of `source`, labelled with its workspace-relative path and
+/// line (`[b/sources/x.lf:3](file:///…/x.lf#L3)`); the plain-text rendering keeps the label.
+fn location_note(snapshot: &Snapshot, source: &Source, offset: u32) -> String {
+    let line = source
+        .line_index
+        .line_col(&source.text, offset, lf_syntax::Encoding::Utf8)
+        .line
+        + 1;
+    let label = match &source.path {
+        Some(path) => snapshot.relative_path(path),
+        None => source.key.clone(),
+    };
+    format!("[{label}:{line}]({}#L{line})", source.key)
+}
+
+/// Where the root state of `source` is named (its first line when it has none).
+fn root_offset(source: &Source) -> u32 {
+    source
+        .parse()
+        .file
+        .root
+        .as_ref()
+        .map(|root| root.name.span.start)
+        .unwrap_or(0)
 }
 
 fn state_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
@@ -212,7 +232,10 @@ pub fn describe_state(
                 out.push_str(&format!("\nlinks to `{}`", name.text));
                 match resolver.snapshot.machine(&name.text, Some(source)) {
                     Some(target) => {
-                        out.push_str(&format!(", defined in {}", location_note(target)));
+                        out.push_str(&format!(
+                            ", defined in {}",
+                            location_note(resolver.snapshot, target, root_offset(target))
+                        ));
                         if let Some(root) = &target.parse().file.root {
                             let ports = root.ports();
                             if !ports.is_empty() {
@@ -329,7 +352,10 @@ fn port_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
     let mut out = format!("**port** `{name}` of `{}`\n\n", state.join("."));
     out.push_str(&port_line(source, port));
     if state.len() == 1 {
-        out.push_str(&format!("\ndefined in {}", location_note(source)));
+        out.push_str(&format!(
+            "\ndefined in {}",
+            location_note(resolver.snapshot, source, port.name.span.start)
+        ));
     }
     Some(out)
 }
@@ -391,7 +417,10 @@ fn child_result_hover(
     };
     let defined_in = match owner {
         Some((file, _)) if file.key != source.key => {
-            format!(", defined in {}", location_note(file))
+            format!(
+                ", defined in {}",
+                location_note(resolver.snapshot, file, root_offset(file))
+            )
         }
         _ => String::new(),
     };

@@ -1,0 +1,137 @@
+//! Cursor-marker fixtures, as rust-analyzer writes them: a text with one `$0` where the cursor
+//! is; several files are separated by `//- name.lf` lines. [`Fixture::analysed`] also runs
+//! lf-check over the files (written to a temporary folder) and hands each its analysis, as the
+//! language server does after a publish.
+
+#![allow(dead_code)]
+
+use lf_ide::{Snapshot, Source};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub struct Fixture {
+    pub snapshot: Snapshot,
+    /// The file holding the cursor.
+    pub file: Arc<Source>,
+    /// The cursor's byte offset in it.
+    pub offset: u32,
+}
+
+/// `(name, text)` of each file, and the cursor as (file index, offset).
+fn split(text: &str) -> (Vec<(String, String)>, Option<(usize, u32)>) {
+    let mut files: Vec<(String, String)> = Vec::new();
+    if !text.trim_start().starts_with("//- ") {
+        files.push(("main.lf".to_string(), String::new()));
+    }
+    for line in text.split_inclusive('\n') {
+        if let Some(name) = line.trim_start().strip_prefix("//- ") {
+            files.push((name.trim().to_string(), String::new()));
+        } else if let Some((_, body)) = files.last_mut() {
+            body.push_str(line);
+        }
+    }
+    let mut cursor = None;
+    for (index, (_, body)) in files.iter_mut().enumerate() {
+        if let Some(at) = body.find("$0") {
+            body.replace_range(at..at + 2, "");
+            cursor = Some((index, at as u32));
+        }
+    }
+    (files, cursor)
+}
+
+fn sources(root: &Path, files: &[(String, String)]) -> Vec<Arc<Source>> {
+    files
+        .iter()
+        .map(|(name, text)| {
+            let path = root.join(name);
+            let key = format!("file://{}", path.display());
+            Arc::new(Source::from_text(key, Some(path), None, text.clone()))
+        })
+        .collect()
+}
+
+fn snapshot(root: &Path, sources: &[Arc<Source>]) -> Snapshot {
+    let mut files = sources.to_vec();
+    files.sort_by(|a, b| a.key.cmp(&b.key));
+    Snapshot {
+        files,
+        roots: vec![root.to_path_buf()],
+        ..Snapshot::default()
+    }
+}
+
+impl Fixture {
+    /// The files parsed only (navigation works by name before any analysis).
+    pub fn new(text: &str) -> Fixture {
+        let (files, cursor) = split(text);
+        let sources = sources(Path::new("/w"), &files);
+        Fixture::finish(Path::new("/w"), sources, cursor)
+    }
+
+    /// The files written to a fresh folder and analysed by lf-check.
+    pub fn analysed(name: &str, text: &str) -> Fixture {
+        let (files, cursor) = split(text);
+        let root = temp_dir(name);
+        for (file, body) in &files {
+            let path = root.join(file);
+            std::fs::create_dir_all(path.parent().expect("a parent")).expect("create folder");
+            std::fs::write(&path, body).expect("write fixture");
+        }
+        let root = lf_check::fs::normalize(&root);
+        let sources = sources(&root, &files);
+        let workspace = lf_check::Workspace::load(
+            Arc::new(lf_check::DiskFiles),
+            &[root.clone()],
+            lf_check::Options::default(),
+        )
+        .expect("workspace loads");
+        let mut analysis = lf_check::Analysis::new(workspace);
+        for source in &sources {
+            let path = source.path.as_deref().expect("a path");
+            let id = analysis
+                .workspace()
+                .file_id(path)
+                .expect("a workspace file");
+            let result = analysis.file(id);
+            let parse = analysis.workspace().file(id).expect("file").parse.clone();
+            source.adopt_analysis(&source.text, parse, &result);
+        }
+        Fixture::finish(&root, sources, cursor)
+    }
+
+    fn finish(root: &Path, sources: Vec<Arc<Source>>, cursor: Option<(usize, u32)>) -> Fixture {
+        let (index, offset) = cursor.unwrap_or((0, 0));
+        Fixture {
+            snapshot: snapshot(root, &sources),
+            file: sources[index].clone(),
+            offset,
+        }
+    }
+
+    pub fn resolver(&self) -> lf_ide::resolve::Resolver<'_> {
+        lf_ide::resolve::Resolver::new(&self.snapshot)
+    }
+
+    /// The text of `span` in `file`.
+    pub fn text(file: &Source, span: lf_syntax::Span) -> &str {
+        &file.text[span.range()]
+    }
+
+    /// The file named `name` (as in its `//-` line).
+    pub fn file(&self, name: &str) -> Arc<Source> {
+        self.snapshot
+            .files
+            .iter()
+            .find(|s| s.path.as_deref().is_some_and(|p| p.ends_with(name)))
+            .cloned()
+            .expect("a fixture file of that name")
+    }
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lf-ide-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
