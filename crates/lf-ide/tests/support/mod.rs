@@ -17,8 +17,11 @@ pub struct Fixture {
     pub offset: u32,
 }
 
-/// `(name, text)` of each file, and the cursor as (file index, offset).
-fn split(text: &str) -> (Vec<(String, String)>, Option<(usize, u32)>) {
+/// `(name, text)` of each file.
+type Files = Vec<(String, String)>;
+
+/// The files, and the cursor as (file index, offset).
+fn split(text: &str) -> (Files, Option<(usize, u32)>) {
     let mut files: Vec<(String, String)> = Vec::new();
     if !text.trim_start().starts_with("//- ") {
         files.push(("main.lf".to_string(), String::new()));
@@ -82,7 +85,7 @@ impl Fixture {
         let sources = sources(&root, &files);
         let workspace = lf_check::Workspace::load(
             Arc::new(lf_check::DiskFiles),
-            &[root.clone()],
+            std::slice::from_ref(&root),
             lf_check::Options::default(),
         )
         .expect("workspace loads");

@@ -1,0 +1,103 @@
+//! Completion at a `$0` cursor.
+
+mod support;
+use lf_ide::completion::{self, CompletionKind, Insert};
+use support::Fixture;
+
+fn labels(text: &str) -> Vec<String> {
+    let fixture = Fixture::new(text);
+    completion::complete(&fixture.snapshot, &fixture.file, fixture.offset)
+        .into_iter()
+        .map(|item| item.label)
+        .collect()
+}
+
+#[test]
+fn child_call_offers_the_children() {
+    let text =
+        "m {\n  port done child(\"$0\n  --> alpha { port ok true }\n  beta { port ok true }\n}\n";
+    let got = labels(text);
+    assert!(
+        got.contains(&"alpha".to_string()) && got.contains(&"beta".to_string()),
+        "{got:?}"
+    );
+}
+
+#[test]
+fn a_port_target_offers_the_siblings() {
+    let text = "m {\n  --> alpha { port ok true -> $0 }\n  beta { port ok true }\n}\n";
+    let got = labels(text);
+    assert!(got.contains(&"beta".to_string()), "{got:?}");
+}
+
+#[test]
+fn an_expression_start_offers_builtins_then_keywords() {
+    let text = "m {\n  port done $0\n}\n";
+    let got = labels(text);
+    assert_eq!(
+        got,
+        [
+            "parameter",
+            "result",
+            "variable",
+            "child",
+            "service",
+            "not",
+            "true",
+            "false",
+            "nil"
+        ]
+    );
+}
+
+#[test]
+fn an_element_start_offers_snippets_with_a_plain_fallback() {
+    let text = "m {\n  $0\n}\n";
+    let fixture = Fixture::new(text);
+    let items = completion::complete(&fixture.snapshot, &fixture.file, fixture.offset);
+    let port = items.iter().find(|i| i.label == "port").expect("port");
+    assert_eq!(port.kind, CompletionKind::Keyword);
+    assert_eq!(
+        port.insert,
+        Some(Insert::Snippet("port ${1:name} ${2:condition}".into()))
+    );
+    assert_eq!(port.plain_insert().as_deref(), Some("port name condition"));
+    let entry = items.iter().find(|i| i.label == "entry").expect("entry");
+    assert_eq!(entry.plain_insert().as_deref(), Some("entry @{\n\t\n}@"));
+}
+
+#[test]
+fn client_data_offers_the_desk_keys() {
+    let text = "m {\n  clientData {\n    $0\n  }\n}\n";
+    let fixture = Fixture::new(text);
+    let items = completion::complete(&fixture.snapshot, &fixture.file, fixture.offset);
+    let keys: Vec<&str> = items.iter().map(|i| i.label.as_str()).collect();
+    let known: Vec<&str> = lf_check::desk::KNOWN_FIELDS
+        .iter()
+        .map(|(k, _)| *k)
+        .collect();
+    assert_eq!(keys, known);
+    assert_eq!(items[0].insert, Some(Insert::Text("type: ".into())));
+}
+
+#[test]
+fn a_result_field_offers_the_result_type_fields() {
+    let text = "m {\n  port done child(\"w\").result.$0\n  --> w {\n    port ok true\n    resultType { float x; int y; }\n  }\n}\n";
+    let got = labels(text);
+    assert_eq!(got, ["x", "y"]);
+}
+
+#[test]
+fn a_link_target_offers_workspace_machines() {
+    let text = "//- app.lf
+app {
+  --> work <- $0
+}
+//- motion.lf
+motion {
+  port done true
+}
+";
+    let got = labels(text);
+    assert!(got.contains(&"motion".to_string()), "{got:?}");
+}
