@@ -101,6 +101,23 @@ impl Client {
 
     /// Like [`Client::start`], with `initializationOptions`.
     pub fn start_with_options(root: Option<&Path>, encodings: &[&str], options: Value) -> Client {
+        // Snippets and Markdown hovers, as VS Code and Neovim declare them.
+        let capabilities = json!({
+            "general": { "positionEncodings": encodings },
+            "textDocument": {
+                "completion": { "completionItem": { "snippetSupport": true } },
+                "hover": { "contentFormat": ["markdown", "plaintext"] },
+            },
+        });
+        Client::start_with_capabilities(root, capabilities, options)
+    }
+
+    /// Starts `lfc lsp` and initializes it with exactly `capabilities`.
+    pub fn start_with_capabilities(
+        root: Option<&Path>,
+        capabilities: Value,
+        options: Value,
+    ) -> Client {
         let mut child = Command::new(env!("CARGO_BIN_EXE_lfc"))
             .arg("lsp")
             .stdin(Stdio::piped())
@@ -137,14 +154,7 @@ impl Client {
                 "processId": null,
                 "rootUri": root.map(uri),
                 "workspaceFolders": folders,
-                // Snippets and Markdown hovers, as VS Code and Neovim declare them.
-                "capabilities": {
-                    "general": { "positionEncodings": encodings },
-                    "textDocument": {
-                        "completion": { "completionItem": { "snippetSupport": true } },
-                        "hover": { "contentFormat": ["markdown", "plaintext"] },
-                    },
-                },
+                "capabilities": capabilities,
                 "initializationOptions": options,
             }),
         );
