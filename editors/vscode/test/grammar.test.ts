@@ -237,6 +237,26 @@ describe("targeted scopes", () => {
     assert.ok(!has(only(tokens, "name", 9), "text.html.basic"));
   });
 
+  it("keeps string and operator scopes on a port condition continued on the next line", async () => {
+    // As in Franka's plug_in_vision.lf: `.status == "success" -> finish` on its own line.
+    const { tokens, finalDepth } = await tokenize(
+      readFileSync(join(fixtureRoot, "continued_condition.lf"), "utf8"),
+    );
+    assert.equal(finalDepth, 1);
+    for (const line of [4, 6, 8]) {
+      const row = inLine(tokens, line);
+      const quoted = row.find((token) => token.text === "success");
+      assert.ok(quoted && has(quoted, "string.quoted.double.lf"), `line ${line}: "success" is a string`);
+      const equals = row.find((token) => token.text === "==");
+      assert.ok(equals && has(equals, "keyword.operator.comparison.lf"), `line ${line}: == is an operator`);
+      const arrow = row.find((token) => token.text === "->");
+      assert.ok(arrow && has(arrow, "keyword.operator.transition.lf"), `line ${line}: -> is a transition`);
+      const target = row.find((token) => token.text === "finish");
+      assert.ok(target && has(target, "entity.name.type.state.target.lf"), `line ${line}: finish is the target`);
+    }
+    assert.ok(has(only(tokens, "status", 4), "variable.other.member.lf"));
+  });
+
   it("keeps an unknown clientData script a plain string", async () => {
     const { tokens } = await tokenize(["app {", "  clientData { note: @{ if then }@; }", "}"].join("\n"));
     const content = inLine(tokens, 2).find((token) => token.text.includes("if then"));
