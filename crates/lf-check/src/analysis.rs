@@ -61,6 +61,8 @@ pub struct Report {
     pub documents: Vec<Document>,
     /// How many `.lf` files were checked (asked for).
     pub files: usize,
+    /// The paths of those files, sorted, with or without diagnostics (a JUnit report lists each).
+    pub checked: Vec<PathBuf>,
     /// How many bundles those files belong to.
     pub bundles: usize,
 }
@@ -297,12 +299,14 @@ impl Analysis {
         let ws = &self.workspace;
         let mut documents: Vec<Document> = Vec::new();
         let mut files = 0;
+        let mut checked = Vec::new();
         let mut bundles = std::collections::BTreeSet::new();
         for (id, file) in ws.files() {
             if !file.requested {
                 continue;
             }
             files += 1;
+            checked.push(file.path.clone());
             bundles.insert(file.bundle);
             let diagnostics = diagnostics_of(id.0 as usize);
             documents.push(Document {
@@ -327,9 +331,11 @@ impl Analysis {
             lf_syntax::diagnostic::sort(&mut document.diagnostics);
         }
         documents.sort_by(|a, b| a.path.cmp(&b.path));
+        checked.sort();
         Report {
             documents,
             files,
+            checked,
             bundles: bundles.len(),
         }
     }

@@ -33,7 +33,8 @@ pub use interface::{MachineInterface, Machines, Origin};
 pub use library::{paths_from_env, Library};
 pub use ty::Ty;
 pub use workspace::{
-    Bundle, BundleId, BundleKind, FileId, LoadError, Options, SourceFile, Workspace,
+    Bundle, BundleId, BundleKind, DependencyFound, FileId, LoadError, Options, SourceFile,
+    Workspace,
 };
 
 use std::{path::PathBuf, sync::Arc};

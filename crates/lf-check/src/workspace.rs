@@ -105,6 +105,21 @@ pub struct Bundle {
     pub resources: Vec<String>,
     /// Whether the whole bundle was asked for (its manifest problems are reported).
     pub requested: bool,
+    /// Set when the bundle was not given but found beside the bundle named here, which declares
+    /// it as a dependency (the parent folder is taken as the workspace).
+    pub beside: Option<String>,
+}
+
+/// Where a declared dependency was found (`lfc check --verbose` prints it).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum DependencyFound {
+    /// Among the paths given (or the bundles of their workspace folders).
+    Workspace(PathBuf),
+    /// In the parent folder of the bundle that declares it.
+    Beside(PathBuf),
+    /// On the library path.
+    Library,
+    Missing,
 }
 
 /// Loaded files and bundles; analysis lives in [`crate::Analysis`].
@@ -138,6 +153,8 @@ impl Workspace {
         for path in paths {
             loader.add(&normalize(path))?;
         }
+        let library = Library::scan(access.as_ref(), &options.lib_path);
+        loader.add_declared_dependencies(&library);
         let Loader {
             mut bundles,
             pending,
@@ -185,7 +202,6 @@ impl Workspace {
             (None, Severities::default())
         };
         severities.extend(&options.severities);
-        let library = Library::scan(access.as_ref(), &options.lib_path);
         Ok(Workspace {
             access,
             options,
@@ -237,6 +253,27 @@ impl Workspace {
 
     pub fn bundle(&self, id: BundleId) -> &Bundle {
         &self.bundles[id.0 as usize]
+    }
+
+    /// Every declared dependency of every bundle that was asked for, with where it was found:
+    /// `(bundle, dependency, found)`, in bundle order.
+    pub fn dependency_locations(&self) -> Vec<(String, String, DependencyFound)> {
+        let mut out = Vec::new();
+        for bundle in self.bundles.iter().filter(|b| b.requested) {
+            for dependency in &bundle.manifest.dependencies {
+                let loaded = self.bundles.iter().find(|b| &b.name == dependency);
+                let found = match loaded {
+                    Some(found) if found.beside.is_some() => {
+                        DependencyFound::Beside(found.dir.clone())
+                    }
+                    Some(found) => DependencyFound::Workspace(found.dir.clone()),
+                    None if self.library.bundles.contains(dependency) => DependencyFound::Library,
+                    None => DependencyFound::Missing,
+                };
+                out.push((bundle.name.clone(), dependency.clone(), found));
+            }
+        }
+        out
     }
 
     pub fn bundles(&self) -> impl Iterator<Item = (BundleId, &Bundle)> {
@@ -485,6 +522,47 @@ impl Loader<'_> {
         Ok(())
     }
 
+    /// Declared dependencies that are neither loaded nor on the library path are looked up in
+    /// the parent folder of the bundle that declares them (its workspace), as context only:
+    /// `lfc check pick_and_place` then sees `motion_lib` beside it, as `lfc check .` does.
+    /// Dependencies of bundles found this way are looked up the same way.
+    fn add_declared_dependencies(&mut self, library: &Library) {
+        let mut index = 0;
+        while index < self.bundles.len() {
+            let bundle = &self.bundles[index];
+            index += 1;
+            if bundle.kind != BundleKind::Folder {
+                continue;
+            }
+            let Some(parent) = bundle.dir.parent() else {
+                continue;
+            };
+            let parent = if parent.as_os_str().is_empty() {
+                PathBuf::from(".")
+            } else {
+                parent.to_path_buf()
+            };
+            let declarer = bundle.name.clone();
+            for dependency in bundle.manifest.dependencies.clone() {
+                // Only plain folder names: a dependency is a bundle name, never a path.
+                let plain = !dependency.is_empty()
+                    && dependency != "."
+                    && dependency != ".."
+                    && !dependency.contains(['/', '\\']);
+                let known = self.bundles.iter().any(|b| b.name == dependency)
+                    || library.bundles.contains(&dependency);
+                if !plain || known {
+                    continue;
+                }
+                let candidate = normalize(&parent.join(&dependency));
+                if is_bundle_dir(self.access, &candidate) {
+                    let id = self.add_bundle(&candidate, BundleKind::Folder, false);
+                    self.bundles[id.0 as usize].beside = Some(declarer.clone());
+                }
+            }
+        }
+    }
+
     /// A file given alone sees the other bundles of its workspace folder (the folder holding its
     /// bundle), as context only.
     fn add_sibling_bundles(&mut self, bundle_dir: &Path) {
@@ -565,6 +643,7 @@ impl Loader<'_> {
             files: Vec::new(),
             resources: Vec::new(),
             requested,
+            beside: None,
         };
         let sources: Vec<PathBuf> = match kind {
             BundleKind::Loose => lf_files(self.access, &dir),

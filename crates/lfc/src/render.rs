@@ -1,6 +1,11 @@
 //! Diagnostics rendered for people and machines: `human` (source line and carets), `short`
-//! (one line each), `json` (objects with 1-based positions) and `github` (workflow commands).
+//! (one line each), `json` (objects with 1-based positions) and `github` (workflow commands)
+//! here; the CI report formats `sarif`, `junit` and `gitlab` in their own modules.
 //! This is the only place in lfc that turns diagnostics into text.
+
+mod gitlab;
+mod junit;
+mod sarif;
 
 use crate::source::{Position, SourceFile};
 use lf_syntax::{Diagnostic, Severity};
@@ -13,7 +18,14 @@ pub enum Format {
     Human,
     Short,
     Json,
+    /// GitHub Actions workflow commands (annotations on the pull request).
     Github,
+    /// SARIF 2.1.0, for code scanning.
+    Sarif,
+    /// JUnit XML: a test case per file, a failure per error or warning.
+    Junit,
+    /// GitLab Code Quality JSON.
+    Gitlab,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default, clap::ValueEnum)]
@@ -257,6 +269,31 @@ pub fn json_diagnostic<'a>(file: &'a SourceFile, diagnostic: &'a Diagnostic) -> 
     }
 }
 
+/// Writes a whole report: like [`write_all`], but a JUnit report also lists the `checked` files
+/// that have no diagnostics, as passing test cases.
+pub fn write_report(
+    out: &mut dyn Write,
+    format: Format,
+    files: &[FileDiagnostics],
+    checked: &[String],
+    color: bool,
+) -> io::Result<()> {
+    match format {
+        Format::Sarif => {
+            serde_json::to_writer_pretty(&mut *out, &sarif::log(files))?;
+            writeln!(out)
+        }
+        Format::Gitlab => {
+            serde_json::to_writer_pretty(&mut *out, &gitlab::report(files))?;
+            writeln!(out)
+        }
+        Format::Junit => out.write_all(junit::report(files, checked).as_bytes()),
+        Format::Human | Format::Short | Format::Json | Format::Github => {
+            write_all(out, format, files, color)
+        }
+    }
+}
+
 /// Writes every diagnostic of every file in `format` (for `json`, one `{"diagnostics": […]}`).
 pub fn write_all(
     out: &mut dyn Write,
@@ -264,6 +301,10 @@ pub fn write_all(
     files: &[FileDiagnostics],
     color: bool,
 ) -> io::Result<()> {
+    if matches!(format, Format::Sarif | Format::Junit | Format::Gitlab) {
+        let checked: Vec<String> = files.iter().map(|f| f.file.path.clone()).collect();
+        return write_report(out, format, files, &checked, color);
+    }
     if format == Format::Json {
         let all: Vec<JsonDiagnostic> = files
             .iter()
@@ -278,7 +319,9 @@ pub fn write_all(
                 Format::Human => human(out, entry.file, diagnostic, color)?,
                 Format::Short => short(out, entry.file, diagnostic)?,
                 Format::Github => github(out, entry.file, diagnostic)?,
-                Format::Json => unreachable!("handled above"),
+                Format::Json | Format::Sarif | Format::Junit | Format::Gitlab => {
+                    unreachable!("handled above")
+                }
             }
         }
     }

@@ -268,3 +268,160 @@ fn files_over_4_gib_are_refused_before_reading() {
         );
     }
 }
+
+/// The stdout part of a transcript.
+fn stdout_of(transcript: &str) -> &str {
+    transcript
+        .split("--- stdout\n")
+        .nth(1)
+        .and_then(|s| s.split("--- stderr").next())
+        .unwrap_or("")
+}
+
+// `reports/` holds an error with help, a warning, two hints and a clean file.
+
+#[test]
+fn sarif_format_is_valid_sarif_2_1_0() {
+    let out = lfc(&fixtures(), &["reports", "--format", "sarif"], None, &[]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    let log: serde_json::Value = serde_json::from_str(stdout_of(&out)).expect("valid JSON");
+    let schema_text =
+        std::fs::read_to_string(format!("{FIXTURES}/../sarif/sarif-2.1.0-rtm.5.json"))
+            .expect("vendored schema");
+    let schema: serde_json::Value = serde_json::from_str(&schema_text).expect("schema JSON");
+    let validator = jsonschema::draft4::new(&schema).expect("the schema compiles");
+    let errors: Vec<String> = validator
+        .iter_errors(&log)
+        .map(|e| format!("{} at {}", e, e.instance_path()))
+        .collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+    // The validator really validates: a result without its message is refused.
+    let mut broken = log.clone();
+    broken["runs"][0]["results"][0]
+        .as_object_mut()
+        .expect("a result")
+        .remove("message");
+    assert!(!validator.is_valid(&broken));
+
+    let results = log["runs"][0]["results"].as_array().expect("results");
+    assert_eq!(results.len(), 4);
+    let rules = log["runs"][0]["tool"]["driver"]["rules"]
+        .as_array()
+        .expect("rules");
+    for result in results {
+        let index = result["ruleIndex"].as_u64().expect("ruleIndex") as usize;
+        assert_eq!(rules[index]["id"], result["ruleId"]);
+    }
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn junit_format_has_a_case_per_file() {
+    let out = lfc(&fixtures(), &["reports", "--format", "junit"], None, &[]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    let xml = stdout_of(&out);
+    assert_eq!(xml.matches("<testcase ").count(), 2, "{xml}");
+    // The error and the warning fail the case; the hints are only listed.
+    assert_eq!(xml.matches("<failure ").count(), 2, "{xml}");
+    assert!(
+        xml.contains(
+            "name=\"reports/tool/sources/clean.lf\" file=\"reports/tool/sources/clean.lf\"/>"
+        ),
+        "{xml}"
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn gitlab_format_has_stable_fingerprints() {
+    let out = lfc(&fixtures(), &["reports", "--format", "gitlab"], None, &[]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    let issues: serde_json::Value = serde_json::from_str(stdout_of(&out)).expect("valid JSON");
+    let issues = issues.as_array().expect("an array");
+    assert_eq!(issues.len(), 4);
+    let fingerprints = |issues: &[serde_json::Value]| -> Vec<String> {
+        issues
+            .iter()
+            .map(|i| i["fingerprint"].as_str().expect("fingerprint").to_string())
+            .collect()
+    };
+    let before = fingerprints(issues);
+    let mut unique = before.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), before.len(), "fingerprints are unique");
+
+    // Lines added above the issues move them but keep their fingerprints.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let copy = dir.path().join("reports/tool/sources");
+    std::fs::create_dir_all(&copy).expect("folders");
+    let source = fixtures().join("reports/tool");
+    std::fs::copy(
+        source.join("manifest.json"),
+        dir.path().join("reports/tool/manifest.json"),
+    )
+    .expect("manifest");
+    std::fs::copy(source.join("sources/clean.lf"), copy.join("clean.lf")).expect("clean.lf");
+    let text = std::fs::read_to_string(source.join("sources/tool.lf")).expect("tool.lf");
+    std::fs::write(copy.join("tool.lf"), format!("-- a comment\n\n{text}")).expect("write");
+    let moved = lfc(dir.path(), &["reports", "--format", "gitlab"], None, &[]);
+    let moved: serde_json::Value = serde_json::from_str(stdout_of(&moved)).expect("valid JSON");
+    let moved = moved.as_array().expect("an array");
+    assert_eq!(fingerprints(moved), before);
+    assert_ne!(
+        moved[0]["location"]["positions"]["begin"]["line"],
+        issues[0]["location"]["positions"]["begin"]["line"]
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn a_bundle_finds_its_declared_dependency_beside_it() {
+    let examples = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
+    let dir = tempfile::tempdir().expect("temp dir");
+    for bundle in ["pick_and_place", "motion_lib"] {
+        copy_tree(&examples.join(bundle), &dir.path().join(bundle));
+    }
+    let clean = lfc(
+        dir.path(),
+        &["pick_and_place", "--verbose", "--format", "short"],
+        None,
+        &[],
+    );
+    assert!(clean.starts_with("exit: 0"), "{clean}");
+    assert!(!clean.contains("LF5009"), "{clean}");
+    assert!(
+        clean.contains("lfc: `pick_and_place` depends on `motion_lib`: beside it at motion_lib"),
+        "{clean}"
+    );
+
+    // A misspelt port of `place <- move_to` is caught, as `lfc check .` catches it.
+    let source = dir.path().join("pick_and_place/sources/pick_and_place.lf");
+    let text = std::fs::read_to_string(&source).expect("source");
+    let text = text.replace(
+        "place <- move_to {}",
+        "place <- move_to {\n    port sucess -> watch_grip\n  }",
+    );
+    std::fs::write(&source, text).expect("write");
+    let out = lfc(
+        dir.path(),
+        &["pick_and_place", "--format", "short", "-q"],
+        None,
+        &[],
+    );
+    assert!(out.contains("LF1016") && out.contains("sucess"), "{out}");
+    assert!(!out.contains("LF5009"), "{out}");
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("folder");
+    for entry in std::fs::read_dir(from).expect("read_dir") {
+        let entry = entry.expect("entry");
+        let target = to.join(entry.file_name());
+        if entry.file_type().expect("type").is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).expect("copy");
+        }
+    }
+}

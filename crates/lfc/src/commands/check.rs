@@ -7,13 +7,11 @@ use crate::{
     Outcome,
 };
 use anyhow::Context;
-use lf_check::{Analysis, DiskFiles, Level, Options, Overlay, Severities, Workspace};
-use lf_syntax::Severity;
-use std::{
-    io::{Read, Write},
-    path::PathBuf,
-    sync::Arc,
+use lf_check::{
+    Analysis, DependencyFound, DiskFiles, Level, Options, Overlay, Severities, Workspace,
 };
+use lf_syntax::Severity;
+use std::{io::Write, path::PathBuf, sync::Arc};
 
 /// The name stdin gets when `--stdin-filename` is absent; shown as `-`, no file-name rules.
 const STDIN_PATH: &str = "<stdin>.lf";
@@ -48,6 +46,9 @@ pub struct Args {
     /// Print diagnostics only, no summary line.
     #[arg(short, long)]
     quiet: bool,
+    /// Also say on stderr where each declared dependency was found.
+    #[arg(short, long)]
+    verbose: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
@@ -85,10 +86,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         if stdin_path.is_some() {
             anyhow::bail!("`-` (stdin) can be given only once");
         }
-        let mut text = String::new();
-        std::io::stdin()
-            .read_to_string(&mut text)
-            .context("cannot read stdin")?;
+        let bytes =
+            lf_syntax::read::read_stream(std::io::stdin().lock()).context("cannot read stdin")?;
+        let text = String::from_utf8(bytes).context("cannot read stdin")?;
         let name = match &args.stdin_filename {
             Some(name) => name.clone(),
             None => {
@@ -102,21 +102,24 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     }
 
     let workspace = Workspace::load(files, &paths, options)?;
+    if args.verbose {
+        print_dependencies(&workspace);
+    }
     let report = Analysis::new(workspace).into_report();
 
+    let shown = |path: &PathBuf| {
+        if Some(path) == stdin_path.as_ref() && args.stdin_filename.is_none() {
+            "-".to_string()
+        } else {
+            path.display().to_string()
+        }
+    };
     let sources: Vec<SourceFile> = report
         .documents
         .iter()
-        .map(|document| {
-            let shown =
-                if Some(&document.path) == stdin_path.as_ref() && args.stdin_filename.is_none() {
-                    "-".to_string()
-                } else {
-                    document.path.display().to_string()
-                };
-            SourceFile::new(shown, document.text.to_string())
-        })
+        .map(|document| SourceFile::new(shown(&document.path), document.text.to_string()))
         .collect();
+    let checked: Vec<String> = report.checked.iter().map(shown).collect();
     let entries: Vec<FileDiagnostics> = sources
         .iter()
         .zip(&report.documents)
@@ -127,7 +130,13 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         .collect();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    render::write_all(&mut out, args.format, &entries, args.color.for_stdout())?;
+    render::write_report(
+        &mut out,
+        args.format,
+        &entries,
+        &checked,
+        args.color.for_stdout(),
+    )?;
     let errors = report.count(Severity::Error);
     let warnings = report.count(Severity::Warning);
     if args.format == Format::Human && !args.quiet {
@@ -138,5 +147,18 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Ok(Outcome::Errors)
     } else {
         Ok(Outcome::Clean)
+    }
+}
+
+/// `--verbose`: one line per declared dependency of each bundle that was asked for.
+fn print_dependencies(workspace: &Workspace) {
+    for (bundle, dependency, found) in workspace.dependency_locations() {
+        let place = match found {
+            DependencyFound::Workspace(dir) => format!("in the workspace at {}", dir.display()),
+            DependencyFound::Beside(dir) => format!("beside it at {}", dir.display()),
+            DependencyFound::Library => "on the library path".to_owned(),
+            DependencyFound::Missing => "not found".to_owned(),
+        };
+        eprintln!("lfc: `{bundle}` depends on `{dependency}`: {place}");
     }
 }

@@ -1,0 +1,171 @@
+//! `--format sarif`: one SARIF 2.1.0 log (spec: OASIS SARIF v2.1.0) for code-scanning services
+//! such as GitHub's. One run, one rule per code that occurs, one result per diagnostic.
+//!
+//! Columns are Unicode scalars (`columnKind: unicodeCodePoints`), as in every other lfc format;
+//! paths are relative URIs against `%SRCROOT%` when the file was given relatively.
+
+use super::FileDiagnostics;
+use lf_syntax::{Code, Diagnostic, Severity};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+
+const SCHEMA: &str = "https://json.schemastore.org/sarif-2.1.0.json";
+
+fn level(severity: Severity) -> &'static str {
+    match severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+        Severity::Hint => "note",
+    }
+}
+
+/// A file path as a SARIF URI reference: `/` separators, percent-encoded outside the safe set.
+pub fn uri(path: &str) -> String {
+    let path = path.replace('\\', "/");
+    let mut out = String::with_capacity(path.len());
+    for byte in path.bytes() {
+        match byte {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
+                out.push(byte as char)
+            }
+            _ => out.push_str(&format!("%{byte:02X}")),
+        }
+    }
+    if path.starts_with('/') {
+        format!("file://{out}")
+    } else {
+        out
+    }
+}
+
+fn artifact(path: &str) -> Value {
+    let uri = uri(path);
+    if uri.starts_with("file://") {
+        json!({ "uri": uri })
+    } else {
+        json!({ "uri": uri, "uriBaseId": "%SRCROOT%" })
+    }
+}
+
+fn rule(code: Code) -> Value {
+    json!({
+        "id": code.as_str(),
+        "shortDescription": { "text": code.template() },
+        "help": { "text": format!("Run `lfc explain {code}` for what it means and how to fix it.") },
+        "defaultConfiguration": { "level": level(code.default_severity()) },
+    })
+}
+
+fn result(entry: &FileDiagnostics, diagnostic: &Diagnostic, rule_index: usize) -> Value {
+    let file = entry.file;
+    let start = file.position(diagnostic.span.start);
+    let end = file.position(diagnostic.span.end);
+    let mut message = diagnostic.message.clone();
+    if let Some(help) = &diagnostic.help {
+        message.push_str(&format!("\nhelp: {help}"));
+    }
+    let mut result = json!({
+        "ruleId": diagnostic.code.as_str(),
+        "ruleIndex": rule_index,
+        "level": level(diagnostic.severity),
+        "message": { "text": message },
+        "locations": [{
+            "physicalLocation": {
+                "artifactLocation": artifact(&file.path),
+                "region": {
+                    "startLine": start.line,
+                    "startColumn": start.column,
+                    "endLine": end.line,
+                    "endColumn": end.column,
+                },
+            },
+        }],
+    });
+    let related: Vec<Value> = diagnostic
+        .related
+        .iter()
+        .enumerate()
+        .map(|(id, related)| {
+            let region = match &related.file {
+                // Another file's text is not at hand here: its location is given in bytes.
+                Some(_) => json!({
+                    "byteOffset": related.span.start,
+                    "byteLength": related.span.len(),
+                }),
+                None => {
+                    let at = file.position(related.span.start);
+                    let to = file.position(related.span.end);
+                    json!({
+                        "startLine": at.line,
+                        "startColumn": at.column,
+                        "endLine": to.line,
+                        "endColumn": to.column,
+                    })
+                }
+            };
+            json!({
+                "id": id,
+                "physicalLocation": {
+                    "artifactLocation": artifact(related.file.as_deref().unwrap_or(&file.path)),
+                    "region": region,
+                },
+                "message": { "text": related.label },
+            })
+        })
+        .collect();
+    if !related.is_empty() {
+        result["relatedLocations"] = Value::Array(related);
+    }
+    result
+}
+
+/// The whole log as JSON.
+pub fn log(files: &[FileDiagnostics]) -> Value {
+    // Rules in code order; each result points at its rule by index.
+    let codes: BTreeMap<Code, usize> = files
+        .iter()
+        .flat_map(|f| f.diagnostics.iter().map(|d| d.code))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .enumerate()
+        .map(|(index, code)| (code, index))
+        .collect();
+    let rules: Vec<Value> = codes.keys().map(|&code| rule(code)).collect();
+    let results: Vec<Value> = files
+        .iter()
+        .flat_map(|entry| {
+            entry
+                .diagnostics
+                .iter()
+                .map(|d| result(entry, d, codes[&d.code]))
+        })
+        .collect();
+    json!({
+        "$schema": SCHEMA,
+        "version": "2.1.0",
+        "runs": [{
+            "tool": {
+                "driver": {
+                    "name": "lfc",
+                    "semanticVersion": env!("CARGO_PKG_VERSION"),
+                    "rules": rules,
+                },
+            },
+            "columnKind": "unicodeCodePoints",
+            "results": results,
+        }],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::uri;
+
+    #[test]
+    fn paths_become_uri_references() {
+        assert_eq!(uri("app/sources/app.lf"), "app/sources/app.lf");
+        assert_eq!(uri("my app/ä.lf"), "my%20app/%C3%A4.lf");
+        assert_eq!(uri("/abs/a#b.lf"), "file:///abs/a%23b.lf");
+        assert_eq!(uri(r"dir\a.lf"), "dir/a.lf");
+    }
+}
