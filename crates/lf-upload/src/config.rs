@@ -34,6 +34,9 @@ pub struct PushSection {
     pub token: Option<String>,
     pub ca_cert: Option<PathBuf>,
     pub insecure: Option<bool>,
+    /// The `ride` program for `--via ride`: a name searched on PATH, or a path (relative to the
+    /// file's folder).
+    pub ride: Option<PathBuf>,
 }
 
 // The token must never reach output or logs, not even through `{:?}`.
@@ -44,6 +47,7 @@ impl std::fmt::Debug for PushSection {
             .field("token", &self.token.as_ref().map(|_| "<redacted>"))
             .field("ca_cert", &self.ca_cert)
             .field("insecure", &self.insecure)
+            .field("ride", &self.ride)
             .finish()
     }
 }
@@ -68,6 +72,14 @@ impl ConfigFile {
             if ca_cert.is_relative() {
                 if let Some(folder) = path.parent() {
                     file.push.ca_cert = Some(folder.join(ca_cert));
+                }
+            }
+        }
+        if let Some(ride) = &file.push.ride {
+            // A bare name is looked up on PATH; a path is relative to the file.
+            if ride.is_relative() && ride.components().count() > 1 {
+                if let Some(folder) = path.parent() {
+                    file.push.ride = Some(folder.join(ride));
                 }
             }
         }

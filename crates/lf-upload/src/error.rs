@@ -102,6 +102,36 @@ pub enum UploadError {
 
     #[error("transfer failed: {0}")]
     Transfer(String),
+
+    #[error(
+        "cannot run ride (`{program}`): {reason}; install Franka's ride CLI, or give its location \
+         with --ride PATH or `[push] ride = \"…\"` in lfc.toml"
+    )]
+    RideNotStarted { program: String, reason: String },
+
+    #[error(
+        "`{command}` failed ({status}); ride said:\n{}\nhint: {hint}",
+        indent(output)
+    )]
+    RideFailed {
+        command: String,
+        status: String,
+        output: String,
+        hint: String,
+    },
+
+    #[error("{operation} is not available through ride; use an lfc core (without --via ride)")]
+    RideUnsupported { operation: String },
+}
+
+fn indent(text: &str) -> String {
+    if text.is_empty() {
+        return "  (nothing)".to_owned();
+    }
+    text.lines()
+        .map(|line| format!("  {line}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 impl UploadError {

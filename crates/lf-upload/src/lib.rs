@@ -1,19 +1,21 @@
 //! Client side of the lfc core protocol (`docs/core-api.md`).
 //!
-//! The CLI talks to a core only through the [`CoreClient`] trait, so a second transport (Franka's
-//! own protocol, once it is known) can be added beside [`HttpCore`] without touching the CLI.
+//! The CLI talks to a core only through the [`CoreClient`] trait: [`HttpCore`] for an lfc core,
+//! [`RideCli`] for a robot reached through Franka's own `ride` CLI.
 
 mod config;
 mod error;
 mod http;
 mod pinned;
 mod progress;
+mod ride;
 mod types;
 
 pub use config::{ConfigError, ConfigFile, PushSection};
 pub use error::{UnresolvedLink, UploadError};
 pub use http::{HttpCore, HttpCoreOptions, RetryPolicy, DEFAULT_CORE};
 pub use progress::{NoProgress, Progress, TerminalProgress};
+pub use ride::RideCli;
 pub use types::{BundleInfo, Health, PushReceipt, RemoveReceipt};
 
 /// Everything the CLI can ask of a core. Every method either completes on the core or returns an

@@ -1,6 +1,6 @@
 //! `lfc bundles list|pull|remove`: what is installed on a core.
 
-use crate::commands::push::CoreArgs;
+use crate::commands::push::{CoreArgs, Transport};
 use crate::Outcome;
 use anyhow::Context;
 use lf_upload::CoreClient;
@@ -58,7 +58,22 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
 }
 
 fn list(format: ListFormat, args: &CoreArgs) -> anyhow::Result<Outcome> {
-    let core = args.connect()?;
+    let core = match args.transport()? {
+        Transport::Core(core) => core,
+        Transport::Ride(ride) => {
+            // ride's listing is shown as ride printed it; lfc does not know its format.
+            if matches!(format, ListFormat::Json) {
+                anyhow::bail!(
+                    "`--format json` is not available with --via ride (ride prints its own text)"
+                );
+            }
+            let text = ride
+                .list_text()
+                .with_context(|| format!("listing the bundles of {}", ride.describe()))?;
+            std::io::stdout().lock().write_all(text.as_bytes())?;
+            return Ok(Outcome::Clean);
+        }
+    };
     let bundles = core
         .list()
         .with_context(|| format!("listing the bundles of {}", core.describe()))?;
@@ -117,7 +132,8 @@ fn list(format: ListFormat, args: &CoreArgs) -> anyhow::Result<Outcome> {
 }
 
 fn pull(name: &str, output: Option<PathBuf>, args: &CoreArgs) -> anyhow::Result<Outcome> {
-    let core = args.connect()?;
+    let transport = args.transport()?;
+    let core = transport.client();
     let bytes = core
         .pull(name)
         .with_context(|| format!("pulling `{name}` from {}", core.describe()))?;
@@ -163,10 +179,15 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 fn remove(name: &str, force: bool, args: &CoreArgs) -> anyhow::Result<Outcome> {
-    let core = args.connect()?;
+    let transport = args.transport()?;
+    let core = transport.client();
     let receipt = core
         .remove(name, force)
         .with_context(|| format!("removing `{name}` from {}", core.describe()))?;
+    if matches!(transport, Transport::Ride(_)) {
+        eprintln!("removed {name} from {}", core.describe());
+        return Ok(Outcome::Clean);
+    }
     eprintln!(
         "removed {} {} from {}",
         receipt.removed.name,

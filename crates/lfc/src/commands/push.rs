@@ -1,12 +1,14 @@
-//! `lfc push PATH…`: install bundles (files, or folders checked and built first) on a core. Also home of the core connection flags shared with
-//! `lfc bundles` and of their resolution: flag > environment (LFC_CORE, LFC_TOKEN) > config file
-//! (`lfc.toml` in the current folder or above, then `$XDG_CONFIG_HOME/lfc/config.toml`) > the
-//! local core `http://127.0.0.1:7878`.
+//! `lfc push PATH…`: install bundles (files, or folders checked and built first) on a core, or
+//! with `--via ride` on a robot through Franka's `ride` CLI. Also home of the connection flags
+//! shared with `lfc bundles` and of their resolution: flag > environment (LFC_CORE, LFC_TOKEN) >
+//! config file (`lfc.toml` in the current folder or above, then
+//! `$XDG_CONFIG_HOME/lfc/config.toml`) > the local core `http://127.0.0.1:7878` (or `ride` on
+//! PATH).
 
 use crate::render::ColorChoice;
 use crate::Outcome;
 use anyhow::{bail, Context};
-use lf_upload::{ConfigFile, CoreClient, HttpCore, HttpCoreOptions, TerminalProgress};
+use lf_upload::{ConfigFile, CoreClient, HttpCore, HttpCoreOptions, RideCli, TerminalProgress};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -29,17 +31,56 @@ pub struct CoreArgs {
     /// Seconds a whole request may take.
     #[arg(long, default_value_t = 300, value_name = "SECONDS")]
     pub timeout: u64,
+    /// `core`: an lfc core over HTTP; `ride`: the robot through Franka's `ride` CLI.
+    #[arg(long, value_enum, default_value = "core")]
+    pub via: Via,
+    /// The `ride` program for `--via ride` [default: `[push] ride` in lfc.toml, else `ride` on
+    /// PATH].
+    #[arg(long, value_name = "PATH")]
+    pub ride: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
+pub enum Via {
+    Core,
+    Ride,
+}
+
+/// Where bundles go: an lfc core, or `ride`.
+pub enum Transport {
+    Core(HttpCore),
+    Ride(RideCli),
+}
+
+impl Transport {
+    pub fn client(&self) -> &dyn CoreClient {
+        match self {
+            Transport::Core(core) => core,
+            Transport::Ride(ride) => ride,
+        }
+    }
 }
 
 impl CoreArgs {
+    /// The transport `--via` asks for.
+    pub fn transport(&self) -> anyhow::Result<Transport> {
+        match self.via {
+            Via::Core => Ok(Transport::Core(self.connect()?)),
+            Via::Ride => {
+                let section = config_section()?;
+                let program = self
+                    .ride
+                    .clone()
+                    .or(section.ride)
+                    .unwrap_or_else(|| PathBuf::from("ride"));
+                Ok(Transport::Ride(RideCli::new(program)))
+            }
+        }
+    }
+
     /// Resolve flags, environment and config file into a client.
     pub fn connect(&self) -> anyhow::Result<HttpCore> {
-        let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-        let file = ConfigFile::discover(&cwd)?;
-        let section = file
-            .as_ref()
-            .map(|file| file.push.clone())
-            .unwrap_or_default();
+        let section = config_section()?;
         let url = self
             .core
             .clone()
@@ -62,6 +103,13 @@ impl CoreArgs {
         };
         Ok(HttpCore::new(&url, options)?)
     }
+}
+
+/// The `[push]` table of the config file found from the current folder (empty without one).
+fn config_section() -> anyhow::Result<lf_upload::PushSection> {
+    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    let file = ConfigFile::discover(&cwd)?;
+    Ok(file.map(|file| file.push).unwrap_or_default())
 }
 
 #[derive(clap::Args)]
@@ -88,13 +136,18 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         eprintln!("lfc: nothing pushed: a bundle has errors");
         return Ok(Outcome::Errors);
     };
-    let core = args.core.connect()?;
+    let transport = args.core.transport()?;
+    let core = transport.client();
     for (name, bytes) in &bundles {
         let progress = TerminalProgress::new(&format!("pushing {name}"));
         let receipt = core
             .push(name, bytes, &progress)
             .with_context(|| format!("pushing `{name}` to {}", core.describe()))?;
         let bundle = &receipt.bundle;
+        if matches!(transport, Transport::Ride(_)) {
+            eprintln!("installed {name} on {}", core.describe());
+            continue;
+        }
         match &receipt.replaced {
             Some(previous) => eprintln!(
                 "pushed {} {} to {} (replaced {previous})",
