@@ -28,7 +28,7 @@ runs:
   using: composite
   steps:
     - name: Cache lfc
-      uses: actions/cache@v4
+      uses: actions/cache@v5
       with:
         path: ${{ runner.temp }}/lfc-action
         key: lfc-${{ runner.os }}-${{ runner.arch }}-${{ inputs.version || github.action_ref || 'local' }}

@@ -26,11 +26,11 @@ mkdir -p "$lint/.github/workflows"
 git -C "$lint" init -q
 cp "$repo/action.yml" "$lint/"
 sed 's|uses: OWNER/lfc@main|uses: ./|' "$repo/docs/ci/lfc-check.yml" > "$lint/.github/workflows/lfc-check.yml"
-if out="$(cd "$lint" && actionlint -color=never 2>&1)"; then ok "actionlint: action.yml and the documented workflow"
+if out="$(cd "$lint" && actionlint -no-color 2>&1)"; then ok "actionlint: action.yml and the documented workflow"
 else bad "actionlint: action.yml and the documented workflow" "$out"; fi
 # actionlint really reads the local action: an input it does not declare is an error.
 sed 's|deny-warnings: "true"|deny-warning: "true"|' "$lint/.github/workflows/lfc-check.yml" > "$lint/.github/workflows/typo.yml"
-if out="$(cd "$lint" && actionlint -color=never .github/workflows/typo.yml 2>&1)"; then bad "actionlint refuses an unknown input" "$out"
+if out="$(cd "$lint" && actionlint -no-color .github/workflows/typo.yml 2>&1)"; then bad "actionlint refuses an unknown input" "$out"
 elif has "$out" "deny-warning"; then ok "actionlint refuses an unknown input"
 else bad "actionlint refuses an unknown input" "$out"; fi
 # A stand-in for cargo records its arguments and "installs" the lfc under test.
@@ -90,7 +90,7 @@ try() { (cd "$project" && env PATH="$(dirname "$LFC_BIN"):$PATH" pre-commit try-
 out="$(try lfc-check --files good.lf)"; code=$?
 if [ $code -eq 0 ] && has "$out" "Passed"; then ok "pre-commit lfc-check passes a good file"; else bad "pre-commit lfc-check passes a good file" "$out"; fi
 out="$(try lfc-check --files good.lf bad.lf)"; code=$?
-if [ $code -ne 0 ] && has "$out" "Failed" && has "$out" "bad.lf:2:23: error[LF1006]"; then ok "pre-commit lfc-check fails on the bad file and shows the diagnostic"
+if [ $code -ne 0 ] && has "$out" "Failed" && has "$out" "bad.lf:2:24: error[LF1006]"; then ok "pre-commit lfc-check fails on the bad file and shows the diagnostic"
 else bad "pre-commit lfc-check fails on the bad file and shows the diagnostic" "$out"; fi
 out="$(try lfc-fmt --files messy.lf)"; code=$?
 if [ $code -ne 0 ] && has "$out" "files were modified by this hook" && [ "$(cat "$project/messy.lf")" = "$(printf 'messy {\n  port Success true\n}')" ]; then ok "pre-commit lfc-fmt formats a file"

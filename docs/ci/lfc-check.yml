@@ -12,7 +12,7 @@ jobs:
   lfc-check:
     runs-on: ubuntu-latest
     steps:
-      - uses: actions/checkout@v4
+      - uses: actions/checkout@v5
       - uses: OWNER/lfc@main
         with:
           paths: .
