@@ -29,14 +29,22 @@ log "VS Code extension: npm run package"
 npm run --silent package >/tmp/lfc-vsce.$$.log 2>&1 || { cat /tmp/lfc-vsce.$$.log; exit 1; }
 rm -f /tmp/lfc-vsce.$$.log
 test -s lfc.vsix
-# The zip's central directory names its members in plain text.
-node -e '
-  const data = require("fs").readFileSync("lfc.vsix");
-  for (const member of ["extension/dist/extension.js", "extension/media/mermaid.min.js", "extension/media/diagram.js", "extension/media/diagram.css", "extension/syntaxes/lf.tmLanguage.json", "extension/language-configuration.json"]) {
-    if (!data.includes(Buffer.from(member))) { console.error(`${member} is missing from lfc.vsix`); process.exit(1); }
-  }'
+members="$(node scripts/vsix-members.mjs lfc.vsix)"
+for member in extension/dist/extension.js extension/media/mermaid.min.js extension/media/diagram.js \
+  extension/media/diagram.css extension/syntaxes/lf.tmLanguage.json extension/language-configuration.json; do
+  grep -qxF "$member" <<<"$members" || { echo "$member is missing from lfc.vsix"; exit 1; }
+done
 rm -f lfc.vsix
 rm -rf bin
+log "VS Code extension: a platform package with lfc inside (scripts/package-platform.sh linux-x64)"
+bash scripts/package-platform.sh linux-x64 "$lfc" >/tmp/lfc-vsce.$$.log 2>&1 || { cat /tmp/lfc-vsce.$$.log; exit 1; }
+rm -f /tmp/lfc-vsce.$$.log
+grep -qxF extension/bin/lfc <<<"$(node scripts/vsix-members.mjs lfc-linux-x64.vsix)" || { echo "bin/lfc is missing from lfc-linux-x64.vsix"; exit 1; }
+node scripts/vsix-members.mjs lfc-linux-x64.vsix extension.vsixmanifest | grep -q 'TargetPlatform="linux-x64"' \
+  || { echo "lfc-linux-x64.vsix is not marked for linux-x64"; exit 1; }
+cmp -s "$lfc" <(node scripts/vsix-members.mjs lfc-linux-x64.vsix extension/bin/lfc) \
+  || { echo "bin/lfc in lfc-linux-x64.vsix is not $lfc"; exit 1; }
+rm -f lfc-linux-x64.vsix
 
 log "Neovim plugin"
 cd "$repo"

@@ -7,7 +7,8 @@ import { fileURLToPath } from "node:url";
 
 const root = join(dirname(fileURLToPath(import.meta.url)), "..");
 const repository = join(root, "..", "..");
-const name = process.platform === "win32" ? "lfc.exe" : "lfc";
+// LFC_BIN_NAME: the name inside the package when it is for another platform (lfc.exe for Windows).
+const name = process.env.LFC_BIN_NAME || (process.platform === "win32" ? "lfc.exe" : "lfc");
 const candidates = [
   process.env.LFC_BIN,
   join(repository, "target", "release", name),
