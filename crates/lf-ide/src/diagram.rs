@@ -135,6 +135,24 @@ mod tests {
     }
 
     #[test]
+    fn a_connection_to_no_sibling_invents_no_state() {
+        let parse =
+            lf_syntax::parse("m {\n  --> a { port go true -> nope }\n  barrier b { -> gone }\n}\n");
+        let mermaid = render(&parse.file, None, Format::Mermaid, &NoLinks).unwrap();
+        assert!(mermaid.contains("m__a --> [*] : go → nope?"), "{mermaid}");
+        assert!(mermaid.contains("m__b --> [*] : → gone?"), "{mermaid}");
+        assert!(
+            !mermaid.contains("m__nope") && !mermaid.contains("m__gone"),
+            "{mermaid}"
+        );
+        let dot = render(&parse.file, None, Format::Dot, &NoLinks).unwrap();
+        assert!(
+            dot.contains("\"m__a\" -> \"m__end\" [label=\"go → nope?\"];"),
+            "{dot}"
+        );
+    }
+
+    #[test]
     fn dot_uses_clusters_for_composites() {
         let parse = lf_syntax::parse(SOURCE);
         let text = render(&parse.file, None, Format::Dot, &Lib).unwrap();

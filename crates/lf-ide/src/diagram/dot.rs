@@ -96,13 +96,21 @@ fn node(node: &Node, top: bool, depth: usize, out: &mut String) {
                 None => id.clone(),
             },
             To::Exit(id) => id.clone(),
-            To::End => {
+            To::End | To::Missing(_) => {
                 end_needed = true;
                 format!("{}__end", node.id)
             }
         };
-        if let Some(port) = &edge.port {
-            attrs.push(format!("label={}", quote(port)));
+        let label = match &edge.to {
+            To::Missing(name) => Some(
+                format!("{} → {name}?", edge.port.as_deref().unwrap_or(""))
+                    .trim_start()
+                    .to_string(),
+            ),
+            _ => edge.port.clone(),
+        };
+        if let Some(label) = label {
+            attrs.push(format!("label={}", quote(&label)));
         }
         let _ = writeln!(
             out,

@@ -66,12 +66,19 @@ fn node(node: &Node, top: bool, depth: usize, out: &mut String) {
         );
     }
     for edge in &node.edges {
-        let to = match &edge.to {
-            To::Node(id) | To::Exit(id) => id.as_str(),
-            To::End => "[*]",
+        let (to, label) = match &edge.to {
+            To::Node(id) | To::Exit(id) => (id.as_str(), edge.port.clone()),
+            To::End => ("[*]", edge.port.clone()),
+            To::Missing(name) => {
+                let port = edge.port.as_deref().unwrap_or("");
+                (
+                    "[*]",
+                    Some(format!("{port} → {name}?").trim_start().to_string()),
+                )
+            }
         };
-        let _ = match &edge.port {
-            Some(port) => writeln!(out, "{inner}{} --> {to} : {port}", edge.from),
+        let _ = match label {
+            Some(label) => writeln!(out, "{inner}{} --> {to} : {label}", edge.from),
             None => writeln!(out, "{inner}{} --> {to}", edge.from),
         };
     }

@@ -74,6 +74,9 @@ pub enum To {
     Exit(String),
     /// Nobody connects or reads the port: the state just ends.
     End,
+    /// `->` names no sibling (LF1006): drawn as an end whose label names the missing state, so
+    /// that the diagram invents no node for it.
+    Missing(String),
 }
 
 impl Node {
@@ -171,9 +174,14 @@ fn node(state: &ast::State, path: &[String], first: bool, links: &dyn LinkedMach
         for (port, target) in ports {
             if let Some(target) = target {
                 let barrier = matches!(child.kind, StateKind::Barrier(_));
+                let known = children.iter().any(|c| c.name.text == target);
                 node.edges.push(Edge {
                     from: from.clone(),
-                    to: To::Node(sibling(&target)),
+                    to: if known {
+                        To::Node(sibling(&target))
+                    } else {
+                        To::Missing(target)
+                    },
                     port: (!barrier).then_some(port),
                 });
                 continue;
