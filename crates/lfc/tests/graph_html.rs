@@ -23,8 +23,9 @@ fn chromium() -> Option<PathBuf> {
         .find(|candidate| candidate.is_file())
 }
 
-/// The page's DOM after its scripts ran (virtual time lets mermaid finish first).
-fn rendered_dom(browser: &Path, page: &Path, profile: &Path) -> String {
+/// The page's DOM after its scripts ran (virtual time lets mermaid finish first), in a window
+/// of `size` ("width,height").
+fn rendered_dom(browser: &Path, page: &Path, profile: &Path, size: &str) -> String {
     let output = Command::new(browser)
         .args([
             "--headless",
@@ -37,6 +38,7 @@ fn rendered_dom(browser: &Path, page: &Path, profile: &Path) -> String {
             "--virtual-time-budget=20000",
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--window-size={size}"))
         .arg("--dump-dom")
         .arg(format!("file://{}", page.display()))
         .output()
@@ -96,7 +98,7 @@ fn the_html_page_draws_every_state_in_chromium() {
         "the page loads nothing from a network"
     );
 
-    let dom = rendered_dom(&browser, &page, &work.path().join("profile"));
+    let dom = rendered_dom(&browser, &page, &work.path().join("profile"), "1200,1000");
     let error = dom
         .split_once("<div id=\"error\"")
         .and_then(|(_, rest)| rest.split_once("</div>"))
@@ -130,4 +132,59 @@ fn the_html_page_draws_every_state_in_chromium() {
             "no `{text}` in the SVG: {labels:?}"
         );
     }
+}
+
+/// The scale of the diagram's transform (`translate(…) scale(S)`), as the viewer set it.
+fn diagram_scale(dom: &str) -> f64 {
+    let style = dom
+        .split_once("<div id=\"diagram\" style=\"")
+        .and_then(|(_, rest)| rest.split_once('"'))
+        .map(|(style, _)| style)
+        .expect("the viewer styled the diagram");
+    style
+        .split_once("scale(")
+        .and_then(|(_, rest)| rest.split_once(')'))
+        .and_then(|(scale, _)| scale.parse().ok())
+        .unwrap_or_else(|| panic!("no scale in `{style}`"))
+}
+
+#[test]
+fn the_page_fits_the_diagram_to_the_window() {
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI needs chromium (.ci/run installs it)"
+        );
+        eprintln!("SKIPPED: no chromium on PATH (set LFC_CHROMIUM or apt-get install chromium)");
+        return;
+    };
+    let work = tempfile::tempdir().expect("a temporary folder");
+    let page = work.path().join("pick_and_place.html");
+    let status = Command::new(env!("CARGO_BIN_EXE_lfc"))
+        .args(["graph", EXAMPLE, "--format", "html", "--output"])
+        .arg(&page)
+        .status()
+        .expect("run lfc graph");
+    assert!(status.success());
+    // The diagram is ~800 px tall: a short window shrinks it, a tall one keeps it near 1:1.
+    let small = diagram_scale(&rendered_dom(
+        &browser,
+        &page,
+        &work.path().join("a"),
+        "500,400",
+    ));
+    let large = diagram_scale(&rendered_dom(
+        &browser,
+        &page,
+        &work.path().join("b"),
+        "1400,2000",
+    ));
+    assert!(
+        small < 0.5,
+        "a 500×400 window shows the whole diagram: scale {small}"
+    );
+    assert!(
+        large >= 1.0,
+        "a tall window does not shrink it: scale {large}"
+    );
 }
