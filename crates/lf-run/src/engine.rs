@@ -794,6 +794,8 @@ fn classify(message: &str) -> ErrorKind {
         ErrorKind::Forbidden
     } else if message.contains("does not define") {
         ErrorKind::Undefined
+    } else if message.contains("its descriptor") || message.contains("has descriptors") {
+        ErrorKind::TypeMismatch
     } else {
         ErrorKind::Expression
     }
@@ -962,6 +964,23 @@ fn read_event(
             .map_or(Value::Nil, |(_, v)| v.clone()),
         EventSource::Lua(h) => handler(&h.chunk, &[("t", Value::Number(time_ms as f64 / 1000.0))])?,
     };
+    // `nil` is "no value yet" (before a timeline's first point), not a message to check.
+    if let Some(descriptors) = shared.world.descriptors.get(service) {
+        if !value.is_nil() {
+            let Some(d) = descriptors.events.get(event) else {
+                return Err(format!(
+                    "service `{service}` has descriptors but none for event `{event}` (no `{event}.ev`)"
+                ));
+            };
+            against_descriptor(
+                &format!("event `{event}` of service `{service}`"),
+                event,
+                &value,
+                &d.ty,
+                &d.file,
+            )?;
+        }
+    }
     if state.snapshot.seen_events.insert(key) {
         let step = state.snapshot.step;
         state.events.push(TraceEvent {
@@ -1207,6 +1226,8 @@ fn native_event(lua: &Lua, (service, event): (String, String)) -> mlua::Result<m
         read_event(shared, state, node, &service, &event, &handler).map_err(|m| {
             let kind = if m.contains("does not define") {
                 ErrorKind::Undefined
+            } else if m.contains("its descriptor") || m.contains("has descriptors") {
+                ErrorKind::TypeMismatch
             } else {
                 ErrorKind::Lua
             };
@@ -1290,6 +1311,8 @@ fn native_call(
             };
             (kind, m)
         })?;
+        check_call(shared, &service, &operation, &request, &reply)
+            .map_err(|m| (ErrorKind::TypeMismatch, m))?;
         state.snapshot.calls.insert(key, count);
         let step = state.snapshot.step;
         let reply_step = step + reply.delay_ms.div_ceil(shared.step_ms).max(1);
@@ -1315,6 +1338,62 @@ fn native_call(
             },
         });
         Ok(())
+    })
+}
+
+/// A call's request and the world's reply checked against the operation's `.op` descriptor,
+/// when the world gives the service descriptors.
+fn check_call(
+    shared: &Shared,
+    service: &str,
+    operation: &str,
+    request: &Value,
+    reply: &Reply,
+) -> Result<(), String> {
+    let Some(descriptors) = shared.world.descriptors.get(service) else {
+        return Ok(());
+    };
+    let Some(d) = descriptors.operations.get(operation) else {
+        return Err(format!(
+            "service `{service}` has descriptors but none for operation `{operation}` (no `{operation}.op`)"
+        ));
+    };
+    let what = format!("operation `{operation}` of service `{service}`");
+    against_descriptor(
+        &format!("the request of {what}"),
+        "request",
+        request,
+        &d.request,
+        &d.file,
+    )?;
+    let (root, ty) = match &reply.outcome {
+        Outcome::Success(_) => ("result", &d.result),
+        Outcome::Error(_) => ("error", &d.error),
+    };
+    against_descriptor(
+        &format!("the world's reply to {what}"),
+        root,
+        reply.outcome.value(),
+        ty,
+        &d.file,
+    )
+}
+
+/// The message names what was checked, the field path and the descriptor file.
+fn against_descriptor(
+    what: &str,
+    root: &str,
+    value: &Value,
+    ty: &Type,
+    file: &std::path::Path,
+) -> Result<(), String> {
+    crate::descriptor::check(value, ty).map_err(|misfit| {
+        format!(
+            "{what} does not fit its descriptor {}: `{root}{}` {}",
+            file.display(),
+            misfit.path,
+            misfit.message
+        )
     })
 }
 

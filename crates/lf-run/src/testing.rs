@@ -125,6 +125,7 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
             events: def.events,
             operations: def.operations,
             stubs: def.stubs,
+            services: Default::default(),
         };
         world.add(&toml_text, inline)?;
         let expect_offset = def.expect.span().start;

@@ -17,6 +17,7 @@
 //! lua = "return { port = 'success', after = parameter }"
 //! ```
 
+use crate::descriptor::ServiceDescriptors;
 use crate::source::Location;
 use crate::value::Value;
 use serde::Deserialize;
@@ -30,6 +31,8 @@ pub struct World {
     pub events: BTreeMap<(String, String), EventSource>,
     pub operations: BTreeMap<(String, String), OperationSource>,
     pub stubs: BTreeMap<String, StubSource>,
+    /// RaceCom descriptors by service (`[services.<name>] descriptors = [...]`).
+    pub descriptors: BTreeMap<String, ServiceDescriptors>,
 }
 
 #[derive(Clone, Debug)]
@@ -121,6 +124,15 @@ pub struct WorldTables {
     pub operations: BTreeMap<String, BTreeMap<String, Spanned<OperationDef>>>,
     #[serde(default)]
     pub stubs: BTreeMap<String, Spanned<StubDef>>,
+    #[serde(default)]
+    pub services: BTreeMap<String, Spanned<ServiceDef>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct ServiceDef {
+    /// Folders of `.op`/`.ev` files, relative to the file that names them.
+    descriptors: Vec<Spanned<String>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -239,6 +251,15 @@ impl World {
             let key = format!("stubs.{machine}");
             let source = stub_source(text, &key, def)?;
             self.stubs.insert(machine, source);
+        }
+        for (service, def) in tables.services {
+            let mut descriptors = ServiceDescriptors::default();
+            for folder in &def.get_ref().descriptors {
+                let at = folder.span().start;
+                let located = |message: String| text.error(at, message);
+                descriptors.add_folder(&resolve(text.file, folder.get_ref()), &located)?;
+            }
+            self.descriptors.insert(service, descriptors);
         }
         Ok(())
     }
