@@ -193,3 +193,27 @@ fn a_missing_descriptor_folder_is_an_error_at_the_world_entry() {
     assert_eq!(error.location.line, 2, "{error}");
     assert!(error.message.contains("nowhere"), "{error}");
 }
+
+#[test]
+fn every_descriptor_of_the_corpus_reads() {
+    let platform =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus/the_reference_platform");
+    let folders = [
+        "2_RIDE/services/msg",
+        "3_FCI/ride_integration/services/msg",
+        "4_Learning/services/msg",
+    ];
+    let mut descriptors = lf_run::descriptor::ServiceDescriptors::default();
+    for folder in folders {
+        let located = |message: String| panic!("{folder}: {message}");
+        descriptors
+            .add_folder(&platform.join(folder), &located)
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+    assert_eq!(descriptors.operations.len(), 5);
+    assert_eq!(descriptors.events.len(), 1);
+    let plug_in = &descriptors.operations["PlugIn"];
+    let request = Value::from_json(&serde_json::json!({"duration": 3}));
+    let misfit = lf_run::descriptor::check(&request, &plug_in.request).unwrap_err();
+    assert_eq!(misfit.path, ".plug_in_params", "{misfit}");
+}
