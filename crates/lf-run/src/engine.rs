@@ -122,6 +122,8 @@ pub struct Runner {
     state: RunState,
     user_parameter: Value,
     options: Options,
+    /// Each state part's compiled script, so that a step builds no chunk name.
+    scripts: HashMap<(NodeId, Part), Script>,
 }
 
 type Fail = Box<RunError>;
@@ -182,6 +184,7 @@ impl Runner {
             state,
             user_parameter: parameter,
             options,
+            scripts: HashMap::new(),
         })
     }
 
@@ -718,13 +721,24 @@ impl Runner {
         let program = self.shared.program.clone();
         let node = program.node(id);
         let machine = &self.shared.program.machines[node.machine].name;
-        let chunk = format!(
-            "={}.{}",
-            dotted_local(machine, &node.local_path),
-            part.label()
-        );
-        let script = match self.host.compile(&chunk, code) {
-            Ok(script) => script,
+        let compiled = match self.scripts.get(&(id, part)) {
+            Some(script) => Ok((script.clone(), false)),
+            None => {
+                let chunk = format!(
+                    "={}.{}",
+                    dotted_local(machine, &node.local_path),
+                    part.label()
+                );
+                self.host.compile(&chunk, code).map(|script| (script, true))
+            }
+        };
+        let script = match compiled {
+            Ok((script, new)) => {
+                if new {
+                    self.scripts.insert((id, part), script.clone());
+                }
+                script
+            }
             Err(e) => {
                 let message = lua::root_message(&e);
                 let (line, text) = lua::split_position(&message);
@@ -737,17 +751,15 @@ impl Runner {
             }
         };
         let instance = &self.state.snapshot.instances[id.index()];
-        let (parameter, result, variable, globals) = (
-            instance.parameter.clone(),
-            instance.result.clone(),
-            instance.variable.clone(),
-            instance.globals.clone(),
+        let args = self.host.script_args(
+            &instance.parameter,
+            &instance.result,
+            &instance.variable,
+            &instance.globals,
         );
         self.state.current = Some((id, part));
         self.host.lua.set_app_data(std::mem::take(&mut self.state));
-        let outcome = self
-            .host
-            .run_script(&script, &parameter, &result, &variable, &globals);
+        let outcome = args.and_then(|args| self.host.run_script(&script, args));
         if let Some(state) = self.host.lua.remove_app_data::<RunState>() {
             self.state = state;
         }
@@ -1184,7 +1196,7 @@ fn native_child_port(lua: &Lua, (name, port): (String, String)) -> mlua::Result<
 fn native_event(lua: &Lua, (service, event): (String, String)) -> mlua::Result<mlua::Value> {
     // A Lua handler runs outside the state's borrow.
     let shared = shared(lua)?;
-    let key = (service.clone(), event.clone());
+    let key = (service, event);
     let computed = match shared.world.events.get(&key) {
         Some(EventSource::Lua(h)) => {
             let t = Value::Number(now_ms(lua)? as f64 / 1000.0);
@@ -1204,7 +1216,7 @@ fn native_event(lua: &Lua, (service, event): (String, String)) -> mlua::Result<m
                 None => Err("internal: no handler value".into()),
             }
         };
-        read_event(shared, state, node, &service, &event, &handler).map_err(|m| {
+        read_event(shared, state, node, &key.0, &key.1, &handler).map_err(|m| {
             let kind = if m.contains("does not define") {
                 ErrorKind::Undefined
             } else {

@@ -4,6 +4,7 @@
 
 use crate::value::Value;
 use lf_model::model::{Expr, Path};
+use std::borrow::Cow;
 
 /// What an expression can see: the scope state's data, its children and the services.
 pub trait Scope {
@@ -22,12 +23,13 @@ pub trait Scope {
     ) -> Result<Value, String>;
 }
 
-/// An intermediate: a value, or a reference that only a member or call completes.
-enum Term {
+/// An intermediate: a value, or a reference that only a member or call completes. Names
+/// written as literals are borrowed from the expression (no string is made per evaluation).
+enum Term<'e> {
     Value(Value),
-    Child(String),
-    Service(String),
-    Operation(String, String),
+    Child(Cow<'e, str>),
+    Service(Cow<'e, str>),
+    Operation(Cow<'e, str>, Cow<'e, str>),
 }
 
 pub fn eval(expr: &Expr, scope: &mut dyn Scope) -> Result<Value, String> {
@@ -41,7 +43,7 @@ pub fn eval(expr: &Expr, scope: &mut dyn Scope) -> Result<Value, String> {
     }
 }
 
-fn term(expr: &Expr, scope: &mut dyn Scope) -> Result<Term, String> {
+fn term<'e>(expr: &'e Expr, scope: &mut dyn Scope) -> Result<Term<'e>, String> {
     Ok(Term::Value(match expr {
         Expr::Null => Value::Nil,
         Expr::Float(n) => Value::Number(*n),
@@ -71,7 +73,7 @@ fn term(expr: &Expr, scope: &mut dyn Scope) -> Result<Term, String> {
     }))
 }
 
-fn access(path: &Path, scope: &mut dyn Scope) -> Result<Term, String> {
+fn access<'e>(path: &'e Path, scope: &mut dyn Scope) -> Result<Term<'e>, String> {
     Ok(Term::Value(match path {
         Path::Identifier(name) => match name.as_str() {
             "parameter" => scope.parameter()?,
@@ -131,21 +133,26 @@ fn access(path: &Path, scope: &mut dyn Scope) -> Result<Term, String> {
     }))
 }
 
-fn string_argument(
-    arguments: &[Expr],
+fn string_argument<'e>(
+    arguments: &'e [Expr],
     what: &str,
     scope: &mut dyn Scope,
-) -> Result<String, String> {
+) -> Result<Cow<'e, str>, String> {
     match arguments {
+        [Expr::String(s)] => Ok(Cow::Borrowed(s)),
         [argument] => match eval(argument, scope)? {
-            Value::String(s) => Ok(s),
+            Value::String(s) => Ok(Cow::Owned(s)),
             other => Err(format!("{what} wants a string, not {}", other.kind())),
         },
         _ => Err(format!("{what} takes one argument")),
     }
 }
 
-fn call(path: &Path, arguments: &[Expr], scope: &mut dyn Scope) -> Result<Term, String> {
+fn call<'e>(
+    path: &'e Path,
+    arguments: &'e [Expr],
+    scope: &mut dyn Scope,
+) -> Result<Term<'e>, String> {
     match path {
         Path::Identifier(name) => match name.as_str() {
             "child" => Ok(Term::Child(string_argument(arguments, "`child`", scope)?)),

@@ -70,50 +70,60 @@ base.service = function(service)
   }
 end
 
-local function readonly(value)
+-- One metatable for every view (a view's data is `originals[view]`): a call makes one table per
+-- view it reads, not a table and four closures.
+local readonly
+local view_meta = {
+  __index = function(view, key) return readonly(originals[view][key]) end,
+  __newindex = function() error("`parameter` is read-only", 2) end,
+  __len = function(view) return #originals[view] end,
+  __pairs = function(view)
+    local value = originals[view]
+    return function(_, key)
+      local k, v = next(value, key)
+      return k, readonly(v)
+    end, nil, nil
+  end,
+  __metatable = false,
+}
+
+readonly = function(value)
   if type(value) ~= "table" then return value end
   local view = {}
   originals[view] = value
-  return setmetatable(view, {
-    __index = function(_, key) return readonly(value[key]) end,
-    __newindex = function() error("`parameter` is read-only", 2) end,
-    __len = function() return #value end,
-    __pairs = function()
-      return function(_, key)
-        local k, v = next(value, key)
-        return k, readonly(v)
-      end, nil, nil
-    end,
-    __metatable = false,
-  })
+  return setmetatable(view, view_meta)
 end
 
 local reserved = "`parent` is reserved: its meaning on the robot is unknown (spec §7.8)"
 
-local function environment(specials, globals)
-  return setmetatable(globals, {
-    __index = function(_, key)
-      local v = specials[key]
-      if v ~= nil then return v end
-      if key == "parent" then error(reserved, 2) end
-      return base[key]
-    end,
-    __newindex = function(t, key, v)
-      if key == "parameter" then error("`parameter` is read-only", 2) end
-      if key == "parent" then error(reserved, 2) end
-      if key == "result" then error("`result` cannot be assigned: use setResult(value)", 2) end
-      if key == "variable" then error("`variable` cannot be assigned: use setVariable(value)", 2) end
-      rawset(t, key, v)
-    end,
-  })
+-- The running script's `parameter`, `result`, `variable`, `setResult`, `setVariable`. Scripts
+-- never nest (natives run only world handlers), so one slot serves every call and the
+-- environment's functions are made once, not per call.
+local specials
+
+local function env_index(_, key)
+  local v = specials[key]
+  if v ~= nil then return v end
+  if key == "parent" then error(reserved, 2) end
+  return base[key]
 end
+
+local function env_newindex(t, key, v)
+  if key == "parameter" then error("`parameter` is read-only", 2) end
+  if key == "parent" then error(reserved, 2) end
+  if key == "result" then error("`result` cannot be assigned: use setResult(value)", 2) end
+  if key == "variable" then error("`variable` cannot be assigned: use setVariable(value)", 2) end
+  rawset(t, key, v)
+end
+
+local function set_result(v) v = plain(v); natives.set_result(v); specials.result = v end
+local function set_variable(v) v = plain(v); natives.set_variable(v); specials.variable = v end
 
 -- Runs a state's script; returns its globals table (without the metatable).
 local function run_script(fn, parameter, result, variable, globals)
-  local specials = { parameter = readonly(parameter), result = result, variable = variable }
-  specials.setResult = function(v) v = plain(v); natives.set_result(v); specials.result = v end
-  specials.setVariable = function(v) v = plain(v); natives.set_variable(v); specials.variable = v end
-  local env = environment(specials, globals)
+  specials = { parameter = readonly(parameter), result = result, variable = variable,
+    setResult = set_result, setVariable = set_variable }
+  local env = setmetatable(globals, { __index = env_index, __newindex = env_newindex })
   fn(env)
   return setmetatable(env, nil)
 end
@@ -157,6 +167,14 @@ impl Default for Limits {
             memory: 64 << 20,
         }
     }
+}
+
+/// The Lua values of one script call (see [`LuaHost::script_args`]).
+pub struct ScriptArgs {
+    parameter: mlua::Value,
+    result: mlua::Value,
+    variable: mlua::Value,
+    globals: Table,
 }
 
 pub struct LuaHost {
@@ -231,27 +249,41 @@ impl LuaHost {
         self.budget.set(self.limits.instructions as i64);
     }
 
-    /// Runs a state's script with its data and globals; returns the globals after the call.
-    pub fn run_script(
+    /// A state's data and globals as the Lua values a script call takes (made before the call,
+    /// while the run's state can still be borrowed, so that nothing is cloned for it).
+    pub fn script_args(
         &self,
-        script: &Script,
         parameter: &Value,
         result: &Value,
         variable: &Value,
         globals: &[(String, Value)],
-    ) -> mlua::Result<Vec<(String, Value)>> {
-        self.reset_budget();
+    ) -> mlua::Result<ScriptArgs> {
         let lua = &self.lua;
-        let globals_table = lua.create_table()?;
+        let globals_table = lua.create_table_with_capacity(0, globals.len())?;
         for (name, value) in globals {
             globals_table.raw_set(name.as_str(), to_lua(lua, value)?)?;
         }
+        Ok(ScriptArgs {
+            parameter: to_lua(lua, parameter)?,
+            result: to_lua(lua, result)?,
+            variable: to_lua(lua, variable)?,
+            globals: globals_table,
+        })
+    }
+
+    /// Runs a state's script with its data and globals; returns the globals after the call.
+    pub fn run_script(
+        &self,
+        script: &Script,
+        args: ScriptArgs,
+    ) -> mlua::Result<Vec<(String, Value)>> {
+        self.reset_budget();
         let env: Table = self.run_script.call((
             script.0.clone(),
-            to_lua(lua, parameter)?,
-            to_lua(lua, result)?,
-            to_lua(lua, variable)?,
-            globals_table,
+            args.parameter,
+            args.result,
+            args.variable,
+            args.globals,
         ))?;
         let mut out = Vec::new();
         for pair in env.pairs::<mlua::Value, mlua::Value>() {

@@ -82,7 +82,7 @@ struct StatePositions {
 }
 
 /// Which part of a state an error is about.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum Part {
     Where,
     /// The condition of the port with this index (source order = priority order).
