@@ -104,7 +104,6 @@ pub fn human(
         style.paint("1", &diagnostic.message)
     )?;
     let gutter = start.line.to_string().len();
-    let bar = style.paint("1;34", "|");
     let line = file.line_text(start.line - 1);
     let line_span = file.line_index.line_span(start.line - 1, &file.text);
     let from = (diagnostic.span.start - line_span.start) as usize;
@@ -116,20 +115,14 @@ pub fn human(
         - line_span.start) as usize;
     let before = line.get(..from).unwrap_or(line);
     let marked = line.get(from..to).unwrap_or("");
-    let pad = " ".repeat(expand_tabs(before).width());
     let carets = "^".repeat(expand_tabs(marked).width().max(1));
-    writeln!(out, "{:gutter$} {bar}", "")?;
-    writeln!(
+    snippet(
         out,
-        "{} {bar} {}",
-        style.paint("1;34", &start.line.to_string()),
-        expand_tabs(line)
-    )?;
-    writeln!(
-        out,
-        "{:gutter$} {bar} {pad}{}",
-        "",
-        style.paint(style.severity(diagnostic.severity), &carets)
+        &style,
+        start.line,
+        line,
+        before,
+        &style.paint(style.severity(diagnostic.severity), &carets),
     )?;
     for related in &diagnostic.related {
         let location = match &related.file {
@@ -349,6 +342,29 @@ pub fn summary(
     )
 }
 
+/// The source line under a `|` gutter with `marker` (carets, already styled) below the text
+/// that `before` precedes on that line: the layout every located error shares.
+fn snippet(
+    out: &mut dyn Write,
+    style: &Style,
+    line_number: u32,
+    line: &str,
+    before: &str,
+    marker: &str,
+) -> io::Result<()> {
+    let gutter = line_number.to_string().len();
+    let bar = style.paint("1;34", "|");
+    let pad = " ".repeat(expand_tabs(before).width());
+    writeln!(out, "{:gutter$} {bar}", "")?;
+    writeln!(
+        out,
+        "{} {bar} {}",
+        style.paint("1;34", &line_number.to_string()),
+        expand_tabs(line)
+    )?;
+    writeln!(out, "{:gutter$} {bar} {pad}{marker}", "")
+}
+
 /// A run-time error of `lfc run` / `lfc test`, in the layout of [`human`]: the position, then
 /// the source line with a caret when the `.lf` (or world) file can be read, then `= state: …`.
 pub fn run_error(out: &mut dyn Write, error: &lf_run::RunError, color: bool) -> io::Result<()> {
@@ -363,26 +379,12 @@ pub fn run_error(out: &mut dyn Write, error: &lf_run::RunError, color: bool) -> 
             writeln!(out, "{}: {header}: {message}", at)?;
             let text = std::fs::read_to_string(&at.file).unwrap_or_default();
             if let Some(line) = text.lines().nth(at.line.saturating_sub(1) as usize) {
-                let gutter = at.line.to_string().len();
-                let bar = style.paint("1;34", "|");
                 let before: String = line
                     .chars()
                     .take(at.column.saturating_sub(1) as usize)
                     .collect();
-                let pad = " ".repeat(expand_tabs(&before).width());
-                writeln!(out, "{:gutter$} {bar}", "")?;
-                writeln!(
-                    out,
-                    "{} {bar} {}",
-                    style.paint("1;34", &at.line.to_string()),
-                    expand_tabs(line)
-                )?;
-                writeln!(
-                    out,
-                    "{:gutter$} {bar} {pad}{}",
-                    "",
-                    style.paint(style.severity(Severity::Error), "^")
-                )?;
+                let caret = style.paint(style.severity(Severity::Error), "^");
+                snippet(out, &style, at.line, line, &before, &caret)?;
             }
         }
         Some(place @ lf_run::Place::Compiled { .. }) => {
