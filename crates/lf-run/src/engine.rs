@@ -798,6 +798,18 @@ impl Runner {
     }
 }
 
+/// The kind of an error the world gave a script's native (an event read, an operation call or
+/// field): an undefined entry, a value that does not fit its descriptor, or else a Lua error.
+fn world_error_kind(message: &str) -> ErrorKind {
+    if message.contains("does not define") {
+        ErrorKind::Undefined
+    } else if message.contains("its descriptor") || message.contains("has descriptors") {
+        ErrorKind::TypeMismatch
+    } else {
+        ErrorKind::Lua
+    }
+}
+
 fn classify(message: &str) -> ErrorKind {
     if message.contains("read-only")
         || message.contains("reserved")
@@ -1235,16 +1247,8 @@ fn native_event(lua: &Lua, (service, event): (String, String)) -> mlua::Result<m
                 None => Err("internal: no handler value".into()),
             }
         };
-        read_event(shared, state, node, &key.0, &key.1, &handler).map_err(|m| {
-            let kind = if m.contains("does not define") {
-                ErrorKind::Undefined
-            } else if m.contains("its descriptor") || m.contains("has descriptors") {
-                ErrorKind::TypeMismatch
-            } else {
-                ErrorKind::Lua
-            };
-            (kind, m)
-        })
+        read_event(shared, state, node, &key.0, &key.1, &handler)
+            .map_err(|m| (world_error_kind(&m), m))
     })?;
     lua::to_lua(lua, &value)
 }
@@ -1315,14 +1319,7 @@ fn native_call(
         }
     };
     with_state(lua, "service", |shared, state, node, _| {
-        let reply = reply.map_err(|m| {
-            let kind = if m.contains("does not define") {
-                ErrorKind::Undefined
-            } else {
-                ErrorKind::Lua
-            };
-            (kind, m)
-        })?;
+        let reply = reply.map_err(|m| (world_error_kind(&m), m))?;
         check_call(shared, &service, &operation, &request, &reply)
             .map_err(|m| (ErrorKind::TypeMismatch, m))?;
         state.snapshot.calls.insert(key, count);
@@ -1439,14 +1436,8 @@ fn native_operation_field(
     (service, operation, field): (String, String, String),
 ) -> mlua::Result<mlua::Value> {
     let value = with_state(lua, "service", |shared, state, node, _| {
-        operation_field(shared, state, node, &service, &operation, &field).map_err(|m| {
-            let kind = if m.contains("does not define") {
-                ErrorKind::Undefined
-            } else {
-                ErrorKind::Lua
-            };
-            (kind, m)
-        })
+        operation_field(shared, state, node, &service, &operation, &field)
+            .map_err(|m| (world_error_kind(&m), m))
     })?;
     lua::to_lua(lua, &value)
 }
