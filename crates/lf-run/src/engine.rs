@@ -11,6 +11,8 @@
 //! Lua scripts reach the run through natives (`setResult`, `service(…)`, …): for the call the
 //! mutable [`RunState`] is moved into the Lua state's app data and taken back after.
 
+mod memo;
+
 use crate::expr::{self, Scope};
 use crate::lua::{self, Limits, LuaHost, Script};
 use crate::program::{Node, NodeId, NodeKind, Program};
@@ -19,7 +21,9 @@ use crate::trace::{End, ErrorKind, EventKind, RunError, TraceEvent};
 use crate::value::{fits, Nil, Value};
 use crate::world::{EventSource, OperationSource, Outcome, Reply, StubEnd, StubSource, World};
 use lf_model::model::Type;
+use memo::{Access, Memo, Tape};
 use mlua::{Lua, MultiValue};
+use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::rc::Rc;
 use std::sync::Arc;
@@ -106,13 +110,20 @@ pub(crate) struct RunState {
     current: Option<(NodeId, Part)>,
     /// A structured error a native raised (Lua only sees its message).
     error: Option<RunError>,
+    /// What the running script reads and does, when its call may be memoised.
+    tape: Option<Tape>,
 }
+
+/// An event's name: (service, event).
+pub(crate) type EventKey = (String, String);
 
 /// What natives share with the engine (constant for a run).
 struct Shared {
     program: Arc<Program>,
     world: Arc<World>,
     handlers: HashMap<String, Script>,
+    /// The world's events by service and name, looked up without making strings.
+    events: HashMap<String, HashMap<String, (EventKey, EventSource)>>,
     step_ms: u64,
 }
 
@@ -122,8 +133,13 @@ pub struct Runner {
     state: RunState,
     user_parameter: Value,
     options: Options,
-    /// Each state part's compiled script, so that a step builds no chunk name.
-    scripts: HashMap<(NodeId, Part), Script>,
+    /// Each state part's compiled script, so that a step builds no chunk name, and whether
+    /// it may use `math.random`.
+    scripts: HashMap<(NodeId, Part), (Script, bool)>,
+    /// Whether script calls are memoised ([`memo`]).
+    memoise: bool,
+    /// The last memoisable call of each state part.
+    memos: HashMap<(NodeId, Part), Memo>,
 }
 
 type Fail = Box<RunError>;
@@ -164,10 +180,19 @@ impl Runner {
                 .map_err(lua_error)?;
             handlers.insert(handler.chunk.clone(), script);
         }
+        let memoise = memo_allowed(&program, &world);
+        let mut events: HashMap<String, HashMap<String, (EventKey, EventSource)>> = HashMap::new();
+        for (key, source) in &world.events {
+            events
+                .entry(key.0.clone())
+                .or_default()
+                .insert(key.1.clone(), (key.clone(), source.clone()));
+        }
         let shared = Rc::new(Shared {
             program: program.clone(),
             world,
             handlers,
+            events,
             step_ms: options.step_ms.max(1),
         });
         host.lua.set_app_data(shared.clone());
@@ -185,7 +210,18 @@ impl Runner {
             user_parameter: parameter,
             options,
             scripts: HashMap::new(),
+            memoise,
+            memos: HashMap::new(),
         })
+    }
+
+    /// Memoised script calls ([`memo`]) are on by default, where the run's scripts allow them;
+    /// `false` runs every call in Lua (for tests that compare both: the traces are the same).
+    pub fn set_script_memo(&mut self, enabled: bool) {
+        self.memoise = enabled && memo_allowed(&self.shared.program, &self.shared.world);
+        if !self.memoise {
+            self.memos.clear();
+        }
     }
 
     pub fn program(&self) -> &Program {
@@ -697,14 +733,8 @@ impl Runner {
     fn eval_in(&mut self, id: NodeId, expr: &lf_model::model::Expr) -> Result<Value, String> {
         let host = &self.host;
         let shared = &self.shared;
-        let handler = |chunk: &str, inputs: &[(&str, Value)]| {
-            let script = shared
-                .handlers
-                .get(chunk)
-                .ok_or_else(|| format!("internal: handler {chunk} not compiled"))?;
-            host.run_handler(script, inputs)
-                .map_err(|e| format!("world handler: {}", lua::root_message(&e)))
-        };
+        let handler =
+            |chunk: &str, inputs: &[(&str, Value)]| world_handler(host, shared, chunk, inputs);
         let mut scope = EngineScope {
             shared,
             state: &mut self.state,
@@ -717,27 +747,48 @@ impl Runner {
     // -----------------------------------------------------------------------------------------
     // Scripts.
 
+    /// Replays the memoised call of `id`'s `part` when its inputs are unchanged ([`memo`]).
+    fn replay_memo(&mut self, id: NodeId, part: Part) -> bool {
+        let Some(memo) = self.memos.get(&(id, part)) else {
+            return false;
+        };
+        let (host, shared) = (&self.host, &*self.shared);
+        let step = self.state.snapshot.step;
+        let handler =
+            |chunk: &str, inputs: &[(&str, Value)]| world_handler(host, shared, chunk, inputs);
+        let mut same_event = |key: &EventKey, value: &Value| {
+            event_value(shared, step, &key.0, &key.1, &handler).is_ok_and(|(_, now)| *now == *value)
+        };
+        if !memo::unchanged(memo, shared, &self.state, id, &mut same_event) {
+            return false;
+        }
+        memo::replay(memo, shared, &mut self.state, id);
+        true
+    }
+
     fn run_script(&mut self, id: NodeId, part: Part, code: &str) -> Result<(), Fail> {
         let program = self.shared.program.clone();
         let node = program.node(id);
         let machine = &self.shared.program.machines[node.machine].name;
         let compiled = match self.scripts.get(&(id, part)) {
-            Some(script) => Ok((script.clone(), false)),
+            Some((script, random)) => Ok((script.clone(), *random, false)),
             None => {
                 let chunk = format!(
                     "={}.{}",
                     dotted_local(machine, &node.local_path),
                     part.label()
                 );
-                self.host.compile(&chunk, code).map(|script| (script, true))
+                self.host
+                    .compile(&chunk, code)
+                    .map(|script| (script, lua::may_be_random(code), true))
             }
         };
-        let script = match compiled {
-            Ok((script, new)) => {
+        let (script, random) = match compiled {
+            Ok((script, random, new)) => {
                 if new {
-                    self.scripts.insert((id, part), script.clone());
+                    self.scripts.insert((id, part), (script.clone(), random));
                 }
-                script
+                (script, random)
             }
             Err(e) => {
                 let message = lua::root_message(&e);
@@ -750,7 +801,19 @@ impl Runner {
                 }));
             }
         };
+        let memoise = self.memoise && !random;
+        if memoise && self.replay_memo(id, part) {
+            return Ok(());
+        }
         let instance = &self.state.snapshot.instances[id.index()];
+        let inputs = memoise.then(|| {
+            (
+                instance.parameter.clone(),
+                instance.result.clone(),
+                instance.variable.clone(),
+                instance.globals.clone(),
+            )
+        });
         let args = self.host.script_args(
             &instance.parameter,
             &instance.result,
@@ -758,14 +821,29 @@ impl Runner {
             &instance.globals,
         );
         self.state.current = Some((id, part));
+        self.state.tape = memoise.then(Tape::default);
         self.host.lua.set_app_data(std::mem::take(&mut self.state));
         let outcome = args.and_then(|args| self.host.run_script(&script, args));
         if let Some(state) = self.host.lua.remove_app_data::<RunState>() {
             self.state = state;
         }
         self.state.current = None;
+        let tape = self.state.tape.take();
         match outcome {
             Ok(globals) => {
+                if let (Some(tape), Some((parameter, result, variable, before))) = (tape, inputs) {
+                    if !tape.spoiled {
+                        let memo = Memo {
+                            parameter,
+                            result,
+                            variable,
+                            globals: before,
+                            accesses: tape.accesses,
+                            globals_after: globals.clone(),
+                        };
+                        self.memos.insert((id, part), memo);
+                    }
+                }
                 self.instance(id).globals = globals;
                 Ok(())
             }
@@ -796,6 +874,44 @@ impl Runner {
             }
         }
     }
+}
+
+/// Runs the world's Lua handler `chunk` (outside scripts: events read by conditions).
+fn world_handler(
+    host: &LuaHost,
+    shared: &Shared,
+    chunk: &str,
+    inputs: &[(&str, Value)],
+) -> Result<Value, String> {
+    let script = shared
+        .handlers
+        .get(chunk)
+        .ok_or_else(|| format!("internal: handler {chunk} not compiled"))?;
+    host.run_handler(script, inputs)
+        .map_err(|e| format!("world handler: {}", lua::root_message(&e)))
+}
+
+/// Whether the run's scripts and world handlers allow memoised script calls ([`memo`]).
+fn memo_allowed(program: &Program, world: &World) -> bool {
+    let scripts = program.nodes.iter().filter_map(Node::state).flat_map(|s| {
+        let state = &s.state;
+        (state.entry.iter().chain(state.exit.iter()))
+            .map(String::as_str)
+            .chain(state.actions.iter().map(|a| a.function.as_str()))
+    });
+    let events = world.events.values().filter_map(|e| match e {
+        EventSource::Lua(h) => Some(h.code.as_str()),
+        _ => None,
+    });
+    let operations = world.operations.values().filter_map(|o| match o {
+        OperationSource::Lua(h) => Some(h.code.as_str()),
+        _ => None,
+    });
+    let stubs = world.stubs.values().filter_map(|s| match s {
+        StubSource::Lua(h) => Some(h.code.as_str()),
+        _ => None,
+    });
+    memo::allowed(scripts.chain(events).chain(operations).chain(stubs))
 }
 
 /// The kind of an error the world gave a script's native (an event read, an operation call or
@@ -972,21 +1088,43 @@ fn read_event(
     event: &str,
     handler: HandlerFn<'_>,
 ) -> Result<Value, String> {
-    let key = (service.to_string(), event.to_string());
-    let Some(source) = shared.world.events.get(&key) else {
+    let (key, value) = event_value(shared, state.snapshot.step, service, event, handler)?;
+    emit_event_read(shared, state, node, key, &value);
+    if let Some(tape) = &mut state.tape {
+        tape.push(Access::Event {
+            key: key.clone(),
+            value: value.clone().into_owned(),
+        });
+    }
+    Ok(value.into_owned())
+}
+
+/// The value of `service`'s `event` at `step` (checked against its descriptor), and its key;
+/// nothing is recorded.
+fn event_value<'s>(
+    shared: &'s Shared,
+    step: u64,
+    service: &str,
+    event: &str,
+    handler: HandlerFn<'_>,
+) -> Result<(&'s EventKey, Cow<'s, Value>), String> {
+    let Some((key, source)) = shared.events.get(service).and_then(|e| e.get(event)) else {
         return Err(format!(
             "the world does not define event `{event}` of service `{service}`"
         ));
     };
-    let time_ms = state.snapshot.step * shared.step_ms;
+    let time_ms = step * shared.step_ms;
     let value = match source {
-        EventSource::Constant(value) => value.clone(),
+        EventSource::Constant(value) => Cow::Borrowed(value),
         EventSource::Timeline(points) => points
             .iter()
             .rev()
             .find(|(t, _)| *t <= time_ms)
-            .map_or(Value::Nil, |(_, v)| v.clone()),
-        EventSource::Lua(h) => handler(&h.chunk, &[("t", Value::Number(time_ms as f64 / 1000.0))])?,
+            .map_or(Cow::Owned(Value::Nil), |(_, v)| Cow::Borrowed(v)),
+        EventSource::Lua(h) => Cow::Owned(handler(
+            &h.chunk,
+            &[("t", Value::Number(time_ms as f64 / 1000.0))],
+        )?),
     };
     // `nil` is "no value yet" (before a timeline's first point), not a message to check.
     if let Some(descriptors) = shared.world.descriptors.get(service) {
@@ -1005,20 +1143,32 @@ fn read_event(
             )?;
         }
     }
-    if state.snapshot.seen_events.insert(key) {
-        let step = state.snapshot.step;
-        state.events.push(TraceEvent {
-            step,
-            time_ms,
-            state: shared.program.node(node).path.clone(),
-            kind: EventKind::Event {
-                service: service.to_string(),
-                event: event.to_string(),
-                value: value.clone(),
-            },
-        });
+    Ok((key, value))
+}
+
+/// The trace's event for the first read of an event in the run.
+fn emit_event_read(
+    shared: &Shared,
+    state: &mut RunState,
+    node: NodeId,
+    key: &EventKey,
+    value: &Value,
+) {
+    if state.snapshot.seen_events.contains(key) {
+        return;
     }
-    Ok(value)
+    state.snapshot.seen_events.insert(key.clone());
+    let step = state.snapshot.step;
+    state.events.push(TraceEvent {
+        step,
+        time_ms: step * shared.step_ms,
+        state: shared.program.node(node).path.clone(),
+        kind: EventKind::Event {
+            service: key.0.clone(),
+            event: key.1.clone(),
+            value: value.clone(),
+        },
+    });
 }
 
 fn operation_field(
@@ -1090,11 +1240,11 @@ fn natives(lua: &Lua) -> mlua::Result<Vec<(&'static str, mlua::Function)>> {
         ),
         (
             "time",
-            lua.create_function(|lua, ()| Ok(now_ms(lua)? / 1000))?,
+            lua.create_function(|lua, ()| Ok(clock_ms(lua)? / 1000))?,
         ),
         (
             "clock",
-            lua.create_function(|lua, ()| Ok(now_ms(lua)? as f64 / 1000.0))?,
+            lua.create_function(|lua, ()| Ok(clock_ms(lua)? as f64 / 1000.0))?,
         ),
     ])
 }
@@ -1128,6 +1278,9 @@ fn with_state<R>(
     match f(&shared, &mut state, node, part) {
         Ok(value) => Ok(value),
         Err((kind, message)) => {
+            if let Some(tape) = &mut state.tape {
+                tape.spoil();
+            }
             let line = lua::script_position(lua).map(|(_, line)| line);
             let message = match kind {
                 ErrorKind::Lua | ErrorKind::Expression => format!("Lua: {message}"),
@@ -1151,6 +1304,52 @@ fn now_ms(lua: &Lua) -> mlua::Result<u64> {
         _ => 0,
     };
     Ok(step * shared.step_ms)
+}
+
+/// The virtual time for `os.time`/`os.clock`: an input of the running script.
+fn clock_ms(lua: &Lua) -> mlua::Result<u64> {
+    let ms = now_ms(lua)?;
+    if let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() {
+        if let Some(tape) = &mut state.tape {
+            tape.push(Access::Time { ms });
+        }
+    }
+    Ok(ms)
+}
+
+/// Marks the running script's call as not memoisable.
+fn spoil_tape(lua: &Lua) {
+    if let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() {
+        if let Some(tape) = &mut state.tape {
+            tape.spoil();
+        }
+    }
+}
+
+/// Sets `node`'s result; a change is a trace event.
+fn store_result(shared: &Shared, state: &mut RunState, node: NodeId, value: Value) {
+    let instance = &mut state.snapshot.instances[node.index()];
+    if instance.result == value {
+        return;
+    }
+    instance.result = value.clone();
+    let step = state.snapshot.step;
+    state.events.push(TraceEvent {
+        step,
+        time_ms: step * shared.step_ms,
+        state: shared.program.node(node).path.clone(),
+        kind: EventKind::Result { value },
+    });
+}
+
+fn push_print(shared: &Shared, state: &mut RunState, node: NodeId, text: String) {
+    let step = state.snapshot.step;
+    state.events.push(TraceEvent {
+        step,
+        time_ms: step * shared.step_ms,
+        state: shared.program.node(node).path.clone(),
+        kind: EventKind::Print { text },
+    });
 }
 
 fn set_data(lua: &Lua, value: mlua::Value, is_result: bool) -> mlua::Result<()> {
@@ -1189,20 +1388,17 @@ fn set_data(lua: &Lua, value: mlua::Value, is_result: bool) -> mlua::Result<()> 
                 ));
             }
         }
-        let instance = &mut state.snapshot.instances[node.index()];
+        if let Some(tape) = &mut state.tape {
+            tape.push(if is_result {
+                Access::SetResult(value.clone())
+            } else {
+                Access::SetVariable(value.clone())
+            });
+        }
         if is_result {
-            if instance.result != value {
-                instance.result = value.clone();
-                let step = state.snapshot.step;
-                state.events.push(TraceEvent {
-                    step,
-                    time_ms: step * shared.step_ms,
-                    state: program.node(node).path.clone(),
-                    kind: EventKind::Result { value },
-                });
-            }
+            store_result(shared, state, node, value);
         } else {
-            instance.variable = value;
+            state.snapshot.instances[node.index()].variable = value;
         }
         Ok(())
     })
@@ -1211,7 +1407,14 @@ fn set_data(lua: &Lua, value: mlua::Value, is_result: bool) -> mlua::Result<()> 
 fn native_child_result(lua: &Lua, name: String) -> mlua::Result<mlua::Value> {
     let value = with_state(lua, "child", |shared, state, node, _| {
         let id = child_of(&shared.program, node, &name).map_err(|m| (ErrorKind::Undefined, m))?;
-        Ok(state.snapshot.instances[id.index()].result.clone())
+        let value = state.snapshot.instances[id.index()].result.clone();
+        if let Some(tape) = &mut state.tape {
+            tape.push(Access::ChildResult {
+                child: id,
+                value: value.clone(),
+            });
+        }
+        Ok(value)
     })?;
     lua::to_lua(lua, &value)
 }
@@ -1220,7 +1423,15 @@ fn native_child_port(lua: &Lua, (name, port): (String, String)) -> mlua::Result<
     with_state(lua, "child", |shared, state, node, _| {
         let id = child_of(&shared.program, node, &name).map_err(|m| (ErrorKind::Undefined, m))?;
         let instance = &state.snapshot.instances[id.index()];
-        Ok(!instance.active && instance.left_through.as_deref() == Some(port.as_str()))
+        let value = !instance.active && instance.left_through.as_deref() == Some(port.as_str());
+        if let Some(tape) = &mut state.tape {
+            tape.push(Access::ChildPort {
+                child: id,
+                port: port.clone(),
+                value,
+            });
+        }
+        Ok(value)
     })
 }
 
@@ -1281,6 +1492,8 @@ fn native_call(
     lua: &Lua,
     (service, operation, request): (String, String, mlua::Value),
 ) -> mlua::Result<()> {
+    // The reply depends on how often the operation was called.
+    spoil_tape(lua);
     let shared = shared(lua)?;
     let request = lua::from_lua(&request).map_err(|m| {
         mlua::Error::RuntimeError(format!("the request of {service}.{operation}: {m}"))
@@ -1436,21 +1649,27 @@ fn native_operation_field(
     (service, operation, field): (String, String, String),
 ) -> mlua::Result<mlua::Value> {
     let value = with_state(lua, "service", |shared, state, node, _| {
-        operation_field(shared, state, node, &service, &operation, &field)
-            .map_err(|m| (world_error_kind(&m), m))
+        let value = operation_field(shared, state, node, &service, &operation, &field)
+            .map_err(|m| (world_error_kind(&m), m))?;
+        if let Some(tape) = &mut state.tape {
+            tape.push(Access::OperationField {
+                service: service.clone(),
+                operation: operation.clone(),
+                field: field.clone(),
+                value: value.clone(),
+            });
+        }
+        Ok(value)
     })?;
     lua::to_lua(lua, &value)
 }
 
 fn print(lua: &Lua, text: String) -> mlua::Result<()> {
     with_state(lua, "print", |shared, state, node, _| {
-        let step = state.snapshot.step;
-        state.events.push(TraceEvent {
-            step,
-            time_ms: step * shared.step_ms,
-            state: shared.program.node(node).path.clone(),
-            kind: EventKind::Print { text },
-        });
+        if let Some(tape) = &mut state.tape {
+            tape.push(Access::Print(text.clone()));
+        }
+        push_print(shared, state, node, text);
         Ok(())
     })
 }

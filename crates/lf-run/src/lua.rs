@@ -325,6 +325,77 @@ impl LuaHost {
     }
 }
 
+/// The library tables scripts share (one Lua state per run).
+const LIBRARIES: &[&str] = &["string", "table", "math", "utf8", "coroutine", "os"];
+
+/// Whether `code` may change state that every script of the run sees outside the data the
+/// runner passes in: a library table (`string.x = …`, `function math.f() end`, an alias
+/// `local s = string`, `rawset(table, …)`), the string metatable (`getmetatable`) or the
+/// environment (`_ENV`, `_G`). Deliberately coarse: it reads the text word by word (comments
+/// and strings too), so it may say yes for harmless code, never no for a write; only
+/// `LIBRARY.name` used as a value (`math.abs(x)`, `math.pi * 2`) passes.
+pub fn may_share_state(code: &str) -> bool {
+    words(code).any(|(at, word)| {
+        if matches!(word, "getmetatable" | "_ENV" | "_G") {
+            return true;
+        }
+        if !LIBRARIES.contains(&word) {
+            return false;
+        }
+        let before = code[..at].trim_end();
+        if before.ends_with("function") {
+            return true;
+        }
+        let rest = code[at + word.len()..].trim_start();
+        let Some(rest) = rest.strip_prefix('.') else {
+            return true;
+        };
+        let rest = rest.trim_start();
+        let name_len = rest
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len());
+        if name_len == 0 {
+            return true;
+        }
+        let after = rest[name_len..].trim_start();
+        // `LIB.name = …` and `LIB.name, x = …` assign; `==` compares.
+        (after.starts_with('=') && !after.starts_with("==")) || after.starts_with(',')
+    })
+}
+
+/// Whether `code` may give a different outcome for the same inputs: `math.random` keeps its
+/// state in the C library.
+pub fn may_be_random(code: &str) -> bool {
+    words(code).any(|(_, word)| word == "random" || word == "randomseed")
+}
+
+/// The identifier-like words of `code` with their byte offsets.
+fn words(code: &str) -> impl Iterator<Item = (usize, &str)> {
+    let bytes = code.as_bytes();
+    let mut at = 0;
+    std::iter::from_fn(move || {
+        while at < bytes.len() {
+            let c = bytes[at];
+            if c.is_ascii_alphabetic() || c == b'_' {
+                let start = at;
+                while at < bytes.len() && (bytes[at].is_ascii_alphanumeric() || bytes[at] == b'_') {
+                    at += 1;
+                }
+                return Some((start, &code[start..at]));
+            }
+            if c.is_ascii_digit() {
+                // A number (`0x1f`, `1e5`) is no word.
+                while at < bytes.len() && (bytes[at].is_ascii_alphanumeric() || bytes[at] == b'_') {
+                    at += 1;
+                }
+                continue;
+            }
+            at += 1;
+        }
+        None
+    })
+}
+
 /// A value as Lua sees it (§7.6): whole numbers become Lua integers.
 pub fn to_lua(lua: &Lua, value: &Value) -> mlua::Result<mlua::Value> {
     Ok(match value {
@@ -585,6 +656,32 @@ mod tests {
         assert_eq!(from_lua(&v).unwrap().to_string(), r#"{"a":[1,2],"b":1}"#);
         let f: mlua::Value = lua.load("return print").eval().unwrap();
         assert!(from_lua(&f).is_err());
+    }
+
+    #[test]
+    fn writes_to_shared_tables_are_seen() {
+        for code in [
+            "string.pad = 1",
+            "math.x, y = 1, 2",
+            "function string.pad(s) return s end",
+            "local m = math",
+            "rawset(table, 'x', 1)",
+            "getmetatable('').__index = {}",
+            "_ENV.x = 1",
+            "os . time = nil",
+        ] {
+            assert!(may_share_state(code), "{code}");
+        }
+        for code in [
+            "local d = math.abs(parameter.x - 1)",
+            "setResult(string.format('%d', 3) == '3')",
+            "if math.pi * 2 == x then print(utf8.char(72)) end",
+            "local t = os.clock()",
+        ] {
+            assert!(!may_share_state(code), "{code}");
+        }
+        assert!(may_be_random("setResult(math.random(6))"));
+        assert!(!may_be_random("setResult(math.floor(6.5))"));
     }
 
     #[test]
