@@ -21,7 +21,7 @@ use crate::trace::{End, ErrorKind, EventKind, RunError, TraceEvent};
 use crate::value::{fits, Nil, Value};
 use crate::world::{EventSource, OperationSource, Outcome, Reply, StubEnd, StubSource, World};
 use lf_model::model::Type;
-use memo::{Access, Memo, Tape};
+use memo::{Access, Memo, Own, Tape};
 use mlua::{Lua, MultiValue};
 use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -138,8 +138,14 @@ pub struct Runner {
     scripts: HashMap<(NodeId, Part), (Script, bool)>,
     /// Whether script calls are memoised ([`memo`]).
     memoise: bool,
+    /// Whether conditions are memoised ([`memo`]).
+    memoise_conditions: bool,
     /// The last memoisable call of each state part.
     memos: HashMap<(NodeId, Part), Memo>,
+    /// The reads of each condition's last evaluation and its value.
+    condition_memos: HashMap<(NodeId, Part), (Vec<Access>, bool)>,
+    /// Script calls and conditions replayed from a memo so far.
+    memo_hits: u64,
 }
 
 type Fail = Box<RunError>;
@@ -211,17 +217,26 @@ impl Runner {
             options,
             scripts: HashMap::new(),
             memoise,
+            memoise_conditions: true,
             memos: HashMap::new(),
+            condition_memos: HashMap::new(),
+            memo_hits: 0,
         })
     }
 
-    /// Memoised script calls ([`memo`]) are on by default, where the run's scripts allow them;
-    /// `false` runs every call in Lua (for tests that compare both: the traces are the same).
-    pub fn set_script_memo(&mut self, enabled: bool) {
+    /// Memoised conditions and script calls ([`memo`]) are on by default (script calls where
+    /// the run's scripts allow it); `false` evaluates every condition and runs every call (for
+    /// tests that compare both: the traces are the same).
+    pub fn set_memo(&mut self, enabled: bool) {
         self.memoise = enabled && memo_allowed(&self.shared.program, &self.shared.world);
-        if !self.memoise {
-            self.memos.clear();
-        }
+        self.memoise_conditions = enabled;
+        self.memos.clear();
+        self.condition_memos.clear();
+    }
+
+    /// How many script calls and conditions were replayed from a memo (for tests and benches).
+    pub fn memo_hits(&self) -> u64 {
+        self.memo_hits
     }
 
     pub fn program(&self) -> &Program {
@@ -710,10 +725,43 @@ impl Runner {
         part: Part,
         expr: &lf_model::model::Expr,
     ) -> Result<bool, Fail> {
-        match self.eval_in(id, expr) {
-            Ok(value) => Ok(value.truthy()),
+        if self.memoise_conditions {
+            if let Some(holds) = self.replay_condition(id, part) {
+                return Ok(holds);
+            }
+            self.state.tape = Some(Tape::default());
+        }
+        let value = self.eval_in(id, expr);
+        let tape = self.state.tape.take();
+        match value {
+            Ok(value) => {
+                let holds = value.truthy();
+                if let Some(tape) = tape.filter(|t| !t.spoiled) {
+                    self.condition_memos
+                        .insert((id, part), (tape.accesses, holds));
+                }
+                Ok(holds)
+            }
             Err(message) => Err(self.located(id, part, message)),
         }
+    }
+
+    /// The memoised value of `id`'s condition `part` when its reads are unchanged ([`memo`]).
+    fn replay_condition(&mut self, id: NodeId, part: Part) -> Option<bool> {
+        let (accesses, holds) = self.condition_memos.get(&(id, part))?;
+        let (host, shared) = (&self.host, &*self.shared);
+        let step = self.state.snapshot.step;
+        let handler =
+            |chunk: &str, inputs: &[(&str, Value)]| world_handler(host, shared, chunk, inputs);
+        let mut same_event = |key: &EventKey, value: &Value| {
+            event_value(shared, step, &key.0, &key.1, &handler).is_ok_and(|(_, now)| *now == *value)
+        };
+        if !memo::reads_unchanged(accesses, shared, &self.state, id, &mut same_event) {
+            return None;
+        }
+        memo::replay_reads(accesses, shared, &mut self.state, id);
+        self.memo_hits += 1;
+        Some(*holds)
     }
 
     /// A structured error from a native wins over the message it produced.
@@ -763,6 +811,7 @@ impl Runner {
             return false;
         }
         memo::replay(memo, shared, &mut self.state, id);
+        self.memo_hits += 1;
         true
     }
 
@@ -1028,30 +1077,59 @@ struct EngineScope<'a> {
     handler: HandlerFn<'a>,
 }
 
+impl EngineScope<'_> {
+    /// Records a read for a memoised condition.
+    fn record(&mut self, access: impl FnOnce() -> Access) {
+        if let Some(tape) = &mut self.state.tape {
+            tape.push(access());
+        }
+    }
+
+    fn own(&mut self, data: Own) -> Result<Value, String> {
+        let instance = &self.state.snapshot.instances[self.node.index()];
+        let value = match data {
+            Own::Parameter => &instance.parameter,
+            Own::Result => &instance.result,
+            Own::Variable => &instance.variable,
+        }
+        .clone();
+        self.record(|| Access::Own {
+            data,
+            value: value.clone(),
+        });
+        Ok(value)
+    }
+}
+
 impl Scope for EngineScope<'_> {
     fn parameter(&mut self) -> Result<Value, String> {
-        Ok(self.state.snapshot.instances[self.node.index()]
-            .parameter
-            .clone())
+        self.own(Own::Parameter)
     }
     fn result(&mut self) -> Result<Value, String> {
-        Ok(self.state.snapshot.instances[self.node.index()]
-            .result
-            .clone())
+        self.own(Own::Result)
     }
     fn variable(&mut self) -> Result<Value, String> {
-        Ok(self.state.snapshot.instances[self.node.index()]
-            .variable
-            .clone())
+        self.own(Own::Variable)
     }
     fn child_port(&mut self, child: &str, port: &str) -> Result<bool, String> {
         let id = child_of(&self.shared.program, self.node, child)?;
         let instance = &self.state.snapshot.instances[id.index()];
-        Ok(!instance.active && instance.left_through.as_deref() == Some(port))
+        let value = !instance.active && instance.left_through.as_deref() == Some(port);
+        self.record(|| Access::ChildPort {
+            child: id,
+            port: port.to_string(),
+            value,
+        });
+        Ok(value)
     }
     fn child_result(&mut self, child: &str) -> Result<Value, String> {
         let id = child_of(&self.shared.program, self.node, child)?;
-        Ok(self.state.snapshot.instances[id.index()].result.clone())
+        let value = self.state.snapshot.instances[id.index()].result.clone();
+        self.record(|| Access::ChildResult {
+            child: id,
+            value: value.clone(),
+        });
+        Ok(value)
     }
     fn event(&mut self, service: &str, event: &str) -> Result<Value, String> {
         let handler = self.handler;

@@ -39,17 +39,29 @@ fn random_world(seed: u64) -> String {
     text
 }
 
-fn run_once(source: &str, world: &str) -> (End, Vec<String>) {
-    let options = Options {
+fn options() -> Options {
+    Options {
         max_time_ms: 300,
         limits: lf_run::lua::Limits {
             instructions: 200_000,
             ..Default::default()
         },
         ..Options::default()
-    };
-    let run = support::run_with(&[source], world, serde_json::json!({}), options);
+    }
+}
+
+fn run_once(source: &str, world: &str) -> (End, Vec<String>) {
+    let run = support::run_with(&[source], world, serde_json::json!({}), options());
     (run.end, run.lines)
+}
+
+/// A run that evaluates every condition and runs every script call (no memo).
+fn run_unmemoised(source: &str, world: &str) -> (End, Vec<String>) {
+    let mut runner = support::runner(&[source], world, serde_json::json!({}), options());
+    runner.set_memo(false);
+    let mut lines = Vec::new();
+    let end = runner.run(&mut |e| lines.push(e.to_string().trim().to_string()));
+    (end, lines)
 }
 
 proptest! {
@@ -64,5 +76,15 @@ proptest! {
         prop_assert_eq!(&first.0, &second.0);
         prop_assert_eq!(&first.1, &second.1);
         prop_assert!(!first.1.is_empty(), "the root is activated at least");
+    }
+
+    #[test]
+    fn memoised_runs_trace_as_unmemoised_ones(seed in any::<u64>(), size in 2_000usize..6_000) {
+        let source = lf_gen::clean_state_machine("generated", size, seed);
+        let world = random_world(seed ^ 0x5EED);
+        let memoised = run_once(&source, &world);
+        let unmemoised = run_unmemoised(&source, &world);
+        prop_assert_eq!(&memoised.0, &unmemoised.0);
+        prop_assert_eq!(&memoised.1, &unmemoised.1);
     }
 }

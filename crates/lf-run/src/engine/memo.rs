@@ -1,4 +1,4 @@
-//! Script calls that are not run again when their inputs did not change.
+//! Script calls and conditions that are not run again when their inputs did not change.
 //!
 //! A state's script is a function of what it reads: the state's `parameter`, `result`,
 //! `variable` and Lua globals, and what its natives return (`child(…)`, `service(…).event(…)`,
@@ -7,6 +7,10 @@
 //! event's first read) in order. The next call of the same script part first re-reads
 //! everything on the tape (in Rust, without side effects); when every value is the same, the
 //! call would run the same way, so the effects are replayed instead of running Lua.
+//!
+//! Conditions (evaluated in Rust) are memoised the same way: a condition whose reads (its
+//! state's data, child ports and results, events, operation fields) give what they gave last
+//! time has the same value; only the first reads of events (trace events) are replayed.
 //!
 //! Not memoised (the run is exactly as without the cache):
 //! - a call that calls an operation (its reply depends on the call count), raises an error,
@@ -21,9 +25,21 @@ use crate::lua;
 use crate::program::NodeId;
 use crate::value::Value;
 
-/// One read or effect of a script call, in the order it happened.
+/// A state's own data, as a condition reads it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Own {
+    Parameter,
+    Result,
+    Variable,
+}
+
+/// One read or effect of a script call or condition, in the order it happened.
 #[derive(Clone, Debug)]
 pub(crate) enum Access {
+    Own {
+        data: Own,
+        value: Value,
+    },
     ChildResult {
         child: NodeId,
         value: Value,
@@ -94,16 +110,33 @@ pub(crate) fn unchanged(
     node: NodeId,
     same_event: &mut dyn FnMut(&EventKey, &Value) -> bool,
 ) -> bool {
+    let instance = &state.snapshot.instances[node.index()];
+    instance.parameter == memo.parameter
+        && instance.result == memo.result
+        && instance.variable == memo.variable
+        && instance.globals == memo.globals
+        && reads_unchanged(&memo.accesses, shared, state, node, same_event)
+}
+
+/// Whether every read of `accesses` gives the same value now.
+pub(crate) fn reads_unchanged(
+    accesses: &[Access],
+    shared: &Shared,
+    state: &RunState,
+    node: NodeId,
+    same_event: &mut dyn FnMut(&EventKey, &Value) -> bool,
+) -> bool {
     let instances = &state.snapshot.instances;
-    let instance = &instances[node.index()];
-    if instance.parameter != memo.parameter
-        || instance.result != memo.result
-        || instance.variable != memo.variable
-        || instance.globals != memo.globals
-    {
-        return false;
-    }
-    memo.accesses.iter().all(|access| match access {
+    accesses.iter().all(|access| match access {
+        Access::Own { data, value } => {
+            let instance = &instances[node.index()];
+            *value
+                == *match data {
+                    Own::Parameter => &instance.parameter,
+                    Own::Result => &instance.result,
+                    Own::Variable => &instance.variable,
+                }
+        }
         Access::ChildResult { child, value } => instances[child.index()].result == *value,
         Access::ChildPort { child, port, value } => {
             let child = &instances[child.index()];
@@ -132,7 +165,8 @@ pub(crate) fn replay(memo: &Memo, shared: &Shared, state: &mut RunState, node: N
                 state.snapshot.instances[node.index()].variable = value.clone()
             }
             Access::Print(text) => super::push_print(shared, state, node, text.clone()),
-            Access::ChildResult { .. }
+            Access::Own { .. }
+            | Access::ChildResult { .. }
             | Access::ChildPort { .. }
             | Access::OperationField { .. }
             | Access::Time { .. } => {}
@@ -141,6 +175,20 @@ pub(crate) fn replay(memo: &Memo, shared: &Shared, state: &mut RunState, node: N
     let instance = &mut state.snapshot.instances[node.index()];
     if instance.globals != memo.globals_after {
         instance.globals = memo.globals_after.clone();
+    }
+}
+
+/// Replays the first reads of events among `accesses` (a memoised condition's only effects).
+pub(crate) fn replay_reads(
+    accesses: &[Access],
+    shared: &Shared,
+    state: &mut RunState,
+    node: NodeId,
+) {
+    for access in accesses {
+        if let Access::Event { key, value } = access {
+            emit_event_read(shared, state, node, key, value);
+        }
     }
 }
 
