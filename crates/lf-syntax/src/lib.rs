@@ -12,6 +12,7 @@ mod parser;
 pub mod read;
 pub mod span;
 pub mod token;
+pub mod visit;
 
 pub use codes::Code;
 pub use diagnostic::{Diagnostic, Severity};
