@@ -2,7 +2,7 @@
 
 use super::*;
 
-pub(super) fn client_data<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, ClientData> {
+fn client_data<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, ClientData> {
     let entry = name(cx, Label::Key)
         .then(expect(cx, K::Colon))
         .then(or_error(cx, expr, Label::Expression))
@@ -36,7 +36,7 @@ pub(super) fn client_data<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, Client
         .boxed()
 }
 
-pub(super) fn where_clause<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, Where> {
+fn where_clause<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, Where> {
     quiet(cx, K::Where)
         .then(or_error(cx, expr, Label::Expression))
         .map(|(keyword, value)| Where {
@@ -48,7 +48,7 @@ pub(super) fn where_clause<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, Where
 }
 
 /// `-> name`; a missing name is reported and the target dropped.
-pub(super) fn target<'s>(cx: &'s Cx<'s>) -> B<'s, Option<Target>> {
+fn target<'s>(cx: &'s Cx<'s>) -> B<'s, Option<Target>> {
     quiet(cx, K::Arrow)
         .then(
             state_ref(cx)
@@ -60,7 +60,7 @@ pub(super) fn target<'s>(cx: &'s Cx<'s>) -> B<'s, Option<Target>> {
 }
 
 /// What an element is called in LF0017 ("… is not allowed in a link body").
-pub(super) fn element_noun(element: &Element) -> &'static str {
+fn element_noun(element: &Element) -> &'static str {
     match element {
         Element::Port(_) => "a port with a condition",
         Element::Entry(_) => "`entry`",
@@ -77,21 +77,69 @@ pub(super) fn element_noun(element: &Element) -> &'static str {
     }
 }
 
+/// The rules the file level needs: what follows a state's name, and a `where` clause.
 pub(super) struct Rules<'s> {
-    pub element: B<'s, Option<Element>>,
-    pub body: B<'s, StateBody>,
-    pub expr: B<'s, Expr>,
-    pub link_target: B<'s, LinkTarget>,
-    pub link_body: B<'s, LinkBody>,
+    /// `{ … }` or `<- target { … }` (barriers are children only).
+    pub state_kind: B<'s, StateKind>,
     pub where_clause: B<'s, Where>,
 }
 
-pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
-    let mut element: Recursive<chumsky::recursive::Indirect<'s, 's, In<'s>, Option<Element>, Ex>> =
-        Recursive::declare();
+type ElementRule<'s> = Recursive<chumsky::recursive::Indirect<'s, 's, In<'s>, Option<Element>, Ex>>;
 
-    let body = token(cx, K::LBrace)
-        .then(element.clone().repeated().collect::<Vec<_>>())
+/// Builds the mutually recursive element rules: an element may hold a child state, whose body
+/// holds elements, and an expression may hold an anonymous state's body.
+pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
+    let mut element: ElementRule<'s> = Recursive::declare();
+
+    let body = state_body(cx, element.clone());
+    let expr = expression(cx, body.clone());
+    let where_clause = where_clause(cx, expr.clone());
+    let target = target(cx);
+    let client_data = client_data(cx, expr.clone());
+    let link_body = link_body(
+        cx,
+        element.clone(),
+        client_data.clone(),
+        expr.clone(),
+        target.clone(),
+    );
+    let state_kind = state_kind(cx, body, link_target(cx, expr.clone()), link_body);
+    let child = choice((
+        named_state(cx, state_kind.clone(), where_clause.clone()),
+        barrier(cx, target.clone(), where_clause.clone()),
+    ))
+    .boxed();
+
+    // Most frequent first; the first token decides, so order only matters for speed.
+    let element_core = choice((
+        port(cx, expr.clone(), target).map(Element::Port),
+        action(cx, expr).map(Element::Action),
+        child.map(Element::Child),
+        type_decl(cx, type_parser(cx)).map(Element::TypeDecl),
+        script_element(cx, K::Entry).map(Element::Entry),
+        script_element(cx, K::Exit).map(Element::Exit),
+        client_data.map(Element::ClientData),
+    ))
+    .boxed();
+    element.define(
+        choice((
+            first_marked(cx, element_core.clone()),
+            element_core.map(Some),
+        ))
+        .labelled(Label::Element)
+        .recover_with(via_parser(skip_element(cx, None))),
+    );
+
+    Rules {
+        state_kind,
+        where_clause,
+    }
+}
+
+/// `{ element… }` of an inline state.
+fn state_body<'s>(cx: &'s Cx<'s>, element: ElementRule<'s>) -> B<'s, StateBody> {
+    token(cx, K::LBrace)
+        .then(element.repeated().collect::<Vec<_>>())
         .then(closer(cx, K::RBrace, "an element or `}`"))
         .validate(move |((open, elements), close), _, emitter| {
             let end = close_end(cx, open, close, emitter);
@@ -100,24 +148,25 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                 span: Span::new(open.start, end),
             }
         })
-        .boxed();
-    let expr = expression(cx, body.clone());
-    let ty = type_parser(cx);
-    let where_clause = where_clause(cx, expr.clone());
-    let target = target(cx);
-    let client_data = client_data(cx, expr.clone());
+        .boxed()
+}
 
-    // Ports: a condition is required in a state, absent in a link body.
+/// `port name condition [-> target]`: a condition is required in a state (LF0015).
+fn port<'s>(
+    cx: &'s Cx<'s>,
+    expr: B<'s, Expr>,
+    target: B<'s, Option<Target>>,
+) -> impl Parser<'s, In<'s>, Port, Ex> + Clone {
     let condition_absent = guard(cx, |a, b| {
         a.is_none() || a == Some(K::Arrow) || a == Some(K::RBrace) || is_element_start(a, b)
     });
-    let port = quiet(cx, K::Port)
+    quiet(cx, K::Port)
         .then(name(cx, Label::PortName))
         .then(
-            choice((expr.clone().map(Some), condition_absent.to(None)))
+            choice((expr.map(Some), condition_absent.to(None)))
                 .labelled(Label::PortCondition),
         )
-        .then(target.clone().or_not().map(Option::flatten))
+        .then(target.or_not().map(Option::flatten))
         .validate(|(((keyword, name), condition), target), _, emitter| {
             if condition.is_none() {
                 emitter.emit(PError::custom(
@@ -129,33 +178,42 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                     .with_help("a port of a state fires when its condition holds: `port done result ~= nil`"),
                 ));
             }
-            let end = target
-                .as_ref()
-                .map(|t| t.name.span)
-                .or(condition.as_ref().map(|c| c.span))
-                .unwrap_or(name.span);
-            Port {
-                span: keyword.cover(end),
-                name,
-                condition,
-                target,
-            }
+            port_node(keyword, name, condition, target)
         })
-        .boxed();
+}
 
-    let script_element = |kind: K| {
-        quiet(cx, kind)
-            .then(script_element_value(cx))
-            .map(|(keyword, script)| ScriptElement {
-                keyword,
-                span: keyword.cover(script.span),
-                script,
-            })
-    };
-    let entry = script_element(K::Entry).map(Element::Entry);
-    let exit = script_element(K::Exit).map(Element::Exit);
+/// A port from its parts; it ends at its target, else its condition, else its name.
+fn port_node(keyword: Span, name: Name, condition: Option<Expr>, target: Option<Target>) -> Port {
+    let end = target
+        .as_ref()
+        .map(|t| t.name.span)
+        .or(condition.as_ref().map(|c| c.span))
+        .unwrap_or(name.span);
+    Port {
+        span: keyword.cover(end),
+        name,
+        condition,
+        target,
+    }
+}
 
-    let action = quiet(cx, K::Action)
+/// `entry …` or `exit …` (`kind` is the keyword).
+fn script_element<'s>(
+    cx: &'s Cx<'s>,
+    kind: K,
+) -> impl Parser<'s, In<'s>, ScriptElement, Ex> + Clone {
+    quiet(cx, kind)
+        .then(script_element_value(cx))
+        .map(|(keyword, script)| ScriptElement {
+            keyword,
+            span: keyword.cover(script.span),
+            script,
+        })
+}
+
+/// `action condition @{ … }@`; a script right after `action` is LF0016.
+fn action<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> impl Parser<'s, In<'s>, Action, Ex> + Clone {
+    quiet(cx, K::Action)
         .then(choice((
             script_block(cx).validate(|script, _, emitter| {
                 emitter.emit(PError::custom(
@@ -166,8 +224,7 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                 ));
                 (None, script)
             }),
-            expr.clone()
-                .labelled(Label::ActionCondition)
+            expr.labelled(Label::ActionCondition)
                 .then(script_block(cx))
                 .map(|(condition, script)| (Some(condition), script)),
         )))
@@ -177,9 +234,11 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
             condition,
             script,
         })
-        .map(Element::Action);
+}
 
-    let type_decl = any()
+/// `parameterType T`, `resultType T`, `variableType T`.
+fn type_decl<'s>(cx: &'s Cx<'s>, ty: B<'s, Type>) -> impl Parser<'s, In<'s>, TypeDecl, Ex> + Clone {
+    any()
         .try_map(|kind: K, span: SimpleSpan| match kind {
             K::ParameterType => Ok(TypeDeclKind::Parameter),
             K::ResultType => Ok(TypeDeclKind::Result),
@@ -187,21 +246,25 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
             _ => Err(PError::silent(span.start)),
         })
         .map_with(move |kind, e| (kind, cx.span(e.span())))
-        .then(ty.clone())
-        .map(|((kind, keyword), ty)| {
-            Element::TypeDecl(TypeDecl {
-                kind,
-                keyword,
-                span: keyword.cover(ty.span),
-                ty,
-            })
-        });
+        .then(ty)
+        .map(|((kind, keyword), ty)| TypeDecl {
+            kind,
+            keyword,
+            span: keyword.cover(ty.span),
+            ty,
+        })
+}
 
-    // Link bodies: condition-less ports and clientData; anything else is LF0017.
-    let link_port = quiet(cx, K::Port)
+/// A port in a link body: condition-less; a condition written there is kept with LF0017.
+fn link_port<'s>(
+    cx: &'s Cx<'s>,
+    expr: B<'s, Expr>,
+    target: B<'s, Option<Target>>,
+) -> impl Parser<'s, In<'s>, Port, Ex> + Clone {
+    quiet(cx, K::Port)
         .then(name(cx, Label::PortName))
-        .then(expr.clone().or_not())
-        .then(target.clone().or_not().map(Option::flatten))
+        .then(expr.or_not())
+        .then(target.or_not().map(Option::flatten))
         .validate(|(((keyword, name), condition), target), _, emitter| {
             if let Some(condition) = &condition {
                 emitter.emit(PError::custom(Diagnostic::new(
@@ -210,19 +273,20 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                     "a port condition is not allowed in a link body",
                 ).with_help("a link's ports are the linked machine's; connect them with `port name -> sibling`")));
             }
-            let end = target
-                .as_ref()
-                .map(|t| t.name.span)
-                .or(condition.as_ref().map(|c| c.span))
-                .unwrap_or(name.span);
-            LinkItem::Port(Port {
-                span: keyword.cover(end),
-                name,
-                condition,
-                target,
-            })
-        });
-    let misplaced = element.clone().validate(|element, _, emitter| {
+            port_node(keyword, name, condition, target)
+        })
+}
+
+/// Link bodies: condition-less ports and clientData; any other element is parsed for recovery
+/// and reported as LF0017.
+fn link_body<'s>(
+    cx: &'s Cx<'s>,
+    element: ElementRule<'s>,
+    client_data: B<'s, ClientData>,
+    expr: B<'s, Expr>,
+    target: B<'s, Option<Target>>,
+) -> B<'s, LinkBody> {
+    let misplaced = element.validate(|element, _, emitter| {
         if let Some(element) = &element {
             emitter.emit(PError::custom(Diagnostic::new(
                 Code::LF0017,
@@ -233,16 +297,14 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
         None
     });
     let link_item = choice((
-        link_port.map(Some),
-        client_data
-            .clone()
-            .map(|data| Some(LinkItem::ClientData(data))),
+        link_port(cx, expr, target).map(|port| Some(LinkItem::Port(port))),
+        client_data.map(|data| Some(LinkItem::ClientData(data))),
         misplaced,
     ))
     .labelled(Label::LinkItem)
     .recover_with(via_parser(skip_element(cx, None)))
     .boxed();
-    let link_body = token(cx, K::LBrace)
+    token(cx, K::LBrace)
         .then(link_item.repeated().collect::<Vec<_>>())
         .then(closer(cx, K::RBrace, "`port`, `clientData` or `}`"))
         .validate(move |((open, items), close), _, emitter| {
@@ -252,26 +314,36 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                 span: Span::new(open.start, end),
             }
         })
-        .boxed();
+        .boxed()
+}
 
-    // A static target is a name directly followed by `{`; anything else is dynamic (§3.6).
-    let link_target = choice((
+/// A static target is a name directly followed by `{`; anything else is dynamic (§3.6).
+fn link_target<'s>(cx: &'s Cx<'s>, expr: B<'s, Expr>) -> B<'s, LinkTarget> {
+    choice((
         guard(cx, |a, b| a == Some(K::Ident) && b == Some(K::LBrace))
             .ignore_then(any())
             .map_with(move |_, e| LinkTarget::Static(cx.name(e.span()))),
         // `x <- {` lacks its target; the `{` is the body, not an anonymous state.
         guard(cx, |a, _| a != Some(K::LBrace))
-            .ignore_then(expr.clone())
+            .ignore_then(expr)
             .map(LinkTarget::Dynamic),
     ))
     .labelled(Label::LinkTarget)
-    .boxed();
+    .boxed()
+}
 
-    let kind = choice((
-        body.clone().map(StateKind::Inline),
+/// What follows a state's name: an inline body, or `<- target { … }`.
+fn state_kind<'s>(
+    cx: &'s Cx<'s>,
+    body: B<'s, StateBody>,
+    link_target: B<'s, LinkTarget>,
+    link_body: B<'s, LinkBody>,
+) -> B<'s, StateKind> {
+    choice((
+        body.map(StateKind::Inline),
         quiet(cx, K::LinkArrow)
-            .then(link_target.clone())
-            .then(link_body.clone())
+            .then(link_target)
+            .then(link_body)
             .map(|((arrow, target), body)| {
                 StateKind::Link(Link {
                     arrow,
@@ -279,24 +351,40 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                     body,
                 })
             }),
-    ));
-    let named_state = state_name(cx)
+    ))
+    .boxed()
+}
+
+/// `name { … }` or `name <- target { … }`, with an optional `where` clause.
+fn named_state<'s>(
+    cx: &'s Cx<'s>,
+    kind: B<'s, StateKind>,
+    where_clause: B<'s, Where>,
+) -> impl Parser<'s, In<'s>, State, Ex> + Clone {
+    state_name(cx)
         .then(kind)
-        .then(where_clause.clone().or_not())
+        .then(where_clause.or_not())
         .map_with(move |((name, kind), where_clause), e| State {
             name,
             first: None,
             kind,
             where_clause,
             span: cx.span(e.span()),
-        });
+        })
+}
 
-    let barrier = quiet(cx, K::Barrier)
+/// `barrier name { -> a -> b }`; a `where` after it is parsed and reported (LF0017).
+fn barrier<'s>(
+    cx: &'s Cx<'s>,
+    target: B<'s, Option<Target>>,
+    where_clause: B<'s, Where>,
+) -> impl Parser<'s, In<'s>, State, Ex> + Clone {
+    quiet(cx, K::Barrier)
         .then(state_ref(cx))
         .then(token(cx, K::LBrace))
-        .then(target.clone().repeated().collect::<Vec<_>>())
+        .then(target.repeated().collect::<Vec<_>>())
         .then(closer(cx, K::RBrace, "`->` or `}`"))
-        .then(where_clause.clone().or_not())
+        .then(where_clause.or_not())
         .validate(
             move |(((((keyword, name), open), targets), close), where_clause), _, emitter| {
                 let end = close_end(cx, open, close, emitter);
@@ -319,24 +407,17 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                     span: Span::new(keyword.start, end),
                 }
             },
-        );
-    let child = choice((named_state, barrier)).boxed();
+        )
+}
 
-    // Most frequent first; the first token decides, so order only matters for speed.
-    let element_core = choice((
-        port.map(Element::Port),
-        action,
-        child.clone().map(Element::Child),
-        type_decl,
-        entry,
-        exit,
-        client_data.map(Element::ClientData),
-    ))
-    .boxed();
-
+/// `--> child`: the first-child marker; before anything but a child it is LF0024.
+fn first_marked<'s>(
+    cx: &'s Cx<'s>,
+    element: B<'s, Element>,
+) -> impl Parser<'s, In<'s>, Option<Element>, Ex> + Clone {
     let at_close = guard(cx, |a, _| a.is_none() || a == Some(K::RBrace));
-    let first_marked = quiet(cx, K::FirstChild)
-        .then(choice((element_core.clone().map(Some), at_close.to(None))))
+    quiet(cx, K::FirstChild)
+        .then(choice((element.map(Some), at_close.to(None))))
         .validate(|(arrow, element), _, emitter| match element {
             Some(Element::Child(mut state)) => {
                 state.first = Some(arrow);
@@ -351,19 +432,5 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
                 )));
                 other
             }
-        });
-    element.define(
-        choice((first_marked, element_core.map(Some)))
-            .labelled(Label::Element)
-            .recover_with(via_parser(skip_element(cx, None))),
-    );
-
-    Rules {
-        element: element.boxed(),
-        body,
-        expr,
-        link_target,
-        link_body,
-        where_clause,
-    }
+        })
 }

@@ -47,7 +47,6 @@ pub(super) fn is_require(cx: &Cx<'_>, at: usize) -> bool {
 
 pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
     let rules = rules(cx);
-    let _ = &rules.element;
 
     let require = custom(move |inp: &mut Inp<'s, '_>| {
         let at = index(inp);
@@ -69,24 +68,11 @@ pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
         Ok(())
     });
 
-    let root_kind = choice((
-        rules.body.clone().map(StateKind::Inline),
-        quiet(cx, K::LinkArrow)
-            .then(rules.link_target.clone())
-            .then(rules.link_body.clone())
-            .map(|((arrow, target), body)| {
-                StateKind::Link(Link {
-                    arrow,
-                    target,
-                    body,
-                })
-            }),
-    ));
     let root = quiet(cx, K::FirstChild)
         .or_not()
         .then(state_name(cx))
-        .then(root_kind)
-        .then(rules.where_clause.clone().or_not())
+        .then(rules.state_kind)
+        .then(rules.where_clause.or_not())
         .map_with(move |(((first, name), kind), where_clause), e| State {
             name,
             first,
@@ -107,7 +93,6 @@ pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
         ));
     });
 
-    let _ = &rules.expr;
     require
         .or(junk(cx, "a state name", false))
         .repeated()
