@@ -367,6 +367,16 @@ pub enum UnaryOp {
 }
 
 impl UnaryOp {
+    pub const ALL: [UnaryOp; 3] = [UnaryOp::Not, UnaryOp::Neg, UnaryOp::Len];
+
+    /// Binding strength: tighter than every binary operator, looser than postfix `.`/`[]`/`()`.
+    pub const PRECEDENCE: u8 = 7;
+
+    /// The operator a compiled JSON call names (`"not"`, `"-"`, `"#"`).
+    pub fn from_symbol(symbol: &str) -> Option<UnaryOp> {
+        UnaryOp::ALL.into_iter().find(|op| op.as_str() == symbol)
+    }
+
     pub fn as_str(self) -> &'static str {
         match self {
             UnaryOp::Not => "not",
@@ -395,6 +405,18 @@ pub enum BinaryOp {
 }
 
 impl BinaryOp {
+    pub const ALL: [BinaryOp; 14] = {
+        use BinaryOp::*;
+        [
+            Or, And, Eq, NotEq, Lt, LtEq, Gt, GtEq, Concat, Add, Sub, Mul, Div, Mod,
+        ]
+    };
+
+    /// The operator a compiled JSON call names (see [`BinaryOp::as_str`]).
+    pub fn from_symbol(symbol: &str) -> Option<BinaryOp> {
+        BinaryOp::ALL.into_iter().find(|op| op.as_str() == symbol)
+    }
+
     /// The operator as written, which is also its name in the compiled JSON.
     pub fn as_str(self) -> &'static str {
         use BinaryOp::*;
@@ -431,6 +453,11 @@ impl BinaryOp {
 
     pub fn is_comparison(self) -> bool {
         self.precedence() == 3
+    }
+
+    /// `..` groups to the right (`a .. b .. c` is `a .. (b .. c)`); the others to the left.
+    pub fn is_right_associative(self) -> bool {
+        self == BinaryOp::Concat
     }
 }
 
