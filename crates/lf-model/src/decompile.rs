@@ -1,15 +1,17 @@
-//! Decompile: the compiled model back to `.lf` source in the canonical style (2-space indent,
-//! one element per line, a blank line between children and between element groups, `-->`
-//! before the first child, struct fields and clientData entries one per line ending in `;`).
+//! Decompile: the compiled model back to `.lf` source. It builds the `lf_syntax` AST of the
+//! machine and prints it with the formatter ([`lf_syntax::format::print`]), so the layout is
+//! `lfc fmt`'s; what is decided here is the content: names, element order, the spelling of
+//! numbers, strings and scripts, and the parentheses the operators need.
 //!
 //! Compiling the output gives back an equal JSON value. Element order inside a state is fixed:
-//! ports, clientData, types, entry/exit, actions, children. Children are ordered so that their
-//! arrows come out in the order of the parent's `connections` (the first child first where
-//! that keeps the order).
+//! ports, clientData, types, entry/exit, actions, children, with a blank line between the
+//! groups. Children are ordered so that their arrows come out in the order of the parent's
+//! `connections` (the first child first where that keeps the order).
 
 use crate::dedent::dedent;
-use crate::model::{Body, Child, ClientData, Connection, Expr, Path, Root, State, Type};
-use std::fmt::Write as _;
+use crate::model::{Body, Child, ClientData, Connection, Expr, Map, Path, Root, State, Type};
+use lf_syntax::ast::{self, BinaryOp, UnaryOp};
+use lf_syntax::{Span, TokenKind};
 
 /// Why a model has no source form.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -24,37 +26,30 @@ pub enum DecompileError {
     Inexpressible(String),
 }
 
-const STRUCTURAL: &[&str] = &[
-    "port",
-    "entry",
-    "exit",
-    "action",
-    "barrier",
-    "where",
-    "clientData",
-    "parameterType",
-    "resultType",
-    "variableType",
-];
-const VALUE_KEYWORDS: &[&str] = &["true", "false", "nil", "and", "or", "not"];
-const WIDTH: usize = 100;
+const WIDTH: usize = lf_syntax::format::MAX_WIDTH;
 
-fn is_word(text: &str) -> bool {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+/// Binding strength of `.name`, `[i]` and calls: above every operator of the table.
+const POSTFIX: u8 = UnaryOp::PRECEDENCE + 1;
+
+/// The kind of token `text` lexes to when it is one word.
+fn word_kind(text: &str) -> Option<TokenKind> {
+    let lexed = lf_syntax::lexer::lex(text);
+    match lexed.tokens.as_slice() {
+        [token] if token.kind.is_word() && token.span.len() as usize == text.len() => {
+            Some(token.kind)
+        }
+        _ => None,
+    }
 }
 
-/// IDENT: a word that is no keyword.
+/// IDENT: a word that is no keyword (state names, link targets, identifiers).
 fn is_ident(text: &str) -> bool {
-    is_word(text) && !STRUCTURAL.contains(&text) && !VALUE_KEYWORDS.contains(&text)
+    word_kind(text) == Some(TokenKind::Ident)
 }
 
 /// Name = IDENT | STRUCT_KW (ports, fields, clientData keys).
 fn is_name(text: &str) -> bool {
-    is_word(text) && !VALUE_KEYWORDS.contains(&text)
+    word_kind(text).is_some_and(|kind| kind == TokenKind::Ident || kind.is_structural_keyword())
 }
 
 fn check(ok: bool, name: &str, what: &'static str) -> Result<(), DecompileError> {
@@ -71,79 +66,133 @@ fn check(ok: bool, name: &str, what: &'static str) -> Result<(), DecompileError>
 /// The source of the machine `name` (the file stem of its JSON).
 pub fn decompile(root: &Root, name: &str) -> Result<String, DecompileError> {
     check(is_ident(name), name, "a state name")?;
-    let mut printer = Printer::default();
-    match &root.body {
-        Body::State(state) => {
-            printer.open(name);
-            printer.state_body(state, &root.client_data, &[])?;
-            printer.close(&root.parameter)?;
-        }
+    let mut builder = Builder::default();
+    let head = Head {
+        name,
+        first: false,
+        client_data: &root.client_data,
+        parameter: &root.parameter,
+        outgoing: &[],
+        level: 0,
+    };
+    let state = match &root.body {
+        Body::State(state) => builder.inline_state(head, state)?,
         Body::Link(target) => {
             check(is_ident(target), target, "a link target")?;
-            printer.link(name, false, target, &[], &root.client_data, &root.parameter)?;
+            builder.link(head, target)?
         }
-    }
-    // The canonical formatter has the last word on layout; the printer's output is already
-    // close to it and is kept if the formatter refuses it.
-    match lf_syntax::format::format(&printer.out) {
-        Ok(formatted) => Ok(formatted),
-        Err(_) => Ok(printer.out),
-    }
+    };
+    Ok(lf_syntax::format::print(&state, &builder.src))
 }
 
+/// What a state is given by its parent: its name, whether it is the first child, its
+/// clientData, its `where` value, its outgoing connections, and its nesting depth.
+#[derive(Clone, Copy)]
+struct Head<'m> {
+    name: &'m str,
+    first: bool,
+    client_data: &'m ClientData,
+    parameter: &'m Expr,
+    outgoing: &'m [&'m Connection],
+    /// 0 for the root; its elements print at `level + 1`.
+    level: usize,
+}
+
+/// Builds the AST and the text its leaves point into: every token is appended to `src` (with
+/// a space after it) and its node spans what was appended for it, so the tree reads like a
+/// parsed one. An empty line in `src` between two elements asks the printer for a blank line.
 #[derive(Default)]
-struct Printer {
-    out: String,
-    indent: usize,
+struct Builder {
+    src: String,
 }
 
-impl Printer {
-    fn line(&mut self, text: &str) {
-        for _ in 0..self.indent {
-            self.out.push_str("  ");
+impl Builder {
+    fn mark(&self) -> u32 {
+        self.src.len() as u32
+    }
+
+    /// Appends one token's text; its span.
+    fn token(&mut self, text: &str) -> Span {
+        let start = self.mark();
+        self.src.push_str(text);
+        let span = Span::new(start, self.mark());
+        self.src.push(' ');
+        span
+    }
+
+    fn name(&mut self, text: &str) -> ast::Name {
+        ast::Name {
+            text: text.to_string(),
+            span: self.token(text),
         }
-        self.out.push_str(text);
-        self.out.push('\n');
     }
 
-    fn blank(&mut self) {
-        if !self.out.ends_with("{\n") && !self.out.is_empty() {
-            self.out.push('\n');
+    /// What was appended since `start`.
+    fn since(&self, start: u32) -> Span {
+        Span::new(start, self.mark())
+    }
+
+    /// Separates element groups: the printer keeps one empty line here.
+    fn group_break(&mut self, elements_before: bool) {
+        if elements_before {
+            self.src.push_str("\n\n");
         }
     }
 
-    fn column(&self) -> usize {
-        self.indent * 2
+    fn first_marker(&mut self, first: bool) -> Option<Span> {
+        first.then(|| self.token("-->"))
     }
 
-    fn open(&mut self, head: &str) {
-        self.line(&format!("{head} {{"));
-        self.indent += 1;
-    }
-
-    /// Closes a body, with ` where value` unless the parameter is the empty default.
-    fn close(&mut self, parameter: &Expr) -> Result<(), DecompileError> {
-        self.indent = self.indent.saturating_sub(1);
+    fn where_clause(
+        &mut self,
+        parameter: &Expr,
+        level: usize,
+    ) -> Result<Option<ast::Where>, DecompileError> {
         if is_default_parameter(parameter) {
-            self.line("}");
-        } else {
-            let value = self.block_value(parameter, "} where ".len())?;
-            self.line(&format!("}} where {value}"));
+            return Ok(None);
         }
-        Ok(())
+        let start = self.mark();
+        let keyword = self.token("where");
+        let value = self.block_value(parameter, level)?;
+        Ok(Some(ast::Where {
+            keyword,
+            value,
+            span: self.since(start),
+        }))
     }
 
-    /// `ports` are this state's outgoing connections in the parent (used for link bodies and
-    /// inline children alike).
+    fn inline_state(
+        &mut self,
+        head: Head<'_>,
+        state: &State,
+    ) -> Result<ast::State, DecompileError> {
+        let start = self.mark();
+        let first = self.first_marker(head.first);
+        let name = self.name(head.name);
+        let body = self.state_body(state, head)?;
+        let where_clause = self.where_clause(head.parameter, head.level)?;
+        Ok(ast::State {
+            name,
+            first,
+            kind: ast::StateKind::Inline(body),
+            where_clause,
+            span: self.since(start),
+        })
+    }
+
+    /// The elements of an inline state, in groups (see the module docs).
     fn state_body(
         &mut self,
         state: &State,
-        client_data: &ClientData,
-        outgoing: &[&Connection],
-    ) -> Result<(), DecompileError> {
+        head: Head<'_>,
+    ) -> Result<ast::StateBody, DecompileError> {
+        let start = self.token("{");
+        let level = head.level + 1;
+        let mut elements = Vec::new();
+
         let mut ports: Vec<_> = state.ports.iter().collect();
         ports.sort_by_key(|port| port.priority);
-        for connection in outgoing {
+        for connection in head.outgoing {
             let port = connection.port.as_deref().unwrap_or("");
             if !state.ports.iter().any(|p| p.name == port) {
                 return Err(DecompileError::DanglingConnection {
@@ -152,118 +201,166 @@ impl Printer {
                 });
             }
         }
-        for port in &ports {
+        for port in ports {
             check(is_name(&port.name), &port.name, "a port name")?;
-            let head = format!("port {} ", port.name);
-            let condition = self.condition(&port.condition, head.len())?;
-            let targets: Vec<_> = outgoing
+            let targets: Vec<_> = head
+                .outgoing
                 .iter()
                 .filter(|c| c.port.as_deref() == Some(port.name.as_str()))
                 .collect();
-            match targets.as_slice() {
-                [] => self.line(&format!("{head}{condition}")),
-                [target] => {
-                    check(
-                        is_ident(&target.destination),
-                        &target.destination,
-                        "a state name",
-                    )?;
-                    self.line(&format!("{head}{condition} -> {}", target.destination));
-                }
+            let destination = match targets.as_slice() {
+                [] => None,
+                [target] => Some(target.destination.as_str()),
                 _ => {
                     return Err(DecompileError::Inexpressible(format!(
                         "port `{}` of `{}` connected twice",
                         port.name, targets[0].source
                     )))
                 }
-            }
+            };
+            let start = self.mark();
+            let keyword = self.token("port");
+            let name = self.name(&port.name);
+            let condition = self.expr(&port.condition, 0)?;
+            let target = self.target(destination)?;
+            elements.push(ast::Element::Port(ast::Port {
+                name,
+                condition: Some(condition),
+                target,
+                span: self.since(keyword.start.min(start)),
+            }));
         }
-        self.group_break(!ports.is_empty());
-        let had = self.client_data(client_data)?;
-        self.group_break(had);
 
-        let mut had_types = false;
-        for (keyword, ty) in [
-            ("parameterType", &state.parameter_type),
-            ("resultType", &state.result_type),
-            ("variableType", &state.variable_type),
+        self.group_break(!elements.is_empty());
+        if let Some(data) = self.client_data(head.client_data, level)? {
+            elements.push(ast::Element::ClientData(data));
+        }
+
+        self.group_break(!elements.is_empty());
+        for (kind, ty) in [
+            (ast::TypeDeclKind::Parameter, &state.parameter_type),
+            (ast::TypeDeclKind::Result, &state.result_type),
+            (ast::TypeDeclKind::Variable, &state.variable_type),
         ] {
             if !ty.is_empty_struct() {
-                let text = self.block_type(ty, keyword.len() + 1)?;
-                self.line(&format!("{keyword} {text}"));
-                had_types = true;
+                let keyword = self.token(kind.keyword());
+                let ty = self.ty(ty)?;
+                elements.push(ast::Element::TypeDecl(ast::TypeDecl {
+                    kind,
+                    keyword,
+                    ty,
+                    span: self.since(keyword.start),
+                }));
             }
         }
-        self.group_break(had_types);
 
-        let mut had_scripts = false;
+        self.group_break(!elements.is_empty());
         for (keyword, script) in [("entry", &state.entry), ("exit", &state.exit)] {
-            if let Some(script) = script {
-                match self.script(script, true, keyword.len() + 1) {
-                    Some(text) => self.line_block(&format!("{keyword} {text}")),
-                    None => self.line(&format!("{keyword} {}", quote(script))),
-                }
-                had_scripts = true;
-            }
+            let Some(text) = script else { continue };
+            let keyword_span = self.token(keyword);
+            let script = match script_block(text, true, level, keyword.len() + 1) {
+                Some(block) => self.script(&block, ast::ScriptForm::Block),
+                None => self.script(&quote(text), ast::ScriptForm::String),
+            };
+            let element = ast::ScriptElement {
+                keyword: keyword_span,
+                script,
+                span: self.since(keyword_span.start),
+            };
+            elements.push(if keyword == "entry" {
+                ast::Element::Entry(element)
+            } else {
+                ast::Element::Exit(element)
+            });
         }
-        self.group_break(had_scripts);
 
+        self.group_break(!elements.is_empty());
         for action in &state.actions {
-            let condition = self.inline_expr(&action.condition, "action ".len())?;
-            let column = "action ".len() + condition.len() + 1;
-            let script = self
-                .script(&action.function, false, column)
-                .ok_or_else(|| {
-                    DecompileError::Inexpressible("an action script containing `}@`".to_string())
-                })?;
-            self.line_block(&format!("action {condition} {script}"));
+            let keyword = self.token("action");
+            let condition = self.expr(&action.condition, 0)?;
+            let condition_width = lf_syntax::format::flat(&condition, &self.src)
+                .chars()
+                .count();
+            let column = "action ".len() + condition_width + 1;
+            let block = script_block(&action.function, false, level, column).ok_or_else(|| {
+                DecompileError::Inexpressible("an action script containing `}@`".to_string())
+            })?;
+            let script = self.script(&block, ast::ScriptForm::Block);
+            elements.push(ast::Element::Action(ast::Action {
+                keyword,
+                condition: Some(condition),
+                script,
+                span: self.since(keyword.start),
+            }));
         }
-        self.group_break(!state.actions.is_empty());
 
-        self.children(state)?;
-        // Drop a trailing blank line before the closing brace.
-        while self.out.ends_with("\n\n") {
-            self.out.pop();
-        }
-        Ok(())
+        self.group_break(!elements.is_empty());
+        self.children(state, level, &mut elements)?;
+        self.token("}");
+        Ok(ast::StateBody {
+            elements,
+            span: self.since(start.start),
+        })
     }
 
-    fn group_break(&mut self, had: bool) {
-        if had {
-            self.blank();
+    /// `-> destination`.
+    fn target(&mut self, destination: Option<&str>) -> Result<Option<ast::Target>, DecompileError> {
+        let Some(destination) = destination else {
+            return Ok(None);
+        };
+        check(is_ident(destination), destination, "a state name")?;
+        Ok(Some(ast::Target {
+            arrow: self.token("->"),
+            name: self.name(destination),
+        }))
+    }
+
+    /// A script token (`text` already spelled as a block or a string); `content` is what lies
+    /// between its two-byte or one-byte delimiters.
+    fn script(&mut self, text: &str, form: ast::ScriptForm) -> ast::Script {
+        let span = self.token(text);
+        let delimiter = if form == ast::ScriptForm::Block { 2 } else { 1 };
+        ast::Script {
+            span,
+            content: Span::new(span.start + delimiter, span.end - delimiter),
+            form,
         }
     }
 
-    /// Writes a possibly multi-line text, indenting every line after the first as given.
-    fn line_block(&mut self, text: &str) {
-        let mut lines = text.split('\n');
-        if let Some(first) = lines.next() {
-            self.line(first);
-        }
-        for line in lines {
-            // Continuation lines carry their own indentation already.
-            self.out.push_str(line);
-            self.out.push('\n');
-        }
-    }
-
-    fn client_data(&mut self, client_data: &ClientData) -> Result<bool, DecompileError> {
+    fn client_data(
+        &mut self,
+        client_data: &ClientData,
+        level: usize,
+    ) -> Result<Option<ast::ClientData>, DecompileError> {
         if client_data.is_empty() {
-            return Ok(false);
+            return Ok(None);
         }
-        self.open("clientData");
+        let keyword = self.token("clientData");
+        self.token("{");
+        let mut entries = Vec::new();
         for (key, value) in client_data.iter() {
-            check(is_name(key), key, "a clientData key")?;
-            let head = format!("{key}: ");
-            let text = self.block_value(value, head.len())?;
-            self.line_block(&format!("{head}{text};"));
+            let (key, value, span) = self.keyed(
+                key,
+                "a clientData key",
+                |b, v| b.block_value(v, level + 1),
+                value,
+            )?;
+            entries.push(ast::Entry { key, value, span });
         }
-        self.indent -= 1;
-        self.line("}");
-        Ok(true)
+        self.token("}");
+        Ok(Some(ast::ClientData {
+            keyword,
+            entries,
+            span: self.since(keyword.start),
+        }))
     }
 
-    fn children(&mut self, state: &State) -> Result<(), DecompileError> {
+    fn children(
+        &mut self,
+        state: &State,
+        level: usize,
+        elements: &mut Vec<ast::Element>,
+    ) -> Result<(), DecompileError> {
         for connection in &state.connections {
             if !state.children.contains_key(&connection.source) {
                 return Err(DecompileError::UnknownSource(connection.source.clone()));
@@ -276,13 +373,10 @@ impl Printer {
                 )));
             }
         }
-        for (i, name) in child_order(state).into_iter().enumerate() {
+        for name in child_order(state) {
             let Some(child) = state.children.get(name) else {
                 continue;
             };
-            if i > 0 {
-                self.blank();
-            }
             check(is_ident(name), name, "a state name")?;
             let first = state.first.as_deref() == Some(name);
             let outgoing: Vec<&Connection> = state
@@ -290,8 +384,7 @@ impl Printer {
                 .iter()
                 .filter(|c| c.source == name)
                 .collect();
-            let marker = if first { "--> " } else { "" };
-            match child {
+            let child = match child {
                 Child::Barrier { client_data } => {
                     if !client_data.is_empty() {
                         return Err(DecompileError::Inexpressible(format!(
@@ -303,260 +396,472 @@ impl Printer {
                             "a port connection from barrier `{name}`"
                         )));
                     }
-                    if outgoing.is_empty() {
-                        self.line(&format!("{marker}barrier {name} {{}}"));
-                    } else {
-                        self.open(&format!("{marker}barrier {name}"));
-                        for connection in &outgoing {
-                            check(
-                                is_ident(&connection.destination),
-                                &connection.destination,
-                                "a state name",
-                            )?;
-                            self.line(&format!("-> {}", connection.destination));
+                    self.barrier(name, first, &outgoing)?
+                }
+                Child::Machine {
+                    parameter,
+                    body,
+                    client_data,
+                } => {
+                    if outgoing.iter().any(|c| c.port.is_none()) {
+                        let what = match body {
+                            Body::State(_) => "state",
+                            Body::Link(_) => "link",
+                        };
+                        return Err(DecompileError::Inexpressible(format!(
+                            "a port-less connection from {what} `{name}`"
+                        )));
+                    }
+                    let head = Head {
+                        name,
+                        first,
+                        client_data,
+                        parameter,
+                        outgoing: &outgoing,
+                        level,
+                    };
+                    match body {
+                        Body::State(inner) => self.inline_state(head, inner)?,
+                        Body::Link(target) => {
+                            check(is_ident(target), target, "a link target")?;
+                            self.link(head, target)?
                         }
-                        self.indent -= 1;
-                        self.line("}");
                     }
                 }
-                Child::Machine {
-                    parameter,
-                    body: Body::State(inner),
-                    client_data,
-                } => {
-                    if outgoing.iter().any(|c| c.port.is_none()) {
-                        return Err(DecompileError::Inexpressible(format!(
-                            "a port-less connection from state `{name}`"
-                        )));
-                    }
-                    self.open(&format!("{marker}{name}"));
-                    self.state_body(inner, client_data, &outgoing)?;
-                    self.close(parameter)?;
-                }
-                Child::Machine {
-                    parameter,
-                    body: Body::Link(target),
-                    client_data,
-                } => {
-                    check(is_ident(target), target, "a link target")?;
-                    if outgoing.iter().any(|c| c.port.is_none()) {
-                        return Err(DecompileError::Inexpressible(format!(
-                            "a port-less connection from link `{name}`"
-                        )));
-                    }
-                    self.link(name, first, target, &outgoing, client_data, parameter)?;
-                }
-            }
+            };
+            elements.push(ast::Element::Child(child));
         }
         Ok(())
     }
 
-    fn link(
+    fn barrier(
         &mut self,
         name: &str,
         first: bool,
-        target: &str,
         outgoing: &[&Connection],
-        client_data: &ClientData,
-        parameter: &Expr,
-    ) -> Result<(), DecompileError> {
-        let marker = if first { "--> " } else { "" };
-        let head = format!("{marker}{name} <- {target}");
-        if outgoing.is_empty() && client_data.is_empty() {
-            if is_default_parameter(parameter) {
-                self.line(&format!("{head} {{}}"));
-            } else {
-                let value = self.block_value(parameter, head.len() + " {} where ".len())?;
-                self.line_block(&format!("{head} {{}} where {value}"));
-            }
-            return Ok(());
-        }
-        self.open(&head);
-        let mut seen: Vec<&str> = Vec::new();
+    ) -> Result<ast::State, DecompileError> {
+        let start = self.mark();
+        let first = self.first_marker(first);
+        let keyword = self.token("barrier");
+        let name = self.name(name);
+        let open = self.token("{");
+        let mut targets = Vec::new();
         for connection in outgoing {
+            targets.extend(self.target(Some(&connection.destination))?);
+        }
+        self.token("}");
+        Ok(ast::State {
+            name,
+            first,
+            kind: ast::StateKind::Barrier(ast::Barrier {
+                keyword,
+                targets,
+                body: self.since(open.start),
+            }),
+            where_clause: None,
+            span: self.since(start),
+        })
+    }
+
+    /// `name <- target { port p -> sibling … clientData { … } } where …`.
+    fn link(&mut self, head: Head<'_>, target: &str) -> Result<ast::State, DecompileError> {
+        let start = self.mark();
+        let first = self.first_marker(head.first);
+        let name = self.name(head.name);
+        let arrow = self.token("<-");
+        let target = ast::LinkTarget::Static(self.name(target));
+        let open = self.token("{");
+        let mut items = Vec::new();
+        let mut seen: Vec<&str> = Vec::new();
+        for connection in head.outgoing {
             let port = connection.port.as_deref().unwrap_or("");
             check(is_name(port), port, "a port name")?;
-            check(
-                is_ident(&connection.destination),
-                &connection.destination,
-                "a state name",
-            )?;
             if seen.contains(&port) {
                 return Err(DecompileError::Inexpressible(format!(
-                    "port `{port}` of `{name}` connected twice"
+                    "port `{port}` of `{}` connected twice",
+                    head.name
                 )));
             }
             seen.push(port);
-            self.line(&format!("port {port} -> {}", connection.destination));
+            let keyword = self.token("port");
+            let port_name = self.name(port);
+            let target = self.target(Some(&connection.destination))?;
+            items.push(ast::LinkItem::Port(ast::Port {
+                name: port_name,
+                condition: None,
+                target,
+                span: self.since(keyword.start),
+            }));
         }
-        if !outgoing.is_empty() && !client_data.is_empty() {
-            self.blank();
+        self.group_break(!items.is_empty());
+        if let Some(data) = self.client_data(head.client_data, head.level + 1)? {
+            items.push(ast::LinkItem::ClientData(data));
         }
-        self.client_data(client_data)?;
-        self.close(parameter)
-    }
-
-    /// A script block, or `None` when no block reproduces the text exactly (then `entry` and
-    /// `exit` use the string form; `lossy` is false for actions, which need a block).
-    fn script(&self, text: &str, exact: bool, column: usize) -> Option<String> {
-        if text.contains("}@") {
-            return None;
-        }
-        if text.is_empty() {
-            return Some("@{}@".to_string());
-        }
-        if !text.contains('\n') {
-            let candidate = format!("@{{ {text} }}@");
-            let fits = self.column() + column + candidate.len() <= WIDTH;
-            if (fits || text.trim() != text) && (!exact || dedent(&format!(" {text} ")) == text) {
-                return Some(candidate);
-            }
-        }
-        let inner = "  ".repeat(self.indent + 1);
-        let mut block = String::from("@{\n");
-        for line in text.split('\n') {
-            if !line.trim().is_empty() {
-                block.push_str(&inner);
-                block.push_str(line);
-            } else {
-                block.push_str(line);
-            }
-            block.push('\n');
-        }
-        block.push_str(&"  ".repeat(self.indent));
-        block.push_str("}@");
-        let content = &block[2..block.len() - 2];
-        if !exact || dedent(content) == text {
-            Some(block)
-        } else {
-            None
-        }
-    }
-
-    /// A value standing at element level (`where`, clientData): structs one field per line.
-    fn block_value(&self, expr: &Expr, column: usize) -> Result<String, DecompileError> {
-        match expr {
-            Expr::Struct(fields) if !fields.is_empty() => {
-                let inner = "  ".repeat(self.indent + 1);
-                let mut out = String::from("{\n");
-                for (name, value) in fields.iter() {
-                    check(is_name(name), name, "a field name")?;
-                    let head = format!("{name}: ");
-                    let sub = Printer {
-                        out: String::new(),
-                        indent: self.indent + 1,
-                    };
-                    let text = sub.block_value(value, inner.len() + head.len())?;
-                    let _ = writeln!(out, "{inner}{head}{text};");
-                }
-                out.push_str(&"  ".repeat(self.indent));
-                out.push('}');
-                Ok(out)
-            }
-            Expr::String(text) if text.contains('\n') => match self.script(text, true, column) {
-                Some(block) => Ok(block),
-                None => Ok(quote(text)),
-            },
-            Expr::Array(items) if !items.is_empty() => {
-                let inline = expression(expr, 0)?;
-                if self.column() + column + inline.len() < WIDTH {
-                    return Ok(inline);
-                }
-                let inner = "  ".repeat(self.indent + 1);
-                let sub = Printer {
-                    out: String::new(),
-                    indent: self.indent + 1,
-                };
-                let mut out = String::from("[\n");
-                for (i, item) in items.iter().enumerate() {
-                    let inline = expression(item, 0)?;
-                    let text = if sub.column() + inline.len() < WIDTH {
-                        inline
-                    } else {
-                        sub.block_value(item, 0)?
-                    };
-                    let comma = if i + 1 < items.len() { "," } else { "" };
-                    let _ = writeln!(out, "{inner}{text}{comma}");
-                }
-                out.push_str(&"  ".repeat(self.indent));
-                out.push(']');
-                Ok(out)
-            }
-            other => self.inline_expr(other, column),
-        }
-    }
-
-    /// An expression on one line; nested structs stay inline when they fit, else they break.
-    fn inline_expr(&self, expr: &Expr, column: usize) -> Result<String, DecompileError> {
-        let text = expression(expr, 0)?;
-        if self.column() + column + text.len() <= WIDTH || !matches!(expr, Expr::Struct(_)) {
-            Ok(text)
-        } else {
-            self.block_value(expr, column)
-        }
-    }
-
-    /// A port condition; a long `or`/`and` chain breaks after each operator, the continuation
-    /// lines indented two levels.
-    fn condition(&self, expr: &Expr, column: usize) -> Result<String, DecompileError> {
-        let inline = expression(expr, 0)?;
-        // Leave room for a ` -> target`.
-        if self.column() + column + inline.len() + 24 <= WIDTH {
-            return Ok(inline);
-        }
-        let Some((op, _, _)) = operator(expr).filter(|(op, _, _)| *op == "or" || *op == "and")
-        else {
-            return Ok(inline);
+        self.token("}");
+        let body = ast::LinkBody {
+            items,
+            span: self.since(open.start),
         };
-        let mut operands = Vec::new();
-        let mut rest = expr;
-        while let Some((this, _, args)) = operator(rest) {
-            if this != op || args.len() != 2 {
-                break;
+        let where_clause = self.where_clause(head.parameter, head.level)?;
+        Ok(ast::State {
+            name,
+            first,
+            kind: ast::StateKind::Link(ast::Link {
+                arrow,
+                target,
+                body,
+            }),
+            where_clause,
+            span: self.since(start),
+        })
+    }
+
+    /// A value standing at element level (`where`, clientData, and the fields and items of a
+    /// struct or array there), printed at `level`: a string with line breaks becomes a script
+    /// block when that reproduces it.
+    fn block_value(&mut self, expr: &Expr, level: usize) -> Result<ast::Expr, DecompileError> {
+        let start = self.mark();
+        let kind = match expr {
+            Expr::Struct(fields) if !fields.is_empty() => {
+                ast::ExprKind::Struct(self.fields(fields, |b, v| b.block_value(v, level + 1))?)
             }
-            operands.push(&args[1]);
-            rest = &args[0];
-        }
-        operands.push(rest);
-        operands.reverse();
-        let p = binary_precedence(op).unwrap_or(1);
-        let continuation = format!("\n{}", "  ".repeat(self.indent + 2));
-        let mut out = String::new();
-        for (i, operand) in operands.iter().enumerate() {
-            let min = if i == 0 { p } else { p + 1 };
-            if i > 0 {
-                out.push_str(&format!(" {op}{continuation}"));
+            Expr::Array(items) if !items.is_empty() => {
+                ast::ExprKind::Array(self.items(items, |b, v| b.block_value(v, level + 1))?)
             }
-            out.push_str(&expression(operand, min)?);
+            Expr::String(text) if text.contains('\n') => match script_block(text, true, level, 0) {
+                Some(block) => {
+                    let script = self.script(&block, ast::ScriptForm::Block);
+                    return Ok(ast::Expr {
+                        span: script.span,
+                        kind: ast::ExprKind::Script(script),
+                    });
+                }
+                None => return self.expr(expr, 0),
+            },
+            other => return self.expr(other, 0),
+        };
+        Ok(ast::Expr {
+            kind,
+            span: self.since(start),
+        })
+    }
+
+    /// `key: value;` of clientData or a struct literal, the value built by `build`.
+    fn keyed(
+        &mut self,
+        key: &str,
+        what: &'static str,
+        mut build: impl FnMut(&mut Self, &Expr) -> Result<ast::Expr, DecompileError>,
+        value: &Expr,
+    ) -> Result<(ast::Name, ast::Expr, Span), DecompileError> {
+        check(is_name(key), key, what)?;
+        let start = self.mark();
+        let key = self.name(key);
+        self.token(":");
+        let value = build(self, value)?;
+        self.token(";");
+        Ok((key, value, self.since(start)))
+    }
+
+    /// The fields of `{ a: 1; b: 2; }`, each value built by `build`.
+    fn fields(
+        &mut self,
+        fields: &Map<Expr>,
+        mut build: impl FnMut(&mut Self, &Expr) -> Result<ast::Expr, DecompileError>,
+    ) -> Result<Vec<ast::FieldValue>, DecompileError> {
+        self.token("{");
+        let mut out = Vec::new();
+        for (name, value) in fields.iter() {
+            let (name, value, span) = self.keyed(name, "a field name", &mut build, value)?;
+            out.push(ast::FieldValue { name, value, span });
         }
+        self.token("}");
         Ok(out)
     }
 
-    /// A type at element level: struct types one field per line.
-    fn block_type(&self, ty: &Type, column: usize) -> Result<String, DecompileError> {
-        let inline = type_text(ty)?;
-        match ty {
-            Type::Struct(fields)
-                if !fields.is_empty()
-                    && (fields.len() > 1 || self.column() + column + inline.len() > WIDTH) =>
-            {
-                let inner = "  ".repeat(self.indent + 1);
-                let mut out = String::from("{\n");
+    /// The items of `[1, 2]`, each built by `build`.
+    fn items(
+        &mut self,
+        items: &[Expr],
+        mut build: impl FnMut(&mut Self, &Expr) -> Result<ast::Expr, DecompileError>,
+    ) -> Result<Vec<ast::Expr>, DecompileError> {
+        self.token("[");
+        let mut out = Vec::new();
+        for item in items {
+            out.push(build(self, item)?);
+            self.token(",");
+        }
+        self.token("]");
+        Ok(out)
+    }
+
+    /// An expression in source form, in parentheses when it binds looser than `min`.
+    fn expr(&mut self, expr: &Expr, min: u8) -> Result<ast::Expr, DecompileError> {
+        let start = self.mark();
+        let open = (precedence(expr) < min).then(|| self.token("("));
+        let inner_start = self.mark();
+        let kind = match expr {
+            Expr::Null => {
+                self.token("nil");
+                ast::ExprKind::Nil
+            }
+            Expr::Bool(value) => {
+                self.token(if *value { "true" } else { "false" });
+                ast::ExprKind::Bool(*value)
+            }
+            Expr::Float(value) if *value < 0.0 => {
+                let op_span = self.token("-");
+                let operand = self.number(-value)?;
+                ast::ExprKind::Unary {
+                    op: UnaryOp::Neg,
+                    op_span,
+                    operand: Box::new(operand),
+                }
+            }
+            Expr::Float(value) => {
+                let inner = self.number(*value)?;
+                return self.wrap(start, open, inner);
+            }
+            Expr::String(text) => {
+                // A leaf's span is exactly its token: the printer copies that text.
+                let inner = ast::Expr {
+                    span: self.token(&quote(text)),
+                    kind: ast::ExprKind::String(text.clone()),
+                };
+                return self.wrap(start, open, inner);
+            }
+            Expr::Struct(fields) => {
+                ast::ExprKind::Struct(self.fields(fields, |b, v| b.expr(v, 0))?)
+            }
+            Expr::Array(items) => ast::ExprKind::Array(self.items(items, |b, v| b.expr(v, 0))?),
+            Expr::AccessPath(path) => {
+                let inner = self.path(path)?;
+                return self.wrap(start, open, inner);
+            }
+            Expr::Funcall {
+                access_path,
+                arguments,
+            } => match operator(expr) {
+                Some(Operator::Binary(op)) => {
+                    // Operands as strong as the operator on its associative side, stronger
+                    // on the other.
+                    let p = op.precedence();
+                    let (left, right) = if op.is_right_associative() {
+                        (p + 1, p)
+                    } else {
+                        (p, p + 1)
+                    };
+                    let lhs = self.expr(&arguments[0], left)?;
+                    let op_span = self.token(op.as_str());
+                    let rhs = self.expr(&arguments[1], right)?;
+                    ast::ExprKind::Binary {
+                        op,
+                        op_span,
+                        lhs: Box::new(lhs),
+                        rhs: Box::new(rhs),
+                    }
+                }
+                Some(Operator::Unary(op)) => {
+                    let op_span = self.token(op.as_str());
+                    let operand = self.expr(&arguments[0], UnaryOp::PRECEDENCE)?;
+                    ast::ExprKind::Unary {
+                        op,
+                        op_span,
+                        operand: Box::new(operand),
+                    }
+                }
+                None => {
+                    let callee = self.path(access_path)?;
+                    self.token("(");
+                    let mut args = Vec::new();
+                    for argument in arguments {
+                        args.push(self.expr(argument, 0)?);
+                        self.token(",");
+                    }
+                    self.token(")");
+                    ast::ExprKind::Call {
+                        callee: Box::new(callee),
+                        args,
+                    }
+                }
+            },
+        };
+        let inner = ast::Expr {
+            kind,
+            span: self.since(inner_start),
+        };
+        self.wrap(start, open, inner)
+    }
+
+    /// `inner` in parentheses when `open` (the `(` token) was written before it.
+    fn wrap(
+        &mut self,
+        start: u32,
+        open: Option<Span>,
+        inner: ast::Expr,
+    ) -> Result<ast::Expr, DecompileError> {
+        if open.is_none() {
+            return Ok(inner);
+        }
+        self.token(")");
+        Ok(ast::Expr {
+            kind: ast::ExprKind::Paren(Box::new(inner)),
+            span: self.since(start),
+        })
+    }
+
+    fn number(&mut self, value: f64) -> Result<ast::Expr, DecompileError> {
+        let text = number(value)?;
+        let float_spelled = text.contains(['.', 'e']);
+        Ok(ast::Expr {
+            span: self.token(&text),
+            kind: ast::ExprKind::Number(ast::Number {
+                value,
+                float_spelled,
+            }),
+        })
+    }
+
+    /// A name, `object.name` or `object[index]`.
+    fn path(&mut self, path: &Path) -> Result<ast::Expr, DecompileError> {
+        let start = self.mark();
+        let kind = match path {
+            Path::Identifier(name) => {
+                check(is_ident(name), name, "an identifier")?;
+                ast::ExprKind::Name(self.name(name))
+            }
+            Path::Member { name, expression } => {
+                check(word_kind(name).is_some(), name, "a member name")?;
+                let object = self.object(expression)?;
+                self.token(".");
+                ast::ExprKind::Member {
+                    object: Box::new(object),
+                    name: self.name(name),
+                }
+            }
+            Path::Index {
+                index,
+                expression: object,
+            } => {
+                let object = self.object(object)?;
+                self.token("[");
+                let index = self.expr(index, 0)?;
+                self.token("]");
+                ast::ExprKind::Index {
+                    object: Box::new(object),
+                    index: Box::new(index),
+                }
+            }
+        };
+        Ok(ast::Expr {
+            kind,
+            span: self.since(start),
+        })
+    }
+
+    /// The object of `.name` / `[i]`: paths and calls as they are, anything else (literals
+    /// too: `(1)[2]`) in parentheses.
+    fn object(&mut self, expr: &Expr) -> Result<ast::Expr, DecompileError> {
+        let postfix = match expr {
+            Expr::AccessPath(_) => true,
+            Expr::Funcall { .. } => operator(expr).is_none(),
+            _ => false,
+        };
+        if postfix {
+            self.expr(expr, 0)
+        } else {
+            let start = self.mark();
+            let open = Some(self.token("("));
+            let inner = self.expr(expr, 0)?;
+            self.wrap(start, open, inner)
+        }
+    }
+
+    fn ty(&mut self, ty: &Type) -> Result<ast::Type, DecompileError> {
+        let start = self.mark();
+        let kind = match ty {
+            Type::Base(base) => {
+                self.token(base.as_str());
+                let base = ast::BaseType::from_word(base.as_str()).ok_or_else(|| {
+                    DecompileError::Inexpressible(format!("the type `{}`", base.as_str()))
+                })?;
+                ast::TypeKind::Base(base)
+            }
+            Type::Array {
+                length,
+                element_type,
+            } => {
+                self.token("[");
+                let length = length.map(|value| ast::ArrayLength {
+                    value,
+                    span: self.token(&value.to_string()),
+                });
+                self.token("]");
+                ast::TypeKind::Array {
+                    length,
+                    element: Box::new(self.ty(element_type)?),
+                }
+            }
+            Type::Struct(fields) => {
+                self.token("{");
+                let mut out = Vec::new();
                 for (name, field) in fields.iter() {
                     check(is_name(name), name, "a field name")?;
-                    let sub = Printer {
-                        out: String::new(),
-                        indent: self.indent + 1,
-                    };
-                    let text = sub.block_type(field, inner.len())?;
-                    let _ = writeln!(out, "{inner}{text} {name};");
+                    let start = self.mark();
+                    let ty = self.ty(field)?;
+                    let name = self.name(name);
+                    self.token(";");
+                    out.push(ast::Field {
+                        ty,
+                        name,
+                        span: self.since(start),
+                    });
                 }
-                out.push_str(&"  ".repeat(self.indent));
-                out.push('}');
-                Ok(out)
+                self.token("}");
+                ast::TypeKind::Struct(out)
             }
-            _ => Ok(inline),
+        };
+        Ok(ast::Type {
+            kind,
+            span: self.since(start),
+        })
+    }
+}
+
+/// A script block for `text` printed at indentation `level` after `column` characters of its
+/// line, or `None` when no block reproduces the text exactly (with `exact`; `entry`, `exit` and
+/// values then use the string form, actions always need a block). Short scripts stay on one
+/// line: `@{ f() }@`.
+fn script_block(text: &str, exact: bool, level: usize, column: usize) -> Option<String> {
+    if text.contains("}@") {
+        return None;
+    }
+    if text.is_empty() {
+        return Some("@{}@".to_string());
+    }
+    if !text.contains('\n') {
+        let candidate = format!("@{{ {text} }}@");
+        let fits = level * 2 + column + candidate.len() <= WIDTH;
+        if (fits || text.trim() != text) && (!exact || dedent(&format!(" {text} ")) == text) {
+            return Some(candidate);
         }
+    }
+    let inner = "  ".repeat(level + 1);
+    let mut block = String::from("@{\n");
+    for line in text.split('\n') {
+        if !line.trim().is_empty() {
+            block.push_str(&inner);
+        }
+        block.push_str(line);
+        block.push('\n');
+    }
+    block.push_str(&"  ".repeat(level));
+    block.push_str("}@");
+    let content = &block[2..block.len() - 2];
+    if !exact || dedent(content) == text {
+        Some(block)
+    } else {
+        None
     }
 }
 
@@ -626,29 +931,6 @@ fn emitted_connections<'s>(state: &'s State, order: &[&str]) -> Vec<&'s Connecti
     out
 }
 
-fn type_text(ty: &Type) -> Result<String, DecompileError> {
-    Ok(match ty {
-        Type::Base(base) => base.as_str().to_string(),
-        Type::Array {
-            length,
-            element_type,
-        } => match length {
-            Some(length) => format!("[{length}]{}", type_text(element_type)?),
-            None => format!("[]{}", type_text(element_type)?),
-        },
-        Type::Struct(fields) if fields.is_empty() => "{}".to_string(),
-        Type::Struct(fields) => {
-            let mut out = String::from("{ ");
-            for (name, field) in fields.iter() {
-                check(is_name(name), name, "a field name")?;
-                let _ = write!(out, "{} {name}; ", type_text(field)?);
-            }
-            out.push('}');
-            out
-        }
-    })
-}
-
 /// A STRING literal with the escapes of §2.6.
 fn quote(text: &str) -> String {
     let mut out = String::with_capacity(text.len() + 2);
@@ -683,22 +965,13 @@ fn number(value: f64) -> Result<String, DecompileError> {
     })
 }
 
-const UNARY: &[&str] = &["not", "-", "#"];
-
-fn binary_precedence(op: &str) -> Option<u8> {
-    Some(match op {
-        "or" => 1,
-        "and" => 2,
-        "==" | "~=" | "<" | "<=" | ">" | ">=" => 3,
-        ".." => 4,
-        "+" | "-" => 5,
-        "*" | "/" | "%" => 6,
-        _ => return None,
-    })
+/// An operator call of the compiled form: `{"identifier": "<op>"}` with one or two arguments.
+enum Operator {
+    Unary(UnaryOp),
+    Binary(BinaryOp),
 }
 
-/// Operator form of a call, if it is one: (op, precedence, arity).
-fn operator(expr: &Expr) -> Option<(&str, u8, &[Expr])> {
+fn operator(expr: &Expr) -> Option<Operator> {
     let Expr::Funcall {
         access_path: Path::Identifier(op),
         arguments,
@@ -707,112 +980,25 @@ fn operator(expr: &Expr) -> Option<(&str, u8, &[Expr])> {
         return None;
     };
     match arguments.len() {
-        2 => binary_precedence(op).map(|p| (op.as_str(), p, arguments.as_slice())),
-        1 if UNARY.contains(&op.as_str()) => Some((op.as_str(), 7, arguments.as_slice())),
+        2 => BinaryOp::from_symbol(op).map(Operator::Binary),
+        1 => UnaryOp::from_symbol(op).map(Operator::Unary),
         _ => None,
     }
 }
 
-/// The binding strength of an expression as printed: 8 for postfix-level operands.
+/// The binding strength of an expression as printed (from the operator table in `ast.rs`).
 fn precedence(expr: &Expr) -> u8 {
-    match expr {
-        Expr::Float(value) if *value < 0.0 => 7,
-        _ => operator(expr).map(|(_, p, _)| p).unwrap_or(8),
-    }
-}
-
-/// An expression in source form; `min` is the precedence the context needs.
-fn expression(expr: &Expr, min: u8) -> Result<String, DecompileError> {
-    let text = match expr {
-        Expr::Null => "nil".to_string(),
-        Expr::Float(value) => number(*value)?,
-        Expr::String(text) => quote(text),
-        Expr::Bool(value) => value.to_string(),
-        Expr::Struct(fields) if fields.is_empty() => "{}".to_string(),
-        Expr::Struct(fields) => {
-            let mut out = String::from("{ ");
-            for (name, value) in fields.iter() {
-                check(is_name(name), name, "a field name")?;
-                let _ = write!(out, "{name}: {}; ", expression(value, 0)?);
-            }
-            out.push('}');
-            out
-        }
-        Expr::Array(items) => {
-            let items: Result<Vec<_>, _> = items.iter().map(|item| expression(item, 0)).collect();
-            format!("[{}]", items?.join(", "))
-        }
-        Expr::AccessPath(path) => path_text(path)?,
-        Expr::Funcall {
-            access_path,
-            arguments,
-        } => match operator(expr) {
-            Some((op, p, args)) if args.len() == 2 => {
-                // `..` is right-associative, the others left.
-                let (left_min, right_min) = if op == ".." { (p + 1, p) } else { (p, p + 1) };
-                let lhs = expression(&args[0], left_min)?;
-                let rhs = expression(&args[1], right_min)?;
-                format!("{lhs} {op} {rhs}")
-            }
-            Some((op, _, args)) => {
-                let operand = expression(&args[0], 7)?;
-                if op == "not" || operand.starts_with('-') {
-                    format!("{op} {operand}")
-                } else {
-                    format!("{op}{operand}")
-                }
-            }
-            None => {
-                let callee = path_text(access_path)?;
-                let arguments: Result<Vec<_>, _> =
-                    arguments.iter().map(|arg| expression(arg, 0)).collect();
-                format!("{callee}({})", arguments?.join(", "))
-            }
-        },
-    };
-    if precedence(expr) < min {
-        Ok(format!("({text})"))
-    } else {
-        Ok(text)
-    }
-}
-
-/// The object of `.name` / `[i]`: postfix-level expressions as they are, others in parentheses.
-fn object_text(expr: &Expr) -> Result<String, DecompileError> {
-    let text = expression(expr, 0)?;
-    let postfix = match expr {
-        Expr::AccessPath(_) => true,
-        Expr::Funcall { .. } => operator(expr).is_none(),
-        _ => false,
-    };
-    Ok(if postfix { text } else { format!("({text})") })
-}
-
-fn path_text(path: &Path) -> Result<String, DecompileError> {
-    match path {
-        Path::Identifier(name) => {
-            check(is_ident(name), name, "an identifier")?;
-            Ok(name.clone())
-        }
-        Path::Member { name, expression } => {
-            check(is_word(name), name, "a member name")?;
-            Ok(format!("{}.{name}", object_text(expression)?))
-        }
-        Path::Index {
-            index,
-            expression: object,
-        } => Ok(format!(
-            "{}[{}]",
-            object_text(object)?,
-            expression(index, 0)?
-        )),
+    match (expr, operator(expr)) {
+        (Expr::Float(value), _) if *value < 0.0 => UnaryOp::PRECEDENCE,
+        (_, Some(Operator::Binary(op))) => op.precedence(),
+        (_, Some(Operator::Unary(_))) => UnaryOp::PRECEDENCE,
+        _ => POSTFIX,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Map;
 
     fn call(op: &str, arguments: Vec<Expr>) -> Expr {
         Expr::Funcall {
@@ -825,26 +1011,40 @@ mod tests {
         Expr::AccessPath(Path::Identifier(n.to_string()))
     }
 
+    /// The expression as the formatter prints it.
+    fn expression(expr: &Expr) -> Result<String, DecompileError> {
+        let mut builder = Builder::default();
+        let ast = builder.expr(expr, 0)?;
+        Ok(lf_syntax::format::flat(&ast, &builder.src))
+    }
+
     #[test]
     fn operators_get_parentheses_only_where_needed() {
         let a_or_b = call("or", vec![name("a"), name("b")]);
         let and = call("and", vec![a_or_b.clone(), name("c")]);
-        assert_eq!(expression(&and, 0).unwrap(), "(a or b) and c");
+        assert_eq!(expression(&and).unwrap(), "(a or b) and c");
         let chain = call("or", vec![a_or_b.clone(), name("c")]);
-        assert_eq!(expression(&chain, 0).unwrap(), "a or b or c");
+        assert_eq!(expression(&chain).unwrap(), "a or b or c");
         let right = call("or", vec![name("c"), a_or_b]);
-        assert_eq!(expression(&right, 0).unwrap(), "c or (a or b)");
+        assert_eq!(expression(&right).unwrap(), "c or (a or b)");
         let not = call("not", vec![call("==", vec![name("a"), name("b")])]);
-        assert_eq!(expression(&not, 0).unwrap(), "not (a == b)");
+        assert_eq!(expression(&not).unwrap(), "not (a == b)");
         let neg = call("-", vec![name("x")]);
-        assert_eq!(expression(&neg, 0).unwrap(), "-x");
+        assert_eq!(expression(&neg).unwrap(), "-x");
         let minus = call("-", vec![name("x"), Expr::Float(-1.0)]);
-        assert_eq!(expression(&minus, 0).unwrap(), "x - -1");
+        assert_eq!(expression(&minus).unwrap(), "x - -1");
+        let negated = call("-", vec![Expr::Float(-1.0)]);
+        assert_eq!(expression(&negated).unwrap(), "- -1");
         let cat = call(
             "..",
             vec![call("..", vec![name("a"), name("b")]), name("c")],
         );
-        assert_eq!(expression(&cat, 0).unwrap(), "(a .. b) .. c");
+        assert_eq!(expression(&cat).unwrap(), "(a .. b) .. c");
+        let cat = call(
+            "..",
+            vec![name("a"), call("..", vec![name("b"), name("c")])],
+        );
+        assert_eq!(expression(&cat).unwrap(), "a .. b .. c");
     }
 
     #[test]
@@ -854,6 +1054,7 @@ mod tests {
         assert_eq!(number(0.05).unwrap(), "0.05");
         assert_eq!(number(1e-7).unwrap(), "1e-7");
         assert_eq!(number(1e300).unwrap(), "1e300");
+        assert!(number(f64::NAN).is_err());
     }
 
     #[test]
@@ -869,28 +1070,50 @@ mod tests {
             },
             arguments: vec![Expr::String("p".into())],
         };
-        assert_eq!(expression(&port, 0).unwrap(), "child(\"x\").port(\"p\")");
+        assert_eq!(expression(&port).unwrap(), "child(\"x\").port(\"p\")");
         let index = Expr::AccessPath(Path::Index {
             index: Box::new(Expr::Float(2.0)),
             expression: Box::new(Expr::Float(1.0)),
         });
-        assert_eq!(expression(&index, 0).unwrap(), "(1)[2]");
+        assert_eq!(expression(&index).unwrap(), "(1)[2]");
         let bad = Expr::AccessPath(Path::Identifier("not".into()));
-        assert!(expression(&bad, 0).is_err());
+        assert!(expression(&bad).is_err());
+        let keyword_member = Expr::AccessPath(Path::Member {
+            name: "port".into(),
+            expression: Box::new(name("x")),
+        });
+        assert_eq!(expression(&keyword_member).unwrap(), "x.port");
+    }
+
+    #[test]
+    fn names_follow_the_lexer() {
+        assert!(is_ident("plug_in"));
+        assert!(!is_ident("port") && is_name("port"));
+        assert!(!is_name("true") && !is_name("and"));
+        assert!(!is_name("a b") && !is_name("1a") && !is_name(""));
     }
 
     #[test]
     fn strings_and_scripts() {
         assert_eq!(quote("a\"b\\\n"), "\"a\\\"b\\\\\\n\"");
-        let printer = Printer::default();
-        assert_eq!(printer.script("f(1)", true, 0).unwrap(), "@{ f(1) }@");
+        assert_eq!(script_block("f(1)", true, 0, 0).unwrap(), "@{ f(1) }@");
         assert_eq!(
-            printer.script("a\n  b", true, 0).unwrap(),
+            script_block("a\n  b", true, 0, 0).unwrap(),
             "@{\n  a\n    b\n}@"
         );
-        assert_eq!(printer.script("  a\n  b", true, 0), None);
-        assert_eq!(printer.script("x }@ y", true, 0), None);
-        assert_eq!(printer.script("", true, 0).unwrap(), "@{}@");
+        assert_eq!(
+            script_block("a", true, 1, 0).unwrap(),
+            "@{ a }@",
+            "short scripts stay on one line"
+        );
+        let long = "x".repeat(WIDTH);
+        assert_eq!(
+            script_block(&long, true, 1, 0).unwrap(),
+            format!("@{{\n    {long}\n  }}@")
+        );
+        assert_eq!(script_block("  a\n  b", true, 0, 0), None);
+        assert_eq!(script_block("x }@ y", true, 0, 0), None);
+        assert_eq!(script_block("", true, 0, 0).unwrap(), "@{}@");
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! Lowering and writing against the spec's worked example and Franka's real files; decompile
-//! round trips; JSON snapshots of every corpus source and example.
+//! round trips and snapshots of its output; JSON snapshots of every corpus source and example.
 
 use lf_model::model::Root;
 use std::path::{Path, PathBuf};
@@ -156,8 +156,8 @@ fn example_json_snapshots() {
     snapshot_all(files, "example__");
 }
 
-#[test]
-fn lfc_output_decompiles_and_compiles_back_to_the_same_bytes() {
+/// The corpus sources, the examples and the worked example.
+fn all_sources() -> Vec<PathBuf> {
     let mut files = Vec::new();
     lf_files(&corpus().join("the_reference_platform"), &mut files);
     lf_files(&examples(), &mut files);
@@ -165,7 +165,12 @@ fn lfc_output_decompiles_and_compiles_back_to_the_same_bytes() {
         env!("CARGO_MANIFEST_DIR"),
         "/tests/fixtures/wait_closed.lf"
     )));
-    for path in files {
+    files
+}
+
+#[test]
+fn lfc_output_decompiles_and_compiles_back_to_the_same_bytes() {
+    for path in all_sources() {
         let source = std::fs::read_to_string(&path).unwrap();
         let name = path.file_stem().unwrap().to_str().unwrap();
         let json = lf_model::to_json(&compile(&source, name));
@@ -296,4 +301,39 @@ fn scripts_are_dedented_and_entries_compiled() {
     assert_eq!(root["state"]["exit"], "");
     assert_eq!(root["state"]["actions"][0]["function"], "g()");
     assert_eq!(root["clientData"]["html"]["string"], "<p>\n  x\n</p>");
+}
+
+fn decompile_snapshot(name: &str, suffix: &str, source: String) {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_suffix(suffix);
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| insta::assert_snapshot!(format!("decompiled_{name}"), source));
+}
+
+/// Decompile's layout, one snapshot per machine: Franka's JSON.
+#[test]
+fn franka_json_decompile_snapshots() {
+    for path in franka_json() {
+        let version = path.ancestors().nth(3).unwrap().file_name().unwrap();
+        let name = path.file_stem().unwrap().to_str().unwrap();
+        let root = lf_model::from_json(&std::fs::read(&path).unwrap()).unwrap();
+        let source = lf_model::decompile(&root, name).unwrap();
+        decompile_snapshot(
+            name,
+            &format!("franka_{}", version.to_string_lossy()),
+            source,
+        );
+    }
+}
+
+/// Decompile's layout: lfc's JSON of the corpus sources, the examples and the worked example.
+#[test]
+fn lfc_json_decompile_snapshots() {
+    for path in all_sources() {
+        let source = std::fs::read_to_string(&path).unwrap();
+        let name = path.file_stem().unwrap().to_str().unwrap();
+        let json = lf_model::to_json(&compile(&source, name));
+        let root = lf_model::from_json(json.as_bytes()).unwrap();
+        decompile_snapshot(name, "lfc", lf_model::decompile(&root, name).unwrap());
+    }
 }

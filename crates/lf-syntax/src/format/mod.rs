@@ -27,14 +27,7 @@ pub fn format(text: &str) -> Result<String, FormatError> {
         ));
     }
     let comments = collect_comments(text, &parse.tokens);
-    let mut printer = Printer {
-        src: text,
-        out: String::with_capacity(text.len() + text.len() / 8),
-        indent: 0,
-        comments,
-        next_comment: 0,
-        need_newline: false,
-    };
+    let mut printer = Printer::new(text, comments);
     if text.starts_with('\u{FEFF}') {
         printer.out.push('\u{FEFF}');
     }
@@ -50,12 +43,20 @@ pub fn format(text: &str) -> Result<String, FormatError> {
         printer.state(root);
     }
     printer.comments_before(u32::MAX, false);
-    let mut out = printer.out;
-    while out.ends_with('\n') {
-        out.pop();
-    }
-    out.push('\n');
-    Ok(out)
+    Ok(printer.finish())
+}
+
+/// Prints a state machine that was built rather than parsed (decompile), in the same style.
+///
+/// The leaves the formatter copies byte for byte (numbers, strings, scripts, array lengths) take
+/// their text from `src` through their spans, as in a parsed tree. Element spans decide the
+/// blank lines between elements as in [`format`]: where `src` has an empty line between two
+/// elements, one is kept. There are no comments.
+pub fn print(root: &State, src: &str) -> String {
+    let mut printer = Printer::new(src, Vec::new());
+    printer.start_line();
+    printer.state(root);
+    printer.finish()
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -143,7 +144,35 @@ struct Printer<'a> {
     need_newline: bool,
 }
 
-impl Printer<'_> {
+/// An expression on one line as [`format`] and [`print`] write it (leaves from `src`, as there).
+pub fn flat(expr: &Expr, src: &str) -> String {
+    let mut out = String::new();
+    Printer::new(src, Vec::new()).flat_into(expr, &mut out);
+    out
+}
+
+impl<'a> Printer<'a> {
+    fn new(src: &'a str, comments: Vec<Comment>) -> Printer<'a> {
+        Printer {
+            src,
+            out: String::with_capacity(src.len() + src.len() / 8),
+            indent: 0,
+            comments,
+            next_comment: 0,
+            need_newline: false,
+        }
+    }
+
+    /// The output, ending in exactly one newline.
+    fn finish(self) -> String {
+        let mut out = self.out;
+        while out.ends_with('\n') {
+            out.pop();
+        }
+        out.push('\n');
+        out
+    }
+
     fn text(&self, span: Span) -> &str {
         self.src.get(span.range()).unwrap_or("")
     }
