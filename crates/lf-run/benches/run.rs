@@ -26,7 +26,8 @@ fn setup() -> (Program, World) {
     )
 }
 
-fn run(program: &Arc<Program>, world: &Arc<World>, step_ms: u64) -> (End, u64) {
+/// The run's end, its steps and how many conditions and script calls the memo replayed.
+fn run(program: &Arc<Program>, world: &Arc<World>, step_ms: u64) -> (End, u64, u64) {
     let options = Options {
         step_ms,
         ..Options::default()
@@ -35,21 +36,21 @@ fn run(program: &Arc<Program>, world: &Arc<World>, step_ms: u64) -> (End, u64) {
     let mut runner =
         Runner::new(program.clone(), world.clone(), parameter, options).expect("runner");
     let end = runner.run(&mut |_| {});
-    (end, runner.snapshot().step)
+    (end, runner.snapshot().step, runner.memo_hits())
 }
 
 fn bench(c: &mut Criterion) {
     let (program, world) = setup();
     let (program, world) = (Arc::new(program), Arc::new(world));
     let started = std::time::Instant::now();
-    let (end, steps) = run(&program, &world, 1);
+    let (end, steps, hits) = run(&program, &world, 1);
     let wall = started.elapsed().as_secs_f64();
     assert!(
         matches!(end, End::Port { ref port, .. } if port == "Error"),
         "{end:?}"
     );
     eprintln!(
-        "measure_beer, 121 s virtual at 1 ms: {steps} steps in {wall:.2} s wall ({:.0} steps/s)",
+        "measure_beer, 121 s virtual at 1 ms: {steps} steps in {wall:.2} s wall ({:.0} steps/s, {hits} memo hits)",
         steps as f64 / wall
     );
     let mut group = c.benchmark_group("measure_beer");
