@@ -6,6 +6,7 @@
 //! resource references (LF4013) are checked in every file.
 
 use lf_syntax::ast::{self, ClientData, Expr, ExprKind, StateKind};
+use lf_syntax::visit::{self, Visitor};
 use lf_syntax::{Code, Diagnostic, Span};
 
 /// What the Desk checks need to know about the bundle a file belongs to.
@@ -58,15 +59,21 @@ pub fn check(file: &ast::File, source: &str, bundle: &BundleInfo) -> Vec<Diagnos
         return Vec::new();
     };
     let mut diagnostics = Vec::new();
-    let blocks = root.client_data();
-    for data in &blocks {
+    let blocks = client_data_blocks(root);
+    for &(data, is_root) in &blocks {
         duplicate_keys(data, &mut diagnostics);
+        if !is_root {
+            diagnostics.push(Diagnostic::new(
+                Code::LF4010,
+                data.keyword,
+                "clientData on a child is not used by Desk",
+            ));
+        }
     }
-    children_client_data(root, &mut diagnostics);
-    resources(root, source, bundle, &mut diagnostics);
+    resources(&blocks, source, bundle, &mut diagnostics);
 
-    // Desk reads the first clientData block (a second one is LF1009).
-    if let Some(data) = blocks.first() {
+    // Desk reads the root's first clientData block (a second one is LF1009).
+    if let Some(data) = root.client_data().first() {
         desk_rules(root, data, &mut diagnostics);
     }
     lf_syntax::diagnostic::sort(&mut diagnostics);
@@ -361,19 +368,30 @@ fn duplicate_keys(data: &ClientData, diagnostics: &mut Vec<Diagnostic>) {
     }
 }
 
-/// LF4010 (and LF4011) for clientData below the root.
-fn children_client_data(state: &ast::State, diagnostics: &mut Vec<Diagnostic>) {
-    for child in state.children() {
-        for data in child.client_data() {
-            diagnostics.push(Diagnostic::new(
-                Code::LF4010,
-                data.keyword,
-                "clientData on a child is not used by Desk",
-            ));
-            duplicate_keys(data, diagnostics);
-        }
-        children_client_data(child, diagnostics);
+/// Every clientData block of the machine in source order, with whether it is the root's own.
+fn client_data_blocks(root: &ast::State) -> Vec<(&ClientData, bool)> {
+    struct Blocks<'a> {
+        depth: usize,
+        out: Vec<(&'a ClientData, bool)>,
     }
+    impl<'a> Visitor<'a> for Blocks<'a> {
+        fn visit_state(&mut self, state: &'a ast::State) {
+            self.depth += 1;
+            visit::walk_state(self, state);
+            self.depth -= 1;
+        }
+        fn visit_client_data(&mut self, data: &'a ClientData) {
+            self.out.push((data, self.depth == 1));
+        }
+        // Values hold no states Desk reads (an anonymous state is LF0021).
+        fn visit_expr(&mut self, _: &'a Expr) {}
+    }
+    let mut blocks = Blocks {
+        depth: 0,
+        out: Vec::new(),
+    };
+    blocks.visit_state(root);
+    blocks.out
 }
 
 /// A resource reference found in a string: `bundles/<b>/<file>` or `src="<b>/<file>"`.
@@ -442,13 +460,14 @@ fn references(text: &str) -> Vec<Reference<'_>> {
 
 /// LF4013 / LF5010 for the string and script values of every clientData block.
 fn resources(
-    root: &ast::State,
+    blocks: &[(&ClientData, bool)],
     source: &str,
     bundle: &BundleInfo,
     diagnostics: &mut Vec<Diagnostic>,
 ) {
-    let mut values: Vec<&Expr> = Vec::new();
-    collect_client_data_values(root, &mut values);
+    let values = blocks
+        .iter()
+        .flat_map(|(data, _)| data.entries.iter().map(|entry| &entry.value));
     for value in values {
         let mut strings = Vec::new();
         collect_strings(value, &mut strings);
@@ -538,15 +557,6 @@ fn resolve(reference: &Reference, path: &str, at: Span, bundle: &BundleInfo) -> 
     }
     let known = other.1.is_empty() || other.1.iter().any(|r| r == reference.file);
     (!known).then(|| missing(reference.bundle))
-}
-
-fn collect_client_data_values<'s>(state: &'s ast::State, out: &mut Vec<&'s Expr>) {
-    for data in state.client_data() {
-        out.extend(data.entries.iter().map(|entry| &entry.value));
-    }
-    for child in state.children() {
-        collect_client_data_values(child, out);
-    }
 }
 
 /// The content spans of string and script literals in a value (nested in arrays and structs

@@ -4,6 +4,7 @@
 use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_syntax::ast::{self, Element, LinkItem, State, StateKind};
+use lf_syntax::visit::{self, Visitor};
 use lf_syntax::{Encoding, Span, TokenKind};
 use std::sync::Arc;
 
@@ -237,9 +238,7 @@ pub fn workspace_symbols(snapshot: &Snapshot, query: &str) -> Vec<WorkspaceSymbo
 pub fn folding_ranges(source: &Source) -> Vec<Fold> {
     let mut spans: Vec<(Span, Option<FoldKind>)> = Vec::new();
     let parse = source.parse();
-    if let Some(root) = &parse.file.root {
-        fold_state(root, &mut spans);
-    }
+    Folds(&mut spans).visit_file(&parse.file);
     // Script blocks and runs of comment lines, from the token stream.
     let mut comment_run: Option<(Span, u32)> = None;
     for token in &parse.tokens {
@@ -289,28 +288,30 @@ pub fn folding_ranges(source: &Source) -> Vec<Fold> {
     out
 }
 
-fn fold_state(state: &State, out: &mut Vec<(Span, Option<FoldKind>)>) {
-    match &state.kind {
-        StateKind::Inline(body) => {
-            out.push((state.span, Some(FoldKind::Region)));
-            for element in &body.elements {
-                match element {
-                    Element::TypeDecl(decl) => out.push((decl.span, None)),
-                    Element::ClientData(data) => out.push((data.span, None)),
-                    Element::Child(child) => fold_state(child, out),
-                    _ => {}
-                }
-            }
-        }
-        StateKind::Link(link) => out.push((
-            link.body.span.cover(state.name.span),
-            Some(FoldKind::Region),
-        )),
-        StateKind::Barrier(barrier) => {
-            out.push((barrier.body.cover(state.name.span), Some(FoldKind::Region)))
-        }
+/// The foldable regions of the tree: every state, and in inline states their type
+/// declarations, clientData blocks and `where` clauses.
+struct Folds<'o>(&'o mut Vec<(Span, Option<FoldKind>)>);
+
+impl<'a> Visitor<'a> for Folds<'_> {
+    fn visit_state(&mut self, state: &'a State) {
+        let region = match &state.kind {
+            StateKind::Inline(_) => state.span,
+            StateKind::Link(link) => link.body.span.cover(state.name.span),
+            StateKind::Barrier(barrier) => barrier.body.cover(state.name.span),
+        };
+        self.0.push((region, Some(FoldKind::Region)));
+        visit::walk_state(self, state);
     }
-    if let Some(where_clause) = &state.where_clause {
-        out.push((where_clause.span, None));
+    fn visit_type_decl(&mut self, decl: &'a ast::TypeDecl) {
+        self.0.push((decl.span, None));
     }
+    fn visit_client_data(&mut self, data: &'a ast::ClientData) {
+        self.0.push((data.span, None));
+    }
+    fn visit_where(&mut self, clause: &'a ast::Where) {
+        self.0.push((clause.span, None));
+    }
+    // A link folds as a whole; values hold no regions of their own.
+    fn visit_link(&mut self, _: &'a ast::Link) {}
+    fn visit_expr(&mut self, _: &'a ast::Expr) {}
 }

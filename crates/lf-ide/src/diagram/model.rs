@@ -11,6 +11,7 @@
 //! resolve the target, plus the ports its body names.
 
 use lf_syntax::ast::{self, ExprKind, StateKind};
+use lf_syntax::visit::{self, Visitor};
 
 /// The root ports of the machines that links name, for the diagram to draw a link's ports.
 pub trait LinkedMachines {
@@ -297,30 +298,18 @@ fn ports_known(child: &ast::State, links: &dyn LinkedMachines) -> bool {
 
 /// Every `child("c").port("p")` in `expr`, as (c, p), in source order.
 fn child_ports_read(expr: &ast::Expr, out: &mut Vec<(String, String)>) {
-    if let Some(read) = child_port(expr) {
-        out.push(read);
-        return;
+    struct Reads<'o>(&'o mut Vec<(String, String)>);
+    impl<'a> Visitor<'a> for Reads<'_> {
+        fn visit_expr(&mut self, expr: &'a ast::Expr) {
+            match child_port(expr) {
+                Some(read) => self.0.push(read),
+                None => visit::walk_expr(self, expr),
+            }
+        }
+        // An anonymous state (LF0021) reads its own children, not the parent's.
+        fn visit_body(&mut self, _: &'a ast::StateBody) {}
     }
-    match &expr.kind {
-        ExprKind::Paren(inner) => child_ports_read(inner, out),
-        ExprKind::Unary { operand, .. } => child_ports_read(operand, out),
-        ExprKind::Binary { lhs, rhs, .. } => {
-            child_ports_read(lhs, out);
-            child_ports_read(rhs, out);
-        }
-        ExprKind::Member { object, .. } => child_ports_read(object, out),
-        ExprKind::Index { object, index } => {
-            child_ports_read(object, out);
-            child_ports_read(index, out);
-        }
-        ExprKind::Call { callee, args } => {
-            child_ports_read(callee, out);
-            args.iter().for_each(|a| child_ports_read(a, out));
-        }
-        ExprKind::Array(items) => items.iter().for_each(|a| child_ports_read(a, out)),
-        ExprKind::Struct(fields) => fields.iter().for_each(|f| child_ports_read(&f.value, out)),
-        _ => {}
-    }
+    Reads(out).visit_expr(expr);
 }
 
 /// (c, p) when `expr` is `child("c").port("p")`.
