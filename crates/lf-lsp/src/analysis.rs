@@ -54,6 +54,10 @@ pub fn changed(
             out.extend(publish_config(checker, &path));
             continue;
         }
+        if let Some(published) = publish_too_large(checker, &path) {
+            out.push(published);
+            continue;
+        }
         match checker.check(&path) {
             Some(checked) => out.extend(publish(snapshot, checked, encoding)),
             None => {
@@ -95,7 +99,28 @@ pub fn initial(checker: &mut Checker, snapshot: &Snapshot, encoding: Encoding) -
     if let Some((path, _)) = checker.config_problem() {
         out.extend(publish_config(checker, &path));
     }
+    for (path, _) in checker.too_large() {
+        out.extend(publish_too_large(checker, &path));
+    }
     out
+}
+
+/// A file over 4 GiB: one error at its start saying why it is not analysed (it is never lexed:
+/// spans cannot address it). `None` if `path` is not such a file.
+fn publish_too_large(checker: &mut Checker, path: &Path) -> Option<Published> {
+    let path = lf_check::fs::normalize(path);
+    let (_, reason) = checker.too_large().into_iter().find(|(p, _)| *p == path)?;
+    Some(Published {
+        uri: path_uri(&path)?,
+        version: None,
+        diagnostics: vec![lsp::Diagnostic {
+            range: lsp::Range::default(),
+            severity: Some(lsp::DiagnosticSeverity::ERROR),
+            source: Some("lfc".to_string()),
+            message: format!("{reason}; this file is not analysed"),
+            ..lsp::Diagnostic::default()
+        }],
+    })
 }
 
 /// An `lfc.toml`'s problem (at its start: TOML errors carry no span lf-check keeps), or none.

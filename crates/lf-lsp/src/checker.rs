@@ -2,17 +2,20 @@
 //! of the open buffers (unsaved text wins over disk). A change re-analyses the changed file and
 //! the files whose links see a difference, exactly as `lfc check` would analyse them.
 
+use lf_check::fs::{DirEntry, EntryKind};
 use lf_check::{
-    Analysis, DiskFiles, FileAnalysis, FileId, LoadError, MachineInterface, Options, Overlay,
-    Workspace,
+    Analysis, DiskFiles, FileAccess, FileAnalysis, FileId, LoadError, MachineInterface, Options,
+    Overlay, Workspace,
 };
 use lf_ide::snapshot::LibraryMachine;
 use lf_syntax::Parse;
+use std::collections::BTreeMap;
+use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 pub struct Checker {
-    overlay: Arc<Overlay<DiskFiles>>,
+    overlay: Arc<Overlay<GuardedDisk>>,
     roots: Vec<PathBuf>,
     lib_path: Vec<PathBuf>,
     analysis: Option<Analysis>,
@@ -32,7 +35,7 @@ pub struct Checked {
 impl Checker {
     pub fn new(roots: Vec<PathBuf>, lib_path: Vec<PathBuf>) -> Checker {
         Checker {
-            overlay: Arc::new(Overlay::new(DiskFiles)),
+            overlay: Arc::new(Overlay::new(GuardedDisk::default())),
             roots,
             lib_path,
             analysis: None,
@@ -187,6 +190,76 @@ impl Checker {
         let analysis = self.analysis()?;
         let bundle = analysis.workspace().file(id)?.bundle;
         analysis.lookup(bundle, target)
+    }
+}
+
+/// The disk, except that files too large for a span (over 4 GiB) are neither listed nor read:
+/// lf-check would refuse the whole workspace for one, as `lfc check` does, but an editor should
+/// keep checking the other files. Such a file is remembered with the reason and published by
+/// the server as an error on that file; it is never lexed.
+#[derive(Default)]
+pub struct GuardedDisk {
+    too_large: Mutex<BTreeMap<PathBuf, String>>,
+}
+
+impl GuardedDisk {
+    /// Records (`Some`) or forgets (`None`) that `path` is too large, with the reason.
+    fn remember(&self, path: &Path, reason: Option<String>) {
+        let Ok(mut too_large) = self.too_large.lock() else {
+            return;
+        };
+        let path = lf_check::fs::normalize(path);
+        match reason {
+            Some(reason) => too_large.insert(path, reason),
+            None => too_large.remove(&path),
+        };
+    }
+}
+
+impl FileAccess for GuardedDisk {
+    fn read(&self, path: &Path) -> io::Result<Vec<u8>> {
+        let read = DiskFiles.read(path);
+        match &read {
+            Err(error) if error.kind() == io::ErrorKind::FileTooLarge => {
+                self.remember(path, Some(error.to_string()))
+            }
+            _ => self.remember(path, None),
+        }
+        read
+    }
+
+    fn read_dir(&self, path: &Path) -> io::Result<Vec<DirEntry>> {
+        let mut entries = DiskFiles.read_dir(path)?;
+        entries.retain(|entry| {
+            if entry.kind != EntryKind::File {
+                return true;
+            }
+            let file = path.join(&entry.name);
+            let len = std::fs::metadata(&file).map_or(0, |m| m.len());
+            let fits = len <= lf_syntax::MAX_FILE_LEN;
+            let reason = (!fits).then(|| lf_syntax::too_large(len).to_string());
+            self.remember(&file, reason);
+            fits
+        });
+        Ok(entries)
+    }
+
+    fn kind(&self, path: &Path) -> Option<EntryKind> {
+        DiskFiles.kind(path)
+    }
+}
+
+impl Checker {
+    /// Workspace files left out because they are over 4 GiB, with the reason.
+    pub fn too_large(&mut self) -> Vec<(PathBuf, String)> {
+        self.analysis();
+        match self.overlay.base().too_large.lock() {
+            Ok(too_large) => too_large
+                .iter()
+                .map(|(path, reason)| (path.clone(), reason.clone()))
+                .collect(),
+            Err(_) => Vec::new(),
+        }
     }
 }
 

@@ -122,7 +122,8 @@ pub fn scan(input: ScanInput) -> ScanOutput {
                 continue;
             }
         }
-        let Ok(bytes) = std::fs::read(&path) else {
+        // Over-limit files never get here; read_file refuses over 4 GiB regardless.
+        let Ok(bytes) = lf_syntax::read_file(&path) else {
             continue;
         };
         let Some(uri) = path_uri(&path) else {
