@@ -4,6 +4,7 @@
 
 pub mod ast;
 pub mod codes;
+pub mod explanations;
 pub mod diagnostic;
 pub mod format;
 pub mod lexer;
@@ -14,9 +15,10 @@ pub mod span;
 pub mod token;
 
 pub use codes::Code;
+pub use explanations::Explanation;
 pub use diagnostic::{Diagnostic, Severity};
 pub use line_index::{Encoding, LineCol, LineIndex};
-pub use read::{read_file, MAX_FILE_LEN};
+pub use read::{read_file, too_large, MAX_FILE_LEN};
 pub use span::Span;
 pub use token::{Token, TokenKind};
 
