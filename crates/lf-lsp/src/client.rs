@@ -1,5 +1,6 @@
 //! What the client declared at `initialize` that changes the answers: the position encoding,
-//! whether completion may insert snippets, and whether hovers may be Markdown.
+//! whether completion may insert snippets, whether hovers may be Markdown and whether code
+//! actions may say which one is preferred.
 
 use lf_syntax::Encoding;
 use tower_lsp_server::ls_types::{ClientCapabilities, MarkupKind};
@@ -11,6 +12,8 @@ pub struct ClientSupport {
     pub snippets: bool,
     /// `markdown` in `textDocument.hover.contentFormat`.
     pub hover_markdown: bool,
+    /// `textDocument.codeAction.isPreferredSupport` (Neovim 0.7 does not declare it).
+    pub preferred_actions: bool,
 }
 
 impl Default for ClientSupport {
@@ -20,6 +23,7 @@ impl Default for ClientSupport {
             encoding: Encoding::Utf16,
             snippets: false,
             hover_markdown: false,
+            preferred_actions: false,
         }
     }
 }
@@ -40,10 +44,15 @@ impl ClientSupport {
             .and_then(|t| t.hover.as_ref())
             .and_then(|h| h.content_format.as_ref())
             .is_some_and(|formats| formats.contains(&MarkupKind::Markdown));
+        let preferred_actions = text
+            .and_then(|t| t.code_action.as_ref())
+            .and_then(|c| c.is_preferred_support)
+            .unwrap_or(false);
         ClientSupport {
             encoding: crate::convert::negotiate(offered),
             snippets,
             hover_markdown,
+            preferred_actions,
         }
     }
 }

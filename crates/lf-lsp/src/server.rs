@@ -719,6 +719,7 @@ impl LanguageServer for Server {
 
     async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {
         let uri = params.text_document.uri.clone();
+        let preferred_support = self.support().preferred_actions;
         self.with_document(&uri, move |_, source, encoding| {
             let range = convert::span(source, params.range, encoding);
             let fixes = lf_ide::actions::fixes(source, range);
@@ -746,7 +747,7 @@ impl LanguageServer for Server {
                         kind: Some(CodeActionKind::QUICKFIX),
                         diagnostics: (!diagnostics.is_empty()).then_some(diagnostics),
                         edit: Some(WorkspaceEdit::new(changes)),
-                        is_preferred: Some(fix.preferred),
+                        is_preferred: preferred_support.then_some(fix.preferred),
                         ..CodeAction::default()
                     })
                 })

@@ -4,8 +4,8 @@
 
 pub mod ast;
 pub mod codes;
-pub mod explanations;
 pub mod diagnostic;
+pub mod explanations;
 pub mod format;
 pub mod lexer;
 pub mod line_index;
@@ -15,8 +15,8 @@ pub mod span;
 pub mod token;
 
 pub use codes::Code;
-pub use explanations::Explanation;
 pub use diagnostic::{Diagnostic, Severity};
+pub use explanations::Explanation;
 pub use line_index::{Encoding, LineCol, LineIndex};
 pub use read::{read_file, too_large, MAX_FILE_LEN};
 pub use span::Span;
