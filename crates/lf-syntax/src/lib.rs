@@ -5,6 +5,7 @@
 pub mod ast;
 pub mod codes;
 pub mod diagnostic;
+pub mod explanations;
 pub mod format;
 pub mod lexer;
 pub mod line_index;
@@ -16,8 +17,9 @@ pub mod visit;
 
 pub use codes::Code;
 pub use diagnostic::{Diagnostic, Severity};
+pub use explanations::Explanation;
 pub use line_index::{Encoding, LineCol, LineIndex};
-pub use read::{read_file, MAX_FILE_LEN};
+pub use read::{read_file, too_large, MAX_FILE_LEN};
 pub use span::Span;
 pub use token::{Token, TokenKind};
 
