@@ -11,6 +11,7 @@
 //! Lua scripts reach the run through natives (`setResult`, `service(…)`, …): for the call the
 //! mutable [`RunState`] is moved into the Lua state's app data and taken back after.
 
+use crate::debug::{DebugLog, Note};
 use crate::expr::{self, Scope};
 use crate::lua::{self, Limits, LuaHost, Script};
 use crate::program::{Node, NodeId, NodeKind, Program};
@@ -101,11 +102,19 @@ pub struct Snapshot {
 /// The mutable part of a run during a step.
 #[derive(Default)]
 pub(crate) struct RunState {
-    snapshot: Snapshot,
-    events: Vec<TraceEvent>,
-    current: Option<(NodeId, Part)>,
+    pub(crate) snapshot: Snapshot,
+    pub(crate) events: Vec<TraceEvent>,
+    pub(crate) current: Option<(NodeId, Part)>,
     /// A structured error a native raised (Lua only sees its message).
     error: Option<RunError>,
+    /// The debugger's log (issue 12), `None` unless debugging.
+    pub(crate) debug: Option<Box<DebugLog>>,
+}
+
+impl RunState {
+    pub(crate) fn take_error(&mut self) -> Option<RunError> {
+        self.error.take()
+    }
 }
 
 /// What natives share with the engine (constant for a run).
@@ -117,9 +126,9 @@ struct Shared {
 }
 
 pub struct Runner {
-    host: LuaHost,
+    pub(crate) host: LuaHost,
     shared: Rc<Shared>,
-    state: RunState,
+    pub(crate) state: RunState,
     user_parameter: Value,
     options: Options,
     /// Each state part's compiled script, so that a step builds no chunk name.
@@ -275,6 +284,9 @@ impl Runner {
             state,
             kind,
         });
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            log.flush(&self.state.events, &self.state.snapshot);
+        }
     }
 
     fn error(&self, id: NodeId, part: Option<Part>, kind: ErrorKind, message: String) -> Fail {
@@ -694,7 +706,11 @@ impl Runner {
         })
     }
 
-    fn eval_in(&mut self, id: NodeId, expr: &lf_model::model::Expr) -> Result<Value, String> {
+    pub(crate) fn eval_in(
+        &mut self,
+        id: NodeId,
+        expr: &lf_model::model::Expr,
+    ) -> Result<Value, String> {
         let host = &self.host;
         let shared = &self.shared;
         let handler = |chunk: &str, inputs: &[(&str, Value)]| {
@@ -750,6 +766,16 @@ impl Runner {
                 }));
             }
         };
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            let chunk = format!(
+                "={}.{}",
+                dotted_local(machine, &node.local_path),
+                part.label()
+            );
+            log.chunk = Some(chunk);
+            let note = Note::Script { node: id, part };
+            log.note(note, &self.state.events, &self.state.snapshot);
+        }
         let instance = &self.state.snapshot.instances[id.index()];
         let args = self.host.script_args(
             &instance.parameter,
@@ -764,6 +790,9 @@ impl Runner {
             self.state = state;
         }
         self.state.current = None;
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            log.chunk = None;
+        }
         match outcome {
             Ok(globals) => {
                 self.instance(id).globals = globals;

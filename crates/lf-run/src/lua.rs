@@ -204,24 +204,7 @@ impl LuaHost {
         lua.set_named_registry_value("lf_run_handler", run_handler.clone())?;
         lua.set_memory_limit(limits.memory)?;
         let budget = Rc::new(Cell::new(limits.instructions as i64));
-        let hook_budget = budget.clone();
-        const EVERY: u32 = 1000;
-        lua.set_hook(
-            HookTriggers::new().every_nth_instruction(EVERY),
-            move |_lua, debug| {
-                let left = hook_budget.get() - i64::from(EVERY);
-                hook_budget.set(left);
-                if left < 0 {
-                    let source = debug.source();
-                    let chunk = source.source.as_deref().unwrap_or("?").trim_start_matches('=');
-                    let line = debug.current_line().unwrap_or(0);
-                    return Err(mlua::Error::RuntimeError(format!(
-                        "{chunk}:{line}: the script ran past the {INSTRUCTION_LIMIT} (an endless loop?)"
-                    )));
-                }
-                Ok(VmState::Continue)
-            },
-        )?;
+        install_hook(&lua, budget.clone(), false)?;
         Ok(LuaHost {
             lua,
             run_script,
@@ -243,6 +226,17 @@ impl LuaHost {
         let script = Script(function);
         self.scripts.insert(chunk.to_string(), script.clone());
         Ok(script)
+    }
+
+    /// Compiles `code` without keeping it (the debugger's evaluations).
+    pub(crate) fn compile_uncached(&self, chunk: &str, code: &str) -> mlua::Result<Script> {
+        let text = format!("local _ENV = ...; {code}");
+        Ok(Script(self.lua.load(text).set_name(chunk).into_function()?))
+    }
+
+    /// Adds (or removes) the debugger's line hook (issue 12) to the instruction budget's.
+    pub(crate) fn set_line_hook(&self, on: bool) -> mlua::Result<()> {
+        install_hook(&self.lua, self.budget.clone(), on)
     }
 
     fn reset_budget(&self) {
@@ -323,6 +317,44 @@ impl LuaHost {
             None => Ok(Value::Nil),
         }
     }
+}
+
+/// The instruction budget's hook; with `lines`, also the debugger's line events for scripts
+/// (world handlers and the prelude are not the user's scripts).
+fn install_hook(lua: &Lua, budget: Rc<Cell<i64>>, lines: bool) -> mlua::Result<()> {
+    const EVERY: u32 = 1000;
+    let triggers = HookTriggers {
+        every_line: lines,
+        ..HookTriggers::new().every_nth_instruction(EVERY)
+    };
+    lua.set_hook(triggers, move |lua, debug| {
+        if debug.event() == mlua::debug::DebugEvent::Line {
+            let source = debug.source();
+            if let (Some(chunk), Some(line)) = (source.source.as_deref(), debug.current_line()) {
+                if chunk != PRELUDE_CHUNK {
+                    let chunk = chunk.to_string();
+                    drop(source);
+                    crate::debug::on_line(lua, &chunk, line as u32)?;
+                }
+            }
+            return Ok(VmState::Continue);
+        }
+        let left = budget.get() - i64::from(EVERY);
+        budget.set(left);
+        if left < 0 {
+            let source = debug.source();
+            let chunk = source
+                .source
+                .as_deref()
+                .unwrap_or("?")
+                .trim_start_matches('=');
+            let line = debug.current_line().unwrap_or(0);
+            return Err(mlua::Error::RuntimeError(format!(
+                "{chunk}:{line}: the script ran past the {INSTRUCTION_LIMIT} (an endless loop?)"
+            )));
+        }
+        Ok(VmState::Continue)
+    })
 }
 
 /// A value as Lua sees it (§7.6): whole numbers become Lua integers.

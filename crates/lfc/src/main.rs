@@ -56,6 +56,8 @@ enum Command {
     Run(commands::run::Args),
     /// Run the tests in bundles' `tests/` folders (offline, on a virtual clock).
     Test(commands::test::Args),
+    /// Run the Debug Adapter Protocol server on stdin/stdout (debug machines on the virtual clock).
+    Dap(commands::dap::Args),
 }
 
 /// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
@@ -85,6 +87,7 @@ fn main() -> ExitCode {
         Command::Core(args) => commands::core::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Test(args) => commands::test::run(args),
+        Command::Dap(args) => commands::dap::run(args),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,

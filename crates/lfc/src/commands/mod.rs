@@ -5,6 +5,7 @@ pub mod bundles;
 pub mod check;
 pub mod compile;
 pub mod core;
+pub mod dap;
 pub mod decompile;
 pub mod demo;
 pub mod explain;

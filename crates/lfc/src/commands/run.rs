@@ -163,7 +163,7 @@ pub(crate) fn seconds_to_ms(seconds: f64, what: &str) -> anyhow::Result<u64> {
     Ok((seconds * 1000.0).round() as u64)
 }
 
-fn is_compiled(path: &Path) -> bool {
+pub(crate) fn is_compiled(path: &Path) -> bool {
     path.extension()
         .is_some_and(|e| e == "json" || e == "bundle")
 }

@@ -1,0 +1,768 @@
+//! One debugged run: where it stands (a step and a note in it), moving forwards and backwards
+//! on the deterministic runner, and what a stop shows.
+//!
+//! ```text
+//! position = (step s, note k | end of step)      runner state = after step s
+//! forward:  debug_step() per step, notes matched against breakpoints; a match is "captured"
+//!           by re-running step s from the snapshot before it with capture_at(k)
+//! backward: restore the checkpoint at or before the target (one every CHECKPOINT steps),
+//!           replay to it — the same steps, so the same notes and values
+//! ```
+
+use crate::breakpoints::{self, Breakpoints};
+use crate::eval;
+use crate::lines::SourceLines;
+use lf_run::debug::{Capture, Note};
+use lf_run::{End, EventKind, NodeId, Options, Program, Runner, Snapshot, TraceEvent, Value};
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+
+/// Steps between the snapshots kept for stepping back (see README: replay of at most this many
+/// steps bounds `stepBack`'s latency; memory is one snapshot per CHECKPOINT steps).
+pub const CHECKPOINT: u64 = 1000;
+
+/// Why the run stopped (DAP's `reason`).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Reason {
+    Entry,
+    Step,
+    Breakpoint,
+    FunctionBreakpoint,
+    Exception,
+    Pause,
+    Goto,
+}
+
+impl Reason {
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::Entry => "entry",
+            Reason::Step => "step",
+            Reason::Breakpoint => "breakpoint",
+            Reason::FunctionBreakpoint => "function breakpoint",
+            Reason::Exception => "exception",
+            Reason::Pause => "pause",
+            Reason::Goto => "goto",
+        }
+    }
+}
+
+/// What a motion ended in.
+#[derive(Debug)]
+pub enum Outcome {
+    Stopped(Stop),
+    /// The run ended (a root port, max time, or an error with exception breakpoints off).
+    Ended(End),
+}
+
+/// A stop: the reason and, for a stop at a note, the run captured there.
+#[derive(Clone, Debug)]
+pub struct Stop {
+    pub reason: Reason,
+    /// The node the stop is about (its branch is the stopped thread).
+    pub node: NodeId,
+    pub description: Option<String>,
+    pub text: Option<String>,
+    pub breakpoints: Vec<i64>,
+    /// The run at the note (`None`: at the end of the step, the runner's own state).
+    pub capture: Option<Capture>,
+    /// The note's kind of line (for the innermost state frame's line).
+    pub target: Option<crate::lines::Target>,
+}
+
+/// Where the run stands.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct Position {
+    pub step: u64,
+    /// `None`: after the whole step.
+    pub note: Option<usize>,
+}
+
+/// Lines for the Debug Console (the run's trace, logpoints).
+pub type Output = Vec<(String, String)>;
+
+pub struct Session {
+    pub runner: Runner,
+    pub program: Arc<Program>,
+    pub paths: HashMap<String, NodeId>,
+    pub lines: SourceLines,
+    pub breakpoints: Breakpoints,
+    initial: Snapshot,
+    checkpoints: BTreeMap<u64, Snapshot>,
+    started: bool,
+    /// The snapshot before the current step (to capture notes of it).
+    before: Snapshot,
+    pub events: Vec<TraceEvent>,
+    pub notes: Vec<Note>,
+    pub position: Position,
+    pub stop: Option<Stop>,
+    /// The furthest step whose trace went to the console (replays print nothing).
+    printed: Option<u64>,
+    pub output: Output,
+    /// Set by the server when a `pause` arrives during a long motion.
+    pub pause_requested: Box<dyn FnMut() -> bool>,
+}
+
+/// Predicates for forward motions.
+enum Until {
+    Breakpoint,
+    StepEnd(u64),
+    /// Into the next script line, script or activation.
+    Any,
+    /// The node, or an ancestor, leaves.
+    Leaves(NodeId),
+}
+
+impl Session {
+    pub fn new(
+        program: Program,
+        world: lf_run::World,
+        parameter: Value,
+        options: Options,
+    ) -> Result<Session, String> {
+        let program = Arc::new(program);
+        let mut runner = Runner::new(program.clone(), Arc::new(world), parameter, options)
+            .map_err(|e| e.to_string())?;
+        runner.set_debug(true)?;
+        let paths = program
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.path.clone(), NodeId(i as u32)))
+            .collect();
+        let initial = runner.snapshot().clone();
+        Ok(Session {
+            lines: SourceLines::new(&program),
+            runner,
+            program,
+            paths,
+            breakpoints: Breakpoints::default(),
+            before: initial.clone(),
+            initial,
+            checkpoints: BTreeMap::new(),
+            started: false,
+            events: Vec::new(),
+            notes: Vec::new(),
+            position: Position {
+                step: 0,
+                note: None,
+            },
+            stop: None,
+            printed: None,
+            output: Vec::new(),
+            pause_requested: Box::new(|| false),
+        })
+    }
+
+    pub fn started(&self) -> bool {
+        self.started
+    }
+
+    /// The data a stop shows: the capture's, else the runner's.
+    pub fn shown(&self) -> &Snapshot {
+        match self.stop.as_ref().and_then(|s| s.capture.as_ref()) {
+            Some(capture) => &capture.snapshot,
+            None => self.runner.snapshot(),
+        }
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Running steps.
+
+    /// Runs the next step (the start first); keeps a checkpoint every CHECKPOINT steps.
+    fn run_step(&mut self) -> Result<(), String> {
+        self.before = self.runner.snapshot().clone();
+        let start = !self.started;
+        let result = self.runner.debug_step(start, None, None)?;
+        self.started = true;
+        self.events = result.events;
+        self.notes = result.notes;
+        let step = self.runner.snapshot().step;
+        self.position = Position { step, note: None };
+        if step % CHECKPOINT == 0 && !self.checkpoints.contains_key(&step) {
+            self.checkpoints
+                .insert(step, self.runner.snapshot().clone());
+        }
+        if self.printed.is_none_or(|p| step > p) {
+            self.printed = Some(step);
+            for event in &self.events {
+                self.output.push(("stdout".into(), format!("{event}\n")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Re-runs the current step capturing note `k` (and setting a Lua local there).
+    fn capture(&mut self, k: usize, set: Option<(String, Value)>) -> Result<Capture, String> {
+        let after = self.runner.snapshot().clone();
+        self.runner.restore(self.before.clone());
+        let start = self.position.step == 0;
+        let changes = set.is_some();
+        let result = self.runner.debug_step(start, Some(k), set);
+        if result.is_err() || !changes {
+            // The same step again: the same state after it (deterministic).
+            self.runner.restore(after);
+        }
+        let result = result?;
+        if changes {
+            self.events = result.events;
+            self.notes = result.notes;
+            self.forget_future();
+        }
+        result.capture.ok_or_else(|| {
+            format!(
+                "internal: note {k} of step {} was not reached",
+                self.position.step
+            )
+        })
+    }
+
+    /// After a change to the run, the checkpoints past now describe another future.
+    fn forget_future(&mut self) {
+        let step = self.position.step;
+        self.checkpoints.retain(|s, _| *s <= step);
+        self.printed = Some(step);
+    }
+
+    /// Puts the run at the end of step `target` (replaying from the nearest checkpoint).
+    fn goto_step(&mut self, target: u64) -> Result<(), String> {
+        let from = if target == 0 {
+            None
+        } else {
+            self.checkpoints.range(..target).next_back()
+        };
+        match from {
+            Some((_, snapshot)) => {
+                self.runner.restore(snapshot.clone());
+                self.started = true;
+            }
+            None => {
+                self.runner.restore(self.initial.clone());
+                self.started = false;
+            }
+        }
+        while !self.started || self.runner.snapshot().step < target {
+            self.run_step()?;
+            if self.runner.end().is_some() && self.runner.snapshot().step < target {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Motions.
+
+    pub fn entry(&mut self) -> Result<Outcome, String> {
+        if !self.started {
+            self.run_step()?;
+        }
+        Ok(self.stop_at_end(Reason::Entry))
+    }
+
+    pub fn continue_(&mut self) -> Result<Outcome, String> {
+        self.forward(Until::Breakpoint)
+    }
+
+    pub fn next(&mut self) -> Result<Outcome, String> {
+        let target = if self.started && self.position.note.is_some() {
+            self.position.step
+        } else if self.started {
+            self.position.step + 1
+        } else {
+            0
+        };
+        self.forward(Until::StepEnd(target))
+    }
+
+    pub fn step_in(&mut self) -> Result<Outcome, String> {
+        self.forward(Until::Any)
+    }
+
+    pub fn step_out(&mut self) -> Result<Outcome, String> {
+        match self.stop.as_ref().map(|s| s.node) {
+            Some(node) => self.forward(Until::Leaves(node)),
+            None => self.forward(Until::Breakpoint),
+        }
+    }
+
+    /// The end of the previous step (the state before the current one).
+    pub fn step_back(&mut self) -> Result<Outcome, String> {
+        let step = self.position.step;
+        let target = if self.position.note.is_some() {
+            step.checked_sub(1)
+        } else {
+            step.checked_sub(1)
+        };
+        match target {
+            Some(target) => {
+                self.goto_step(target)?;
+                Ok(self.stop_at_end(Reason::Step))
+            }
+            None => {
+                self.goto_step(0)?;
+                Ok(self.stop_at_end(Reason::Entry))
+            }
+        }
+    }
+
+    /// Back to the latest breakpoint hit before the current position (or to the start).
+    pub fn reverse_continue(&mut self) -> Result<Outcome, String> {
+        let here = self.position;
+        let mut segment_end = here.step;
+        loop {
+            let segment_start = if segment_end == 0 {
+                None
+            } else {
+                self.checkpoints
+                    .range(..segment_end)
+                    .next_back()
+                    .map(|(s, _)| *s)
+            };
+            // Candidates of steps (segment_start, segment_end], latest first.
+            let first = segment_start.map_or(0, |s| s + 1);
+            let mut candidates = Vec::new();
+            self.goto_step(first)?;
+            loop {
+                let step = self.position.step;
+                for (k, note) in self.notes.iter().enumerate() {
+                    let before_here =
+                        step < here.step || (step == here.step && here.note.is_some_and(|n| k < n));
+                    if !before_here {
+                        continue;
+                    }
+                    let ids =
+                        self.breakpoints
+                            .matching(&self.program, &self.paths, note, &self.events);
+                    if !ids.is_empty() {
+                        candidates.push((step, k));
+                    }
+                }
+                if step >= segment_end || self.runner.end().is_some() {
+                    break;
+                }
+                self.run_step()?;
+            }
+            for (step, k) in candidates.into_iter().rev() {
+                self.goto_step(step)?;
+                if let Some(stop) = self.judge(k, false)? {
+                    self.position.note = Some(k);
+                    self.stop = Some(stop.clone());
+                    return Ok(Outcome::Stopped(stop));
+                }
+            }
+            match segment_start {
+                Some(start) if start > 0 => segment_end = start,
+                _ => {
+                    self.goto_step(0)?;
+                    return Ok(self.stop_at_end(Reason::Entry));
+                }
+            }
+        }
+    }
+
+    /// Moves forwards until `until` holds at a note (or the step ends, for StepEnd).
+    fn forward(&mut self, until: Until) -> Result<Outcome, String> {
+        if self.runner.end().is_some() && self.started && self.position.note.is_none() {
+            return Ok(self.finish());
+        }
+        let mut from = match (self.started, self.position.note) {
+            (false, _) => None,
+            (true, Some(k)) => Some(k + 1),
+            (true, None) => None,
+        };
+        if !self.started || from.is_none() {
+            self.run_step()?;
+            from = Some(0);
+        }
+        let mut steps = 0u64;
+        loop {
+            let start = from.take().unwrap_or(0);
+            for k in start..self.notes.len() {
+                if let Some(stop) = self.check(k, &until)? {
+                    self.position.note = Some(k);
+                    self.stop = Some(stop.clone());
+                    return Ok(Outcome::Stopped(stop));
+                }
+            }
+            if let Until::StepEnd(target) = until {
+                if self.position.step >= target {
+                    return Ok(self.stop_at_end(Reason::Step));
+                }
+            }
+            if let Some(outcome) = self.at_end_of_run() {
+                return Ok(outcome);
+            }
+            steps += 1;
+            if steps % 256 == 0 && (self.pause_requested)() {
+                return Ok(self.stop_at_end(Reason::Pause));
+            }
+            self.run_step()?;
+        }
+    }
+
+    /// At a run's end: an exception stop for an error (when asked), else the end.
+    fn at_end_of_run(&mut self) -> Option<Outcome> {
+        let end = self.runner.end()?.clone();
+        if let End::Error(error) = &end {
+            if self.breakpoints.runtime_errors && self.position.note.is_none() {
+                let node = self
+                    .paths
+                    .get(&error.state)
+                    .copied()
+                    .unwrap_or(Program::ROOT);
+                let stop = Stop {
+                    reason: Reason::Exception,
+                    node,
+                    description: Some(format!("run-time error ({})", error.kind.name())),
+                    text: Some(error.message.clone()),
+                    breakpoints: Vec::new(),
+                    capture: None,
+                    target: None,
+                };
+                self.position.note = Some(self.notes.len());
+                self.stop = Some(stop.clone());
+                return Some(Outcome::Stopped(stop));
+            }
+        }
+        Some(self.finish())
+    }
+
+    fn finish(&mut self) -> Outcome {
+        let end = self.runner.end().cloned().unwrap_or(End::TimedOut);
+        Outcome::Ended(end)
+    }
+
+    fn stop_at_end(&mut self, reason: Reason) -> Outcome {
+        self.position.note = None;
+        let node = self.innermost_active();
+        let stop = Stop {
+            reason,
+            node,
+            description: None,
+            text: None,
+            breakpoints: Vec::new(),
+            capture: None,
+            target: None,
+        };
+        self.stop = Some(stop.clone());
+        Outcome::Stopped(stop)
+    }
+
+    fn innermost_active(&self) -> NodeId {
+        let instances = &self.runner.snapshot().instances;
+        let mut node = Program::ROOT;
+        loop {
+            let Some(state) = self.program.node(node).state() else {
+                return node;
+            };
+            match state.children.iter().find(|c| instances[c.index()].active) {
+                Some(child) => node = *child,
+                None => return node,
+            }
+        }
+    }
+
+    /// Whether note `k` of the current step stops a motion.
+    fn check(&mut self, k: usize, until: &Until) -> Result<Option<Stop>, String> {
+        let note = &self.notes[k];
+        match until {
+            Until::Breakpoint | Until::StepEnd(_) => {
+                if let Some(stop) = self.error_port(k) {
+                    return Ok(Some(stop));
+                }
+                self.judge(k, true)
+            }
+            Until::Any => {
+                let interesting = match note {
+                    Note::Line { .. } | Note::Script { .. } => true,
+                    Note::Event(i) => matches!(
+                        self.events.get(*i).map(|e| &e.kind),
+                        Some(EventKind::Activate { .. })
+                    ),
+                };
+                if !interesting {
+                    return Ok(None);
+                }
+                let target =
+                    breakpoints::note_target(&self.program, &self.paths, note, &self.events);
+                let Some((node, target)) = target else {
+                    return Ok(None);
+                };
+                let capture = self.capture(k, None)?;
+                Ok(Some(Stop {
+                    reason: Reason::Step,
+                    node,
+                    description: None,
+                    text: None,
+                    breakpoints: Vec::new(),
+                    capture: Some(capture),
+                    target: Some(target),
+                }))
+            }
+            Until::Leaves(node) => {
+                let Note::Event(i) = note else {
+                    return Ok(None);
+                };
+                let Some(event) = self.events.get(*i) else {
+                    return Ok(None);
+                };
+                if !matches!(event.kind, EventKind::Exit { .. }) {
+                    return Ok(None);
+                }
+                let Some(&left) = self.paths.get(&event.state) else {
+                    return Ok(None);
+                };
+                if !self.is_ancestor_or_self(left, *node) {
+                    return Ok(None);
+                }
+                let parent = self.program.node(left).parent.unwrap_or(left);
+                let capture = self.capture(k, None)?;
+                Ok(Some(Stop {
+                    reason: Reason::Step,
+                    node: parent,
+                    description: None,
+                    text: None,
+                    breakpoints: Vec::new(),
+                    capture: Some(capture),
+                    target: None,
+                }))
+            }
+        }
+    }
+
+    fn is_ancestor_or_self(&self, ancestor: NodeId, mut node: NodeId) -> bool {
+        loop {
+            if node == ancestor {
+                return true;
+            }
+            match self.program.node(node).parent {
+                Some(parent) => node = parent,
+                None => return false,
+            }
+        }
+    }
+
+    /// A port named `Error` fired, with the `error-ports` filter on.
+    fn error_port(&mut self, k: usize) -> Option<Stop> {
+        if !self.breakpoints.error_ports {
+            return None;
+        }
+        let Note::Event(i) = &self.notes[k] else {
+            return None;
+        };
+        let event = self.events.get(*i)?.clone();
+        let EventKind::Exit { port: Some(port) } = &event.kind else {
+            return None;
+        };
+        if port != "Error" {
+            return None;
+        }
+        let node = *self.paths.get(&event.state)?;
+        let capture = self.capture(k, None).ok();
+        Some(Stop {
+            reason: Reason::Exception,
+            node,
+            description: Some("port `Error` fired".into()),
+            text: Some(format!("`{}` left through its `Error` port", event.state)),
+            breakpoints: Vec::new(),
+            capture,
+            target: None,
+        })
+    }
+
+    /// The breakpoints at note `k`, with their conditions, hit counts and logpoints judged;
+    /// a stop when one of them breaks. `count`: hits are counted (forward runs only).
+    fn judge(&mut self, k: usize, count: bool) -> Result<Option<Stop>, String> {
+        let note = self.notes[k].clone();
+        let ids = self
+            .breakpoints
+            .matching(&self.program, &self.paths, &note, &self.events);
+        if ids.is_empty() {
+            return Ok(None);
+        }
+        let Some((node, target)) =
+            breakpoints::note_target(&self.program, &self.paths, &note, &self.events)
+        else {
+            return Ok(None);
+        };
+        let capture = self.capture(k, None)?;
+        let mut breaking = Vec::new();
+        let mut function = false;
+        for id in ids {
+            let Some(bp) = self.breakpoints.get_mut(id) else {
+                continue;
+            };
+            let options = bp.options.clone();
+            if let Some(condition) = &options.condition {
+                match self.evaluate_at(&capture, node, condition) {
+                    Ok(value) if !value.truthy() => continue,
+                    Ok(_) => {}
+                    Err(message) => self.output.push((
+                        "stderr".into(),
+                        format!("breakpoint condition `{condition}`: {message}\n"),
+                    )),
+                }
+            }
+            let Some(bp) = self.breakpoints.get_mut(id) else {
+                continue;
+            };
+            if count {
+                bp.hits += 1;
+            }
+            let hits = bp.hits;
+            function |= matches!(bp.target, breakpoints::BreakTarget::Function(_));
+            if let Some(hit) = options.hit_condition {
+                if count && !hit.holds(hits) {
+                    continue;
+                }
+            }
+            if let Some(message) = &options.log_message {
+                let text = self.log_text(&capture, node, message);
+                self.output.push(("console".into(), format!("{text}\n")));
+                continue;
+            }
+            breaking.push(id);
+        }
+        if breaking.is_empty() {
+            return Ok(None);
+        }
+        Ok(Some(Stop {
+            reason: if function {
+                Reason::FunctionBreakpoint
+            } else {
+                Reason::Breakpoint
+            },
+            node,
+            description: None,
+            text: None,
+            breakpoints: breaking,
+            capture: Some(capture),
+            target: Some(target),
+        }))
+    }
+
+    fn log_text(&mut self, capture: &Capture, node: NodeId, message: &str) -> String {
+        let mut text = String::new();
+        for piece in eval::log_pieces(message) {
+            match piece {
+                eval::Piece::Text(t) => text.push_str(t),
+                eval::Piece::Expression(e) => match self.evaluate_at(capture, node, e) {
+                    Ok(value) => text.push_str(&value.to_string()),
+                    Err(message) => text.push_str(&format!("<{message}>")),
+                },
+            }
+        }
+        text
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Evaluation and changes.
+
+    /// Evaluates `text` in `node`'s scope with the run as `capture` shows it: as an LF
+    /// expression, else as Lua with the frame's locals and upvalues.
+    pub fn evaluate_at(
+        &mut self,
+        capture: &Capture,
+        node: NodeId,
+        text: &str,
+    ) -> Result<Value, String> {
+        let after = self.runner.snapshot().clone();
+        self.runner.restore(capture.snapshot.clone());
+        let result = self.evaluate_here(capture.frame.as_ref(), node, text);
+        self.runner.restore(after);
+        result
+    }
+
+    /// Evaluates in the runner's current state.
+    fn evaluate_here(
+        &mut self,
+        frame: Option<&lf_run::debug::LuaFrame>,
+        node: NodeId,
+        text: &str,
+    ) -> Result<Value, String> {
+        let mut locals: Vec<(String, Value)> = Vec::new();
+        if let Some(frame) = frame {
+            locals.extend(frame.upvalues.iter().cloned());
+            locals.extend(frame.locals.iter().cloned());
+        }
+        // In a Lua frame a name means the Lua local first.
+        let lua_first = frame.is_some();
+        let lf = eval::parse_lf(text);
+        match (&lf, lua_first) {
+            (Ok(expr), false) => self.runner.debug_eval(node, expr),
+            (Ok(expr), true) => self
+                .runner
+                .debug_eval_lua(node, text, &locals)
+                .or_else(|lua_error| self.runner.debug_eval(node, expr).map_err(|_| lua_error)),
+            (Err(_), _) => self.runner.debug_eval_lua(node, text, &locals),
+        }
+    }
+
+    /// Evaluates in the current stop's view.
+    pub fn evaluate(&mut self, node: NodeId, lua: bool, text: &str) -> Result<Value, String> {
+        match self.stop.as_ref().and_then(|s| s.capture.clone()) {
+            Some(capture) => {
+                let capture = if lua {
+                    capture
+                } else {
+                    Capture {
+                        frame: None,
+                        ..capture
+                    }
+                };
+                self.evaluate_at(&capture, node, text)
+            }
+            None => self.evaluate_here(None, node, text),
+        }
+    }
+
+    /// `setVariable` on a state's `variable` (a field path below it, or the whole value).
+    pub fn set_state_variable(
+        &mut self,
+        node: NodeId,
+        path: &[crate::view::PathStep],
+        value: Value,
+    ) -> Result<Value, String> {
+        let mut snapshot = self.runner.snapshot().clone();
+        let instance = &mut snapshot.instances[node.index()];
+        crate::view::set_at(&mut instance.variable, path, value.clone())?;
+        let shown = instance.variable.clone();
+        self.runner.restore(snapshot);
+        if let Some(capture) = self.stop.as_mut().and_then(|s| s.capture.as_mut()) {
+            crate::view::set_at(
+                &mut capture.snapshot.instances[node.index()].variable,
+                path,
+                value.clone(),
+            )?;
+        }
+        self.forget_future();
+        let _ = shown;
+        Ok(value)
+    }
+
+    /// `setVariable` on a Lua local: the step is run again with the change made at the stop's
+    /// note, so the rest of the script (and the run) sees it.
+    pub fn set_lua_local(&mut self, name: &str, value: Value) -> Result<Value, String> {
+        let Some(k) = self.position.note else {
+            return Err("not stopped in a script".into());
+        };
+        let capture = self.capture(k, Some((name.to_string(), value.clone())))?;
+        if let Some(stop) = self.stop.as_mut() {
+            stop.capture = Some(capture);
+        }
+        Ok(value)
+    }
+
+    /// Back to the start (`restart`): the same program, world and parameter.
+    pub fn restart(&mut self) {
+        self.runner.restore(self.initial.clone());
+        self.started = false;
+        self.position = Position {
+            step: 0,
+            note: None,
+        };
+        self.stop = None;
+        self.breakpoints.reset_hits();
+    }
+}

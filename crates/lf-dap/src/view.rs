@@ -1,0 +1,506 @@
+//! What a stop shows: threads (one per parallel branch), stack frames (the Lua frame, then the
+//! active states innermost → root), scopes and expandable variables. References (frame ids,
+//! variable references) live until the run moves on.
+
+use crate::lines::Target;
+use crate::session::Session;
+use lf_run::engine::Instance;
+use lf_run::source::{Part, Place};
+use lf_run::{End, NodeId, Program, Value};
+use serde_json::{json, Value as Json};
+use std::collections::HashMap;
+
+/// One step of a path into a value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PathStep {
+    Field(String),
+    Index(usize),
+}
+
+/// What a frame is.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub node: NodeId,
+    pub lua: bool,
+}
+
+/// What a variables reference expands to; `root` says what setVariable changes.
+#[derive(Clone, Debug)]
+pub enum Settable {
+    No,
+    Variable(NodeId),
+    LuaLocal,
+}
+
+#[derive(Clone, Debug)]
+pub struct Container {
+    pub children: Vec<(String, Value)>,
+    pub settable: Settable,
+    /// The path below the settable root (empty: the children are the roots themselves).
+    pub path: Vec<PathStep>,
+}
+
+/// Ids handed out for the current stop.
+#[derive(Default)]
+pub struct Refs {
+    pub frames: Vec<Frame>,
+    pub containers: Vec<Container>,
+    threads: HashMap<String, i64>,
+    next_thread: i64,
+}
+
+impl Refs {
+    /// Forgets frames and variables (the run moved); thread ids stay.
+    pub fn clear(&mut self) {
+        self.frames.clear();
+        self.containers.clear();
+    }
+
+    pub fn thread_id(&mut self, path: &str) -> i64 {
+        if let Some(id) = self.threads.get(path) {
+            return *id;
+        }
+        self.next_thread += 1;
+        self.threads.insert(path.to_string(), self.next_thread);
+        self.next_thread
+    }
+
+    fn container(&mut self, container: Container) -> i64 {
+        self.containers.push(container);
+        self.containers.len() as i64
+    }
+}
+
+/// The branches of the active tree: the root, and every active node whose parent has more than
+/// one active child (a barrier's fork). Each with its deepest single-line descendant.
+pub fn branches(program: &Program, instances: &[Instance]) -> Vec<(NodeId, NodeId)> {
+    let mut out = Vec::new();
+    walk_branch(program, instances, Program::ROOT, &mut out);
+    out
+}
+
+fn walk_branch(
+    program: &Program,
+    instances: &[Instance],
+    top: NodeId,
+    out: &mut Vec<(NodeId, NodeId)>,
+) {
+    let mut node = top;
+    let index = out.len();
+    out.push((top, top));
+    loop {
+        let active: Vec<NodeId> = program
+            .node(node)
+            .state()
+            .map(|s| {
+                s.children
+                    .iter()
+                    .copied()
+                    .filter(|c| instances[c.index()].active)
+                    .collect()
+            })
+            .unwrap_or_default();
+        match active.as_slice() {
+            [] => break,
+            [only] => node = *only,
+            many => {
+                for child in many {
+                    walk_branch(program, instances, *child, out);
+                }
+                break;
+            }
+        }
+    }
+    out[index].1 = node;
+}
+
+/// The branch (top node) that `node` is in.
+pub fn branch_of(program: &Program, instances: &[Instance], node: NodeId) -> NodeId {
+    let branches = branches(program, instances);
+    let mut at = node;
+    loop {
+        if branches.iter().any(|(top, _)| *top == at) {
+            return at;
+        }
+        match program.node(at).parent {
+            Some(parent) => at = parent,
+            None => return Program::ROOT,
+        }
+    }
+}
+
+impl Session {
+    pub fn threads(&self, refs: &mut Refs) -> Json {
+        let shown = self.shown();
+        let mut threads = Vec::new();
+        for (top, _) in branches(&self.program, &shown.instances) {
+            let path = &self.program.node(top).path;
+            threads.push(json!({ "id": refs.thread_id(path), "name": path }));
+        }
+        json!({ "threads": threads })
+    }
+
+    pub fn stopped_thread(&self, refs: &mut Refs) -> i64 {
+        let node = self.stop.as_ref().map_or(Program::ROOT, |s| s.node);
+        let top = branch_of(&self.program, &self.shown().instances, node);
+        refs.thread_id(&self.program.node(top).path)
+    }
+
+    fn source(&self, node: NodeId) -> Option<Json> {
+        let machine = self.program.machines.get(self.program.node(node).machine)?;
+        let file = machine.file.as_ref()?;
+        Some(json!({
+            "name": file.file_name().map(|n| n.to_string_lossy().to_string()),
+            "path": crate::lines::canonical(file).display().to_string(),
+        }))
+    }
+
+    fn line(&self, node: NodeId, target: Target) -> Option<u32> {
+        let n = self.program.node(node);
+        self.lines
+            .line_of(n.machine, &n.local_path, target)
+            .map(|(_, line)| line)
+    }
+
+    pub fn stack_trace(&self, refs: &mut Refs, thread: i64) -> Json {
+        let shown = self.shown();
+        let branches = branches(&self.program, &shown.instances);
+        let Some((top, leaf)) = branches
+            .iter()
+            .find(|(top, _)| refs.thread_id(&self.program.node(*top).path) == thread)
+            .copied()
+        else {
+            return json!({ "stackFrames": [], "totalFrames": 0 });
+        };
+        let stop = self.stop.as_ref();
+        let stopped_here =
+            stop.is_some_and(|s| branch_of(&self.program, &shown.instances, s.node) == top);
+        let mut frames = Vec::new();
+        let innermost = match stop {
+            Some(s) if stopped_here => s.node,
+            _ => leaf,
+        };
+        // The error's own position first, for an exception stop.
+        if let (Some(stop), Some(End::Error(error)), true) = (stop, self.runner.end(), stopped_here)
+        {
+            if stop.reason == crate::session::Reason::Exception {
+                if let Some(Place::Source(location)) = &error.place {
+                    let id = push_frame(refs, innermost, true);
+                    frames.push(json!({
+                        "id": id,
+                        "name": format!("{} (error)", self.program.node(innermost).path),
+                        "source": { "name": location.file.file_name().map(|n| n.to_string_lossy().to_string()),
+                                    "path": crate::lines::canonical(&location.file).display().to_string() },
+                        "line": location.line,
+                        "column": location.column,
+                    }));
+                }
+            }
+        }
+        if let Some(stop) = stop.filter(|_| stopped_here) {
+            if let Some(Target::Lua { part, line }) = stop.target {
+                let lf_line = self.line(stop.node, Target::Lua { part, line });
+                let id = push_frame(refs, stop.node, true);
+                frames.push(json!({
+                    "id": id,
+                    "name": format!("{}.{} (Lua line {line})", self.program.node(stop.node).name, part_name(part)),
+                    "source": self.source(stop.node),
+                    "line": lf_line.unwrap_or(0),
+                    "column": 1,
+                }));
+            }
+        }
+        let mut node = Some(innermost);
+        let mut first = true;
+        while let Some(id) = node {
+            let n = self.program.node(id);
+            let target = match stop.and_then(|s| s.target) {
+                Some(t) if first && stopped_here && !matches!(t, Target::Lua { .. }) => t,
+                _ => Target::Header,
+            };
+            let line = self
+                .line(id, target)
+                .or_else(|| self.line(id, Target::Header));
+            let frame_id = push_frame(refs, id, false);
+            let mut frame = json!({
+                "id": frame_id,
+                "name": n.path,
+                "line": line.unwrap_or(0),
+                "column": 1,
+            });
+            if let Some(source) = self.source(id) {
+                frame["source"] = source;
+            } else {
+                frame["presentationHint"] = json!("subtle");
+            }
+            frames.push(frame);
+            first = false;
+            node = n.parent;
+        }
+        let total = frames.len();
+        json!({ "stackFrames": frames, "totalFrames": total })
+    }
+
+    pub fn scopes(&self, refs: &mut Refs, frame: i64) -> Result<Json, String> {
+        let frame = refs
+            .frames
+            .get((frame - 1).max(0) as usize)
+            .cloned()
+            .filter(|_| frame >= 1)
+            .ok_or_else(|| format!("no frame {frame} (the run moved on?)"))?;
+        let shown = self.shown().clone();
+        let mut scopes = Vec::new();
+        if frame.lua {
+            if let Some(lua) = self
+                .stop
+                .as_ref()
+                .and_then(|s| s.capture.as_ref())
+                .and_then(|c| c.frame.as_ref())
+            {
+                let locals = refs.container(Container {
+                    children: lua.locals.clone(),
+                    settable: Settable::LuaLocal,
+                    path: Vec::new(),
+                });
+                let upvalues = refs.container(Container {
+                    children: lua.upvalues.clone(),
+                    settable: Settable::No,
+                    path: Vec::new(),
+                });
+                scopes.push(scope("Locals", "locals", locals, false));
+                scopes.push(scope("Upvalues", "upvalues", upvalues, false));
+            }
+        }
+        let instance = &shown.instances[frame.node.index()];
+        let state = refs.container(Container {
+            children: vec![
+                ("parameter".into(), instance.parameter.clone()),
+                ("result".into(), instance.result.clone()),
+                ("variable".into(), instance.variable.clone()),
+            ],
+            settable: Settable::Variable(frame.node),
+            path: Vec::new(),
+        });
+        scopes.push(scope("State", "arguments", state, false));
+        if !instance.globals.is_empty() {
+            let globals = refs.container(Container {
+                children: instance.globals.clone(),
+                settable: Settable::No,
+                path: Vec::new(),
+            });
+            scopes.push(scope("Lua globals", "registers", globals, true));
+        }
+        let children = self.children_values(&shown.instances, frame.node);
+        if !children.is_empty() {
+            let reference = refs.container(Container {
+                children,
+                settable: Settable::No,
+                path: Vec::new(),
+            });
+            scopes.push(scope("Children", "registers", reference, false));
+        }
+        let services = self.services_values(instance, shown.step);
+        let reference = refs.container(Container {
+            children: services,
+            settable: Settable::No,
+            path: Vec::new(),
+        });
+        scopes.push(scope("Services", "registers", reference, true));
+        Ok(json!({ "scopes": scopes }))
+    }
+
+    fn children_values(&self, instances: &[Instance], node: NodeId) -> Vec<(String, Value)> {
+        let Some(state) = self.program.node(node).state() else {
+            return Vec::new();
+        };
+        state
+            .children
+            .iter()
+            .map(|c| {
+                let i = &instances[c.index()];
+                let mut fields = vec![("active".to_string(), Value::Bool(i.active))];
+                if let Some(port) = &i.left_through {
+                    fields.push(("port".into(), Value::String(port.clone())));
+                }
+                if !i.result.is_nil() {
+                    fields.push(("result".into(), i.result.clone()));
+                }
+                (self.program.node(*c).name.clone(), Value::Struct(fields))
+            })
+            .collect()
+    }
+
+    /// The node's operations (request, status, reply) and the events the run has read.
+    fn services_values(&self, instance: &Instance, step: u64) -> Vec<(String, Value)> {
+        let mut out = Vec::new();
+        for op in &instance.operations {
+            let arrived = step >= op.reply_step;
+            let mut fields = vec![("request".to_string(), op.request.clone())];
+            if arrived {
+                fields.push((
+                    "status".into(),
+                    Value::String(op.reply.outcome.status().to_string()),
+                ));
+                let key = match op.reply.outcome {
+                    lf_run::world::Outcome::Success(_) => "result",
+                    lf_run::world::Outcome::Error(_) => "error",
+                };
+                fields.push((key.into(), op.reply.outcome.value().clone()));
+            } else {
+                fields.push(("status".into(), Value::String("pending".into())));
+            }
+            out.push((
+                format!("{}.operation(\"{}\")", op.service, op.operation),
+                Value::Struct(fields),
+            ));
+        }
+        for (service, event) in &self.runner.snapshot().seen_events {
+            let value = self.last_event_value(service, event);
+            out.push((format!("{service}.event(\"{event}\")"), value));
+        }
+        out
+    }
+
+    fn last_event_value(&self, service: &str, event: &str) -> Value {
+        self.events
+            .iter()
+            .rev()
+            .find_map(|e| match &e.kind {
+                lf_run::EventKind::Event {
+                    service: s,
+                    event: ev,
+                    value,
+                } if s == service && ev == event => Some(value.clone()),
+                _ => None,
+            })
+            .unwrap_or(Value::String("(read before this step)".into()))
+    }
+
+    pub fn variables(&self, refs: &mut Refs, reference: i64) -> Result<Json, String> {
+        let container = refs
+            .containers
+            .get((reference - 1).max(0) as usize)
+            .cloned()
+            .filter(|_| reference >= 1)
+            .ok_or_else(|| format!("no variables reference {reference} (the run moved on?)"))?;
+        let mut out = Vec::new();
+        for (i, (name, value)) in container.children.iter().enumerate() {
+            let step = match name.strip_prefix('[').and_then(|n| n.strip_suffix(']')) {
+                Some(_) => PathStep::Index(i),
+                None => PathStep::Field(name.clone()),
+            };
+            let mut path = container.path.clone();
+            path.push(step);
+            out.push(variable(refs, name, value, &container.settable, path));
+        }
+        Ok(json!({ "variables": out }))
+    }
+
+    /// The frame's node (for evaluate, setVariable).
+    pub fn frame_node(&self, refs: &Refs, frame: Option<i64>) -> Result<(NodeId, bool), String> {
+        match frame {
+            None => Ok((
+                self.stop.as_ref().map_or(Program::ROOT, |s| s.node),
+                self.stop
+                    .as_ref()
+                    .and_then(|s| s.capture.as_ref())
+                    .is_some_and(|c| c.frame.is_some()),
+            )),
+            Some(id) => refs
+                .frames
+                .get((id - 1).max(0) as usize)
+                .filter(|_| id >= 1)
+                .map(|f| (f.node, f.lua))
+                .ok_or_else(|| format!("no frame {id} (the run moved on?)")),
+        }
+    }
+}
+
+fn push_frame(refs: &mut Refs, node: NodeId, lua: bool) -> i64 {
+    refs.frames.push(Frame { node, lua });
+    refs.frames.len() as i64
+}
+
+fn part_name(part: Part) -> String {
+    part.label()
+}
+
+fn scope(name: &str, hint: &str, reference: i64, expensive: bool) -> Json {
+    json!({
+        "name": name,
+        "presentationHint": hint,
+        "variablesReference": reference,
+        "expensive": expensive,
+    })
+}
+
+/// One variable; structured values get a reference to their fields or items.
+pub fn variable(
+    refs: &mut Refs,
+    name: &str,
+    value: &Value,
+    settable: &Settable,
+    path: Vec<PathStep>,
+) -> Json {
+    let reference = expandable(refs, value, settable, path);
+    json!({
+        "name": name,
+        "value": short(value),
+        "type": value.kind(),
+        "variablesReference": reference,
+    })
+}
+
+/// A reference for a struct's fields or an array's items (0 for a plain value).
+pub fn expandable(refs: &mut Refs, value: &Value, settable: &Settable, path: Vec<PathStep>) -> i64 {
+    let children: Vec<(String, Value)> = match value {
+        Value::Struct(fields) if !fields.is_empty() => fields.clone(),
+        Value::Array(items) if !items.is_empty() => items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (format!("[{}]", i + 1), v.clone()))
+            .collect(),
+        _ => return 0,
+    };
+    refs.container(Container {
+        children,
+        settable: settable.clone(),
+        path,
+    })
+}
+
+/// A value as `lfc run` prints it, cut at 200 characters.
+pub fn short(value: &Value) -> String {
+    let text = value.to_string();
+    if text.chars().count() > 200 {
+        let cut: String = text.chars().take(199).collect();
+        format!("{cut}…")
+    } else {
+        text
+    }
+}
+
+/// Replaces the part of `root` at `path` by `value`.
+pub fn set_at(root: &mut Value, path: &[PathStep], value: Value) -> Result<(), String> {
+    let Some((step, rest)) = path.split_first() else {
+        *root = value;
+        return Ok(());
+    };
+    match (root, step) {
+        (Value::Struct(fields), PathStep::Field(name)) => {
+            match fields.iter_mut().find(|(n, _)| n == name) {
+                Some((_, v)) => set_at(v, rest, value),
+                None if rest.is_empty() => {
+                    fields.push((name.clone(), value));
+                    Ok(())
+                }
+                None => Err(format!("no field `{name}`")),
+            }
+        }
+        (Value::Array(items), PathStep::Index(i)) => match items.get_mut(*i) {
+            Some(v) => set_at(v, rest, value),
+            None => Err(format!("no item {}", i + 1)),
+        },
+        _ => Err("that part of the value cannot be set".into()),
+    }
+}

@@ -1,0 +1,407 @@
+//! What a debugger needs from a run (issue 12), off unless [`Runner::set_debug`] turns it on:
+//! a log of [`Note`]s per step (every trace event, every script call, every Lua line a script
+//! runs, in the order they happen), and on request a [`Capture`] of the run at one note — the
+//! run's data at that moment and, at a Lua line, the script's locals and upvalues — with an
+//! optional change to a Lua local applied there.
+//!
+//! A step runs its scripts to completion, so a debugger "stops" at note k of step s by
+//! restoring the snapshot before s and running s again with `capture_at(k)`: the run is
+//! deterministic, so the re-run passes the same notes and the capture is exact.
+
+use crate::engine::{RunState, Runner, Snapshot};
+use crate::lua::{self};
+use crate::program::NodeId;
+use crate::source::Part;
+use crate::trace::TraceEvent;
+use crate::value::Value;
+use mlua::{Lua, Table};
+use std::ffi::{CStr, CString};
+
+/// One thing that happened during a step, in order.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Note {
+    /// The step's trace event with this index (activate, exit, call, …).
+    Event(usize),
+    /// A state's script starts (`entry`, `exit` or an action).
+    Script { node: NodeId, part: Part },
+    /// A script is about to run Lua line `line` (1-based, the script's own numbering).
+    Line { node: NodeId, part: Part, line: u32 },
+}
+
+/// The run at one note.
+#[derive(Clone, Debug)]
+pub struct Capture {
+    pub snapshot: Snapshot,
+    /// At a [`Note::Line`]: the innermost script frame.
+    pub frame: Option<LuaFrame>,
+}
+
+/// A Lua frame's visible variables (temporaries and `_ENV` left out), in declaration order.
+#[derive(Clone, PartialEq, Debug, Default)]
+pub struct LuaFrame {
+    pub locals: Vec<(String, Value)>,
+    pub upvalues: Vec<(String, Value)>,
+}
+
+/// The debugger's state inside a run (kept out of [`Snapshot`]: it is not part of the run).
+#[derive(Default)]
+pub(crate) struct DebugLog {
+    pub(crate) notes: Vec<Note>,
+    /// The chunk name of the script running now (line hooks for other chunks are ignored).
+    pub(crate) chunk: Option<String>,
+    capture_at: Option<usize>,
+    set_local: Option<(String, Value)>,
+    capture: Option<Capture>,
+    /// Why a requested change of a local could not be made.
+    set_error: Option<String>,
+    events_noted: usize,
+}
+
+impl DebugLog {
+    /// Records `note` after the trace events not noted yet; captures the run if it is the
+    /// requested one.
+    pub(crate) fn note(&mut self, note: Note, events: &[TraceEvent], snapshot: &Snapshot) {
+        self.flush(events, snapshot);
+        self.push(note, snapshot);
+    }
+
+    /// Notes the trace events not noted yet (natives add events without telling the engine).
+    pub(crate) fn flush(&mut self, events: &[TraceEvent], snapshot: &Snapshot) {
+        while self.events_noted < events.len() {
+            let index = self.events_noted;
+            self.events_noted += 1;
+            self.push(Note::Event(index), snapshot);
+        }
+    }
+
+    fn push(&mut self, note: Note, snapshot: &Snapshot) {
+        let index = self.notes.len();
+        self.notes.push(note);
+        if self.capture_at == Some(index) {
+            self.capture = Some(Capture {
+                snapshot: snapshot.clone(),
+                frame: None,
+            });
+        }
+    }
+}
+
+/// A Lua value as the debugger shows it: data as [`Value`], anything else by its type.
+fn shown(value: &mlua::Value) -> Value {
+    lua::from_lua(value).unwrap_or_else(|_| Value::String(format!("<{}>", value.type_name())))
+}
+
+/// Called by the Lua hook on every line event while debugging.
+pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
+    let (index, set_local) = {
+        let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() else {
+            return Ok(());
+        };
+        let Some((node, part)) = state.current else {
+            return Ok(());
+        };
+        let state = &mut *state;
+        let Some(log) = state.debug.as_deref_mut() else {
+            return Ok(());
+        };
+        if log.chunk.as_deref() != Some(chunk) {
+            return Ok(());
+        }
+        log.flush(&state.events, &state.snapshot);
+        let index = log.notes.len();
+        log.notes.push(Note::Line { node, part, line });
+        if log.capture_at != Some(index) {
+            return Ok(());
+        }
+        (index, log.set_local.take())
+    };
+    let _ = index;
+    // The capture: outside the state's borrow (reading locals converts Lua values).
+    let mut set_error = None;
+    if let Some((name, value)) = &set_local {
+        if let Err(e) = set_frame_local(lua, chunk, name, value) {
+            set_error = Some(e.to_string());
+        }
+    }
+    let frame = frame_values(lua, chunk)?;
+    if let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() {
+        let snapshot = state.snapshot.clone();
+        if let Some(log) = state.debug.as_deref_mut() {
+            log.set_error = set_error;
+            log.capture = Some(Capture {
+                snapshot,
+                frame: Some(frame),
+            });
+        }
+    }
+    Ok(())
+}
+
+const SOURCE: &CStr = c"S";
+const FUNCTION: &CStr = c"f";
+
+/// Locals and upvalues of the innermost running function of chunk `chunk`.
+fn frame_values(lua: &Lua, chunk: &str) -> mlua::Result<LuaFrame> {
+    let chunk = CString::new(chunk).map_err(mlua::Error::external)?;
+    // SAFETY: the closure only uses the Lua C API on the stack it is given: it walks the call
+    // stack with lua_getstack/lua_getinfo, pushes copies of locals and upvalues into two new
+    // tables and leaves exactly those two tables as its results (exec_raw counts them).
+    let (locals, upvalues): (Table, Table) = unsafe {
+        lua.exec_raw((), |state| {
+            use mlua::ffi;
+            ffi::lua_createtable(state, 0, 0);
+            let locals = ffi::lua_gettop(state);
+            ffi::lua_createtable(state, 0, 0);
+            let upvalues = ffi::lua_gettop(state);
+            let mut ar: ffi::lua_Debug = std::mem::zeroed();
+            let mut level = 0;
+            while ffi::lua_getstack(state, level, &mut ar) != 0 {
+                level += 1;
+                if ffi::lua_getinfo(state, SOURCE.as_ptr(), &mut ar) == 0
+                    || ar.source.is_null()
+                    || CStr::from_ptr(ar.source) != chunk.as_c_str()
+                {
+                    continue;
+                }
+                let mut n = 1;
+                let mut out = 1;
+                loop {
+                    let name = ffi::lua_getlocal(state, &ar, n);
+                    if name.is_null() {
+                        break;
+                    }
+                    n += 1;
+                    push_pair(state, name, locals, &mut out);
+                }
+                ffi::lua_getinfo(state, FUNCTION.as_ptr(), &mut ar);
+                let function = ffi::lua_gettop(state);
+                let mut n = 1;
+                let mut out = 1;
+                loop {
+                    let name = ffi::lua_getupvalue(state, function, n);
+                    if name.is_null() {
+                        break;
+                    }
+                    n += 1;
+                    push_pair(state, name, upvalues, &mut out);
+                }
+                ffi::lua_pop(state, 1);
+                break;
+            }
+        })
+    }?;
+    Ok(LuaFrame {
+        locals: pairs(&locals)?,
+        upvalues: pairs(&upvalues)?,
+    })
+}
+
+/// Pops the value on top of the stack into `{name = …, value = …}` appended to the table at
+/// `into`, unless `name` is a temporary (`(…)`) or `_ENV`.
+///
+/// # Safety
+/// `state` must be a valid Lua state with the value on top and a table at `into`.
+unsafe fn push_pair(
+    state: *mut mlua::ffi::lua_State,
+    name: *const std::ffi::c_char,
+    into: std::ffi::c_int,
+    out: &mut i64,
+) {
+    use mlua::ffi;
+    let text = CStr::from_ptr(name).to_bytes();
+    if text.starts_with(b"(") || text == b"_ENV" {
+        ffi::lua_pop(state, 1);
+        return;
+    }
+    ffi::lua_createtable(state, 0, 2);
+    ffi::lua_rotate(state, -2, 1); // pair, value
+    ffi::lua_setfield(state, -2, c"value".as_ptr());
+    ffi::lua_pushstring(state, name);
+    ffi::lua_setfield(state, -2, c"name".as_ptr());
+    ffi::lua_rawseti(state, into, *out);
+    *out += 1;
+}
+
+fn pairs(table: &Table) -> mlua::Result<Vec<(String, Value)>> {
+    let mut out = Vec::new();
+    for pair in table.sequence_values::<Table>() {
+        let pair = pair?;
+        let name: String = pair.get("name")?;
+        let value: mlua::Value = pair.get("value")?;
+        out.push((name, shown(&value)));
+    }
+    Ok(out)
+}
+
+/// Sets local `name` of the innermost running function of `chunk` (the last local of that
+/// name, as Lua resolves it at the current line).
+fn set_frame_local(lua: &Lua, chunk: &str, name: &str, value: &Value) -> mlua::Result<()> {
+    let chunk = CString::new(chunk).map_err(mlua::Error::external)?;
+    let wanted = CString::new(name).map_err(mlua::Error::external)?;
+    let value = lua::to_lua(lua, value)?;
+    // SAFETY: as in `frame_values`; the value to set is the closure's one argument (index 1),
+    // copied on top before lua_setlocal pops it; nothing is left on the stack but the result.
+    let found: bool = unsafe {
+        lua.exec_raw(value, |state| {
+            use mlua::ffi;
+            let mut ar: ffi::lua_Debug = std::mem::zeroed();
+            let mut level = 0;
+            let mut found = false;
+            while ffi::lua_getstack(state, level, &mut ar) != 0 {
+                level += 1;
+                if ffi::lua_getinfo(state, SOURCE.as_ptr(), &mut ar) == 0
+                    || ar.source.is_null()
+                    || CStr::from_ptr(ar.source) != chunk.as_c_str()
+                {
+                    continue;
+                }
+                let mut n = 1;
+                let mut last = None;
+                loop {
+                    let local = ffi::lua_getlocal(state, &ar, n);
+                    if local.is_null() {
+                        break;
+                    }
+                    ffi::lua_pop(state, 1);
+                    if CStr::from_ptr(local) == wanted.as_c_str() {
+                        last = Some(n);
+                    }
+                    n += 1;
+                }
+                if let Some(n) = last {
+                    ffi::lua_pushvalue(state, 1);
+                    ffi::lua_setlocal(state, &ar, n);
+                    found = true;
+                }
+                break;
+            }
+            ffi::lua_settop(state, 0);
+            ffi::lua_pushboolean(state, i32::from(found));
+        })
+    }?;
+    if found {
+        Ok(())
+    } else {
+        Err(mlua::Error::RuntimeError(format!(
+            "no local `{name}` at this line"
+        )))
+    }
+}
+
+/// What one debugged step gave.
+pub struct DebugStep {
+    pub events: Vec<crate::trace::TraceEvent>,
+    pub notes: Vec<Note>,
+    pub capture: Option<Capture>,
+}
+
+/// The global an evaluated Lua expression is assigned to.
+const EVAL_GLOBAL: &str = "__lfc_dap_value";
+
+impl Runner {
+    /// Turns the debug log on (notes for every step, Lua line hooks) or off.
+    pub fn set_debug(&mut self, on: bool) -> Result<(), String> {
+        self.host.set_line_hook(on).map_err(|e| e.to_string())?;
+        self.state.debug = on.then(Box::default);
+        Ok(())
+    }
+
+    /// Runs the root's activation (`start`) or one step, logging notes; captures the run at
+    /// note `capture_at` (after setting Lua local `set_local` there, at a Lua line).
+    /// Debugging must be on ([`Runner::set_debug`]).
+    pub fn debug_step(
+        &mut self,
+        start: bool,
+        capture_at: Option<usize>,
+        set_local: Option<(String, Value)>,
+    ) -> Result<DebugStep, String> {
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            *log = DebugLog {
+                capture_at,
+                set_local,
+                ..DebugLog::default()
+            };
+        }
+        let events = if start { self.start() } else { self.step() };
+        let mut log = self
+            .state
+            .debug
+            .as_deref_mut()
+            .map(std::mem::take)
+            .unwrap_or_default();
+        log.flush(&events, &self.state.snapshot);
+        if let Some(error) = log.set_error {
+            return Err(error);
+        }
+        Ok(DebugStep {
+            events,
+            notes: log.notes,
+            capture: log.capture,
+        })
+    }
+
+    /// Evaluates a compiled LF expression in `node`'s scope, as its conditions are, without
+    /// changing the run (an event read for the first time is not recorded).
+    pub fn debug_eval(
+        &mut self,
+        node: NodeId,
+        expr: &lf_model::model::Expr,
+    ) -> Result<Value, String> {
+        let saved = self.state.snapshot.clone();
+        let events = self.state.events.len();
+        let value = self.eval_in(node, expr);
+        self.state.snapshot = saved;
+        self.state.events.truncate(events);
+        value
+    }
+
+    /// Evaluates Lua `code` (an expression, else statements) in `node`'s script environment
+    /// with `locals` visible, without changing the run.
+    pub fn debug_eval_lua(
+        &mut self,
+        node: NodeId,
+        code: &str,
+        locals: &[(String, Value)],
+    ) -> Result<Value, String> {
+        let script = self
+            .host
+            .compile_uncached("=eval", &format!("{EVAL_GLOBAL} = ({code})"))
+            .or_else(|_| self.host.compile_uncached("=eval", code))
+            .map_err(|e| lua::root_message(&e))?;
+        let saved = self.state.snapshot.clone();
+        let events = self.state.events.len();
+        let debug = self.state.debug.take();
+        let instance = &self.state.snapshot.instances[node.index()];
+        let mut globals = instance.globals.clone();
+        for (name, value) in locals {
+            globals.retain(|(n, _)| n != name);
+            globals.push((name.clone(), value.clone()));
+        }
+        let args = self.host.script_args(
+            &instance.parameter,
+            &instance.result,
+            &instance.variable,
+            &globals,
+        );
+        self.state.current = Some((node, Part::Entry));
+        self.host.lua.set_app_data(std::mem::take(&mut self.state));
+        let outcome = args.and_then(|args| self.host.run_script(&script, args));
+        if let Some(state) = self.host.lua.remove_app_data::<RunState>() {
+            self.state = state;
+        }
+        let native_error = self.state.take_error();
+        self.state.current = None;
+        self.state.snapshot = saved;
+        self.state.events.truncate(events);
+        self.state.debug = debug;
+        match outcome {
+            Ok(globals) => Ok(globals
+                .into_iter()
+                .find(|(n, _)| n == EVAL_GLOBAL)
+                .map_or(Value::Nil, |(_, v)| v)),
+            Err(e) => Err(native_error
+                .map(|e| e.message)
+                .unwrap_or_else(|| lua::split_position(&lua::root_message(&e)).1.to_string())),
+        }
+    }
+}
