@@ -225,7 +225,7 @@ impl Session {
     }
 
     /// Puts the run at the end of step `target` (replaying from the nearest checkpoint).
-    fn goto_step(&mut self, target: u64) -> Result<(), String> {
+    pub fn goto_step(&mut self, target: u64) -> Result<(), String> {
         let from = if target == 0 {
             None
         } else {

@@ -1,0 +1,159 @@
+//! `lfc dap` stepping end to end: next / stepIn / stepOut forwards, and stepBack /
+//! reverseContinue landing exactly where the forward run was (same stack, same variables).
+
+mod dap_support;
+
+use dap_support::{fixture, value_of, Client};
+use serde_json::{json, Value};
+
+/// Everything a stop shows: each frame's name and line, and every scope's variables.
+fn picture(
+    client: &mut Client,
+    thread: i64,
+) -> Vec<(String, Value, Vec<(String, Vec<(String, String)>)>)> {
+    let frames = client.stack(thread);
+    frames
+        .iter()
+        .map(|f| {
+            let scopes = client.scope_variables(f["id"].as_i64().unwrap());
+            (
+                f["name"].as_str().unwrap().to_string(),
+                f["line"].clone(),
+                scopes,
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn next_step_in_step_out() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file, "stopOnEntry": true }));
+    client.request("configurationDone", json!({}));
+    let stopped = client.stopped();
+    assert_eq!(stopped["reason"], "entry");
+    let thread = stopped["threadId"].as_i64().unwrap();
+    // Step 0 ran the root's activation and its entry: variable 0.
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "State", "variable"), Some("0"));
+    // next: one step of the virtual clock.
+    client.request("next", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "step");
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "State", "variable"), Some("1"));
+    // stepIn: the action's start (line 10), then its first Lua line (11), then the next (12).
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(client.stack(thread)[0]["line"], 10);
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 11);
+    assert!(
+        frames[0]["name"].as_str().unwrap().contains("Lua line"),
+        "{frames:#?}"
+    );
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 12);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "before"), Some("1"));
+    // stepOut: until `counter` leaves (through `done`, when variable reaches 5).
+    client.request("stepOut", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames.last().unwrap()["id"].as_i64().unwrap());
+    assert_eq!(
+        value_of(&scopes, "State", "variable"),
+        Some("5"),
+        "{scopes:#?}"
+    );
+    client.disconnect();
+}
+
+#[test]
+fn step_back_and_reverse_continue_land_where_the_forward_run_was() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    client.set_breakpoints(&file, &[12]);
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let first = picture(&mut client, thread);
+    // Forward: the end of step 1, then the breakpoint in step 2.
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let end_of_step_1 = picture(&mut client, thread);
+    client.request("continue", json!({ "threadId": thread }));
+    client.stopped();
+    let second = picture(&mut client, thread);
+    assert_ne!(first, second);
+    // stepBack from inside step 2: the end of step 1, exactly as seen going forward.
+    client.request("stepBack", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "step");
+    assert_eq!(picture(&mut client, thread), end_of_step_1);
+    // reverseContinue: the previous hit of the breakpoint, the first stop.
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "breakpoint");
+    assert_eq!(picture(&mut client, thread), first);
+    // And forwards again to the second hit.
+    client.request("continue", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), second);
+    // reverseContinue with no earlier hit ends at the start.
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "entry");
+    client.disconnect();
+}
+
+#[test]
+fn conditions_hit_counts_and_logpoints() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [
+            { "line": 13, "condition": "after == 3" },
+            { "line": 11, "logMessage": "variable is {variable}" },
+        ] }),
+    );
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "after"), Some("3"));
+    assert!(
+        client.output().contains("variable is 0\n"),
+        "{}",
+        client.output()
+    );
+    assert!(
+        client.output().contains("variable is 2\n"),
+        "{}",
+        client.output()
+    );
+    // An LF condition in the state's scope, and a hit count: the 2nd time it holds.
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [
+            { "line": 10, "condition": "variable >= 0", "hitCondition": "2" },
+        ] }),
+    );
+    client.request("continue", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(
+        value_of(&scopes, "State", "variable"),
+        Some("4"),
+        "{scopes:#?}"
+    );
+    client.disconnect();
+}
