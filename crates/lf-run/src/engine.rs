@@ -11,6 +11,7 @@
 //! Lua scripts reach the run through natives (`setResult`, `service(…)`, …): for the call the
 //! mutable [`RunState`] is moved into the Lua state's app data and taken back after.
 
+use crate::debug::{DebugLog, Note};
 mod memo;
 
 use crate::expr::{self, Scope};
@@ -105,13 +106,21 @@ pub struct Snapshot {
 /// The mutable part of a run during a step.
 #[derive(Default)]
 pub(crate) struct RunState {
-    snapshot: Snapshot,
-    events: Vec<TraceEvent>,
-    current: Option<(NodeId, Part)>,
+    pub(crate) snapshot: Snapshot,
+    pub(crate) events: Vec<TraceEvent>,
+    pub(crate) current: Option<(NodeId, Part)>,
     /// A structured error a native raised (Lua only sees its message).
     error: Option<RunError>,
     /// What the running script reads and does, when its call may be memoised.
     tape: Option<Tape>,
+    /// The debugger's log (issue 12), `None` unless debugging.
+    pub(crate) debug: Option<Box<DebugLog>>,
+}
+
+impl RunState {
+    pub(crate) fn take_error(&mut self) -> Option<RunError> {
+        self.error.take()
+    }
 }
 
 /// An event's name: (service, event).
@@ -128,9 +137,9 @@ struct Shared {
 }
 
 pub struct Runner {
-    host: LuaHost,
+    pub(crate) host: LuaHost,
     shared: Rc<Shared>,
-    state: RunState,
+    pub(crate) state: RunState,
     user_parameter: Value,
     options: Options,
     /// Each state part's compiled script, so that a step builds no chunk name, and whether
@@ -326,6 +335,9 @@ impl Runner {
             state,
             kind,
         });
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            log.flush(&self.state.events, &self.state.snapshot);
+        }
     }
 
     fn error(&self, id: NodeId, part: Option<Part>, kind: ErrorKind, message: String) -> Fail {
@@ -778,7 +790,11 @@ impl Runner {
         })
     }
 
-    fn eval_in(&mut self, id: NodeId, expr: &lf_model::model::Expr) -> Result<Value, String> {
+    pub(crate) fn eval_in(
+        &mut self,
+        id: NodeId,
+        expr: &lf_model::model::Expr,
+    ) -> Result<Value, String> {
         let host = &self.host;
         let shared = &self.shared;
         let handler =
@@ -850,7 +866,17 @@ impl Runner {
                 }));
             }
         };
-        let memoise = self.memoise && !random;
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            let chunk = format!(
+                "={}.{}",
+                dotted_local(machine, &node.local_path),
+                part.label()
+            );
+            log.chunk = Some(chunk);
+            let note = Note::Script { node: id, part };
+            log.note(note, &self.state.events, &self.state.snapshot);
+        }
+        let memoise = self.memoise && !random && self.state.debug.is_none();
         if memoise && self.replay_memo(id, part) {
             return Ok(());
         }
@@ -878,6 +904,9 @@ impl Runner {
         }
         self.state.current = None;
         let tape = self.state.tape.take();
+        if let Some(log) = self.state.debug.as_deref_mut() {
+            log.chunk = None;
+        }
         match outcome {
             Ok(globals) => {
                 if let (Some(tape), Some((parameter, result, variable, before))) = (tape, inputs) {
