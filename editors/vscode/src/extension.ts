@@ -5,8 +5,10 @@ import * as vscode from "vscode";
 import { LanguageClient, type LanguageClientOptions, type ServerOptions } from "vscode-languageclient/node";
 import { serverEnvironment, type Invocation, type Settings } from "./cli";
 import { registerCommands, type Host } from "./commands";
+import { registerDebugger } from "./debugger";
 import { DIAGRAM_REQUEST, DiagramController, WebviewChannel, diagramHtml, makeNonce, type DiagramParams, type DiagramResult } from "./diagram";
 import { notFoundAdvice, resolveLfc, type Resolution } from "./resolve";
+import { TestExplorer } from "./testExplorer";
 
 let client: LanguageClient | undefined;
 let output: vscode.OutputChannel;
@@ -234,6 +236,17 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
     restartServer: restartClient,
   };
   context.subscriptions.push(...registerCommands(host));
+  // The debugger and the Test Explorer find lfc exactly as the language server does (lfcPath).
+  context.subscriptions.push(
+    ...registerDebugger({
+      lfcPath,
+      settings: readSettings,
+      firstWorkspaceFolder,
+      env: process.env,
+      log: (line) => output.appendLine(line),
+    }),
+    new TestExplorer({ lfcPath, settings: readSettings, env: process.env }),
+  );
   context.subscriptions.push(
     vscode.workspace.onDidChangeConfiguration((event) => {
       if (event.affectsConfiguration("lfc.path") || event.affectsConfiguration("lfc.libraryPath")) {

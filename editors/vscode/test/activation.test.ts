@@ -19,7 +19,19 @@ interface Recorded {
   tasks: { task: FakeTask; execution: object }[];
   taskEnd: ((event: { execution: object; exitCode: number }) => void)[];
   panels: FakePanel[];
+  debugFactories: Map<string, FakeFactory>;
+  testControllers: string[];
   answer: string | undefined;
+}
+
+type FakeFactory = { createDebugAdapterDescriptor: (session: object) => FakeExecutable };
+
+class FakeExecutable {
+  constructor(
+    readonly command: string,
+    readonly args: string[],
+    readonly options: { cwd?: string; env: Record<string, string> },
+  ) {}
 }
 
 let recorded: Recorded;
@@ -102,8 +114,25 @@ class FakePanel {
 
 const disposable = { dispose() {} };
 
+const watcher = { onDidCreate: () => disposable, onDidChange: () => disposable, onDidDelete: () => disposable, dispose() {} };
+
 const fakeVscode = {
   Uri: FakeUri,
+  DebugAdapterExecutable: FakeExecutable,
+  TestRunProfileKind: { Run: 1 },
+  debug: {
+    registerDebugAdapterDescriptorFactory: (type: string, factory: FakeFactory) => (
+      recorded.debugFactories.set(type, factory), disposable
+    ),
+    registerDebugConfigurationProvider: () => disposable,
+  },
+  languages: { registerCodeLensProvider: () => disposable },
+  tests: {
+    createTestController: (id: string) => {
+      recorded.testControllers.push(id);
+      return { items: new Map(), createRunProfile: () => disposable, dispose() {} };
+    },
+  },
   ViewColumn: { Beside: -2 },
   TaskScope: { Workspace: 2 },
   TaskRevealKind: { Always: 1 },
@@ -137,7 +166,7 @@ const fakeVscode = {
     workspaceFolders: [{ uri: FakeUri.file("/ws"), name: "ws" }],
     getConfiguration: () => ({ get: (key: string, fallback: unknown) => (key in settings ? settings[key] : fallback) }),
     getWorkspaceFolder: (uri: FakeUri) => (uri.fsPath.startsWith("/ws") ? { uri: FakeUri.file("/ws") } : undefined),
-    createFileSystemWatcher: () => disposable,
+    createFileSystemWatcher: () => watcher,
     onDidChangeConfiguration: () => disposable,
     onDidChangeTextDocument: () => disposable,
     findFiles: async () => [],
@@ -181,7 +210,7 @@ const savedPath = process.env.PATH;
 
 describe("extension activation", { skip: process.platform === "win32" }, () => {
   beforeEach(() => {
-    recorded = { commands: new Map(), executed: [], errors: [], infos: [], clients: [], tasks: [], taskEnd: [], panels: [], answer: undefined };
+    recorded = { commands: new Map(), executed: [], errors: [], infos: [], clients: [], tasks: [], taskEnd: [], panels: [], debugFactories: new Map(), testControllers: [], answer: undefined };
     settings = {};
     activeEditor = undefined;
   });
@@ -204,9 +233,39 @@ describe("extension activation", { skip: process.platform === "win32" }, () => {
     assert.ok(client.clientOptions.documentSelector.some((selector) => selector.language === "lf" && selector.scheme === "file"));
     assert.deepEqual(
       [...recorded.commands.keys()].sort(),
-      ["lfc.buildBundle", "lfc.checkWorkspace", "lfc.pushBundle", "lfc.restartServer", "lfc.showDiagram"],
+      [
+        "lfc.buildBundle",
+        "lfc.checkWorkspace",
+        "lfc.debugStateMachine",
+        "lfc.pushBundle",
+        "lfc.restartServer",
+        "lfc.runStateMachine",
+        "lfc.showDiagram",
+      ],
     );
+    assert.deepEqual(recorded.testControllers, ["lfc"]);
     assert.deepEqual(recorded.errors, []);
+  });
+
+  it("starts `lfc dap` with the binary and environment of the language server", async () => {
+    const { binary } = fakeLfc();
+    process.env.PATH = "";
+    settings = { path: binary, libraryPath: ["libs"] };
+    await extension.activate(context("/nowhere") as never);
+    const factory = recorded.debugFactories.get("lf");
+    assert.ok(factory !== undefined, "a descriptor factory for type lf");
+    const adapter = factory.createDebugAdapterDescriptor({ name: "Debug app", workspaceFolder: { uri: FakeUri.file("/ws") } });
+    assert.equal(adapter.command, recorded.clients[0].serverOptions.command);
+    assert.equal(adapter.command, binary);
+    assert.deepEqual(adapter.args, ["dap"]);
+    assert.equal(adapter.options.cwd, "/ws");
+    assert.equal(adapter.options.env.LFC_LIB_PATH, recorded.clients[0].serverOptions.options.env.LFC_LIB_PATH);
+
+    // A wrong lfc.path fails the session with the language server's advice, not a silent exit.
+    settings = { path: "/nonexistent/lfc" };
+    assert.throws(() => factory.createDebugAdapterDescriptor({ name: "Debug app" }), /lfc was not found/);
+    await new Promise((resolve) => setImmediate(resolve));
+    assert.ok(recorded.errors.some((error) => /lfc\.path points to "\/nonexistent\/lfc"/.test(error.message)), JSON.stringify(recorded.errors));
   });
 
   it("prefers lfc.path, then the bundled copy", async () => {

@@ -5,6 +5,7 @@ import { join } from "node:path";
 import { describe, it } from "node:test";
 import { buildInvocation, bundleFolderOf, checkInvocation, pushInvocation, serverEnvironment, type Invocation, type Settings } from "../src/cli";
 import { COMMAND_IDS, registerCommands, type Host } from "../src/commands";
+import { DEBUG_COMMAND_IDS } from "../src/launch";
 import { extensionRoot } from "./textmate";
 
 const manifest = JSON.parse(readFileSync(join(extensionRoot, "package.json"), "utf8"));
@@ -86,7 +87,12 @@ describe("command wiring", () => {
   it("registers exactly the commands package.json contributes, with the titles the issue names", () => {
     const host = new FakeHost();
     const disposables = registerCommands(host);
-    const contributed = manifest.contributes.commands.map((command: { command: string }) => command.command).sort();
+    // The run/debug commands are registered by debugger.ts (test/debugger.test.ts).
+    const debugging: string[] = Object.values(DEBUG_COMMAND_IDS);
+    const contributed = manifest.contributes.commands
+      .map((command: { command: string }) => command.command)
+      .filter((id: string) => !debugging.includes(id))
+      .sort();
     assert.deepEqual([...host.handlers.keys()].sort(), contributed);
     assert.deepEqual(Object.values(COMMAND_IDS).sort(), contributed);
     const titles = manifest.contributes.commands.map((c: { category: string; title: string }) => `${c.category}: ${c.title}`);

@@ -1,0 +1,95 @@
+// The debugger in VS Code: the descriptor factory that starts `lfc dap`, the configuration
+// provider (F5 without launch.json), and the "Run | Debug state machine" code lens and commands
+// on a file's root state. The decisions live in launch.ts; this file only talks to `vscode`.
+import * as vscode from "vscode";
+import type { Settings } from "./cli";
+import { DEBUG_COMMAND_IDS, DEBUG_TYPE, adapterProcess, launchForFile, resolveLaunch, rootState, type LaunchConfiguration } from "./launch";
+
+export interface DebuggerHost {
+  /** The lfc binary (the language server's lookup), or undefined after telling the user. */
+  lfcPath(): string | undefined;
+  settings(workspaceFolder: string | undefined): Settings;
+  firstWorkspaceFolder(): string | undefined;
+  env: NodeJS.ProcessEnv;
+  log(line: string): void;
+}
+
+/** Starts `lfc dap` for every `lf` session, found like `lfc lsp` and with its environment. */
+export class LfcDebugAdapterFactory implements vscode.DebugAdapterDescriptorFactory {
+  constructor(private readonly host: DebuggerHost) {}
+
+  createDebugAdapterDescriptor(session: vscode.DebugSession): vscode.ProviderResult<vscode.DebugAdapterDescriptor> {
+    const binary = this.host.lfcPath();
+    if (binary === undefined) {
+      throw new Error("lfc was not found, so `lfc dap` cannot start. Set lfc.path or put lfc on PATH.");
+    }
+    const folder = session.workspaceFolder?.uri.fsPath ?? this.host.firstWorkspaceFolder();
+    const adapter = adapterProcess(binary, this.host.settings(folder), folder, this.host.env);
+    this.host.log(`Starting ${adapter.command} ${adapter.args.join(" ")} for "${session.name}".`);
+    return new vscode.DebugAdapterExecutable(adapter.command, adapter.args, adapter.options);
+  }
+}
+
+function activeFile(): { path: string; languageId: string } | undefined {
+  const document = vscode.window.activeTextEditor?.document;
+  return document !== undefined && document.uri.scheme === "file"
+    ? { path: document.uri.fsPath, languageId: document.languageId }
+    : undefined;
+}
+
+/** F5 with no launch.json (or one without a target) debugs the active `.lf` file. */
+export class LfcConfigurationProvider implements vscode.DebugConfigurationProvider {
+  resolveDebugConfiguration(
+    _folder: vscode.WorkspaceFolder | undefined,
+    config: vscode.DebugConfiguration,
+  ): vscode.ProviderResult<vscode.DebugConfiguration> {
+    const resolved = resolveLaunch(config as Partial<LaunchConfiguration>, activeFile());
+    if ("error" in resolved) {
+      void vscode.window.showErrorMessage(resolved.error);
+      return undefined; // aborts the launch
+    }
+    return resolved.config;
+  }
+}
+
+/** "Run state machine | Debug state machine" above the root state of a `.lf` file. */
+export class RootStateCodeLens implements vscode.CodeLensProvider {
+  provideCodeLenses(document: vscode.TextDocument): vscode.CodeLens[] {
+    const root = rootState(document.getText());
+    if (root === undefined) return [];
+    const range = new vscode.Range(root.line, root.column, root.line, root.column + root.name.length);
+    return [
+      new vscode.CodeLens(range, { title: "Run state machine", command: DEBUG_COMMAND_IDS.run, arguments: [document.uri] }),
+      new vscode.CodeLens(range, { title: "Debug state machine", command: DEBUG_COMMAND_IDS.debug, arguments: [document.uri] }),
+    ];
+  }
+}
+
+/** Starts a session for a file (the lens's argument, else the active editor). */
+async function startStateMachine(noDebug: boolean, argument: unknown): Promise<boolean> {
+  const uri = argument instanceof vscode.Uri ? argument : vscode.window.activeTextEditor?.document.uri;
+  const document = uri !== undefined ? await vscode.workspace.openTextDocument(uri) : undefined;
+  if (document === undefined || document.languageId !== "lf" || document.uri.scheme !== "file") {
+    void vscode.window.showErrorMessage(`lfc: ${noDebug ? "Run" : "Debug"} state machine needs an open .lf file.`);
+    return false;
+  }
+  const root = rootState(document.getText());
+  if (root === undefined) {
+    void vscode.window.showErrorMessage(`${document.uri.fsPath} has no root state to run (see the Problems panel).`);
+    return false;
+  }
+  const folder = vscode.workspace.getWorkspaceFolder(document.uri);
+  const configurations = vscode.workspace.getConfiguration("launch", folder?.uri).get<unknown[]>("configurations", []);
+  const config = launchForFile(document.uri.fsPath, root.name, configurations, folder?.uri.fsPath, noDebug);
+  return vscode.debug.startDebugging(folder, config as vscode.DebugConfiguration, { noDebug });
+}
+
+export function registerDebugger(host: DebuggerHost): vscode.Disposable[] {
+  return [
+    vscode.debug.registerDebugAdapterDescriptorFactory(DEBUG_TYPE, new LfcDebugAdapterFactory(host)),
+    vscode.debug.registerDebugConfigurationProvider(DEBUG_TYPE, new LfcConfigurationProvider()),
+    vscode.languages.registerCodeLensProvider({ language: "lf", scheme: "file" }, new RootStateCodeLens()),
+    vscode.commands.registerCommand(DEBUG_COMMAND_IDS.run, (uri?: unknown) => startStateMachine(true, uri)),
+    vscode.commands.registerCommand(DEBUG_COMMAND_IDS.debug, (uri?: unknown) => startStateMachine(false, uri)),
+  ];
+}

@@ -1,0 +1,318 @@
+// A stand-in for the parts of the `vscode` module that debugger.ts and testExplorer.ts use:
+// debug registrations, code lenses, the testing API (controller, items, runs) and the workspace.
+// It records what the extension does; `install()` makes `require("vscode")` return it.
+import Module from "node:module";
+import { join } from "node:path";
+
+type Handler = (...args: unknown[]) => unknown;
+export const disposable = { dispose() {} };
+
+export class Uri {
+  constructor(readonly fsPath: string) {}
+  get scheme() {
+    return "file";
+  }
+  static file(path: string) {
+    return new Uri(path);
+  }
+  static joinPath(base: Uri, ...parts: string[]) {
+    return new Uri(join(base.fsPath, ...parts));
+  }
+  toString() {
+    return `file://${this.fsPath}`;
+  }
+}
+
+export class Position {
+  constructor(
+    readonly line: number,
+    readonly character: number,
+  ) {}
+}
+
+export class Range {
+  readonly start: Position;
+  readonly end: Position;
+  constructor(startLine: number, startCharacter: number, endLine: number, endCharacter: number) {
+    this.start = new Position(startLine, startCharacter);
+    this.end = new Position(endLine, endCharacter);
+  }
+}
+
+export class Location {
+  constructor(
+    readonly uri: Uri,
+    readonly range: Range | Position,
+  ) {}
+}
+
+export class CodeLens {
+  constructor(
+    readonly range: Range,
+    readonly command: { title: string; command: string; arguments?: unknown[] },
+  ) {}
+}
+
+export class DebugAdapterExecutable {
+  constructor(
+    readonly command: string,
+    readonly args: string[],
+    readonly options: { cwd?: string; env?: NodeJS.ProcessEnv },
+  ) {}
+}
+
+export class TestMessage {
+  location: Location | undefined;
+  constructor(readonly message: string) {}
+}
+
+export class TestItemCollection {
+  private readonly map = new Map<string, TestItem>();
+  constructor(private readonly owner: TestItem | undefined) {}
+  get size() {
+    return this.map.size;
+  }
+  add(item: TestItem) {
+    item.parent = this.owner;
+    this.map.set(item.id, item);
+  }
+  replace(items: TestItem[]) {
+    this.map.clear();
+    items.forEach((item) => this.add(item));
+  }
+  get(id: string) {
+    return this.map.get(id);
+  }
+  delete(id: string) {
+    this.map.delete(id);
+  }
+  forEach(callback: (item: TestItem) => void) {
+    [...this.map.values()].forEach(callback);
+  }
+  all() {
+    return [...this.map.values()];
+  }
+}
+
+export class TestItem {
+  parent: TestItem | undefined;
+  range: Range | undefined;
+  readonly children = new TestItemCollection(this);
+  constructor(
+    readonly id: string,
+    readonly label: string,
+    readonly uri: Uri | undefined,
+  ) {}
+}
+
+export interface RunEvent {
+  kind: "enqueued" | "started" | "passed" | "failed" | "errored" | "skipped";
+  id: string;
+  messages?: TestMessage[];
+}
+
+export class TestRun {
+  events: RunEvent[] = [];
+  output = "";
+  ended = false;
+  enqueued(item: TestItem) {
+    this.events.push({ kind: "enqueued", id: item.id });
+  }
+  started(item: TestItem) {
+    this.events.push({ kind: "started", id: item.id });
+  }
+  passed(item: TestItem) {
+    this.events.push({ kind: "passed", id: item.id });
+  }
+  skipped(item: TestItem) {
+    this.events.push({ kind: "skipped", id: item.id });
+  }
+  failed(item: TestItem, message: TestMessage | TestMessage[]) {
+    this.events.push({ kind: "failed", id: item.id, messages: ([] as TestMessage[]).concat(message) });
+  }
+  errored(item: TestItem, message: TestMessage | TestMessage[]) {
+    this.events.push({ kind: "errored", id: item.id, messages: ([] as TestMessage[]).concat(message) });
+  }
+  appendOutput(text: string) {
+    this.output += text;
+  }
+  end() {
+    this.ended = true;
+  }
+  /** The last verdict per test id. */
+  verdicts(): Map<string, RunEvent> {
+    const verdicts = new Map<string, RunEvent>();
+    for (const event of this.events) {
+      if (event.kind !== "enqueued" && event.kind !== "started") verdicts.set(event.id, event);
+    }
+    return verdicts;
+  }
+}
+
+export class TestController {
+  readonly items = new TestItemCollection(undefined);
+  resolveHandler: ((item?: TestItem) => Promise<void>) | undefined;
+  refreshHandler: (() => Promise<void>) | undefined;
+  profiles: { label: string; kind: number; handler: Handler; isDefault: boolean }[] = [];
+  runs: TestRun[] = [];
+  constructor(
+    readonly id: string,
+    readonly label: string,
+  ) {}
+  createTestItem(id: string, label: string, uri?: Uri) {
+    return new TestItem(id, label, uri);
+  }
+  createRunProfile(label: string, kind: number, handler: Handler, isDefault: boolean) {
+    this.profiles.push({ label, kind, handler, isDefault });
+    return disposable;
+  }
+  createTestRun() {
+    const run = new TestRun();
+    this.runs.push(run);
+    return run;
+  }
+  dispose() {}
+}
+
+export interface Recorded {
+  commands: Map<string, Handler>;
+  factories: Map<string, { createDebugAdapterDescriptor: Handler }>;
+  providers: Map<string, { resolveDebugConfiguration: Handler }>;
+  codeLensProviders: { selector: unknown; provider: { provideCodeLenses: Handler } }[];
+  started: { folder: unknown; config: Record<string, unknown>; options: unknown }[];
+  errors: string[];
+  controllers: TestController[];
+  watchers: { glob: string; handlers: Map<string, Handler> }[];
+}
+
+export const state = {
+  recorded: undefined as unknown as Recorded,
+  workspaceFolders: [] as { uri: Uri; name: string }[],
+  /** launch.json's `configurations`. */
+  launchConfigurations: [] as unknown[],
+  activeEditor: undefined as { document: FakeDocument } | undefined,
+  documents: new Map<string, FakeDocument>(),
+  /** What workspace.findFiles answers. */
+  files: [] as string[],
+};
+
+export interface FakeDocument {
+  uri: Uri;
+  languageId: string;
+  getText(): string;
+}
+
+export function reset(): Recorded {
+  state.recorded = {
+    commands: new Map(),
+    factories: new Map(),
+    providers: new Map(),
+    codeLensProviders: [],
+    started: [],
+    errors: [],
+    controllers: [],
+    watchers: [],
+  };
+  state.workspaceFolders = [];
+  state.launchConfigurations = [];
+  state.activeEditor = undefined;
+  state.documents = new Map();
+  state.files = [];
+  return state.recorded;
+}
+reset();
+
+export const fakeVscode = {
+  Uri,
+  Range,
+  Position,
+  Location,
+  CodeLens,
+  DebugAdapterExecutable,
+  TestMessage,
+  TestRunProfileKind: { Run: 1, Debug: 2, Coverage: 3 },
+  commands: {
+    registerCommand: (id: string, handler: Handler) => (state.recorded.commands.set(id, handler), disposable),
+  },
+  debug: {
+    registerDebugAdapterDescriptorFactory: (type: string, factory: { createDebugAdapterDescriptor: Handler }) => (
+      state.recorded.factories.set(type, factory), disposable
+    ),
+    registerDebugConfigurationProvider: (type: string, provider: { resolveDebugConfiguration: Handler }) => (
+      state.recorded.providers.set(type, provider), disposable
+    ),
+    startDebugging: async (folder: unknown, config: Record<string, unknown>, options: unknown) => {
+      state.recorded.started.push({ folder, config, options });
+      return true;
+    },
+  },
+  languages: {
+    registerCodeLensProvider: (selector: unknown, provider: { provideCodeLenses: Handler }) => (
+      state.recorded.codeLensProviders.push({ selector, provider }), disposable
+    ),
+  },
+  tests: {
+    createTestController: (id: string, label: string) => {
+      const controller = new TestController(id, label);
+      state.recorded.controllers.push(controller);
+      return controller;
+    },
+  },
+  window: {
+    get activeTextEditor() {
+      return state.activeEditor;
+    },
+    showErrorMessage: async (message: string) => void state.recorded.errors.push(message),
+  },
+  workspace: {
+    get workspaceFolders() {
+      return state.workspaceFolders;
+    },
+    getWorkspaceFolder: (uri: Uri) =>
+      state.workspaceFolders.find((folder) => uri.fsPath === folder.uri.fsPath || uri.fsPath.startsWith(folder.uri.fsPath + "/")),
+    getConfiguration: (section: string) => ({
+      get: (key: string, fallback: unknown) => (section === "launch" && key === "configurations" ? state.launchConfigurations : fallback),
+    }),
+    openTextDocument: async (uri: Uri) => {
+      const document = state.documents.get(uri.fsPath);
+      if (document === undefined) throw new Error(`no document ${uri.fsPath}`);
+      return document;
+    },
+    findFiles: async () => state.files.map((file) => Uri.file(file)),
+    createFileSystemWatcher: (glob: string) => {
+      const handlers = new Map<string, Handler>();
+      state.recorded.watchers.push({ glob, handlers });
+      return {
+        onDidCreate: (handler: Handler) => (handlers.set("create", handler), disposable),
+        onDidChange: (handler: Handler) => (handlers.set("change", handler), disposable),
+        onDidDelete: (handler: Handler) => (handlers.set("delete", handler), disposable),
+        dispose() {},
+      };
+    },
+  },
+};
+
+/** A document for openTextDocument and the active editor. */
+export function document(path: string, text: string, languageId = "lf"): FakeDocument {
+  const made = { uri: Uri.file(path), languageId, getText: () => text };
+  state.documents.set(path, made);
+  return made;
+}
+
+/** A cancellation token that is never cancelled (or is, when asked). */
+export function token(cancelled = false) {
+  return { isCancellationRequested: cancelled, onCancellationRequested: () => disposable };
+}
+
+let installed = false;
+/** Makes `require("vscode")` answer the fake (once per test process). */
+export function install(): void {
+  if (installed) return;
+  installed = true;
+  const moduleWithLoad = Module as unknown as { _load: (request: string, ...rest: unknown[]) => unknown };
+  const originalLoad = moduleWithLoad._load;
+  moduleWithLoad._load = function (request: string, ...rest: unknown[]) {
+    if (request === "vscode") return fakeVscode;
+    return originalLoad.call(this, request, ...rest);
+  };
+}
