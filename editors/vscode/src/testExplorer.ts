@@ -168,7 +168,19 @@ export class TestExplorer implements vscode.Disposable {
     }
   }
 
-  private filterFor(folder: string, tests: vscode.TestItem[]): string | undefined {
+  /** Every test of the tree whose file lies in `bundle`'s `tests/` folder. */
+  private bundleTestCount(bundle: string): number {
+    let count = 0;
+    const prefix = path.join(bundle, "tests") + path.sep;
+    this.controller.items.forEach((file) => {
+      if (file.uri?.fsPath.startsWith(prefix)) count += file.children.size;
+    });
+    return count;
+  }
+
+  /** The narrowest `--filter` that runs exactly these tests of `bundle`, if one does. */
+  private filterFor(folder: string, bundle: string, tests: vscode.TestItem[]): string | undefined {
+    if (tests.length === this.bundleTestCount(bundle)) return undefined;
     if (tests.length === 1) {
       const test = tests[0];
       return testLabel(test.uri?.fsPath ?? "", test.label, folder);
@@ -188,7 +200,7 @@ export class TestExplorer implements vscode.Disposable {
     tests: vscode.TestItem[],
     token: vscode.CancellationToken,
   ): Promise<void> {
-    const invocation = testInvocation(this.host.settings(folder), folder, bundle, this.filterFor(folder, tests), this.host.env);
+    const invocation = testInvocation(this.host.settings(folder), folder, bundle, this.filterFor(folder, bundle, tests), this.host.env);
     tests.forEach((test) => run.started(test));
     run.appendOutput(terminalText(`$ lfc ${invocation.args.join(" ")}\n`));
     const result = await runLfc(binary, invocation.args, invocation.cwd, { ...this.host.env, ...invocation.env }, token);
