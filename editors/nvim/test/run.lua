@@ -154,6 +154,99 @@ local ok, err = pcall(function()
   check("no error highlight in the valid corpus files", #errors == 0, table.concat(errors, "; "))
   check("no script region runs to the end of a corpus file", #leaks == 0, table.concat(leaks, "; "))
 
+  -- nvim-dap. First without it: nothing is registered and nothing complains.
+  local lfc_dap = require("lfc.dap")
+  notified = {}
+  vim.notify = function(message, level)
+    table.insert(notified, { message = message, level = level })
+  end
+  check("without nvim-dap: no dap module, setup() registers nothing", package.loaded.dap == nil and lfc_dap.setup() == false)
+  check("…it waits for nvim-dap on lf buffers", #vim.api.nvim_get_autocmds({ group = "lfc_dap" }) == 1)
+  vim.v.errmsg = ""
+  vim.cmd("edit " .. vim.fn.fnameescape(samples .. "/syntax_sample.lf"))
+  vim.wait(50)
+  check("…opening an lf buffer without nvim-dap raises nothing", #notified == 0 and vim.v.errmsg == "", vim.inspect(notified) .. vim.v.errmsg)
+  vim.cmd("bwipeout!")
+
+  -- With it: nvim-dap cannot be downloaded here, so a stand-in module `dap` (the two tables of
+  -- nvim-dap that plugins fill, dap.adapters and dap.configurations) goes on the runtimepath,
+  -- as if a plugin manager had loaded nvim-dap after this plugin.
+  local standin = vim.fn.tempname()
+  vim.fn.mkdir(standin .. "/lua", "p")
+  vim.fn.writefile({ "-- stands in for nvim-dap in lfc's Neovim test", "return { adapters = {}, configurations = {} }" }, standin .. "/lua/dap.lua")
+  vim.opt.runtimepath:append(standin)
+  local demo_file = fixture .. "/demo/sources/demo.lf"
+  vim.cmd("edit " .. vim.fn.fnameescape(demo_file))
+  local dap = package.loaded.dap
+  check("an lf buffer registers dap.adapters.lf once nvim-dap is there", dap ~= nil and type(dap.adapters.lf) == "function",
+    vim.inspect(dap and dap.adapters))
+  check("…and stops waiting", #vim.api.nvim_get_autocmds({ group = "lfc_dap" }) == 0)
+  local adapter
+  if dap ~= nil and type(dap.adapters.lf) == "function" then
+    dap.adapters.lf(function(value) adapter = value end, { type = "lf", request = "launch", name = "x", program = demo_file })
+  end
+  check("the adapter runs `lfc dap` with the language server's binary", adapter ~= nil and adapter.type == "executable"
+    and adapter.command == require("lfc").binary() and vim.deep_equal(adapter.args, { "dap" }), vim.inspect(adapter))
+  check("…in the machine's workspace root, inheriting the environment", adapter ~= nil and adapter.options.cwd == fixture
+    and adapter.options.env == nil, vim.inspect(adapter))
+  vim.g.lfc_library_path = { "/libs/one", "/libs/two.bundle" }
+  dap.adapters.lf(function(value) adapter = value end, { program = demo_file })
+  vim.g.lfc_library_path = nil
+  check("g:lfc_library_path reaches it as LFC_LIB_PATH, over the inherited environment", adapter.options.env ~= nil
+    and adapter.options.env.LFC_LIB_PATH:find("^/libs/one:/libs/two%.bundle") ~= nil and adapter.options.env.PATH == vim.env.PATH,
+    vim.inspect(adapter.options.env and adapter.options.env.LFC_LIB_PATH))
+  local configurations = dap and dap.configurations.lf or {}
+  local first = configurations[1] or {}
+  check("a default configuration debugs the current file", first.type == "lf" and first.request == "launch"
+    and first.program == "${file}" and type(first.name) == "string", vim.inspect(configurations))
+  check("a second one asks for a world file", configurations[2] ~= nil and configurations[2].program == "${file}"
+    and type(configurations[2].world) == "function", vim.inspect(configurations[2]))
+  local reached = false
+  vim.g.lfc_path = "/nonexistent/lfc"
+  package.loaded.lfc = nil -- forget that a missing binary was reported already
+  dap.adapters.lf(function() reached = true end, { program = demo_file })
+  vim.wait(100, function() return #notified > 0 end, 10)
+  vim.g.lfc_path = nil
+  package.loaded.lfc = nil
+  check("without an lfc the session does not start, and says why", not reached and #notified == 1
+    and notified[1].message:find("g:lfc_path", 1, true) ~= nil, vim.inspect(notified))
+  local mine = { type = "server", port = 1 }
+  package.loaded.dap = { adapters = { lf = mine }, configurations = { lf = { { name = "mine" } } } }
+  lfc_dap.setup()
+  check("the user's own adapter and configurations are kept", package.loaded.dap.adapters.lf == mine
+    and package.loaded.dap.configurations.lf[1].name == "mine")
+  package.loaded.dap = { adapters = {}, configurations = {} }
+  vim.g.lfc_dap = false
+  check("g:lfc_dap = false registers nothing", lfc_dap.setup() == false and package.loaded.dap.adapters.lf == nil)
+  vim.g.lfc_dap = nil
+  package.loaded.dap = dap
+  vim.notify = original_notify
+
+  -- The adapter's command is a DAP server: `initialize` over stdio, as nvim-dap sends it.
+  vim.fn.system({ require("lfc").binary(), "dap", "--help" })
+  if vim.v.shell_error ~= 0 then
+    out("# skipped: the initialize round trip, because this lfc has no `dap` subcommand yet")
+  elseif adapter ~= nil then
+    local received = ""
+    local job = vim.fn.jobstart({ adapter.command, unpack(adapter.args) }, {
+      cwd = fixture,
+      on_stdout = function(_, data) received = received .. table.concat(data, "\n") end,
+    })
+    local body = vim.fn.json_encode({ seq = 1, type = "request", command = "initialize",
+      arguments = { clientID = "neovim", adapterID = "lf", pathFormat = "path", linesStartAt1 = true, columnsStartAt1 = true } })
+    vim.fn.chansend(job, "Content-Length: " .. #body .. "\r\n\r\n" .. body)
+    local response
+    vim.wait(timeout, function()
+      local length, rest = received:match("Content%-Length: (%d+)\r\n\r\n(.*)")
+      if length == nil or #rest < tonumber(length) then return false end
+      response = vim.fn.json_decode(rest:sub(1, tonumber(length)))
+      return true
+    end, 20)
+    vim.fn.jobstop(job)
+    check("`lfc dap` answers nvim-dap's initialize", type(response) == "table" and response.type == "response"
+      and response.command == "initialize" and response.success == true, received)
+  end
+
   -- The language server: attaches by itself, publishes diagnostics, answers definition.
   vim.cmd("edit " .. vim.fn.fnameescape(fixture .. "/demo/sources/broken.lf"))
   local broken = vim.api.nvim_get_current_buf()

@@ -1,4 +1,5 @@
--- lfc for Neovim: starts `lfc lsp` for Lingua Franka buffers and provides :LfcDiagram.
+-- lfc for Neovim: starts `lfc lsp` for Lingua Franka buffers and provides :LfcDiagram; with
+-- nvim-dap installed, lua/lfc/dap.lua registers the `lf` debug adapter (`lfc dap`).
 --
 -- Neovim >= 0.11: lsp/lfc.lua is the server config and the plugin calls vim.lsp.enable("lfc").
 -- Older Neovim (Debian's 0.7): a FileType autocommand starts `lfc lsp` with
@@ -8,6 +9,7 @@
 --   vim.g.lfc_path          the lfc binary (default: `lfc` on PATH)
 --   vim.g.lfc_library_path  list of library folders / .bundle files (LFC_LIB_PATH)
 --   vim.g.lfc_autostart     false to start nothing by itself
+--   vim.g.lfc_dap           false to register no nvim-dap adapter
 local M = {}
 
 local uv = vim.uv or vim.loop
@@ -204,6 +206,7 @@ end
 --- Called from plugin/lfc.lua.
 function M.setup()
   M.setup_commands()
+  require("lfc.dap").setup_when_available()
   if vim.g.lfc_autostart == false or vim.g.lfc_autostart == 0 then return end
   if vim.fn.has("nvim-0.11") == 1 and vim.lsp.enable then
     vim.lsp.enable("lfc")
