@@ -1,0 +1,150 @@
+// The real `lfc dap`, started as the extension's descriptor factory starts it (launch.ts's
+// adapterProcess), driven by Microsoft's DebugClient (@vscode/debugadapter-testsupport) through
+// the sequence VS Code uses: a breakpoint inside a Lua script of examples/ (motion_lib's grip,
+// reached from pick_and_place), the stack and the variables there, a stepBack to the step
+// before, and the breakpoint hit again on the replayed run with the same stack and values.
+// Needs an lfc with `dap` ($LFC_BIN or PATH); skipped, saying so, without one.
+import assert from "node:assert/strict";
+import { spawnSync } from "node:child_process";
+import { join } from "node:path";
+import { afterEach, beforeEach, describe, it } from "node:test";
+import { DebugClient } from "@vscode/debugadapter-testsupport";
+import type { DebugProtocol } from "@vscode/debugprotocol";
+import { adapterProcess } from "../src/launch";
+import { resolveLfc } from "../src/resolve";
+import { extensionRoot, repoRoot } from "./textmate";
+
+const resolution = resolveLfc({
+  configuredPath: process.env.LFC_BIN ?? "",
+  env: process.env,
+  platform: process.platform,
+  extensionPath: join(extensionRoot, "no-bundled-copy-in-tests"),
+});
+const lfc = resolution.found ? resolution.path : undefined;
+const hasDap = lfc !== undefined && spawnSync(lfc, ["dap", "--help"], { stdio: "ignore" }).status === 0;
+const skip = lfc === undefined ? "no lfc binary ($LFC_BIN or PATH)" : !hasDap ? "this lfc has no `dap` subcommand" : false;
+
+const examples = join(repoRoot, "examples");
+const program = join(examples, "pick_and_place", "sources", "pick_and_place.lf");
+const world = join(examples, "pick_and_place", "tests", "world.toml");
+const grip = join(examples, "motion_lib", "sources", "grip.lf");
+/** grip.lf: `setResult({ grasped = true, width = grasp.result.width })`, in close's action. */
+const SET_RESULT_LINE = 36;
+
+type Variable = DebugProtocol.Variable;
+
+/** A scope's (or a structured value's) variables. */
+async function variables(client: DebugClient, reference: number): Promise<Variable[]> {
+  return (await client.variablesRequest({ variablesReference: reference })).body.variables;
+}
+
+/** Follows `path` (names) down from a variable reference. */
+async function lookUp(client: DebugClient, reference: number, path: string[]): Promise<Variable | undefined> {
+  let found: Variable | undefined;
+  for (const name of path) {
+    if (reference === 0) return undefined;
+    found = (await variables(client, reference)).find((variable) => variable.name === name);
+    if (found === undefined) return undefined;
+    reference = found.variablesReference;
+  }
+  return found;
+}
+
+interface Stop {
+  threadId: number;
+  frames: DebugProtocol.StackFrame[];
+}
+
+async function stopped(client: DebugClient, reason: string): Promise<Stop> {
+  const event = (await client.waitForEvent("stopped")) as DebugProtocol.StoppedEvent;
+  assert.equal(event.body.reason, reason);
+  const threadId = event.body.threadId ?? (await client.threadsRequest()).body.threads[0].id;
+  const frames = (await client.stackTraceRequest({ threadId })).body.stackFrames;
+  return { threadId, frames };
+}
+
+/** What the test compares between the first hit and the replayed one. */
+async function snapshot(client: DebugClient, stop: Stop) {
+  const [lua, close] = stop.frames;
+  const luaScopes = (await client.scopesRequest({ frameId: lua.id })).body.scopes;
+  const locals = luaScopes.find((scope) => scope.name === "Locals");
+  assert.ok(locals !== undefined, `a Locals scope in the Lua frame: ${JSON.stringify(luaScopes.map((scope) => scope.name))}`);
+  const grasp = await lookUp(client, locals.variablesReference, ["grasp"]);
+  const stateScopes = (await client.scopesRequest({ frameId: close.id })).body.scopes;
+  const values: Record<string, string | undefined> = {};
+  for (const scope of stateScopes) {
+    for (const path of [["parameter", "width"], ["parameter", "force"]]) {
+      const found = await lookUp(client, scope.variablesReference, path);
+      if (found !== undefined) values[path.join(".")] = found.value;
+    }
+  }
+  const status = await client.evaluateRequest({ expression: 'service("gripper").operation("grasp").status', frameId: close.id, context: "watch" });
+  return {
+    frames: stop.frames.map((frame) => [frame.name, frame.source?.path, frame.line]),
+    grasp: grasp?.value,
+    parameter: values,
+    status: status.body.result,
+  };
+}
+
+describe("lfc dap through Microsoft's DebugClient", { skip }, () => {
+  let client: DebugClient;
+
+  beforeEach(async () => {
+    const adapter = adapterProcess(lfc as string, { libraryPath: [], pushTarget: "", pushToken: "" }, examples, process.env);
+    assert.deepEqual(adapter.args, ["dap"]);
+    client = new DebugClient(adapter.command, adapter.args[0], "lf", { cwd: adapter.options.cwd, env: adapter.options.env }, true);
+    client.defaultTimeout = 30000;
+    await client.start();
+  });
+
+  afterEach(async () => {
+    await client.stop();
+  });
+
+  it("stops in grip's Lua, shows the stack and variables, steps back and replays to the same place", async () => {
+    // The sequence VS Code runs: initialize, launch, breakpoints once `initialized` came,
+    // configurationDone; then the run goes until the breakpoint.
+    const initializedEvent = client.waitForEvent("initialized");
+    const initialized = await client.initializeRequest({ adapterID: "lf", linesStartAt1: true, columnsStartAt1: true, pathFormat: "path" });
+    assert.equal(initialized.body?.supportsStepBack, true, "supportsStepBack");
+    assert.equal(initialized.body?.supportsConfigurationDoneRequest, true);
+    await client.launchRequest({ program, world, stopOnEntry: false } as DebugProtocol.LaunchRequestArguments);
+    await initializedEvent;
+    const set = await client.setBreakpointsRequest({ source: { path: grip }, breakpoints: [{ line: SET_RESULT_LINE }] });
+    assert.equal(set.body.breakpoints.length, 1);
+    assert.equal(set.body.breakpoints[0].verified, true, "a line inside a Lua script is a verified breakpoint");
+    assert.equal(set.body.breakpoints[0].line, SET_RESULT_LINE);
+    const hit = stopped(client, "breakpoint");
+    await client.configurationDoneRequest();
+    const { threadId, frames } = await hit;
+
+    // The innermost Lua frame, then the active states innermost first.
+    assert.equal(frames[0].source?.path, grip);
+    assert.equal(frames[0].line, SET_RESULT_LINE);
+    const states = frames.slice(1).map((frame) => frame.name);
+    assert.deepEqual(states.slice(0, 3), ["pick_and_place.pick.close", "pick_and_place.pick", "pick_and_place"], JSON.stringify(states));
+    const first = await snapshot(client, { threadId, frames });
+    assert.ok(first.grasp !== undefined, "the Lua local `grasp` is shown");
+    // pick_and_place's where: grasp = { width = 0.02, force = 30 }, through grip to close.
+    assert.deepEqual(first.parameter, { "parameter.width": "0.02", "parameter.force": "30" });
+    assert.match(first.status, /success/);
+
+    // One step back: the step before the reply arrived, when the grasp was still under way.
+    const stepped = stopped(client, "step"); // listening before the request: the event may follow its response at once
+    await client.stepBackRequest({ threadId });
+    const back = await stepped;
+    const before = await client.evaluateRequest({
+      expression: 'service("gripper").operation("grasp").status',
+      frameId: back.frames.find((frame) => frame.name === "pick_and_place.pick.close")?.id ?? back.frames[0].id,
+      context: "watch",
+    });
+    assert.doesNotMatch(before.body.result, /success/, "stepped back to before the reply");
+
+    // Forward again: the replayed run reaches the breakpoint with the same stack and values.
+    const rehit = stopped(client, "breakpoint");
+    await client.continueRequest({ threadId: back.threadId });
+    const again = await rehit;
+    assert.deepEqual(await snapshot(client, again), first);
+  });
+});
