@@ -1,8 +1,9 @@
 // The debugger in VS Code: the descriptor factory that starts `lfc dap`, the configuration
-// provider (F5 without launch.json), and the "Run | Debug state machine" code lens and commands
-// on a file's root state. The decisions live in launch.ts; this file only talks to `vscode`.
+// provider (F5 without launch.json), the "Run | Debug state machine" code lens and commands
+// on a file's root state, and what a debug hover evaluates. The decisions live in launch.ts; this file only talks to `vscode`.
 import * as vscode from "vscode";
 import type { Settings } from "./cli";
+import { evaluatableExpression } from "./evaluatable";
 import { DEBUG_COMMAND_IDS, DEBUG_TYPE, adapterProcess, launchForFile, resolveLaunch, rootState, type LaunchConfiguration } from "./launch";
 
 export interface DebuggerHost {
@@ -65,6 +66,15 @@ export class RootStateCodeLens implements vscode.CodeLensProvider {
   }
 }
 
+/** Debug hovers evaluate the whole access path under the mouse (`child("close").result.width`). */
+export class LfEvaluatableExpressions implements vscode.EvaluatableExpressionProvider {
+  provideEvaluatableExpression(document: vscode.TextDocument, position: vscode.Position): vscode.EvaluatableExpression | undefined {
+    const found = evaluatableExpression(document.lineAt(position.line).text, position.character);
+    if (found === undefined) return undefined;
+    return new vscode.EvaluatableExpression(new vscode.Range(position.line, found.start, position.line, found.end), found.expression);
+  }
+}
+
 /** Starts a session for a file (the lens's argument, else the active editor). */
 async function startStateMachine(noDebug: boolean, argument: unknown): Promise<boolean> {
   const uri = argument instanceof vscode.Uri ? argument : vscode.window.activeTextEditor?.document.uri;
@@ -89,6 +99,7 @@ export function registerDebugger(host: DebuggerHost): vscode.Disposable[] {
     vscode.debug.registerDebugAdapterDescriptorFactory(DEBUG_TYPE, new LfcDebugAdapterFactory(host)),
     vscode.debug.registerDebugConfigurationProvider(DEBUG_TYPE, new LfcConfigurationProvider()),
     vscode.languages.registerCodeLensProvider({ language: "lf", scheme: "file" }, new RootStateCodeLens()),
+    vscode.languages.registerEvaluatableExpressionProvider({ language: "lf" }, new LfEvaluatableExpressions()),
     vscode.commands.registerCommand(DEBUG_COMMAND_IDS.run, (uri?: unknown) => startStateMachine(true, uri)),
     vscode.commands.registerCommand(DEBUG_COMMAND_IDS.debug, (uri?: unknown) => startStateMachine(false, uri)),
   ];

@@ -126,7 +126,7 @@ const fakeVscode = {
     ),
     registerDebugConfigurationProvider: () => disposable,
   },
-  languages: { registerCodeLensProvider: () => disposable },
+  languages: { registerCodeLensProvider: () => disposable, registerEvaluatableExpressionProvider: () => disposable },
   tests: {
     createTestController: (id: string) => {
       recorded.testControllers.push(id);

@@ -3,7 +3,7 @@
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { beforeEach, describe, it } from "node:test";
-import { Uri, document, install, reset, state, type CodeLens, type DebugAdapterExecutable, type Recorded } from "./fakeVscode";
+import { Position, Uri, document, install, reset, state, type CodeLens, type DebugAdapterExecutable, type EvaluatableExpression, type Recorded } from "./fakeVscode";
 import { repoRoot } from "./textmate";
 
 install();
@@ -36,6 +36,7 @@ describe("the debugger in VS Code", () => {
     assert.deepEqual([...recorded.factories.keys()], ["lf"]);
     assert.deepEqual([...recorded.providers.keys()], ["lf"]);
     assert.deepEqual(recorded.codeLensProviders.map((entry) => entry.selector), [{ language: "lf", scheme: "file" }]);
+    assert.deepEqual(recorded.expressionProviders.map((entry) => entry.selector), [{ language: "lf" }]);
     assert.deepEqual([...recorded.commands.keys()].sort(), ["lfc.debugStateMachine", "lfc.runStateMachine"]);
   });
 
@@ -83,6 +84,16 @@ describe("the debugger in VS Code", () => {
     );
     assert.equal((lenses[0].command.arguments?.[0] as Uri).fsPath, "/ws/p.lf");
     assert.deepEqual(recorded.codeLensProviders[0].provider.provideCodeLenses(document("/ws/q.lf", "-- nothing yet\n")), []);
+  });
+
+  it("hovers evaluate the access path under the mouse", () => {
+    const text = 'grip {\n  port success child("close").result.width > 0\n}';
+    const provider = recorded.expressionProviders[0].provider;
+    const column = text.split("\n")[1].indexOf("width") + 2;
+    const found = provider.provideEvaluatableExpression(document("/ws/g.lf", text), new Position(1, column)) as EvaluatableExpression;
+    assert.equal(found.expression, 'child("close").result.width');
+    assert.deepEqual([found.range.start.line, found.range.start.character], [1, text.split("\n")[1].indexOf("child")]);
+    assert.equal(provider.provideEvaluatableExpression(document("/ws/g.lf", text), new Position(1, 1)), undefined);
   });
 
   it("debugs a file from its lens with its launch.json configuration", async () => {

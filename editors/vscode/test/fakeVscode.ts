@@ -53,6 +53,13 @@ export class CodeLens {
   ) {}
 }
 
+export class EvaluatableExpression {
+  constructor(
+    readonly range: Range,
+    readonly expression?: string,
+  ) {}
+}
+
 export class DebugAdapterExecutable {
   constructor(
     readonly command: string,
@@ -179,6 +186,7 @@ export interface Recorded {
   factories: Map<string, { createDebugAdapterDescriptor: Handler }>;
   providers: Map<string, { resolveDebugConfiguration: Handler }>;
   codeLensProviders: { selector: unknown; provider: { provideCodeLenses: Handler } }[];
+  expressionProviders: { selector: unknown; provider: { provideEvaluatableExpression: Handler } }[];
   started: { folder: unknown; config: Record<string, unknown>; options: unknown }[];
   errors: string[];
   controllers: TestController[];
@@ -200,6 +208,7 @@ export interface FakeDocument {
   uri: Uri;
   languageId: string;
   getText(): string;
+  lineAt(line: number): { text: string };
 }
 
 export function reset(): Recorded {
@@ -208,6 +217,7 @@ export function reset(): Recorded {
     factories: new Map(),
     providers: new Map(),
     codeLensProviders: [],
+    expressionProviders: [],
     started: [],
     errors: [],
     controllers: [],
@@ -229,6 +239,7 @@ export const fakeVscode = {
   Location,
   CodeLens,
   DebugAdapterExecutable,
+  EvaluatableExpression,
   TestMessage,
   TestRunProfileKind: { Run: 1, Debug: 2, Coverage: 3 },
   commands: {
@@ -249,6 +260,9 @@ export const fakeVscode = {
   languages: {
     registerCodeLensProvider: (selector: unknown, provider: { provideCodeLenses: Handler }) => (
       state.recorded.codeLensProviders.push({ selector, provider }), disposable
+    ),
+    registerEvaluatableExpressionProvider: (selector: unknown, provider: { provideEvaluatableExpression: Handler }) => (
+      state.recorded.expressionProviders.push({ selector, provider }), disposable
     ),
   },
   tests: {
@@ -294,7 +308,8 @@ export const fakeVscode = {
 
 /** A document for openTextDocument and the active editor. */
 export function document(path: string, text: string, languageId = "lf"): FakeDocument {
-  const made = { uri: Uri.file(path), languageId, getText: () => text };
+  const lines = text.split("\n");
+  const made = { uri: Uri.file(path), languageId, getText: () => text, lineAt: (line: number) => ({ text: lines[line] ?? "" }) };
   state.documents.set(path, made);
   return made;
 }
