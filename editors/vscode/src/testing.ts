@@ -187,7 +187,10 @@ export function parseTestReport(stdout: string, cwd: string): TestReport {
   return { outcomes, summary };
 }
 
-/** The key of a test in the explorer and in a report: file and name. */
+/**
+ * The key of a test in the explorer and in a report: file and name. (Not joined with NUL:
+ * VS Code separates the ids of nested test items with it.)
+ */
 export function testKey(file: string, name: string): string {
-  return `${path.resolve(file)}\u0000${name}`;
+  return JSON.stringify([path.resolve(file), name]);
 }

@@ -80,6 +80,8 @@ describe("Test Explorer", () => {
     assert.deepEqual(files, ["motion_lib/tests/motion_lib.toml", "pick_and_place/tests/pick_and_place.toml"]);
     const test = item(controller, join(workspace, "pick_and_place", "tests", "pick_and_place.toml"), "picks the part and places it");
     assert.equal(test.range?.start.line, 3);
+    // VS Code joins the ids of nested items with NUL: ours must not hold one.
+    assert.ok(controller.items.all().every((file) => !file.id.includes("\0") && file.children.all().every((t) => !t.id.includes("\0"))));
     assert.equal(test.uri?.fsPath, join(workspace, "pick_and_place", "tests", "pick_and_place.toml"));
     const count = controller.items.all().reduce((sum, file) => sum + file.children.size, 0);
     assert.equal(count, 11);
