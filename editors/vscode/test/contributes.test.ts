@@ -6,7 +6,7 @@ import { readFileSync } from "node:fs";
 import { join } from "node:path";
 import { describe, it } from "node:test";
 import { DEBUG_COMMAND_IDS, DEBUG_TYPE } from "../src/launch";
-import { extensionRoot } from "./textmate";
+import { extensionRoot, repoRoot } from "./textmate";
 
 const manifest = JSON.parse(readFileSync(join(extensionRoot, "package.json"), "utf8"));
 const contributes = manifest.contributes;
@@ -27,8 +27,8 @@ const debuggers = contributes.debuggers as {
   configurationSnippets: { label: string; description: string; body: Record<string, unknown> }[];
 }[];
 
-/** The launch arguments of issue 12 (what `lfc dap` reads from `launch`). */
-const LAUNCH_ATTRIBUTES = ["program", "stateMachine", "parameter", "world", "libPath", "stopOnEntry", "maxTime"];
+/** The launch arguments of issue 12, and `machine`/`cwd`: what `lfc dap` reads from `launch` (crates/lf-dap/src/launch.rs). */
+const LAUNCH_ATTRIBUTES = ["program", "stateMachine", "machine", "parameter", "world", "libPath", "stopOnEntry", "maxTime", "cwd"];
 
 function typeOf(value: unknown): string {
   if (Array.isArray(value)) return "array";
@@ -54,6 +54,16 @@ describe("contributes.debuggers", () => {
     assert.deepEqual(debug.languages, ["lf"]);
     assert.deepEqual(contributes.breakpoints, [{ language: "lf" }]);
     assert.ok(manifest.activationEvents.includes("onDebugResolve:lf"));
+  });
+
+  it("matches the launch arguments lfc dap reads (crates/lf-dap/src/launch.rs)", () => {
+    const source = readFileSync(join(repoRoot, "crates", "lf-dap", "src", "launch.rs"), "utf8");
+    const struct = /pub struct LaunchArgs \{([\s\S]*?)\n\}/.exec(source);
+    assert.ok(struct !== null, "LaunchArgs in launch.rs");
+    const fields = [...struct[1].matchAll(/pub (\w+):/g)]
+      .map((match) => match[1].replace(/_(\w)/g, (_, c: string) => c.toUpperCase()))
+      .filter((field) => field !== "noDebug"); // set by VS Code for Run Without Debugging
+    assert.deepEqual([...fields].sort(), [...LAUNCH_ATTRIBUTES].sort());
   });
 
   it("describes every launch attribute, and only those", () => {
