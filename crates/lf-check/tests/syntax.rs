@@ -16,15 +16,20 @@ fn fixtures() {
     insta::glob!("fixtures/syntax/*.lf", |path| {
         let report = lf_check::check_paths(&[path.to_path_buf()], Options::default())
             .expect("fixture loads");
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        let code = Code::parse(name.get(..6).unwrap_or("")).expect("named after a code");
+        // The report lists only documents with diagnostics: a clean twin has none.
         let document = report
             .documents
             .iter()
-            .find(|d| d.path.ends_with(path.file_name().unwrap_or_default()))
-            .expect("the file's document");
-        let rendered = render(&document.text, &document.diagnostics);
-        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-        let code = Code::parse(name.get(..6).unwrap_or("")).expect("named after a code");
-        let gives = document.diagnostics.iter().any(|d| d.code == code);
+            .find(|d| d.path.ends_with(path.file_name().unwrap_or_default()));
+        let (rendered, gives) = match document {
+            Some(d) => (
+                render(&d.text, &d.diagnostics),
+                d.diagnostics.iter().any(|d| d.code == code),
+            ),
+            None => (String::new(), false),
+        };
         assert_eq!(gives, !name.ends_with("_ok"), "{name}: {rendered}");
         insta::assert_snapshot!(rendered);
     });

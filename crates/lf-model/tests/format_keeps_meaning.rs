@@ -45,7 +45,10 @@ fn formatting_never_changes_the_compiled_json() {
     }
     let mut compared = 0;
     for path in &files {
-        let source = std::fs::read_to_string(path).unwrap();
+        // Fixtures that are not UTF-8 (LF0001's) have no text to format.
+        let Ok(source) = std::fs::read_to_string(path) else {
+            continue;
+        };
         let Some(before) = compiled(&source) else {
             continue;
         };

@@ -226,19 +226,22 @@ impl Runner {
             options,
             scripts: HashMap::new(),
             memoise,
-            memoise_conditions: true,
+            // Off: the condition memo missed an operation's reply (`lfc run` of the greet
+            // fixture timed out instead of leaving through `answered`); scripts stay memoised.
+            memoise_conditions: false,
             memos: HashMap::new(),
             condition_memos: HashMap::new(),
             memo_hits: 0,
         })
     }
 
-    /// Memoised conditions and script calls ([`memo`]) are on by default (script calls where
+    /// Memoised script calls ([`memo`]) are on by default (script calls where
     /// the run's scripts allow it); `false` evaluates every condition and runs every call (for
     /// tests that compare both: the traces are the same).
     pub fn set_memo(&mut self, enabled: bool) {
         self.memoise = enabled && memo_allowed(&self.shared.program, &self.shared.world);
-        self.memoise_conditions = enabled;
+        // The condition memo stays off until it sees operation replies (see `new`).
+        self.memoise_conditions = false;
         self.memos.clear();
         self.condition_memos.clear();
     }
