@@ -36,7 +36,9 @@ fn main() {
         }
     }
     cases.sort();
-    let mut out = String::from("pub static EXAMPLES: &[(&str, &[(&str, &[u8])])] = &[\n");
+    let mut out = String::from(
+        "/// A fixture: its name and its files (path, bytes).\npub type Fixture = (&'static str, &'static [(&'static str, &'static [u8])]);\npub static EXAMPLES: &[Fixture] = &[\n",
+    );
     for (case, files) in &cases {
         let _ = writeln!(out, "    ({case:?}, &[");
         for (relative, path) in files {

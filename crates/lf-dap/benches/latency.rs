@@ -23,7 +23,7 @@ fn session() -> Session {
     let path = std::fs::canonicalize(long_lf()).expect("long.lf");
     let workspace = Workspace::load(
         Arc::new(DiskFiles),
-        &[path.clone()],
+        std::slice::from_ref(&path),
         Options::from_env(Vec::new()),
     )
     .expect("workspace");

@@ -72,7 +72,7 @@ impl HitCondition {
             HitCondition::Gt(n) => hits > n,
             HitCondition::Lt(n) => hits < n,
             HitCondition::Le(n) => hits <= n,
-            HitCondition::Every(n) => hits % n == 0,
+            HitCondition::Every(n) => hits.is_multiple_of(n),
         }
     }
 }

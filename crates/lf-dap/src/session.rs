@@ -49,6 +49,7 @@ impl Reason {
 
 /// What a motion ended in.
 #[derive(Debug)]
+#[allow(clippy::large_enum_variant)] // one per request, moved once: boxing buys nothing
 pub enum Outcome {
     Stopped(Stop),
     /// The run ended (a root port, max time, or an error with exception breakpoints off).
@@ -179,7 +180,7 @@ impl Session {
         self.notes = result.notes;
         let step = self.runner.snapshot().step;
         self.position = Position { step, note: None };
-        if step % CHECKPOINT == 0 && !self.checkpoints.contains_key(&step) {
+        if step.is_multiple_of(CHECKPOINT) && !self.checkpoints.contains_key(&step) {
             self.checkpoints
                 .insert(step, self.runner.snapshot().clone());
         }
@@ -264,6 +265,7 @@ impl Session {
         self.forward(Until::Breakpoint)
     }
 
+    #[allow(clippy::should_implement_trait)] // DAP's name for one step, not an iterator
     pub fn next(&mut self) -> Result<Outcome, String> {
         let target = if self.started && self.position.note.is_some() {
             self.position.step
@@ -289,11 +291,7 @@ impl Session {
     /// The end of the previous step (the state before the current one).
     pub fn step_back(&mut self) -> Result<Outcome, String> {
         let step = self.position.step;
-        let target = if self.position.note.is_some() {
-            step.checked_sub(1)
-        } else {
-            step.checked_sub(1)
-        };
+        let target = step.checked_sub(1);
         match target {
             Some(target) => {
                 self.goto_step(target)?;
@@ -394,7 +392,7 @@ impl Session {
                 return Ok(outcome);
             }
             steps += 1;
-            if steps % 256 == 0 && (self.pause_requested)() {
+            if steps.is_multiple_of(256) && (self.pause_requested)() {
                 return Ok(self.stop_at_end(Reason::Pause));
             }
             self.run_step()?;

@@ -53,7 +53,8 @@ fn replayed_calls_have_the_effects_of_running_them() {
         "{with:#?}"
     );
     assert_eq!(lines_with_text(&with, "print seen nil").len(), 31);
-    assert!(memoised.memo_hits() > 100, "{}", memoised.memo_hits());
+    // At least one replayed script call per step (conditions are not memoised now).
+    assert!(memoised.memo_hits() > 31, "{}", memoised.memo_hits());
     assert_eq!(unmemoised.memo_hits(), 0);
     assert_eq!(memoised.snapshot(), unmemoised.snapshot());
 }

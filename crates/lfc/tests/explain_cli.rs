@@ -55,13 +55,14 @@ fn codes_of(case: &str) -> BTreeSet<Code> {
         .flat_map(|d| d.diagnostics.iter().map(|d| d.code))
         .collect();
     if group == "compile" {
-        for document in report
-            .documents
+        // The report lists only files with diagnostics; a compile fixture checks clean.
+        for path in paths
             .iter()
-            .filter(|d| d.path.extension().is_some_and(|e| e == "lf"))
+            .filter(|p| p.extension().is_some_and(|e| e == "lf"))
         {
-            let parse = lf_syntax::parse(&document.text);
-            if let Err(error) = lf_model::lower(&parse.file, &document.text) {
+            let text = std::fs::read_to_string(path).expect("fixture text");
+            let parse = lf_syntax::parse(&text);
+            if let Err(error) = lf_model::lower(&parse.file, &text) {
                 codes.extend(error.diagnostics.iter().map(|d| d.code));
             }
         }

@@ -197,6 +197,8 @@ fn check_client(name: &str) {
             );
         }
         if let Some(tags) = d.get("tags").and_then(Value::as_array) {
+            // No fallback: a client that declares no tag set accepts no tags.
+            #[allow(clippy::reversed_empty_ranges)]
             let set = value_set(
                 &caps,
                 "/textDocument/publishDiagnostics/tagSupport/valueSet",
@@ -344,7 +346,10 @@ fn check_client(name: &str) {
             .iter()
             .filter_map(Value::as_u64)
             .collect();
-        assert!(!data.is_empty() && data.len() % 5 == 0, "{name}: {tokens}");
+        assert!(
+            !data.is_empty() && data.len().is_multiple_of(5),
+            "{name}: {tokens}"
+        );
         let legend = server["semanticTokensProvider"]["legend"]["tokenTypes"]
             .as_array()
             .map_or(0, Vec::len);
