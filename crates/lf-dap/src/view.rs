@@ -215,7 +215,9 @@ impl Session {
         while let Some(id) = node {
             let n = self.program.node(id);
             let target = match stop.and_then(|s| s.target) {
-                Some(t) if first && stopped_here && !matches!(t, Target::Lua { .. }) => t,
+                // Under a Lua frame, the state's frame shows the line of the script's element.
+                Some(Target::Lua { part, .. }) if first && stopped_here => element_of(part),
+                Some(t) if first && stopped_here => t,
                 _ => Target::Header,
             };
             let line = self
@@ -502,5 +504,17 @@ pub fn set_at(root: &mut Value, path: &[PathStep], value: Value) -> Result<(), S
             None => Err(format!("no item {}", i + 1)),
         },
         _ => Err("that part of the value cannot be set".into()),
+    }
+}
+
+/// The line target of the element a script part belongs to.
+fn element_of(part: lf_run::source::Part) -> Target {
+    use lf_run::source::Part;
+    match part {
+        Part::Port(i) => Target::Port(i),
+        Part::Action(i) | Part::ActionCondition(i) => Target::Action(i),
+        Part::Entry => Target::Entry,
+        Part::Exit => Target::Exit,
+        Part::Where => Target::Header,
     }
 }
