@@ -147,13 +147,9 @@ pub struct Runner {
     scripts: HashMap<(NodeId, Part), (Script, bool)>,
     /// Whether script calls are memoised ([`memo`]).
     memoise: bool,
-    /// Whether conditions are memoised ([`memo`]).
-    memoise_conditions: bool,
     /// The last memoisable call of each state part.
     memos: HashMap<(NodeId, Part), Memo>,
-    /// The reads of each condition's last evaluation and its value.
-    condition_memos: HashMap<(NodeId, Part), (Vec<Access>, bool)>,
-    /// Script calls and conditions replayed from a memo so far.
+    /// Script calls replayed from a memo so far.
     memo_hits: u64,
 }
 
@@ -226,27 +222,20 @@ impl Runner {
             options,
             scripts: HashMap::new(),
             memoise,
-            // Off: the condition memo missed an operation's reply (`lfc run` of the greet
-            // fixture timed out instead of leaving through `answered`); scripts stay memoised.
-            memoise_conditions: false,
             memos: HashMap::new(),
-            condition_memos: HashMap::new(),
             memo_hits: 0,
         })
     }
 
     /// Memoised script calls ([`memo`]) are on by default (script calls where
-    /// the run's scripts allow it); `false` evaluates every condition and runs every call (for
+    /// the run's scripts allow it); `false` runs every call (for
     /// tests that compare both: the traces are the same).
     pub fn set_memo(&mut self, enabled: bool) {
         self.memoise = enabled && memo_allowed(&self.shared.program, &self.shared.world);
-        // The condition memo stays off until it sees operation replies (see `new`).
-        self.memoise_conditions = false;
         self.memos.clear();
-        self.condition_memos.clear();
     }
 
-    /// How many script calls and conditions were replayed from a memo (for tests and benches).
+    /// How many script calls were replayed from a memo (for tests and benches).
     pub fn memo_hits(&self) -> u64 {
         self.memo_hits
     }
@@ -740,43 +729,10 @@ impl Runner {
         part: Part,
         expr: &lf_model::model::Expr,
     ) -> Result<bool, Fail> {
-        if self.memoise_conditions {
-            if let Some(holds) = self.replay_condition(id, part) {
-                return Ok(holds);
-            }
-            self.state.tape = Some(Tape::default());
-        }
-        let value = self.eval_in(id, expr);
-        let tape = self.state.tape.take();
-        match value {
-            Ok(value) => {
-                let holds = value.truthy();
-                if let Some(tape) = tape.filter(|t| !t.spoiled) {
-                    self.condition_memos
-                        .insert((id, part), (tape.accesses, holds));
-                }
-                Ok(holds)
-            }
+        match self.eval_in(id, expr) {
+            Ok(value) => Ok(value.truthy()),
             Err(message) => Err(self.located(id, part, message)),
         }
-    }
-
-    /// The memoised value of `id`'s condition `part` when its reads are unchanged ([`memo`]).
-    fn replay_condition(&mut self, id: NodeId, part: Part) -> Option<bool> {
-        let (accesses, holds) = self.condition_memos.get(&(id, part))?;
-        let (host, shared) = (&self.host, &*self.shared);
-        let step = self.state.snapshot.step;
-        let handler =
-            |chunk: &str, inputs: &[(&str, Value)]| world_handler(host, shared, chunk, inputs);
-        let mut same_event = |key: &EventKey, value: &Value| {
-            event_value(shared, step, &key.0, &key.1, &handler).is_ok_and(|(_, now)| *now == *value)
-        };
-        if !memo::reads_unchanged(accesses, shared, &self.state, id, &mut same_event) {
-            return None;
-        }
-        memo::replay_reads(accesses, shared, &mut self.state, id);
-        self.memo_hits += 1;
-        Some(*holds)
     }
 
     /// A structured error from a native wins over the message it produced.

@@ -1,4 +1,4 @@
-//! Script calls and conditions that are not run again when their inputs did not change.
+//! Script calls that are not run again when their inputs did not change.
 //!
 //! A state's script is a function of what it reads: the state's `parameter`, `result`,
 //! `variable` and Lua globals, and what its natives return (`child(…)`, `service(…).event(…)`,
@@ -8,9 +8,8 @@
 //! everything on the tape (in Rust, without side effects); when every value is the same, the
 //! call would run the same way, so the effects are replayed instead of running Lua.
 //!
-//! Conditions (evaluated in Rust) are memoised the same way: a condition whose reads (its
-//! state's data, child ports and results, events, operation fields) give what they gave last
-//! time has the same value; only the first reads of events (trace events) are replayed.
+//! Conditions are not memoised: a first version missed an operation's reply (the condition
+//! `….status == "success"` kept its old value), and evaluating them costs little.
 //!
 //! Not memoised (the run is exactly as without the cache):
 //! - a call that calls an operation (its reply depends on the call count), raises an error,
@@ -25,7 +24,7 @@ use crate::lua;
 use crate::program::NodeId;
 use crate::value::Value;
 
-/// A state's own data, as a condition reads it.
+/// A state's own data, as a script reads it.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Own {
     Parameter,
@@ -33,7 +32,7 @@ pub(crate) enum Own {
     Variable,
 }
 
-/// One read or effect of a script call or condition, in the order it happened.
+/// One read or effect of a script call, in the order it happened.
 #[derive(Clone, Debug)]
 pub(crate) enum Access {
     Own {
@@ -175,20 +174,6 @@ pub(crate) fn replay(memo: &Memo, shared: &Shared, state: &mut RunState, node: N
     let instance = &mut state.snapshot.instances[node.index()];
     if instance.globals != memo.globals_after {
         instance.globals = memo.globals_after.clone();
-    }
-}
-
-/// Replays the first reads of events among `accesses` (a memoised condition's only effects).
-pub(crate) fn replay_reads(
-    accesses: &[Access],
-    shared: &Shared,
-    state: &mut RunState,
-    node: NodeId,
-) {
-    for access in accesses {
-        if let Access::Event { key, value } = access {
-            emit_event_read(shared, state, node, key, value);
-        }
     }
 }
 
