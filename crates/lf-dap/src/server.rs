@@ -202,14 +202,31 @@ fn args<T: DeserializeOwned>(request: &Request) -> Result<T, String> {
 }
 
 /// What to do after answering.
+/// A way to move the run: continue, a step, a step back, ….
+type Motion = fn(&mut Session) -> Result<Outcome, String>;
+
 enum After {
     Nothing,
-    Motion(fn(&mut Session) -> Result<Outcome, String>),
+    Motion(Motion),
     Initialized,
     Exit,
 }
 
 impl Server<'_> {
+    /// How a run starts (after `configurationDone` and on `restart`): stopped on entry when the
+    /// launch asked for it and debugging is on, else running.
+    fn first_motion(&self) -> Motion {
+        let entry = self
+            .launch
+            .as_ref()
+            .is_some_and(|l| l.stop_on_entry && !l.no_debug);
+        if entry {
+            Session::entry
+        } else {
+            Session::continue_
+        }
+    }
+
     /// Answers one request; false when the session is over.
     fn handle(&mut self, request: Request) -> io::Result<bool> {
         let (result, after) = self.dispatch(&request);
@@ -266,16 +283,7 @@ impl Server<'_> {
                 }
                 Ok(()) => {
                     self.configured = true;
-                    let entry = self
-                        .launch
-                        .as_ref()
-                        .is_some_and(|l| l.stop_on_entry && !l.no_debug);
-                    let motion: fn(&mut Session) -> Result<Outcome, String> = if entry {
-                        Session::entry
-                    } else {
-                        Session::continue_
-                    };
-                    (Ok(None), After::Motion(motion))
+                    (Ok(None), After::Motion(self.first_motion()))
                 }
                 Err(e) => nothing(Err(e)),
             },
@@ -294,15 +302,14 @@ impl Server<'_> {
                 if let Err(e) = self.stopped_session() {
                     return nothing(Err(e));
                 }
-                let motion: fn(&mut Session) -> Result<Outcome, String> =
-                    match request.command.as_str() {
-                        "continue" => Session::continue_,
-                        "next" => Session::next,
-                        "stepIn" => Session::step_in,
-                        "stepOut" => Session::step_out,
-                        "stepBack" => Session::step_back,
-                        _ => Session::reverse_continue,
-                    };
+                let motion: Motion = match request.command.as_str() {
+                    "continue" => Session::continue_,
+                    "next" => Session::next,
+                    "stepIn" => Session::step_in,
+                    "stepOut" => Session::step_out,
+                    "stepBack" => Session::step_back,
+                    _ => Session::reverse_continue,
+                };
                 let body =
                     (request.command == "continue").then(|| json!({ "allThreadsContinued": true }));
                 (Ok(body), After::Motion(motion))
@@ -316,13 +323,7 @@ impl Server<'_> {
                 Ok(session) => {
                     session.restart();
                     self.refs.clear();
-                    let entry = self.launch.as_ref().is_some_and(|l| l.stop_on_entry);
-                    let motion: fn(&mut Session) -> Result<Outcome, String> = if entry {
-                        Session::entry
-                    } else {
-                        Session::continue_
-                    };
-                    (Ok(None), After::Motion(motion))
+                    (Ok(None), After::Motion(self.first_motion()))
                 }
                 Err(e) => nothing(Err(e)),
             },
