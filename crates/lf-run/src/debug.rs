@@ -138,6 +138,33 @@ pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
 }
 
 const SOURCE: &CStr = c"S";
+
+/// Moves `ar` to the next stack frame (from `level` outwards) that runs `chunk`; false when
+/// there is none left.
+///
+/// # Safety
+/// `state` must be a live Lua state inside a call (as in mlua's `exec_raw`).
+unsafe fn next_frame_of(
+    state: *mut mlua::ffi::lua_State,
+    chunk: &CStr,
+    level: &mut i32,
+    ar: &mut mlua::ffi::lua_Debug,
+) -> bool {
+    use mlua::ffi;
+    // SAFETY: the caller's; `ar` is filled by lua_getstack before lua_getinfo reads it.
+    unsafe {
+        while ffi::lua_getstack(state, *level, ar) != 0 {
+            *level += 1;
+            if ffi::lua_getinfo(state, SOURCE.as_ptr(), ar) != 0
+                && !ar.source.is_null()
+                && CStr::from_ptr(ar.source) == chunk
+            {
+                return true;
+            }
+        }
+    }
+    false
+}
 const FUNCTION: &CStr = c"f";
 
 /// Locals and upvalues of the innermost running function of chunk `chunk`.
@@ -155,14 +182,7 @@ fn frame_values(lua: &Lua, chunk: &str) -> mlua::Result<LuaFrame> {
             let upvalues = ffi::lua_gettop(state);
             let mut ar: ffi::lua_Debug = std::mem::zeroed();
             let mut level = 0;
-            while ffi::lua_getstack(state, level, &mut ar) != 0 {
-                level += 1;
-                if ffi::lua_getinfo(state, SOURCE.as_ptr(), &mut ar) == 0
-                    || ar.source.is_null()
-                    || CStr::from_ptr(ar.source) != chunk.as_c_str()
-                {
-                    continue;
-                }
+            if next_frame_of(state, &chunk, &mut level, &mut ar) {
                 let mut n = 1;
                 let mut out = 1;
                 loop {
@@ -186,7 +206,6 @@ fn frame_values(lua: &Lua, chunk: &str) -> mlua::Result<LuaFrame> {
                     push_pair(state, name, upvalues, &mut out);
                 }
                 ffi::lua_pop(state, 1);
-                break;
             }
         })
     }?;
@@ -247,14 +266,7 @@ fn set_frame_local(lua: &Lua, chunk: &str, name: &str, value: &Value) -> mlua::R
             let mut ar: ffi::lua_Debug = std::mem::zeroed();
             let mut level = 0;
             let mut found = false;
-            while ffi::lua_getstack(state, level, &mut ar) != 0 {
-                level += 1;
-                if ffi::lua_getinfo(state, SOURCE.as_ptr(), &mut ar) == 0
-                    || ar.source.is_null()
-                    || CStr::from_ptr(ar.source) != chunk.as_c_str()
-                {
-                    continue;
-                }
+            if next_frame_of(state, &chunk, &mut level, &mut ar) {
                 let mut n = 1;
                 let mut last = None;
                 loop {
@@ -273,7 +285,6 @@ fn set_frame_local(lua: &Lua, chunk: &str, name: &str, value: &Value) -> mlua::R
                     ffi::lua_setlocal(state, &ar, n);
                     found = true;
                 }
-                break;
             }
             ffi::lua_settop(state, 0);
             ffi::lua_pushboolean(state, i32::from(found));
