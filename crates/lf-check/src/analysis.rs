@@ -5,6 +5,7 @@ use crate::{
     interface::{MachineInterface, Origin},
     links::{self, BundleMachines, Found, LinkIndex, StaticLink},
     lua::ScriptCache,
+    model::FileModel,
     workspace::{BundleId, BundleKind, FileId, Workspace},
 };
 use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
@@ -20,6 +21,9 @@ pub struct FileAnalysis {
     pub diagnostics: Vec<Diagnostic>,
     /// Each static link with where it leads, in source order.
     pub links: Vec<LinkInfo>,
+    /// Every definition and use of a name with what it resolves to, and the scopes (`None`
+    /// for one-shot runs, `Options::drop_tokens`).
+    pub model: Option<Arc<FileModel>>,
 }
 
 /// A static link and its resolution, for navigation.
@@ -430,44 +434,12 @@ fn bundle_info(ws: &Workspace, id: BundleId) -> crate::desk::BundleInfo {
     }
 }
 
-/// The per-file pipeline: syntax, names and structure, links, types, Desk, Lua.
-fn analyse(
-    ws: &Workspace,
-    index: &LinkIndex,
-    scripts: Option<&ScriptCache>,
-    id: FileId,
-) -> FileAnalysis {
+/// Where each static link of file `id` leads (§4.4), in source order.
+fn resolve_links(ws: &Workspace, index: &LinkIndex, id: FileId) -> Vec<LinkInfo> {
     let Some(file) = ws.file(id) else {
-        return FileAnalysis::default();
+        return Vec::new();
     };
-    let source: &str = &file.text;
-    let ast_file: &ast::File = &file.parse.file;
-    let machines = BundleMachines::new(ws, index, file.bundle, id);
-    let mut diagnostics = file.parse.diagnostics.clone();
-    let named = !ws
-        .options
-        .unnamed
-        .iter()
-        .any(|p| crate::fs::normalize(p) == file.path);
-    let stem = named.then(|| file.stem());
-    diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
-    diagnostics.extend(links::link_diagnostics(ws, index, id));
-    if ast_file.root.is_some() {
-        diagnostics.extend(crate::types::check(ast_file, source, &machines));
-        diagnostics.extend(crate::desk::check(
-            ast_file,
-            source,
-            &bundle_info(ws, file.bundle),
-        ));
-        let machine = file.root_name().unwrap_or(file.stem()).to_string();
-        diagnostics.extend(match scripts {
-            Some(cache) => crate::lua::check_cached(ast_file, source, &machine, cache),
-            None => crate::lua::check(ast_file, source, &machine),
-        });
-    }
-    ws.severities.apply(&mut diagnostics);
-    lf_syntax::diagnostic::sort(&mut diagnostics);
-    let links = index
+    index
         .links(id)
         .iter()
         .map(|link| {
@@ -498,6 +470,56 @@ fn analyse(
                 target,
             }
         })
+        .collect()
+}
+
+/// The per-file pipeline: syntax, names and structure, links, types, Desk, Lua.
+fn analyse(
+    ws: &Workspace,
+    index: &LinkIndex,
+    scripts: Option<&ScriptCache>,
+    id: FileId,
+) -> FileAnalysis {
+    let Some(file) = ws.file(id) else {
+        return FileAnalysis::default();
+    };
+    let source: &str = &file.text;
+    let ast_file: &ast::File = &file.parse.file;
+    let machines = BundleMachines::new(ws, index, file.bundle, id);
+    let mut diagnostics = file.parse.diagnostics.clone();
+    let named = !ws
+        .options
+        .unnamed
+        .iter()
+        .any(|p| crate::fs::normalize(p) == file.path);
+    let stem = named.then(|| file.stem());
+    let links = resolve_links(ws, index, id);
+    let resolved: Vec<(String, LinkTarget)> = links
+        .iter()
+        .map(|info| (info.link.target.clone(), info.target.clone()))
         .collect();
-    FileAnalysis { diagnostics, links }
+    let model = FileModel::build(ast_file, source, &machines, resolved);
+    diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
+    diagnostics.extend(links::link_diagnostics(ws, index, id));
+    if ast_file.root.is_some() {
+        diagnostics.extend(crate::types::check(ast_file, source, &machines, &model));
+        diagnostics.extend(crate::desk::check(
+            ast_file,
+            source,
+            &bundle_info(ws, file.bundle),
+        ));
+        let machine = file.root_name().unwrap_or(file.stem()).to_string();
+        diagnostics.extend(match scripts {
+            Some(cache) => crate::lua::check_cached(ast_file, source, &machine, cache),
+            None => crate::lua::check(ast_file, source, &machine),
+        });
+    }
+    ws.severities.apply(&mut diagnostics);
+    lf_syntax::diagnostic::sort(&mut diagnostics);
+    let model = (!ws.options.drop_tokens).then(|| Arc::new(model));
+    FileAnalysis {
+        diagnostics,
+        links,
+        model,
+    }
 }

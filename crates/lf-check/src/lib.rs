@@ -21,6 +21,7 @@ pub mod library;
 pub mod links;
 pub mod lua;
 pub mod manifest;
+pub mod model;
 pub mod names;
 mod parallel;
 pub mod ty;

@@ -32,8 +32,9 @@ pub struct Options {
     pub read_config_file: bool,
     /// Files whose name means nothing (stdin without a name): no file-name rules (LF1001/LF1002).
     pub unnamed: Vec<PathBuf>,
-    /// Forget each file's token stream after parsing (the CLI needs only the AST; the language
-    /// server keeps tokens for highlighting). Saves about half the memory.
+    /// Forget what only an editor needs: each file's token stream after parsing (the CLI needs
+    /// only the AST; the language server keeps tokens for highlighting; saves about half the
+    /// memory) and its semantic model once its checks ran (`FileAnalysis::model` is `None`).
     pub drop_tokens: bool,
 }
 

@@ -3,6 +3,7 @@
 //! to the machines in `tests/fixtures/types/lib/*.lf` (their roots' interfaces), standing in for
 //! a workspace or the library path.
 
+use lf_check::model::FileModel;
 use lf_check::types;
 use lf_check::{MachineInterface, Machines, Origin, Ty};
 use lf_syntax::{ast, Diagnostic};
@@ -77,7 +78,8 @@ fn check_text(text: &str, machines: &TestMachines) -> Vec<Diagnostic> {
         "fixture has syntax errors: {:?}",
         parse.diagnostics
     );
-    types::check(&parse.file, text, machines)
+    let model = FileModel::build(&parse.file, text, machines, Vec::new());
+    types::check(&parse.file, text, machines, &model)
 }
 
 #[test]
@@ -196,24 +198,26 @@ fn compiled_library_interface_types_where_values() {
 }
 
 #[test]
-fn scope_of_names_the_types_of_a_state() {
+fn the_model_names_the_types_of_each_state_scope() {
     let text = "r {\n  port p child(\"a\").port(\"d\")\n  parameterType { float x; }\n  --> a {\n    port d parameter.y > 1\n    parameterType { float y; }\n    resultType bool\n  } where { y: parameter.x; }\n}\n";
     let parse = lf_syntax::parse(text);
     let machines = TestMachines(BTreeMap::new());
-    let Some(scope) = types::scope_of(&parse.file, text, &["r", "a"], &machines) else {
+    let model = FileModel::build(&parse.file, text, &machines, Vec::new());
+    let path = |names: &[&str]| names.iter().map(|n| n.to_string()).collect::<Vec<_>>();
+    let Some(scope) = model.scope(&path(&["r", "a"])) else {
         panic!("no scope for r.a");
     };
     assert_eq!(scope.parameter.field("y"), Some(&Ty::Float));
     assert_eq!(scope.result, Ty::Bool);
-    let Some(root) = types::scope_of(&parse.file, text, &["r"], &machines) else {
+    let Some(root) = model.scope(&path(&["r"])) else {
         panic!("no scope for r");
     };
     assert_eq!(root.child("a").map(|c| c.result.clone()), Some(Ty::Bool));
-    assert!(types::scope_of(&parse.file, text, &["r", "nope"], &machines).is_none());
+    assert!(model.scope(&path(&["r", "nope"])).is_none());
 
     // Hover: `parameter.x` in the child's where value is the root's float.
     let offset = text.find("parameter.x").map_or(0, |at| at + 11) as u32;
-    let found = types::type_at(&parse.file, text, offset, &machines);
+    let found = types::type_at(&parse.file, text, offset, &machines, &model);
     assert_eq!(found.map(|(_, ty)| ty), Some(Ty::Float));
 }
 
@@ -237,7 +241,8 @@ fn truncated_corpus_files_never_panic() {
             }
             let part = &text[..cut];
             let parse = lf_syntax::parse(part);
-            let _ = types::check(&parse.file, part, &machines);
+            let model = FileModel::build(&parse.file, part, &machines, Vec::new());
+            let _ = types::check(&parse.file, part, &machines, &model);
             let _ = lf_check::desk::check(&parse.file, part, &bundle);
             let _ = lf_check::lua::check(&parse.file, part, "m");
         }
@@ -250,7 +255,8 @@ fn dynamic_links_take_their_types_from_the_interface() {
     let parse = lf_syntax::parse(text);
     assert!(!parse.has_errors(), "{:?}", parse.diagnostics);
     let machines = TestMachines(BTreeMap::new());
-    let Some(scope) = types::scope_of(&parse.file, text, &["r"], &machines) else {
+    let model = FileModel::build(&parse.file, text, &machines, Vec::new());
+    let Some(scope) = model.scope(&["r".to_string()]) else {
         panic!("no scope for r");
     };
     let Some(g) = scope.child("g") else {
@@ -260,7 +266,7 @@ fn dynamic_links_take_their_types_from_the_interface() {
     assert_eq!(g.parameter.field("name"), Some(&Ty::String));
     assert_eq!(g.ports.as_deref(), Some(&["done".to_string()][..]));
     let offset = text.find(".w > 1").map_or(0, |at| at + 1) as u32;
-    let found = types::type_at(&parse.file, text, offset, &machines);
+    let found = types::type_at(&parse.file, text, offset, &machines, &model);
     assert_eq!(
         found.map(|(span, ty)| (span.text(text).to_string(), ty)),
         Some(("child(\"g\").result.w".to_string(), Ty::Float))

@@ -4,17 +4,18 @@
 //! - `expr.rs`: the static type of an expression, with the checks made while typing.
 //! - `fits.rs`: where-values against parameterTypes.
 //! - this file: the walk over a file, type declarations (LF2012, LF2013), duplicate literal
-//!   fields (LF2014), root constants (LF2015), always-true conditions (LF2017), and the queries
-//!   the language server asks ([`scope_of`], [`type_at`]).
+//!   fields (LF2014), root constants (LF2015), always-true conditions (LF2017), and [`type_at`] (the type of
+//!   any expression, in the model's scope).
 
 pub mod expr;
 pub mod fits;
 pub mod scope;
 
 pub use expr::{Inferer, Value};
-pub use scope::{scope_of, ChildKind, ChildScope, Scope};
+pub use scope::{ChildKind, ChildScope, Scope};
 
 use crate::interface::Machines;
+use crate::model::FileModel;
 use crate::ty::Ty;
 use fits::{is_constant, Fitter};
 use lf_syntax::ast::{self, Element, Expr, ExprKind, LinkItem, StateKind};
@@ -22,7 +23,13 @@ use lf_syntax::{Code, Diagnostic, Span};
 
 /// Every LF2xxx diagnostic of one file. `machines` gives the interfaces of link targets
 /// (unresolved targets are of unknown type and never diagnosed here).
-pub fn check(file: &ast::File, source: &str, machines: &dyn Machines) -> Vec<Diagnostic> {
+/// The scopes come from the file's [`FileModel`] (built with the same `machines`).
+pub fn check(
+    file: &ast::File,
+    source: &str,
+    machines: &dyn Machines,
+    model: &FileModel,
+) -> Vec<Diagnostic> {
     let Some(root) = &file.root else {
         return Vec::new();
     };
@@ -52,25 +59,29 @@ pub fn check(file: &ast::File, source: &str, machines: &dyn Machines) -> Vec<Dia
         };
         fitter.check(&where_clause.value, &target, &root.name.text);
     }
-    state(root, &mut inferer);
+    state(root, &mut inferer, model);
     diagnostics.append(&mut inferer.diagnostics);
     lf_syntax::diagnostic::sort(&mut diagnostics);
     diagnostics.dedup();
     diagnostics
 }
 
-fn state(state_node: &ast::State, inferer: &mut Inferer) {
+fn state(state_node: &ast::State, inferer: &mut Inferer, model: &FileModel) {
     let StateKind::Inline(body) = &state_node.kind else {
         return;
     };
     let source = inferer.source;
-    let machines = inferer.machines;
-    let scope = scope::state_scope(state_node, source, machines);
+    let Some(scope) = model
+        .state_named_at(state_node.name.span.start)
+        .and_then(|info| info.scope.as_ref())
+    else {
+        return;
+    };
     for element in &body.elements {
         match element {
             Element::Port(port) => {
                 if let Some(condition) = &port.condition {
-                    inferer.infer(condition, Some(&scope));
+                    inferer.infer(condition, Some(scope));
                     if always_true(condition) {
                         inferer.diagnostics.push(Diagnostic::new(
                             Code::LF2017,
@@ -82,7 +93,7 @@ fn state(state_node: &ast::State, inferer: &mut Inferer) {
             }
             Element::Action(action) => {
                 if let Some(condition) = &action.condition {
-                    inferer.infer(condition, Some(&scope));
+                    inferer.infer(condition, Some(scope));
                 }
             }
             _ => {}
@@ -94,7 +105,7 @@ fn state(state_node: &ast::State, inferer: &mut Inferer) {
             ..
         }) = &child.kind
         {
-            let ty = inferer.infer(target, Some(&scope)).ty();
+            let ty = inferer.infer(target, Some(scope)).ty();
             if !matches!(ty, Ty::Interface(_) | Ty::Unknown) {
                 inferer.diagnostics.push(Diagnostic::new(
                     Code::LF2011,
@@ -109,7 +120,7 @@ fn state(state_node: &ast::State, inferer: &mut Inferer) {
         }
         let mut fitter = Fitter {
             inferer: &mut *inferer,
-            scope: Some(&scope),
+            scope: Some(scope),
             root: false,
         };
         match &child.where_clause {
@@ -123,7 +134,7 @@ fn state(state_node: &ast::State, inferer: &mut Inferer) {
             }
             None => {}
         }
-        state(child, inferer);
+        state(child, inferer, model);
     }
 }
 
@@ -280,7 +291,7 @@ pub fn walk_expr(expr: &Expr, f: &mut dyn FnMut(&Expr)) {
 
 /// Calls `f` on every top-level expression of a state and its children: conditions, `where`
 /// values, clientData values and dynamic link targets.
-pub fn visit_state_exprs(state: &ast::State, f: &mut dyn FnMut(&Expr)) {
+pub fn visit_state_exprs<'a>(state: &'a ast::State, f: &mut dyn FnMut(&'a Expr)) {
     if let Some(where_clause) = &state.where_clause {
         f(&where_clause.value);
     }
@@ -316,15 +327,23 @@ pub fn visit_state_exprs(state: &ast::State, f: &mut dyn FnMut(&Expr)) {
 }
 
 /// The innermost typed expression at `offset` (a name, member, index or call in a condition
-/// or `where` value) and its static type, for hovers. `None` outside such expressions.
+/// or `where` value) and its static type, typed in the model's scope there. `None` outside
+/// such expressions.
 pub fn type_at(
     file: &ast::File,
     source: &str,
     offset: u32,
     machines: &dyn Machines,
+    model: &FileModel,
 ) -> Option<(Span, Ty)> {
     let root = file.root.as_ref()?;
-    let (expr, scope) = find_position(root, None, source, offset, machines)?;
+    let mut top: Option<&Expr> = None;
+    visit_state_exprs(root, &mut |e| {
+        if e.span.touches(offset) && top.is_none_or(|t| e.span.len() <= t.span.len()) {
+            top = Some(e);
+        }
+    });
+    let expr = top?;
     let mut best: Option<Span> = None;
     walk_expr(expr, &mut |e| {
         let interesting = matches!(
@@ -341,7 +360,7 @@ pub fn type_at(
     let span = best?;
     let node = find_by_span(expr, span)?;
     let mut quiet = Inferer::quiet(source, machines);
-    let ty = quiet.infer(node, scope.as_ref()).ty();
+    let ty = quiet.infer(node, model.scope_at(offset)).ty();
     Some((span, ty))
 }
 
@@ -364,52 +383,4 @@ fn find_by_span(expr: &Expr, span: Span) -> Option<&Expr> {
         .into_iter()
         .filter(|child| child.span.cover(span) == child.span)
         .find_map(|child| find_by_span(child, span))
-}
-
-/// The top-level expression containing `offset` and the scope it is typed in.
-fn find_position<'f>(
-    state: &'f ast::State,
-    parent: Option<&ast::State>,
-    source: &str,
-    offset: u32,
-    machines: &dyn Machines,
-) -> Option<(&'f Expr, Option<Scope>)> {
-    if let Some(where_clause) = &state.where_clause {
-        if where_clause.value.span.touches(offset) {
-            let scope = parent.map(|p| scope::state_scope(p, source, machines));
-            return Some((&where_clause.value, scope));
-        }
-    }
-    let body = state.body()?;
-    for element in &body.elements {
-        let condition = match element {
-            Element::Port(port) => port.condition.as_ref(),
-            Element::Action(action) => action.condition.as_ref(),
-            Element::Child(child) => {
-                if child.span.touches(offset) {
-                    if let Some(found) = find_position(child, Some(state), source, offset, machines)
-                    {
-                        return Some(found);
-                    }
-                }
-                if let StateKind::Link(ast::Link {
-                    target: ast::LinkTarget::Dynamic(target),
-                    ..
-                }) = &child.kind
-                {
-                    if target.span.touches(offset) {
-                        return Some((target, Some(scope::state_scope(state, source, machines))));
-                    }
-                }
-                None
-            }
-            _ => None,
-        };
-        if let Some(condition) = condition {
-            if condition.span.touches(offset) {
-                return Some((condition, Some(scope::state_scope(state, source, machines))));
-            }
-        }
-    }
-    None
 }

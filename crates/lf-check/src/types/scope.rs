@@ -163,25 +163,3 @@ fn child_scope(
         },
     }
 }
-
-/// The scope of the state at `path` (state names from the root, the root's name first): what
-/// the language server shows for `parameter`, `result`, `variable` and `child("…")` there.
-/// `None` when no inline state has that path.
-pub fn scope_of(
-    file: &ast::File,
-    source: &str,
-    path: &[&str],
-    machines: &dyn Machines,
-) -> Option<Scope> {
-    let root = file.root.as_ref()?;
-    let (first, rest) = path.split_first()?;
-    if root.name.text != *first {
-        return None;
-    }
-    let mut state = root;
-    for name in rest {
-        state = state.children().find(|child| child.name.text == *name)?;
-    }
-    state.body()?;
-    Some(state_scope(state, source, machines))
-}

@@ -1,0 +1,915 @@
+//! The semantic model of one file, built with its analysis: every definition and every use of a
+//! name (states, children, ports, type fields, link targets, built-ins) with what it resolves
+//! to, the static type of member paths, and the scope of every inline state. The type rules
+//! read their scopes from here and the editor features (lf-ide) answer from it, so a name is
+//! resolved once, by one resolver.
+//!
+//! A use of a name is an [`Occurrence`]: what is written ([`Role`]) and what it denotes
+//! ([`Resolved`]). Uses inside Lua scripts (issue 4/5) will be more roles of the same list.
+
+use crate::analysis::LinkTarget;
+use crate::interface::{MachineInterface, Machines};
+use crate::ty::Ty;
+use crate::types::scope::{state_scope, Scope};
+use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
+use lf_syntax::Span;
+use std::collections::HashMap;
+
+/// A state's position in its file: the names from the root to it, root included.
+pub type Path = Vec<String>;
+
+/// What is written at an occurrence (independent of whether it resolves).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Role {
+    /// A state's name where it is declared.
+    StateDecl(Path),
+    /// `-> x`, a barrier's `-> x` or `child("x")`: the child `name` of `parent` (`None`: the
+    /// root, which has no siblings).
+    StateRef {
+        parent: Option<Path>,
+        name: String,
+        via: Via,
+    },
+    /// `port p …` in an inline state or the root.
+    PortDecl { state: Path, name: String },
+    /// `port p` in a link body: port p of the machine the link names.
+    LinkPort {
+        link: Path,
+        machine: Option<String>,
+        name: String,
+    },
+    /// `.port("p")` on `child("x")`, seen from `parent`.
+    PortRef {
+        parent: Option<Path>,
+        child: String,
+        name: String,
+    },
+    /// The static target of `x <- target`.
+    LinkTarget { link: Path, machine: String },
+    /// `parameter.a.b` / `result.a` / `variable.a` in the scope of `scope`; `fields` runs from
+    /// the first member to this one.
+    Member {
+        scope: Option<Path>,
+        decl: TypeDeclKind,
+        fields: Vec<String>,
+    },
+    /// `child("x").result` (`fields` empty: the word `result`) and `child("x").result.a.b`,
+    /// seen from `parent`; `fields` runs from the first member after `result` to this one.
+    ChildResult {
+        parent: Option<Path>,
+        child: String,
+        fields: Vec<String>,
+    },
+    /// A field name in a type declaration of `state`; `fields` is the path through nested
+    /// structs.
+    FieldDecl {
+        state: Path,
+        decl: TypeDeclKind,
+        fields: Vec<String>,
+    },
+    /// The keyword of a type declaration (`parameterType` …) of `state`.
+    TypeKeyword { state: Path, decl: TypeDeclKind },
+    /// A known name: `child`, `service`, `parameter`, `port`, `setResult` …
+    Builtin(&'static str),
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Via {
+    Target,
+    Barrier,
+    Child,
+}
+
+/// A definition in a file: what a declaration declares and a local use names.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Def {
+    State(Path),
+    Port {
+        state: Path,
+        name: String,
+    },
+    /// A field of a type declaration; with no `fields`, the declaration itself (declared at its
+    /// keyword).
+    Field {
+        state: Path,
+        decl: TypeDeclKind,
+        fields: Vec<String>,
+    },
+}
+
+/// What an occurrence denotes.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Resolved {
+    /// A definition of this file.
+    Local(Def),
+    /// A part of the machine a static link names (where the machine is: [`FileModel::link`]).
+    Linked { machine: String, part: Part },
+    /// `child("x").result…` where x is a dynamic link: the `resultType` (field) inside the
+    /// interface type of x's target, declared at `span` in this file. Not a definition of its
+    /// own: it has a declaration but no references.
+    InterfaceResult { span: Span },
+    /// A built-in name, or nothing known.
+    Unresolved,
+}
+
+/// The part of a linked machine a use names.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Part {
+    /// The machine (its root state).
+    Root,
+    Port(String),
+    /// Its `resultType` (`fields` empty) or a field of it.
+    Result(Vec<String>),
+}
+
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Occurrence {
+    /// The name itself; inside a string literal, without the quotes.
+    pub span: Span,
+    pub role: Role,
+    pub resolved: Resolved,
+    /// The static type of a member path (`parameter.a`, `child("x").result.b`), when known.
+    pub ty: Option<Ty>,
+}
+
+/// One state of the file, in source order (a parent before its children).
+#[derive(Clone, Debug)]
+pub struct StateInfo {
+    pub path: Path,
+    /// The whole state, `where` clause included.
+    pub span: Span,
+    pub name: Span,
+    /// Where its `where` keyword starts: from there on, the parent's scope applies.
+    pub where_start: Option<u32>,
+    /// The scope of its conditions (and of its children's `where` values); inline states only.
+    pub scope: Option<Scope>,
+}
+
+/// The semantic model of one file.
+#[derive(Clone, Debug, Default)]
+pub struct FileModel {
+    /// Sorted by position.
+    occurrences: Vec<Occurrence>,
+    /// Sorted by the start of the state's name (which is source order).
+    states: Vec<StateInfo>,
+    /// How each static link target resolved (§4.4), as the analysis found it.
+    links: Vec<(String, LinkTarget)>,
+}
+
+/// No machine is known: a model built before any analysis, or for a file on its own.
+pub struct NoMachines;
+
+impl Machines for NoMachines {
+    fn interface(&self, _target: &str) -> Option<&MachineInterface> {
+        None
+    }
+}
+
+impl FileModel {
+    /// Walks `file` once; link targets resolve through `machines` and, for navigation,
+    /// `links` (target name → where the analysis found it).
+    pub fn build(
+        file: &ast::File,
+        source: &str,
+        machines: &dyn Machines,
+        links: Vec<(String, LinkTarget)>,
+    ) -> FileModel {
+        let mut builder = Builder {
+            source,
+            machines,
+            occurrences: Vec::new(),
+            states: Vec::new(),
+        };
+        if let Some(root) = &file.root {
+            builder.state(root, None);
+        }
+        let mut occurrences = builder.occurrences;
+        occurrences.sort_by_key(|o| (o.span.start, o.span.end));
+        FileModel {
+            occurrences,
+            states: builder.states,
+            links,
+        }
+    }
+
+    pub fn occurrences(&self) -> &[Occurrence] {
+        &self.occurrences
+    }
+
+    pub fn states(&self) -> &[StateInfo] {
+        &self.states
+    }
+
+    /// The occurrence under a cursor at `offset` (a cursor right after a name counts).
+    pub fn at(&self, offset: u32) -> Option<&Occurrence> {
+        let first = self.occurrences.partition_point(|o| o.span.end < offset);
+        let mut best: Option<&Occurrence> = None;
+        for occurrence in &self.occurrences[first..] {
+            if occurrence.span.start > offset {
+                break;
+            }
+            if occurrence.span.touches(offset) {
+                // Prefer the innermost (shortest) and, at a boundary, the one starting here.
+                match best {
+                    Some(b)
+                        if b.span.len() <= occurrence.span.len()
+                            && b.span.start >= occurrence.span.start => {}
+                    _ => best = Some(occurrence),
+                }
+            }
+        }
+        best
+    }
+
+    /// Where the analysis found the machine a static link to `machine` names; `None` before
+    /// the file was analysed.
+    pub fn link(&self, machine: &str) -> Option<&LinkTarget> {
+        self.links
+            .iter()
+            .find(|(name, _)| name == machine)
+            .map(|(_, target)| target)
+    }
+
+    /// Whether link resolutions are known (the model was built by the analysis).
+    pub fn has_links(&self) -> bool {
+        !self.links.is_empty()
+    }
+
+    /// The state at `path`.
+    pub fn state(&self, path: &[String]) -> Option<&StateInfo> {
+        self.states.iter().find(|s| s.path == path)
+    }
+
+    /// The state whose name starts at `name_start` (each state's is unique).
+    pub fn state_named_at(&self, name_start: u32) -> Option<&StateInfo> {
+        let index = self
+            .states
+            .binary_search_by_key(&name_start, |s| s.name.start)
+            .ok()?;
+        self.states.get(index)
+    }
+
+    /// The scope of the conditions of the state at `path`.
+    pub fn scope(&self, path: &[String]) -> Option<&Scope> {
+        self.state(path)?.scope.as_ref()
+    }
+
+    /// The innermost state containing `offset` (a cursor right after a closing `}` belongs to
+    /// the parent).
+    pub fn state_containing(&self, offset: u32) -> Option<&StateInfo> {
+        let mut found: Option<&StateInfo> = None;
+        for state in &self.states {
+            if state.name.start > offset {
+                break;
+            }
+            let inside = state.span.touches(offset)
+                && (state.span.end != offset || state.span.is_empty() || found.is_none());
+            if inside {
+                found = Some(state);
+            }
+        }
+        found
+    }
+
+    /// The path of the state whose scope applies at `offset`: the state whose conditions hold
+    /// it, or the parent of the state whose `where` holds it.
+    /// A link's target and body are in the parent's scope too.
+    pub fn scope_path_at(&self, offset: u32) -> Option<&[String]> {
+        let state = self.state_containing(offset)?;
+        let in_where = state.where_start.is_some_and(|start| offset >= start);
+        if in_where || state.scope.is_none() {
+            let parent = &state.path[..state.path.len() - 1];
+            return (!parent.is_empty()).then_some(parent);
+        }
+        Some(&state.path)
+    }
+
+    /// The scope at `offset` (see [`FileModel::scope_path_at`]).
+    pub fn scope_at(&self, offset: u32) -> Option<&Scope> {
+        self.scope(self.scope_path_at(offset)?)
+    }
+
+    /// Where a definition of this file is declared (the name, or a declaration's keyword).
+    pub fn declaration(&self, def: &Def) -> Option<Span> {
+        self.occurrences
+            .iter()
+            .find(|o| {
+                o.resolved == Resolved::Local(def.clone())
+                    && matches!(
+                        o.role,
+                        Role::StateDecl(_)
+                            | Role::PortDecl { .. }
+                            | Role::FieldDecl { .. }
+                            | Role::TypeKeyword { .. }
+                    )
+            })
+            .map(|o| o.span)
+    }
+}
+
+/// One inline state or link being walked: its path, and its children by name.
+struct Frame<'a> {
+    path: Path,
+    state: &'a State,
+    children: HashMap<&'a str, &'a State>,
+    /// The index of its [`StateInfo`], whose scope is set when the state is entered.
+    info: usize,
+}
+
+struct Builder<'a> {
+    source: &'a str,
+    machines: &'a dyn Machines,
+    occurrences: Vec<Occurrence>,
+    states: Vec<StateInfo>,
+}
+
+impl<'a> Builder<'a> {
+    fn push(&mut self, span: Span, role: Role, resolved: Resolved, ty: Option<Ty>) {
+        self.occurrences.push(Occurrence {
+            span,
+            role,
+            resolved,
+            ty,
+        });
+    }
+
+    fn scope(&self, frame: &Frame) -> Option<&Scope> {
+        self.states[frame.info].scope.as_ref()
+    }
+
+    fn state(&mut self, state: &'a State, parent: Option<&Frame<'a>>) {
+        let mut path = parent.map(|p| p.path.clone()).unwrap_or_default();
+        path.push(state.name.text.clone());
+        let info = self.states.len();
+        self.states.push(StateInfo {
+            path: path.clone(),
+            span: state.span,
+            name: state.name.span,
+            where_start: state.where_clause.as_ref().map(|w| w.keyword.start),
+            scope: None,
+        });
+        if state.body().is_some() {
+            self.states[info].scope = Some(state_scope(state, self.source, self.machines));
+        }
+        self.push(
+            state.name.span,
+            Role::StateDecl(path.clone()),
+            Resolved::Local(Def::State(path.clone())),
+            None,
+        );
+        let frame = Frame {
+            children: state
+                .children()
+                .map(|c| (c.name.text.as_str(), c))
+                .collect(),
+            path,
+            state,
+            info,
+        };
+        match &state.kind {
+            StateKind::Inline(body) => {
+                for element in &body.elements {
+                    self.element(element, &frame, parent);
+                }
+            }
+            StateKind::Link(link) => self.link(link, &frame, parent),
+            StateKind::Barrier(barrier) => {
+                for target in &barrier.targets {
+                    self.target(target, parent, Via::Barrier);
+                }
+            }
+        }
+        if let Some(where_clause) = &state.where_clause {
+            self.expr(&where_clause.value, parent);
+        }
+    }
+
+    fn element(&mut self, element: &'a Element, frame: &Frame<'a>, parent: Option<&Frame<'a>>) {
+        let path = &frame.path;
+        match element {
+            Element::Port(port) => {
+                self.push(
+                    port.name.span,
+                    Role::PortDecl {
+                        state: path.clone(),
+                        name: port.name.text.clone(),
+                    },
+                    Resolved::Local(Def::Port {
+                        state: path.clone(),
+                        name: port.name.text.clone(),
+                    }),
+                    None,
+                );
+                if let Some(condition) = &port.condition {
+                    self.expr(condition, Some(frame));
+                }
+                if let Some(target) = &port.target {
+                    self.target(target, parent, Via::Target);
+                }
+            }
+            Element::Action(action) => {
+                if let Some(condition) = &action.condition {
+                    self.expr(condition, Some(frame));
+                }
+            }
+            Element::TypeDecl(decl) => {
+                self.push(
+                    decl.keyword,
+                    Role::TypeKeyword {
+                        state: path.clone(),
+                        decl: decl.kind,
+                    },
+                    Resolved::Local(Def::Field {
+                        state: path.clone(),
+                        decl: decl.kind,
+                        fields: Vec::new(),
+                    }),
+                    None,
+                );
+                self.fields(&decl.ty, path, decl.kind, &mut Vec::new());
+            }
+            Element::Child(child) => self.state(child, Some(frame)),
+            Element::Entry(_) | Element::Exit(_) | Element::ClientData(_) => {}
+        }
+    }
+
+    fn link(&mut self, link: &'a ast::Link, frame: &Frame<'a>, parent: Option<&Frame<'a>>) {
+        let machine = match &link.target {
+            ast::LinkTarget::Static(name) => {
+                self.push(
+                    name.span,
+                    Role::LinkTarget {
+                        link: frame.path.clone(),
+                        machine: name.text.clone(),
+                    },
+                    Resolved::Linked {
+                        machine: name.text.clone(),
+                        part: Part::Root,
+                    },
+                    None,
+                );
+                Some(name.text.as_str())
+            }
+            ast::LinkTarget::Dynamic(expr) => {
+                self.expr(expr, parent);
+                None
+            }
+        };
+        for item in &link.body.items {
+            if let LinkItem::Port(port) = item {
+                let resolved = match machine {
+                    Some(machine) => self.machine_port(machine, &port.name.text),
+                    None => Resolved::Unresolved,
+                };
+                self.push(
+                    port.name.span,
+                    Role::LinkPort {
+                        link: frame.path.clone(),
+                        machine: machine.map(str::to_string),
+                        name: port.name.text.clone(),
+                    },
+                    resolved,
+                    None,
+                );
+                if let Some(target) = &port.target {
+                    self.target(target, parent, Via::Target);
+                }
+            }
+        }
+    }
+
+    /// Port `port` of the machine `machine`: unresolved only when the machine is known and has
+    /// no such port.
+    fn machine_port(&self, machine: &str, port: &str) -> Resolved {
+        match self.machines.interface(machine) {
+            Some(interface) if !interface.ports.iter().any(|p| p == port) => Resolved::Unresolved,
+            _ => Resolved::Linked {
+                machine: machine.to_string(),
+                part: Part::Port(port.to_string()),
+            },
+        }
+    }
+
+    /// `-> x` (or a barrier's): a sibling, i.e. a child of `parent`.
+    fn target(&mut self, target: &ast::Target, parent: Option<&Frame>, via: Via) {
+        let name = &target.name.text;
+        let resolved = match parent {
+            Some(parent) if parent.children.contains_key(name.as_str()) => {
+                Resolved::Local(Def::State(child_path(&parent.path, name)))
+            }
+            _ => Resolved::Unresolved,
+        };
+        self.push(
+            target.name.span,
+            Role::StateRef {
+                parent: parent.map(|p| p.path.clone()),
+                name: name.clone(),
+                via,
+            },
+            resolved,
+            None,
+        );
+    }
+
+    fn fields(
+        &mut self,
+        ty: &ast::Type,
+        state: &Path,
+        decl: TypeDeclKind,
+        prefix: &mut Vec<String>,
+    ) {
+        match &ty.kind {
+            ast::TypeKind::Struct(fields) => {
+                for field in fields {
+                    prefix.push(field.name.text.clone());
+                    let def = Def::Field {
+                        state: state.clone(),
+                        decl,
+                        fields: prefix.clone(),
+                    };
+                    self.push(
+                        field.name.span,
+                        Role::FieldDecl {
+                            state: state.clone(),
+                            decl,
+                            fields: prefix.clone(),
+                        },
+                        Resolved::Local(def),
+                        Some(Ty::from_ast(&field.ty)),
+                    );
+                    self.fields(&field.ty, state, decl, prefix);
+                    prefix.pop();
+                }
+            }
+            ast::TypeKind::Array { element, .. } => self.fields(element, state, decl, prefix),
+            _ => {}
+        }
+    }
+
+    /// The names of an expression typed in the scope of `scope` (`None`: the root's `where`,
+    /// where nothing is in scope).
+    fn expr(&mut self, expr: &'a ast::Expr, scope: Option<&Frame<'a>>) {
+        match &expr.kind {
+            ExprKind::Call { callee, args } => {
+                if let Some(name) = child_call(expr) {
+                    if let Some(arg) = args.first() {
+                        self.child_ref(string_inner(arg.span), name, scope);
+                    }
+                } else if let Some((child, port)) = port_call(expr) {
+                    if let Some(arg) = args.first() {
+                        self.port_ref(string_inner(arg.span), child, port, scope);
+                    }
+                }
+                self.expr(callee, scope);
+                for arg in args {
+                    self.expr(arg, scope);
+                }
+            }
+            ExprKind::Member { object, name } => {
+                if let Some((decl, mut fields)) = member_chain(object) {
+                    fields.push(name.text.clone());
+                    self.member(name.span, decl, fields, scope);
+                } else if let Some((child, fields)) = child_result_chain(expr) {
+                    self.child_result(name.span, child, fields, scope);
+                } else if let Some(word) = builtin(&name.text) {
+                    if matches!(word, "port" | "operation" | "event") {
+                        self.push(name.span, Role::Builtin(word), Resolved::Unresolved, None);
+                    }
+                }
+                self.expr(object, scope);
+            }
+            ExprKind::Name(name) => {
+                if let Some(word) = builtin(&name.text) {
+                    self.push(name.span, Role::Builtin(word), Resolved::Unresolved, None);
+                }
+            }
+            ExprKind::Index { object, index } => {
+                self.expr(object, scope);
+                self.expr(index, scope);
+            }
+            ExprKind::Unary { operand, .. } => self.expr(operand, scope),
+            ExprKind::Binary { lhs, rhs, .. } => {
+                self.expr(lhs, scope);
+                self.expr(rhs, scope);
+            }
+            ExprKind::Paren(inner) => self.expr(inner, scope),
+            ExprKind::Struct(fields) => {
+                for field in fields {
+                    self.expr(&field.value, scope);
+                }
+            }
+            ExprKind::Array(items) => {
+                for item in items {
+                    self.expr(item, scope);
+                }
+            }
+            ExprKind::Number(_)
+            | ExprKind::String(_)
+            | ExprKind::Script(_)
+            | ExprKind::Bool(_)
+            | ExprKind::Nil
+            | ExprKind::AnonState(_)
+            | ExprKind::Error => {}
+        }
+    }
+
+    fn child_ref(&mut self, span: Span, name: &str, scope: Option<&Frame>) {
+        let resolved = match scope {
+            Some(frame) if frame.children.contains_key(name) => {
+                Resolved::Local(Def::State(child_path(&frame.path, name)))
+            }
+            _ => Resolved::Unresolved,
+        };
+        self.push(
+            span,
+            Role::StateRef {
+                parent: scope.map(|f| f.path.clone()),
+                name: name.to_string(),
+                via: Via::Child,
+            },
+            resolved,
+            None,
+        );
+    }
+
+    fn port_ref(&mut self, span: Span, child: &str, port: &str, scope: Option<&Frame>) {
+        let child_state = scope.and_then(|frame| frame.children.get(child).copied());
+        let resolved = match child_state.map(|s| &s.kind) {
+            Some(StateKind::Inline(body)) => match body.ports().any(|p| p.name.text == port) {
+                true => Resolved::Local(Def::Port {
+                    state: child_path(&scope.map(|f| f.path.clone()).unwrap_or_default(), child),
+                    name: port.to_string(),
+                }),
+                false => Resolved::Unresolved,
+            },
+            Some(StateKind::Link(ast::Link {
+                target: ast::LinkTarget::Static(target),
+                ..
+            })) => self.machine_port(&target.text, port),
+            _ => Resolved::Unresolved,
+        };
+        self.push(
+            span,
+            Role::PortRef {
+                parent: scope.map(|f| f.path.clone()),
+                child: child.to_string(),
+                name: port.to_string(),
+            },
+            resolved,
+            None,
+        );
+    }
+
+    fn member(
+        &mut self,
+        span: Span,
+        decl: TypeDeclKind,
+        fields: Vec<String>,
+        scope: Option<&Frame>,
+    ) {
+        let declared = scope.and_then(|frame| {
+            let ty = &frame.state.type_decl(decl)?.ty;
+            field_in(ty, &fields)?;
+            Some(frame.path.clone())
+        });
+        let ty = scope.and_then(|frame| self.scope(frame)).and_then(|s| {
+            let whole = match decl {
+                TypeDeclKind::Parameter => &s.parameter,
+                TypeDeclKind::Result => &s.result,
+                TypeDeclKind::Variable => &s.variable,
+            };
+            whole.field_path(&fields).cloned()
+        });
+        let resolved = match declared {
+            Some(state) => Resolved::Local(Def::Field {
+                state,
+                decl,
+                fields: fields.clone(),
+            }),
+            None => Resolved::Unresolved,
+        };
+        let role = Role::Member {
+            scope: scope.map(|f| f.path.clone()),
+            decl,
+            fields,
+        };
+        self.push(span, role, resolved, ty);
+    }
+
+    fn child_result(
+        &mut self,
+        span: Span,
+        child: &str,
+        fields: Vec<String>,
+        scope: Option<&Frame>,
+    ) {
+        let ty = scope
+            .and_then(|frame| self.scope(frame))
+            .and_then(|s| s.child(child))
+            .and_then(|c| c.result.field_path(&fields).cloned());
+        let resolved = match scope {
+            Some(frame) => self.child_result_target(frame, child, &fields),
+            None => Resolved::Unresolved,
+        };
+        let role = Role::ChildResult {
+            parent: scope.map(|f| f.path.clone()),
+            child: child.to_string(),
+            fields,
+        };
+        self.push(span, role, resolved, ty);
+    }
+
+    /// What `child("x").result.<fields>` names (spec §4.2): x's resultType, a linked machine's,
+    /// or the resultType in the interface type of a dynamic link's target.
+    fn child_result_target(&self, frame: &Frame, child: &str, fields: &[String]) -> Resolved {
+        let Some(state) = frame.children.get(child) else {
+            return Resolved::Unresolved;
+        };
+        match &state.kind {
+            StateKind::Inline(_) => {
+                let Some(declared) = state.type_decl(TypeDeclKind::Result) else {
+                    return Resolved::Unresolved;
+                };
+                if !fields.is_empty() && field_in(&declared.ty, fields).is_none() {
+                    return Resolved::Unresolved;
+                }
+                Resolved::Local(Def::Field {
+                    state: child_path(&frame.path, child),
+                    decl: TypeDeclKind::Result,
+                    fields: fields.to_vec(),
+                })
+            }
+            StateKind::Link(link) => match &link.target {
+                ast::LinkTarget::Static(target) => {
+                    if let Some(interface) = self.machines.interface(&target.text) {
+                        if !fields.is_empty() && interface.result.field_path(fields).is_none() {
+                            return Resolved::Unresolved;
+                        }
+                    }
+                    Resolved::Linked {
+                        machine: target.text.clone(),
+                        part: Part::Result(fields.to_vec()),
+                    }
+                }
+                ast::LinkTarget::Dynamic(expr) => {
+                    match interface_result(frame.state, expr, fields) {
+                        Some(span) => Resolved::InterfaceResult { span },
+                        None => Resolved::Unresolved,
+                    }
+                }
+            },
+            StateKind::Barrier(_) => Resolved::Unresolved,
+        }
+    }
+}
+
+/// Where the `resultType` (or its field `fields`) is declared inside the interface type of a
+/// dynamic link target `parameter.a.b` of a state `scope`.
+fn interface_result(scope: &State, target: &ast::Expr, fields: &[String]) -> Option<Span> {
+    let (decl, path) = member_chain(target)?;
+    let declared = scope.type_decl(decl)?;
+    let field = field_in(&declared.ty, &path)?;
+    let ast::TypeKind::Interface(members) = &field.ty.kind else {
+        return None;
+    };
+    let result = members.iter().find_map(|m| match m {
+        ast::Member::TypeDecl(d) if d.kind == TypeDeclKind::Result => Some(&d.ty),
+        _ => None,
+    })?;
+    match fields.is_empty() {
+        true => Some(result.span),
+        false => Some(field_in(result, fields)?.name.span),
+    }
+}
+
+fn child_path(parent: &[String], name: &str) -> Path {
+    let mut path = parent.to_vec();
+    path.push(name.to_string());
+    path
+}
+
+/// The built-in called `word` (lf-check's table), as a `'static` name.
+pub fn builtin(word: &str) -> Option<&'static str> {
+    crate::builtins::builtin(word).map(|b| b.name)
+}
+
+/// The span inside a string literal's quotes.
+pub fn string_inner(span: Span) -> Span {
+    if span.len() >= 2 {
+        Span::new(span.start + 1, span.end - 1)
+    } else {
+        span
+    }
+}
+
+/// `child("x")` → `x`.
+pub fn child_call(expr: &ast::Expr) -> Option<&str> {
+    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
+        return None;
+    };
+    let ExprKind::Name(name) = &callee.unparen().kind else {
+        return None;
+    };
+    if name.text != "child" || args.len() != 1 {
+        return None;
+    }
+    match &args[0].kind {
+        ExprKind::String(value) => Some(value),
+        _ => None,
+    }
+}
+
+/// `child("x").port("p")` → (`x`, `p`).
+pub fn port_call(expr: &ast::Expr) -> Option<(&str, &str)> {
+    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
+        return None;
+    };
+    let ExprKind::Member { object, name } = &callee.unparen().kind else {
+        return None;
+    };
+    if name.text != "port" || args.len() != 1 {
+        return None;
+    }
+    let child = child_call(object)?;
+    match &args[0].kind {
+        ExprKind::String(value) => Some((child, value)),
+        _ => None,
+    }
+}
+
+/// `parameter.a[1].b` → (Parameter, [a, b]).
+pub fn member_chain(expr: &ast::Expr) -> Option<(TypeDeclKind, Vec<String>)> {
+    match &expr.kind {
+        ExprKind::Name(name) => {
+            let decl = match name.text.as_str() {
+                "parameter" => TypeDeclKind::Parameter,
+                "result" => TypeDeclKind::Result,
+                "variable" => TypeDeclKind::Variable,
+                _ => return None,
+            };
+            Some((decl, Vec::new()))
+        }
+        ExprKind::Member { object, name } => {
+            let (decl, mut fields) = member_chain(object)?;
+            fields.push(name.text.clone());
+            Some((decl, fields))
+        }
+        ExprKind::Index { object, .. } => member_chain(object),
+        ExprKind::Paren(inner) => member_chain(inner),
+        _ => None,
+    }
+}
+
+/// `child("x").result` → (`x`, []); `child("x").result.a[1].b` → (`x`, [a, b]).
+pub fn child_result_chain(expr: &ast::Expr) -> Option<(&str, Vec<String>)> {
+    match &expr.kind {
+        ExprKind::Member { object, name } => {
+            if name.text == "result" {
+                if let Some(child) = child_call(object) {
+                    return Some((child, Vec::new()));
+                }
+            }
+            let (child, mut fields) = child_result_chain(object)?;
+            fields.push(name.text.clone());
+            Some((child, fields))
+        }
+        ExprKind::Index { object, .. } => child_result_chain(object),
+        ExprKind::Paren(inner) => child_result_chain(inner),
+        _ => None,
+    }
+}
+
+/// The state at `path` (root name first) in a file.
+pub fn state_at<'a>(file: &'a ast::File, path: &[String]) -> Option<&'a State> {
+    let root = file.root.as_ref()?;
+    let (first, rest) = path.split_first()?;
+    if &root.name.text != first {
+        return None;
+    }
+    let mut state = root;
+    for name in rest {
+        state = state.children().find(|c| &c.name.text == name)?;
+    }
+    Some(state)
+}
+
+/// The field declaration a member path leads to inside a declared type (through arrays).
+pub fn field_in<'a>(ty: &'a ast::Type, fields: &[String]) -> Option<&'a ast::Field> {
+    let mut current = ty;
+    let mut found = None;
+    for name in fields {
+        while let ast::TypeKind::Array { element, .. } = &current.kind {
+            current = element;
+        }
+        let ast::TypeKind::Struct(list) = &current.kind else {
+            return None;
+        };
+        let field = list.iter().find(|f| &f.name.text == name)?;
+        found = Some(field);
+        current = &field.ty;
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,272 @@
+use super::*;
+use crate::interface::Origin;
+use std::path::PathBuf;
+
+fn build(text: &str) -> FileModel {
+    let parse = lf_syntax::parse(text);
+    FileModel::build(&parse.file, text, &NoMachines, Vec::new())
+}
+
+fn at<'m>(model: &'m FileModel, text: &str, needle: &str, delta: usize) -> Option<&'m Occurrence> {
+    let offset = (text.find(needle).expect("needle in text") + delta) as u32;
+    model.at(offset)
+}
+
+fn strings(items: &[&str]) -> Vec<String> {
+    items.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn occurrences_know_their_roles_and_scopes() {
+    let text = "r {\n  port ok child(\"a\").port(\"p\") and parameter.x.y\n  parameterType { { float y; } x; }\n  --> a { port p true -> b }\n  b <- lib { port q -> a } where parameter.x\n}\n";
+    let model = build(text);
+    let role_at =
+        |needle: &str, delta: usize| at(&model, text, needle, delta).map(|o| o.role.clone());
+    let r = strings(&["r"]);
+    assert_eq!(
+        role_at("\"a\"", 1),
+        Some(Role::StateRef {
+            parent: Some(r.clone()),
+            name: "a".into(),
+            via: Via::Child
+        })
+    );
+    assert_eq!(
+        role_at("\"p\"", 1),
+        Some(Role::PortRef {
+            parent: Some(r.clone()),
+            child: "a".into(),
+            name: "p".into()
+        })
+    );
+    assert_eq!(
+        role_at("x.y", 2),
+        Some(Role::Member {
+            scope: Some(r.clone()),
+            decl: TypeDeclKind::Parameter,
+            fields: strings(&["x", "y"])
+        })
+    );
+    assert_eq!(
+        role_at("-> b", 3),
+        Some(Role::StateRef {
+            parent: Some(r.clone()),
+            name: "b".into(),
+            via: Via::Target
+        })
+    );
+    assert_eq!(
+        role_at("lib", 0),
+        Some(Role::LinkTarget {
+            link: strings(&["r", "b"]),
+            machine: "lib".into()
+        })
+    );
+    assert_eq!(
+        role_at("port q", 5),
+        Some(Role::LinkPort {
+            link: strings(&["r", "b"]),
+            machine: Some("lib".into()),
+            name: "q".into()
+        })
+    );
+    // The `where` of child b is in the parent's scope.
+    assert_eq!(
+        role_at("where parameter.x", 16),
+        Some(Role::Member {
+            scope: Some(r),
+            decl: TypeDeclKind::Parameter,
+            fields: strings(&["x"])
+        })
+    );
+    assert_eq!(role_at("child", 1), Some(Role::Builtin("child")));
+}
+
+#[test]
+fn uses_resolve_to_their_definitions_and_unknown_names_to_nothing() {
+    let text = "r {\n  port ok child(\"a\").port(\"p\") and parameter.x.y\n  port no child(\"zz\").port(\"p\") or child(\"a\").port(\"nope\") or parameter.x.w\n  parameterType { { float y; } x; }\n  --> a { port p true -> b }\n  b { port q true -> missing }\n}\n";
+    let model = build(text);
+    let resolved =
+        |needle: &str, delta: usize| at(&model, text, needle, delta).map(|o| o.resolved.clone());
+    assert_eq!(
+        resolved("\"a\").port(\"p\") and", 1),
+        Some(Resolved::Local(Def::State(strings(&["r", "a"]))))
+    );
+    assert_eq!(
+        resolved("\"p\") and", 1),
+        Some(Resolved::Local(Def::Port {
+            state: strings(&["r", "a"]),
+            name: "p".into()
+        }))
+    );
+    let field = Resolved::Local(Def::Field {
+        state: strings(&["r"]),
+        decl: TypeDeclKind::Parameter,
+        fields: strings(&["x", "y"]),
+    });
+    assert_eq!(resolved("x.y", 2), Some(field.clone()));
+    // The use and the declaration resolve to the same definition.
+    assert_eq!(resolved("float y", 6), Some(field));
+    assert_eq!(
+        resolved("-> b", 3),
+        Some(Resolved::Local(Def::State(strings(&["r", "b"]))))
+    );
+    assert_eq!(resolved("\"zz\"", 1), Some(Resolved::Unresolved));
+    assert_eq!(resolved("\"nope\"", 1), Some(Resolved::Unresolved));
+    assert_eq!(resolved("x.w", 2), Some(Resolved::Unresolved));
+    assert_eq!(resolved("missing", 0), Some(Resolved::Unresolved));
+    let Some(span) = model.declaration(&Def::Port {
+        state: strings(&["r", "b"]),
+        name: "q".into(),
+    }) else {
+        panic!("port q has a declaration");
+    };
+    assert_eq!(&text[span.range()], "q");
+}
+
+#[test]
+fn member_paths_carry_their_static_types() {
+    let text = "r {\n  port ok parameter.pose[2].x > 0 and child(\"a\").result.n == 1\n  parameterType { []{ float x; } pose; }\n  --> a { port p true resultType { int n; } }\n}\n";
+    let model = build(text);
+    let ty =
+        |needle: &str, delta: usize| at(&model, text, needle, delta).and_then(|o| o.ty.clone());
+    assert_eq!(ty(".x >", 1), Some(Ty::Float));
+    assert_eq!(
+        ty("pose[", 0).map(|t| t.display()),
+        Some("[]{ float x; }".to_string())
+    );
+    assert_eq!(ty(".n ==", 1), Some(Ty::Int));
+    assert_eq!(
+        at(&model, text, ".n ==", 1).map(|o| o.resolved.clone()),
+        Some(Resolved::Local(Def::Field {
+            state: strings(&["r", "a"]),
+            decl: TypeDeclKind::Result,
+            fields: strings(&["n"]),
+        }))
+    );
+}
+
+#[test]
+fn child_result_paths_through_members_indexes_and_parens() {
+    let text = "r {\n  port ok (child(\"a\").result).p[2].q > 1\n  --> a { port p true }\n  b {} where { v: child(\"a\").result; }\n}\n";
+    let model = build(text);
+    let role_at =
+        |needle: &str, delta: usize| at(&model, text, needle, delta).map(|o| o.role.clone());
+    let r = Some(strings(&["r"]));
+    let child_result = |fields: &[&str]| Role::ChildResult {
+        parent: r.clone(),
+        child: "a".into(),
+        fields: strings(fields),
+    };
+    assert_eq!(role_at("result)", 1), Some(child_result(&[])));
+    assert_eq!(role_at(".p[", 1), Some(child_result(&["p"])));
+    assert_eq!(role_at(".q", 1), Some(child_result(&["p", "q"])));
+    // In the `where` of b: the parent's scope, like every `child()` there.
+    assert_eq!(role_at("result;", 2), Some(child_result(&[])));
+    // `.port` after `child()` stays a builtin, not a result path.
+    let text = "r {\n  port ok child(\"a\").port(\"p\")\n  --> a { port p true }\n}\n";
+    let model = build(text);
+    assert_eq!(
+        at(&model, text, ".port", 2).map(|o| o.role.clone()),
+        Some(Role::Builtin("port"))
+    );
+}
+
+#[test]
+fn scopes_follow_the_cursor_and_a_where_belongs_to_the_parent() {
+    let text = "r {\n  parameterType { int k; }\n  --> a {\n    port p parameter.j > 0\n    parameterType { int j; }\n  } where { j: parameter.k; }\n}\n";
+    let model = build(text);
+    let offset = |needle: &str| text.find(needle).expect("needle") as u32;
+    assert_eq!(
+        model.scope_path_at(offset("parameter.j")),
+        Some(&strings(&["r", "a"])[..])
+    );
+    assert_eq!(
+        model.scope_path_at(offset("parameter.k")),
+        Some(&strings(&["r"])[..])
+    );
+    let Some(scope) = model.scope_at(offset("parameter.j")) else {
+        panic!("a scope inside a");
+    };
+    assert_eq!(scope.parameter.field("j"), Some(&Ty::Int));
+    let Some(root) = model.scope(&strings(&["r"])) else {
+        panic!("the root's scope");
+    };
+    assert_eq!(root.children.len(), 1);
+    assert_eq!(
+        root.child("a").and_then(|c| c.ports.clone()),
+        Some(strings(&["p"]))
+    );
+}
+
+struct OneMachine(MachineInterface);
+
+impl Machines for OneMachine {
+    fn interface(&self, target: &str) -> Option<&MachineInterface> {
+        (target == self.0.name).then_some(&self.0)
+    }
+}
+
+#[test]
+fn linked_machines_resolve_through_their_interfaces() {
+    let lib = OneMachine(MachineInterface {
+        name: "lib".into(),
+        ports: strings(&["done"]),
+        parameter: Ty::empty(),
+        result: Ty::Struct(vec![("weight".into(), Ty::Float)]),
+        origin: Origin::Library {
+            path: PathBuf::from("/lib/lib.json"),
+            bundle: None,
+        },
+    });
+    let text = "r {\n  port ok child(\"w\").port(\"done\") and child(\"w\").result.weight > 1 or child(\"w\").port(\"gone\")\n  --> w <- lib { port done -> w }\n}\n";
+    let parse = lf_syntax::parse(text);
+    let links = vec![(
+        "lib".to_string(),
+        LinkTarget::Library {
+            path: PathBuf::from("/lib/lib.json"),
+            bundle: None,
+        },
+    )];
+    let model = FileModel::build(&parse.file, text, &lib, links);
+    let resolved =
+        |needle: &str, delta: usize| at(&model, text, needle, delta).map(|o| o.resolved.clone());
+    let port = Some(Resolved::Linked {
+        machine: "lib".into(),
+        part: Part::Port("done".into()),
+    });
+    assert_eq!(resolved("\"done\")", 1), port);
+    assert_eq!(resolved("port done ->", 5), port);
+    assert_eq!(resolved("\"gone\"", 1), Some(Resolved::Unresolved));
+    assert_eq!(
+        resolved(".weight", 1),
+        Some(Resolved::Linked {
+            machine: "lib".into(),
+            part: Part::Result(strings(&["weight"]))
+        })
+    );
+    assert_eq!(
+        at(&model, text, ".weight", 1).and_then(|o| o.ty.clone()),
+        Some(Ty::Float)
+    );
+    assert!(matches!(
+        model.link("lib"),
+        Some(LinkTarget::Library { .. })
+    ));
+}
+
+#[test]
+fn a_dynamic_link_result_resolves_into_the_interface_type() {
+    let text = "r {\n  port ok child(\"d\").result.v > 0\n  parameterType { { port done resultType { int v; } } target; }\n  --> d <- parameter.target { port done -> d }\n}\n";
+    let model = build(text);
+    let Some(Resolved::InterfaceResult { span }) =
+        at(&model, text, ".v >", 1).map(|o| o.resolved.clone())
+    else {
+        panic!("the field of an interface's resultType");
+    };
+    assert_eq!(span.start as usize, text.find("v; }").expect("declaration"));
+    assert_eq!(
+        at(&model, text, ".v >", 1).and_then(|o| o.ty.clone()),
+        Some(Ty::Int)
+    );
+}
