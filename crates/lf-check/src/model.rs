@@ -289,21 +289,23 @@ impl FileModel {
         self.scope(self.scope_path_at(offset)?)
     }
 
-    /// Where a definition of this file is declared (the name, or a declaration's keyword).
+    /// The occurrence declaring a definition of this file (the name, or a declaration's
+    /// keyword); a field's carries the field's type.
+    pub fn declared(&self, def: &Def) -> Option<&Occurrence> {
+        self.occurrences.iter().find(|o| {
+            matches!(
+                o.role,
+                Role::StateDecl(_)
+                    | Role::PortDecl { .. }
+                    | Role::FieldDecl { .. }
+                    | Role::TypeKeyword { .. }
+            ) && matches!(&o.resolved, Resolved::Local(d) if d == def)
+        })
+    }
+
+    /// Where a definition of this file is declared.
     pub fn declaration(&self, def: &Def) -> Option<Span> {
-        self.occurrences
-            .iter()
-            .find(|o| {
-                o.resolved == Resolved::Local(def.clone())
-                    && matches!(
-                        o.role,
-                        Role::StateDecl(_)
-                            | Role::PortDecl { .. }
-                            | Role::FieldDecl { .. }
-                            | Role::TypeKeyword { .. }
-                    )
-            })
-            .map(|o| o.span)
+        self.declared(def).map(|o| o.span)
     }
 }
 

@@ -1,10 +1,11 @@
 //! Completion. The context comes from the token stream before the cursor (robust while the
 //! text is half-typed); names come from the AST and the workspace.
 
-use crate::index::{self, Path};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
-use lf_syntax::ast::{self, StateKind, TypeDeclKind};
+use lf_check::model::{self, FileModel, Path};
+use lf_check::Ty;
+use lf_syntax::ast;
 use lf_syntax::{Token, TokenKind};
 
 const ELEMENTS: &[(&str, &str, &str)] = &[
@@ -157,17 +158,9 @@ fn context(tokens: &[Token], offset: u32) -> (Vec<&Token>, Option<&Token>) {
     (before, current)
 }
 
-/// The scope of an expression at `offset`: the state whose conditions contain it, or the parent
-/// of the state whose `where` contains it.
-pub fn scope_at(file: &ast::File, offset: u32) -> Option<Path> {
-    let (mut path, state) = index::state_containing(file, offset)?;
-    if let Some(where_clause) = &state.where_clause {
-        if where_clause.span.touches(offset) || offset >= where_clause.keyword.start {
-            path.pop();
-            return (!path.is_empty()).then_some(path);
-        }
-    }
-    Some(path)
+/// The path of the state whose scope holds an expression at `offset` (lf-check's model).
+fn scope_at(source: &Source, offset: u32) -> Option<Path> {
+    source.model().scope_path_at(offset).map(<[String]>::to_vec)
 }
 
 /// What the innermost unclosed `{` before the cursor opens.
@@ -427,14 +420,8 @@ fn base_types() -> Vec<CompletionItem> {
         .collect()
 }
 
-fn child_names(source: &Source, offset: u32) -> Vec<CompletionItem> {
-    let file = &source.parse().file;
-    let Some(scope) = scope_at(file, offset) else {
-        return Vec::new();
-    };
-    let Some(state) = index::state_at(file, &scope) else {
-        return Vec::new();
-    };
+/// The children of `state` as items, with their kinds.
+fn state_items(state: &ast::State) -> Vec<CompletionItem> {
     state
         .children()
         .map(|child| {
@@ -448,78 +435,77 @@ fn child_names(source: &Source, offset: u32) -> Vec<CompletionItem> {
         .collect()
 }
 
+fn child_names(source: &Source, offset: u32) -> Vec<CompletionItem> {
+    let file = &source.parse().file;
+    let Some(scope) = scope_at(source, offset) else {
+        return Vec::new();
+    };
+    let Some(state) = model::state_at(file, &scope) else {
+        return Vec::new();
+    };
+    state_items(state)
+}
+
+/// The ports `child("x").port("…")` may name: the model's ports of child x (an inline
+/// state's, a resolved link's, a typed dynamic link's), else the ports its link body names.
 fn port_names(
     snapshot: &Snapshot,
     source: &Source,
     offset: u32,
     child: &str,
 ) -> Vec<CompletionItem> {
-    let file = &source.parse().file;
-    let Some(mut path) = scope_at(file, offset) else {
+    let model = analysed_model(snapshot, source);
+    let Some(scope) = model.scope_at(offset) else {
         return Vec::new();
     };
-    path.push(child.to_string());
-    let Some(state) = index::state_at(file, &path) else {
+    let Some(found) = scope.child(child) else {
         return Vec::new();
     };
-    let names: Vec<(String, String)> = match &state.kind {
-        StateKind::Inline(body) => body
-            .ports()
-            .map(|p| (p.name.text.clone(), format!("port of `{child}`")))
-            .collect(),
-        StateKind::Link(link) => match &link.target {
-            ast::LinkTarget::Static(target) => match snapshot.machine(&target.text, Some(source)) {
-                Some(machine) => machine
-                    .parse()
-                    .file
-                    .root
-                    .iter()
-                    .flat_map(|root| root.ports())
-                    .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
-                    .collect(),
-                None => match snapshot.library.iter().find(|m| m.name == target.text) {
-                    Some(machine) => machine
-                        .ports
-                        .iter()
-                        .map(|p| (p.clone(), format!("port of `{}` (library)", target.text)))
-                        .collect(),
-                    None => link
-                        .body
-                        .ports()
-                        .map(|p| (p.name.text.clone(), format!("port of `{}`", target.text)))
-                        .collect(),
-                },
-            },
-            ast::LinkTarget::Dynamic(_) => Vec::new(),
-        },
-        StateKind::Barrier(_) => Vec::new(),
+    let detail = match &found.kind {
+        lf_check::types::ChildKind::Link(target) => {
+            match snapshot.library_machine(target, source).is_some() {
+                true => format!("port of `{target}` (library)"),
+                false => format!("port of `{target}`"),
+            }
+        }
+        _ => format!("port of `{child}`"),
+    };
+    let names: Vec<String> = match &found.ports {
+        Some(ports) => ports.clone(),
+        None => {
+            let mut path = scope_at(source, offset).unwrap_or_default();
+            path.push(child.to_string());
+            model::state_at(&source.parse().file, &path)
+                .map(|state| state.ports().iter().map(|p| p.name.text.clone()).collect())
+                .unwrap_or_default()
+        }
     };
     names
         .into_iter()
-        .map(|(name, detail)| item(&name, CompletionKind::Property, Some(detail)))
+        .map(|name| item(&name, CompletionKind::Property, Some(detail.clone())))
         .collect()
+}
+
+/// The model of the snapshot's copy of `source` (lf-check's, with links resolved, once
+/// analysed): completion may pass a re-parsed copy whose text differs only after the cursor.
+fn analysed_model<'s>(snapshot: &'s Snapshot, source: &'s Source) -> &'s FileModel {
+    snapshot
+        .get(&source.key)
+        .map(|s| s.model())
+        .unwrap_or_else(|| source.model())
 }
 
 fn siblings(source: &Source, offset: u32) -> Vec<CompletionItem> {
     let file = &source.parse().file;
-    let Some((mut path, _)) = index::state_containing(file, offset) else {
+    let Some(state) = source.model().state_containing(offset) else {
         return Vec::new();
     };
+    let mut path = state.path.clone();
     path.pop();
-    let Some(parent) = index::state_at(file, &path) else {
+    let Some(parent) = model::state_at(file, &path) else {
         return Vec::new();
     };
-    parent
-        .children()
-        .map(|child| {
-            let (_, kind) = crate::outline::state_kind(child, false);
-            item(
-                &child.name.text,
-                CompletionKind::State,
-                Some(kind.to_string()),
-            )
-        })
-        .collect()
+    state_items(parent)
 }
 
 fn machines(snapshot: &Snapshot, source: &Source) -> Vec<CompletionItem> {
@@ -647,27 +633,21 @@ fn members(
     let Some((root, fields)) = names.split_first() else {
         return Vec::new();
     };
-    let decl = match root.as_str() {
-        "parameter" => TypeDeclKind::Parameter,
-        "result" => TypeDeclKind::Result,
-        "variable" => TypeDeclKind::Variable,
+    let Some(scope) = source.model().scope_at(offset) else {
+        return Vec::new();
+    };
+    let whole = match root.as_str() {
+        "parameter" => &scope.parameter,
+        "result" => &scope.result,
+        "variable" => &scope.variable,
         _ => return Vec::new(),
     };
-    let file = &source.parse().file;
-    let Some(scope) = scope_at(file, offset) else {
-        return Vec::new();
-    };
-    let Some(state) = index::state_at(file, &scope) else {
-        return Vec::new();
-    };
-    let Some(declared) = state.type_decl(decl) else {
-        return Vec::new();
-    };
-    struct_fields(&declared.ty, fields)
+    struct_fields(whole, fields)
 }
 
-/// Fields of `child("x").result` followed by `fields`: x's resultType, or its linked machine's
-/// (a workspace file), or a dynamic link's interface's.
+/// Fields of `child("x").result` followed by `fields`: the static type of x's result in the
+/// model's scope (an inline state's resultType, a linked machine's, a dynamic link's
+/// interface's).
 fn child_result_fields(
     snapshot: &Snapshot,
     source: &Source,
@@ -675,53 +655,23 @@ fn child_result_fields(
     child: &str,
     fields: &[String],
 ) -> Vec<CompletionItem> {
-    let Some(scope) = scope_at(&source.parse().file, offset) else {
-        return Vec::new();
-    };
-    let resolver = crate::resolve::Resolver::new(snapshot);
-    match resolver.child_result(source, &scope, child) {
-        Some(crate::resolve::ChildResult::Declared { ty: Some(ty), .. }) => {
-            struct_fields(ty, fields)
-        }
-        Some(crate::resolve::ChildResult::Library { machine }) => {
-            let mut ty = match machine.result.field_path(fields) {
-                Some(ty) => ty,
-                None => return Vec::new(),
-            };
-            while let lf_check::Ty::Array { element, .. } = ty {
-                ty = element;
-            }
-            ty.fields()
-                .iter()
-                .map(|(name, ty)| item(name, CompletionKind::Field, Some(ty.display())))
-                .collect()
-        }
-        _ => Vec::new(),
+    let model = analysed_model(snapshot, source);
+    match model.scope_at(offset).and_then(|scope| scope.child(child)) {
+        Some(found) => struct_fields(&found.result, fields),
+        None => Vec::new(),
     }
 }
 
 /// The fields of the struct that `fields` leads to inside `ty` (through arrays), as items.
-fn struct_fields(ty: &ast::Type, fields: &[String]) -> Vec<CompletionItem> {
-    let mut ty = ty;
-    if !fields.is_empty() {
-        match index::field_in(ty, fields) {
-            Some(field) => ty = &field.ty,
-            None => return Vec::new(),
-        }
-    }
-    while let ast::TypeKind::Array { element, .. } = &ty.kind {
-        ty = element;
-    }
-    let ast::TypeKind::Struct(list) = &ty.kind else {
+fn struct_fields(ty: &Ty, fields: &[String]) -> Vec<CompletionItem> {
+    let Some(mut ty) = ty.field_path(fields) else {
         return Vec::new();
     };
-    list.iter()
-        .map(|field| {
-            item(
-                &field.name.text,
-                CompletionKind::Field,
-                Some(crate::hover::display_type(&field.ty)),
-            )
-        })
+    while let Ty::Array { element, .. } = ty {
+        ty = element;
+    }
+    ty.fields()
+        .iter()
+        .map(|(name, ty)| item(name, CompletionKind::Field, Some(ty.display())))
         .collect()
 }

@@ -2,8 +2,8 @@
 //! in the AST (state names, ports, fields, builtins, types). The language server encodes them
 //! as semantic tokens.
 
-use crate::index::Role;
 use crate::source::Source;
+use lf_check::model::Role;
 use lf_syntax::ast::{self, Element, LinkItem, State, StateKind};
 use lf_syntax::{Span, TokenKind};
 use std::collections::HashMap;
@@ -50,7 +50,7 @@ const PLAIN: bool = false;
 pub fn highlights(source: &Source) -> Vec<Highlight> {
     let parse = source.parse();
     let mut words: HashMap<u32, Classified> = HashMap::new();
-    for occurrence in source.index().occurrences.iter().cloned() {
+    for occurrence in source.model().occurrences().iter() {
         let class = match occurrence.role {
             Role::StateDecl(_) => (TokenClass::Class, true, PLAIN),
             Role::StateRef { .. } => (TokenClass::Class, PLAIN, PLAIN),

@@ -1,10 +1,11 @@
 //! Hover texts (Markdown): states, links and barriers with their ports and types, builtins, type
 //! declarations and fields.
 
-use crate::index::{self, Role};
-use crate::resolve::{ChildResult, Resolver, Symbol};
+use crate::resolve::{Resolver, Symbol};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
+use lf_check::model::{self, Occurrence, Resolved, Role};
+use lf_check::Ty;
 use lf_syntax::ast::{self, State, StateKind, TypeDeclKind};
 use lf_syntax::Span;
 
@@ -20,15 +21,14 @@ pub fn builtin_doc(name: &str) -> Option<&'static str> {
 
 pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverText> {
     let parse = source.parse();
-    let index = source.index();
-    let Some(occurrence) = index.at(offset) else {
+    let Some(occurrence) = source.model().at(offset) else {
         return script_builtin(source, offset);
     };
     let span = occurrence.span;
     let markdown = match &occurrence.role {
         Role::Builtin(name) => builtin_doc(name)?.to_string(),
         Role::TypeKeyword { state, decl } => {
-            let state_node = index::state_at(&parse.file, state)?;
+            let state_node = model::state_at(&parse.file, state)?;
             let declared = state_node.type_decl(*decl)?;
             format!(
                 "```lf\n{} {}\n```\nof `{}`",
@@ -41,7 +41,7 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
             decl,
             fields,
             scope,
-        } => match resolver.symbol(source, &occurrence.role) {
+        } => match resolver.symbol(source, occurrence) {
             Some(symbol) => field_hover(resolver, &symbol)?,
             None => format!(
                 "`{}.{}` — not declared in the {} of `{}`",
@@ -55,9 +55,16 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
             parent,
             child,
             fields,
-        } => child_result_hover(resolver, source, parent.as_ref()?, child, fields)?,
-        role => {
-            let symbol = resolver.symbol(source, role)?;
+        } => child_result_hover(
+            resolver,
+            source,
+            occurrence,
+            parent.as_ref()?,
+            child,
+            fields,
+        )?,
+        _ => {
+            let symbol = resolver.symbol(source, occurrence)?;
             match &symbol {
                 Symbol::State { .. } => state_hover(resolver, &symbol)?,
                 Symbol::Port { .. } => port_hover(resolver, &symbol)?,
@@ -114,40 +121,10 @@ fn script_builtin(source: &Source, offset: u32) -> Option<HoverText> {
     })
 }
 
+/// A declared type as hovers show it: lf-check's [`Ty`] in `.lf` syntax on one line (the same
+/// text for workspace and library machines).
 pub fn display_type(ty: &ast::Type) -> String {
-    lf_type(ty)
-}
-
-/// The full shape of a type, in `.lf` syntax on one line.
-fn lf_type(ty: &ast::Type) -> String {
-    match &ty.kind {
-        ast::TypeKind::Base(base) => base.as_str().to_string(),
-        ast::TypeKind::Array { length, element } => match length {
-            Some(length) => format!("[{}]{}", length.value, lf_type(element)),
-            None => format!("[]{}", lf_type(element)),
-        },
-        ast::TypeKind::Struct(fields) if fields.is_empty() => "{}".to_string(),
-        ast::TypeKind::Struct(fields) => {
-            let parts: Vec<String> = fields
-                .iter()
-                .map(|f| format!("{} {};", lf_type(&f.ty), f.name.text))
-                .collect();
-            format!("{{ {} }}", parts.join(" "))
-        }
-        ast::TypeKind::Interface(members) => {
-            let parts: Vec<String> = members
-                .iter()
-                .map(|m| match m {
-                    ast::Member::Port(name) => format!("port {}", name.text),
-                    ast::Member::TypeDecl(decl) => {
-                        format!("{} {}", decl.kind.keyword(), lf_type(&decl.ty))
-                    }
-                })
-                .collect();
-            format!("{{ {} }}", parts.join(" "))
-        }
-        ast::TypeKind::Error => "unknown".to_string(),
-    }
+    Ty::from_ast(ty).display()
 }
 
 /// A Markdown link to line `offset` of `source`, labelled with its workspace-relative path and
@@ -181,7 +158,7 @@ fn state_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
         return None;
     };
     let source = resolver.source(key)?;
-    let state = index::state_at(&source.parse().file, path)?;
+    let state = model::state_at(&source.parse().file, path)?;
     Some(describe_state(resolver, source, state, path))
 }
 
@@ -230,7 +207,7 @@ pub fn describe_state(
         StateKind::Link(link) => match &link.target {
             ast::LinkTarget::Static(name) => {
                 out.push_str(&format!("\nlinks to `{}`", name.text));
-                match resolver.snapshot.machine(&name.text, Some(source)) {
+                match resolver.linked(source, &name.text) {
                     Some(target) => {
                         out.push_str(&format!(
                             ", defined in {}",
@@ -344,7 +321,7 @@ fn port_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
         return None;
     };
     let source = resolver.source(key)?;
-    let state_node = index::state_at(&source.parse().file, state)?;
+    let state_node = model::state_at(&source.parse().file, state)?;
     let port = state_node
         .ports()
         .into_iter()
@@ -362,33 +339,38 @@ fn port_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
 
 fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
     let Symbol::Field {
-        key,
         state,
         decl,
         fields,
+        ..
     } = symbol
     else {
         return None;
     };
-    let source = resolver.source(key)?;
-    let state_node = index::state_at(&source.parse().file, state)?;
-    let declared = state_node.type_decl(*decl)?;
-    let field = index::field_in(&declared.ty, fields)?;
+    let (_, file_model) = resolver.model_of(symbol)?;
+    let def = model::Def::Field {
+        state: state.clone(),
+        decl: *decl,
+        fields: fields.clone(),
+    };
+    let ty = file_model.declared(&def)?.ty.as_ref()?;
     Some(format!(
         "**field** `{}.{}`\n```lf\n{} {};\n```\nin the {} of `{}`",
         decl_word(*decl),
         fields.join("."),
-        display_type(&field.ty),
-        field.name.text,
+        ty.display(),
+        fields.last()?,
         decl.keyword(),
         state.join(".")
     ))
 }
 
-/// `child("x").result` (its type) and `child("x").result.a.b` (the field's).
+/// `child("x").result` (its type) and `child("x").result.a.b` (the field's), from the model's
+/// resolution and static type of the occurrence.
 fn child_result_hover(
     resolver: &Resolver,
     source: &Source,
+    occurrence: &Occurrence,
     parent: &[String],
     child: &str,
     fields: &[String],
@@ -398,25 +380,65 @@ fn child_result_hover(
     } else {
         format!("child(\"{child}\").result.{}", fields.join("."))
     };
-    let (owner, ty, of) = match resolver.child_result(source, parent, child)? {
-        ChildResult::Declared { owner, ty, of } => (owner, ty, of),
-        ChildResult::Library { machine } => {
-            return Some(library_result_hover(machine, child, &path, fields));
+    let mut child_path = parent.to_vec();
+    child_path.push(child.to_string());
+    let state = model::state_at(&source.parse().file, &child_path)?;
+    // Whose result it is (Markdown), the file it is declared in, whether a resultType exists.
+    let (of, owner, declared): (String, Option<&Source>, bool) = match &state.kind {
+        StateKind::Inline(_) => (
+            format!("`{}`", child_path.join(".")),
+            Some(source),
+            state.type_decl(TypeDeclKind::Result).is_some(),
+        ),
+        StateKind::Link(link) => {
+            match &link.target {
+                ast::LinkTarget::Static(target) => match resolver.linked(source, &target.text) {
+                    Some(file) => {
+                        let root = file.parse().file.root.as_ref()?;
+                        (
+                            format!("`{}` (linked by `{child}`)", root.name.text),
+                            Some(file.as_ref()),
+                            root.type_decl(TypeDeclKind::Result).is_some(),
+                        )
+                    }
+                    None => match resolver.snapshot.library_machine(&target.text, source) {
+                        Some(machine) => {
+                            return Some(library_result_hover(
+                                machine,
+                                occurrence.ty.as_ref(),
+                                child,
+                                &path,
+                                fields,
+                            ))
+                        }
+                        None => {
+                            let origin = match resolver.snapshot.library_origin(&target.text, source) {
+                            Some(origin) => format!("from the library path: {origin}"),
+                            None => "not a `.lf` file of the workspace (a library machine or not found)"
+                                .to_string(),
+                        };
+                            return Some(format!(
+                            "`{path}` — the result of `{}`, {origin}; its type is not shown here",
+                            target.text
+                        ));
+                        }
+                    },
+                },
+                ast::LinkTarget::Dynamic(expr) => (
+                    format!(
+                        "the interface of `{}` (dynamic link `{child}`)",
+                        source.text.get(expr.span.range()).unwrap_or("")
+                    ),
+                    None,
+                    matches!(occurrence.resolved, Resolved::InterfaceResult { .. })
+                        || occurrence.ty.is_some(),
+                ),
+            }
         }
-        ChildResult::External { machine } => {
-            let origin = match resolver.snapshot.library_origin(&machine, source) {
-                Some(origin) => format!("from the library path: {origin}"),
-                None => {
-                    "not a `.lf` file of the workspace (a library machine or not found)".to_string()
-                }
-            };
-            return Some(format!(
-                "`{path}` — the result of `{machine}`, {origin}; its type is not shown here"
-            ));
-        }
+        StateKind::Barrier(_) => return None,
     };
     let defined_in = match owner {
-        Some((file, _)) if file.key != source.key => {
+        Some(file) if file.key != source.key => {
             format!(
                 ", defined in {}",
                 location_note(resolver.snapshot, file, root_offset(file))
@@ -425,31 +447,36 @@ fn child_result_hover(
         _ => String::new(),
     };
     if fields.is_empty() {
-        let shape = ty.map(display_type).unwrap_or_else(|| "{}".to_string());
-        let note = if ty.is_none() {
-            " (no `resultType`: the empty struct)"
-        } else {
-            ""
-        };
+        if !declared {
+            return Some(format!(
+                "**result** of child `{child}`\n```lf\nresultType {{}}\n```\nthe resultType of {of}{defined_in} (no `resultType`: the empty struct)"
+            ));
+        }
+        let shape = occurrence
+            .ty
+            .as_ref()
+            .map(Ty::display)
+            .unwrap_or_else(|| "{}".into());
         return Some(format!(
-            "**result** of child `{child}`\n```lf\nresultType {shape}\n```\nthe resultType of {of}{defined_in}{note}"
+            "**result** of child `{child}`\n```lf\nresultType {shape}\n```\nthe resultType of {of}{defined_in}"
         ));
     }
-    let Some(field) = ty.and_then(|ty| index::field_in(ty, fields)) else {
+    let (Some(ty), Some(last)) = (occurrence.ty.as_ref(), fields.last()) else {
         return Some(format!(
             "`{path}` — not declared in the resultType of {of}{defined_in}"
         ));
     };
     Some(format!(
-        "**field** `{path}`\n```lf\n{} {};\n```\nin the resultType of {of}{defined_in}",
-        display_type(&field.ty),
-        field.name.text,
+        "**field** `{path}`\n```lf\n{} {last};\n```\nin the resultType of {of}{defined_in}",
+        ty.display(),
     ))
 }
 
-/// `child("x").result…` where x links a library machine: the type from its compiled JSON.
+/// `child("x").result…` where x links a library machine: the type from its compiled JSON (the
+/// model's type of the use; the machine's own before the file is analysed).
 fn library_result_hover(
     machine: &crate::snapshot::LibraryMachine,
+    ty: Option<&Ty>,
     child: &str,
     path: &str,
     fields: &[String],
@@ -458,13 +485,15 @@ fn library_result_hover(
         "`{}` (linked by `{child}`), from the library path: `{}` (compiled JSON; no source to go to)",
         machine.name, machine.origin
     );
+    let ty = ty.or_else(|| machine.result.field_path(fields));
     let Some(last) = fields.last() else {
         return format!(
             "**result** of child `{child}`\n```lf\nresultType {}\n```\nthe resultType of {of}",
-            machine.result.display()
+            ty.map(Ty::display)
+                .unwrap_or_else(|| machine.result.display())
         );
     };
-    match machine.result.field_path(fields) {
+    match ty {
         Some(ty) => format!(
             "**field** `{path}`\n```lf\n{} {last};\n```\nin the resultType of {of}",
             ty.display()

@@ -9,7 +9,6 @@ pub mod completion;
 pub mod diagram;
 pub mod highlight;
 pub mod hover;
-pub mod index;
 pub mod markup;
 pub mod navigation;
 pub mod outline;

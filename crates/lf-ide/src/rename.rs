@@ -1,9 +1,9 @@
 //! Rename of states and ports across the workspace, with the checks that keep it safe: a valid
 //! name, no clash with a sibling or another port, nothing defined outside the workspace.
 
-use crate::index;
 use crate::resolve::{Resolver, Symbol};
 use crate::source::Source;
+use lf_check::model;
 use lf_syntax::Span;
 use std::sync::Arc;
 
@@ -40,10 +40,9 @@ pub fn prepare(
     source: &Source,
     offset: u32,
 ) -> Result<(Symbol, Span), RenameError> {
-    let index = source.index();
-    let occurrence = index.at(offset).ok_or(RenameError::NotRenamable)?;
+    let occurrence = source.model().at(offset).ok_or(RenameError::NotRenamable)?;
     let symbol = resolver
-        .symbol(source, &occurrence.role)
+        .symbol(source, occurrence)
         .ok_or(RenameError::NotRenamable)?;
     match &symbol {
         Symbol::External { machine, port } => Err(RenameError::OutsideWorkspace(
@@ -74,7 +73,7 @@ pub fn rename(
             }
             let owner = resolver.source(key).ok_or(RenameError::NotRenamable)?;
             let parent_path = &path[..path.len() - 1];
-            let parent = index::state_at(&owner.parse().file, parent_path)
+            let parent = model::state_at(&owner.parse().file, parent_path)
                 .ok_or(RenameError::NotRenamable)?;
             if new_name != path[path.len() - 1]
                 && parent.children().any(|c| c.name.text == new_name)
@@ -88,7 +87,7 @@ pub fn rename(
         Symbol::Port { key, state, name } => {
             let owner = resolver.source(key).ok_or(RenameError::NotRenamable)?;
             let node =
-                index::state_at(&owner.parse().file, state).ok_or(RenameError::NotRenamable)?;
+                model::state_at(&owner.parse().file, state).ok_or(RenameError::NotRenamable)?;
             if new_name != name && node.ports().iter().any(|p| p.name.text == new_name) {
                 return Err(RenameError::PortClash {
                     state: state.join("."),

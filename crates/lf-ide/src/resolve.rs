@@ -1,11 +1,11 @@
 //! From an occurrence to the thing it names, across the files of a snapshot: definition,
-//! references and rename targets. Still navigation only: a name that does not resolve is left
-//! for the checker to report.
+//! references and rename targets. Names are resolved by lf-check (its [`FileModel`] says what
+//! each use denotes); this module only turns a resolution into a file of the snapshot.
 
-use crate::index::{self, Occurrence, Path, Role};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
-use lf_syntax::ast::{self, StateKind, TypeDeclKind};
+use lf_check::model::{Def, FileModel, Occurrence, Part, Path, Resolved, Role};
+use lf_syntax::ast::TypeDeclKind;
 use lf_syntax::Span;
 use std::sync::Arc;
 
@@ -50,26 +50,53 @@ impl Symbol {
             Symbol::External { machine, port } => port.as_deref().unwrap_or(machine),
         }
     }
-}
 
-/// Where the value of `child("x").result` gets its type (spec §4.2: x's resultType; a link's:
-/// the target's; a dynamic link's: its interface's).
-pub enum ChildResult<'x> {
-    Declared {
-        /// The file and state whose `resultType` it is; `None` for a dynamic link, whose type
-        /// is the `resultType` inside an interface type.
-        owner: Option<(&'x Source, Path)>,
-        /// The declared type; `None` when there is no `resultType` (the empty struct).
-        ty: Option<&'x ast::Type>,
-        /// Whose result it is, for hovers (Markdown).
-        of: String,
-    },
-    /// x links a machine on the library path (compiled JSON: a type, no source to go to).
-    Library {
-        machine: &'x crate::snapshot::LibraryMachine,
-    },
-    /// x links a machine that is not found.
-    External { machine: String },
+    /// The symbol of a definition in the file `key`.
+    fn local(key: &str, def: &Def) -> Symbol {
+        let key = key.to_string();
+        match def.clone() {
+            Def::State(path) => Symbol::State { key, path },
+            Def::Port { state, name } => Symbol::Port { key, state, name },
+            Def::Field {
+                state,
+                decl,
+                fields,
+            } => Symbol::Field {
+                key,
+                state,
+                decl,
+                fields,
+            },
+        }
+    }
+
+    /// The definition a symbol of a workspace file names.
+    fn def(&self) -> Option<Def> {
+        Some(match self.clone() {
+            Symbol::State { path, .. } => Def::State(path),
+            Symbol::Port { state, name, .. } => Def::Port { state, name },
+            Symbol::Field {
+                state,
+                decl,
+                fields,
+                ..
+            } => Def::Field {
+                state,
+                decl,
+                fields,
+            },
+            Symbol::External { .. } => return None,
+        })
+    }
+
+    fn key(&self) -> Option<&str> {
+        match self {
+            Symbol::State { key, .. } | Symbol::Port { key, .. } | Symbol::Field { key, .. } => {
+                Some(key)
+            }
+            Symbol::External { .. } => None,
+        }
+    }
 }
 
 pub struct Resolver<'a> {
@@ -82,241 +109,76 @@ impl<'a> Resolver<'a> {
     }
 
     /// The symbol an occurrence in `source` names, if it resolves.
-    pub fn symbol(&self, source: &Source, role: &Role) -> Option<Symbol> {
-        let file = &source.parse().file;
-        let key = source.key.clone();
-        match role {
-            Role::StateDecl(path) => Some(Symbol::State {
-                key,
-                path: path.clone(),
-            }),
-            Role::StateRef { parent, name, .. } => {
-                let mut path = parent.clone()?;
-                path.push(name.clone());
-                index::state_at(file, &path)?;
-                Some(Symbol::State { key, path })
-            }
-            Role::PortDecl { state, name } => Some(Symbol::Port {
-                key,
-                state: state.clone(),
-                name: name.clone(),
-            }),
-            Role::PortRef {
-                parent,
-                child,
-                name,
-            } => {
-                let mut path = parent.clone()?;
-                path.push(child.clone());
-                let state = index::state_at(file, &path)?;
-                match &state.kind {
-                    StateKind::Inline(_) => {
-                        state.ports().iter().find(|p| &p.name.text == name)?;
-                        Some(Symbol::Port {
+    pub fn symbol(&self, source: &Source, occurrence: &Occurrence) -> Option<Symbol> {
+        if matches!(occurrence.role, Role::TypeKeyword { .. }) {
+            return None; // a keyword, not a name
+        }
+        match &occurrence.resolved {
+            Resolved::Local(def) => Some(Symbol::local(&source.key, def)),
+            Resolved::Linked { machine, part } => match self.linked(source, machine) {
+                Some(target) => {
+                    let key = target.key.clone();
+                    let root = vec![machine.clone()];
+                    Some(match part {
+                        Part::Root => Symbol::State { key, path: root },
+                        Part::Port(name) => Symbol::Port {
                             key,
-                            state: path,
+                            state: root,
                             name: name.clone(),
-                        })
-                    }
-                    StateKind::Link(link) => match &link.target {
-                        ast::LinkTarget::Static(target) => {
-                            self.machine_port(&target.text, name, source)
-                        }
-                        ast::LinkTarget::Dynamic(_) => None,
-                    },
-                    StateKind::Barrier(_) => None,
+                        },
+                        Part::Result(fields) => Symbol::Field {
+                            key,
+                            state: root,
+                            decl: TypeDeclKind::Result,
+                            fields: fields.clone(),
+                        },
+                    })
+                    // A part the target does not declare names nothing.
+                    .filter(|symbol| self.declaration(symbol).is_some())
                 }
-            }
-            Role::LinkPort { machine, name, .. } => {
-                self.machine_port(machine.as_deref()?, name, source)
-            }
-            Role::LinkTarget { machine, .. } => {
-                match self.snapshot.machine(machine, Some(source)) {
-                    Some(target) => Some(Symbol::State {
-                        key: target.key.clone(),
-                        path: vec![machine.clone()],
-                    }),
-                    None => Some(Symbol::External {
+                None => match part {
+                    Part::Root => Some(Symbol::External {
                         machine: machine.clone(),
                         port: None,
                     }),
-                }
-            }
-            Role::Member {
-                scope,
-                decl,
-                fields,
-            } => {
-                let scope = scope.clone()?;
-                let state = index::state_at(file, &scope)?;
-                let declared = state.type_decl(*decl)?;
-                index::field_in(&declared.ty, fields)?;
-                Some(Symbol::Field {
-                    key,
-                    state: scope,
-                    decl: *decl,
-                    fields: fields.clone(),
-                })
-            }
-            Role::ChildResult {
-                parent,
-                child,
-                fields,
-            } => {
-                let ChildResult::Declared {
-                    owner: Some((owner, state)),
-                    ty: Some(ty),
-                    ..
-                } = self.child_result(source, parent.as_ref()?, child)?
-                else {
-                    return None;
-                };
-                // `child("x").result` itself names x's `resultType`.
-                if !fields.is_empty() {
-                    index::field_in(ty, fields)?;
-                }
-                Some(Symbol::Field {
-                    key: owner.key.clone(),
-                    state,
-                    decl: TypeDeclKind::Result,
-                    fields: fields.clone(),
-                })
-            }
-            Role::FieldDecl {
-                state,
-                decl,
-                fields,
-            } => Some(Symbol::Field {
-                key,
-                state: state.clone(),
-                decl: *decl,
-                fields: fields.clone(),
-            }),
-            Role::TypeKeyword { .. } | Role::Builtin(_) => None,
-        }
-    }
-
-    /// The result of child `child` of the state at `parent` in `here`; `None` for a name that
-    /// is not a child, a barrier (which has no result) or an unresolvable dynamic target.
-    pub fn child_result<'x>(
-        &'x self,
-        here: &'x Source,
-        parent: &[String],
-        child: &str,
-    ) -> Option<ChildResult<'x>> {
-        let file = &here.parse().file;
-        let mut path = parent.to_vec();
-        path.push(child.to_string());
-        let state = index::state_at(file, &path)?;
-        match &state.kind {
-            StateKind::Inline(_) => Some(ChildResult::Declared {
-                ty: state.type_decl(TypeDeclKind::Result).map(|d| &d.ty),
-                of: format!("`{}`", path.join(".")),
-                owner: Some((here, path)),
-            }),
-            StateKind::Link(link) => match &link.target {
-                ast::LinkTarget::Static(target) => {
-                    // Link resolution is the checker's, recorded on the snapshot's copy of this
-                    // file (completion passes a re-parsed copy of it).
-                    let from = self
-                        .snapshot
-                        .get(&here.key)
-                        .map(Arc::as_ref)
-                        .unwrap_or(here);
-                    let Some(machine) = self.snapshot.machine(&target.text, Some(from)) else {
-                        if let Some(machine) = self.snapshot.library_machine(&target.text, from) {
-                            return Some(ChildResult::Library { machine });
-                        }
-                        return Some(ChildResult::External {
-                            machine: target.text.clone(),
-                        });
-                    };
-                    let root = machine.parse().file.root.as_ref()?;
-                    Some(ChildResult::Declared {
-                        ty: root.type_decl(TypeDeclKind::Result).map(|d| &d.ty),
-                        of: format!("`{}` (linked by `{child}`)", root.name.text),
-                        owner: Some((machine.as_ref(), vec![root.name.text.clone()])),
-                    })
-                }
-                ast::LinkTarget::Dynamic(expr) => {
-                    let (decl, fields) = index::member_chain(expr)?;
-                    let scope = index::state_at(file, parent)?;
-                    let declared = scope.type_decl(decl)?;
-                    let field = index::field_in(&declared.ty, &fields)?;
-                    let ast::TypeKind::Interface(members) = &field.ty.kind else {
-                        return None;
-                    };
-                    let ty = members.iter().find_map(|m| match m {
-                        ast::Member::TypeDecl(d) if d.kind == TypeDeclKind::Result => Some(&d.ty),
-                        _ => None,
-                    });
-                    Some(ChildResult::Declared {
-                        owner: None,
-                        ty,
-                        of: format!(
-                            "the interface of `{}` (dynamic link `{child}`)",
-                            here.text.get(expr.span.range()).unwrap_or("")
-                        ),
-                    })
-                }
+                    Part::Port(name) => Some(Symbol::External {
+                        machine: machine.clone(),
+                        port: Some(name.clone()),
+                    }),
+                    Part::Result(_) => None,
+                },
             },
-            StateKind::Barrier(_) => None,
+            Resolved::InterfaceResult { .. } | Resolved::Unresolved => None,
         }
     }
 
-    fn machine_port(&self, machine: &str, port: &str, from: &Source) -> Option<Symbol> {
-        match self.snapshot.machine(machine, Some(from)) {
-            Some(target) => {
-                let root = target.parse().file.root.as_ref()?;
-                root.ports().iter().find(|p| p.name.text == port)?;
-                Some(Symbol::Port {
-                    key: target.key.clone(),
-                    state: vec![machine.to_string()],
-                    name: port.to_string(),
-                })
-            }
-            None => Some(Symbol::External {
-                machine: machine.to_string(),
-                port: Some(port.to_string()),
-            }),
-        }
+    /// The workspace file defining the machine a static link to `machine` in `from` names.
+    pub fn linked(&self, from: &Source, machine: &str) -> Option<&'a Arc<Source>> {
+        // Link resolution is the checker's, recorded on the snapshot's copy of this file
+        // (completion passes a re-parsed copy of it).
+        let from = self
+            .snapshot
+            .get(&from.key)
+            .map(Arc::as_ref)
+            .unwrap_or(from);
+        self.snapshot.machine(machine, Some(from))
     }
 
     pub fn source(&self, key: &str) -> Option<&Arc<Source>> {
         self.snapshot.get(key)
     }
 
+    /// The model of the file holding a workspace symbol.
+    pub fn model_of(&self, symbol: &Symbol) -> Option<(&Arc<Source>, &FileModel)> {
+        let source = self.source(symbol.key()?)?;
+        Some((source, source.model()))
+    }
+
     /// Where a symbol is declared: its file and the name's span.
     pub fn declaration(&self, symbol: &Symbol) -> Option<(Arc<Source>, Span)> {
-        match symbol {
-            Symbol::State { key, path } => {
-                let source = self.source(key)?;
-                let state = index::state_at(&source.parse().file, path)?;
-                Some((source.clone(), state.name.span))
-            }
-            Symbol::Port { key, state, name } => {
-                let source = self.source(key)?;
-                let state = index::state_at(&source.parse().file, state)?;
-                let port = state.ports().into_iter().find(|p| &p.name.text == name)?;
-                Some((source.clone(), port.name.span))
-            }
-            Symbol::Field {
-                key,
-                state,
-                decl,
-                fields,
-            } => {
-                let source = self.source(key)?;
-                let state = index::state_at(&source.parse().file, state)?;
-                let declared = state.type_decl(*decl)?;
-                if fields.is_empty() {
-                    return Some((source.clone(), declared.keyword));
-                }
-                let field = index::field_in(&declared.ty, fields)?;
-                Some((source.clone(), field.name.span))
-            }
-            Symbol::External { .. } => None,
-        }
+        let (source, model) = self.model_of(symbol)?;
+        let span = model.declaration(&symbol.def()?)?;
+        Some((source.clone(), span))
     }
 
     /// Every occurrence of `symbol` in the snapshot, declaration included, by file.
@@ -331,12 +193,12 @@ impl<'a> Resolver<'a> {
             if !source.text.contains(name) {
                 continue;
             }
-            let index = source.index();
-            let spans: Vec<Span> = index
-                .occurrences
+            let spans: Vec<Span> = source
+                .model()
+                .occurrences()
                 .iter()
-                .filter(|o| occurrence_name(source, o) == name)
-                .filter(|o| self.symbol(source, &o.role).as_ref() == Some(symbol))
+                .filter(|o| source.text.get(o.span.range()) == Some(name))
+                .filter(|o| self.symbol(source, o).as_ref() == Some(symbol))
                 .map(|o| o.span)
                 .collect();
             if !spans.is_empty() {
@@ -365,38 +227,17 @@ impl<'a> Resolver<'a> {
     }
 
     /// Where `child("x").result.f` at `offset` is declared when x is a dynamic link: the field
-    /// inside the `resultType` of the interface type x's target has (in this same file; the
-    /// word `result`: that type). Such a field is not a symbol of its own, so it has a
-    /// definition but no references or rename.
+    /// inside the `resultType` of the interface type x's target has (in this same file). Such a
+    /// field is not a symbol of its own, so it has a definition but no references or rename.
     pub fn interface_result_field(&self, source: &Source, offset: u32) -> Option<Span> {
-        let Role::ChildResult {
-            parent,
-            child,
-            fields,
-        } = &source.index().at(offset)?.role
-        else {
-            return None;
-        };
-        let ChildResult::Declared {
-            owner: None,
-            ty: Some(ty),
-            ..
-        } = self.child_result(source, parent.as_ref()?, child)?
-        else {
-            return None;
-        };
-        match fields.is_empty() {
-            true => Some(ty.span),
-            false => Some(index::field_in(ty, fields)?.name.span),
+        match source.model().at(offset)?.resolved {
+            Resolved::InterfaceResult { span } => Some(span),
+            _ => None,
         }
     }
 
     /// The symbol named at `offset` of `source`, if any.
     pub fn symbol_at(&self, source: &Source, offset: u32) -> Option<Symbol> {
-        self.symbol(source, &source.index().at(offset)?.role)
+        self.symbol(source, source.model().at(offset)?)
     }
-}
-
-fn occurrence_name<'s>(source: &'s Source, occurrence: &Occurrence) -> &'s str {
-    source.text.get(occurrence.span.range()).unwrap_or("")
 }

@@ -3,6 +3,7 @@
 //! A file is named by an opaque `key` (the language server uses the document's URI) and, when
 //! it is a file on disk, its `path`.
 
+use lf_check::model::{FileModel, NoMachines};
 use lf_check::LinkTarget;
 use lf_syntax::{LineIndex, Parse};
 use std::{
@@ -22,11 +23,13 @@ pub struct Source {
     pub line_index: LineIndex,
     invalid_utf8: Option<Vec<u8>>,
     parse: OnceLock<Arc<Parse>>,
-    /// Where each static link leads, as lf-check resolved it for this text.
-    links: OnceLock<Vec<(String, LinkTarget)>>,
+    /// lf-check's semantic model of this text, once analysed (links resolved, types known).
+    analysed: OnceLock<Arc<FileModel>>,
+    /// The same model built from this text alone, for requests before the analysis: names
+    /// resolve inside the file, link targets are not known.
+    local: OnceLock<FileModel>,
     /// lf-check's diagnostics for this text, once analysed (code actions read their fixes).
     checked: OnceLock<Vec<lf_syntax::Diagnostic>>,
-    index: OnceLock<crate::index::FileIndex>,
 }
 
 impl Source {
@@ -45,9 +48,9 @@ impl Source {
             line_index,
             invalid_utf8: None,
             parse: OnceLock::new(),
-            links: OnceLock::new(),
+            analysed: OnceLock::new(),
+            local: OnceLock::new(),
             checked: OnceLock::new(),
-            index: OnceLock::new(),
         }
     }
 
@@ -79,36 +82,27 @@ impl Source {
         })
     }
 
-    /// The name occurrences of this text, computed once.
-    pub fn index(&self) -> &crate::index::FileIndex {
-        self.index
-            .get_or_init(|| crate::index::FileIndex::new(&self.parse().file))
+    /// The semantic model of this text: lf-check's once the file is analysed, else one built
+    /// from the text alone (computed once).
+    pub fn model(&self) -> &FileModel {
+        if let Some(model) = self.analysed.get() {
+            return model;
+        }
+        self.local.get_or_init(|| {
+            FileModel::build(&self.parse().file, &self.text, &NoMachines, Vec::new())
+        })
     }
 
-    /// Takes the checker's parse and link resolutions of this same text, so the text is parsed
-    /// once for diagnostics and navigation alike.
-    pub fn adopt(
-        &self,
-        text: &str,
-        parse: Arc<Parse>,
-        links: Vec<(String, LinkTarget)>,
-        diagnostics: Vec<lf_syntax::Diagnostic>,
-    ) {
+    /// Takes lf-check's parse, model and diagnostics of this same text, so the text is parsed
+    /// and resolved once for diagnostics and navigation alike.
+    pub fn adopt_analysis(&self, text: &str, parse: Arc<Parse>, analysis: &lf_check::FileAnalysis) {
         if text == self.text && self.invalid_utf8.is_none() {
             let _ = self.parse.set(parse);
-            let _ = self.links.set(links);
-            let _ = self.checked.set(diagnostics);
+            if let Some(model) = &analysis.model {
+                let _ = self.analysed.set(model.clone());
+            }
+            let _ = self.checked.set(analysis.diagnostics.clone());
         }
-    }
-
-    /// Takes lf-check's analysis of this same text (see [`Source::adopt`]).
-    pub fn adopt_analysis(&self, text: &str, parse: Arc<Parse>, analysis: &lf_check::FileAnalysis) {
-        let links = analysis
-            .links
-            .iter()
-            .map(|info| (info.link.target.clone(), info.target.clone()))
-            .collect();
-        self.adopt(text, parse, links, analysis.diagnostics.clone());
     }
 
     /// lf-check's diagnostics of this text if it has been analysed, else the syntax ones.
@@ -121,11 +115,7 @@ impl Source {
 
     /// How lf-check resolved the static link target `name` in this file, once analysed.
     pub fn link_target(&self, name: &str) -> Option<&LinkTarget> {
-        self.links
-            .get()?
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, t)| t)
+        self.analysed.get()?.link(name)
     }
 
     /// The file name without `.lf`, which the root must match (LF1001).

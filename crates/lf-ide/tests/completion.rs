@@ -101,3 +101,24 @@ motion {
     let got = labels(text);
     assert!(got.contains(&"motion".to_string()), "{got:?}");
 }
+
+#[test]
+fn a_linked_result_offers_the_fields_lf_check_resolved() {
+    let text = "//- app/sources/app.lf
+app {
+  port done child(\"work\").result.$0
+  --> work <- motion {
+    port done -> work
+  }
+}
+//- app/sources/motion.lf
+motion {
+  port done true
+  resultType { float weight; string cause; }
+}
+";
+    let fixture = Fixture::analysed("linked-completion", text);
+    let items = lf_ide::completion::complete(&fixture.snapshot, &fixture.file, fixture.offset);
+    let labels: Vec<&str> = items.iter().map(|i| i.label.as_str()).collect();
+    assert_eq!(labels, ["weight", "cause"]);
+}

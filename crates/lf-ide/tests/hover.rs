@@ -111,3 +111,35 @@ motion {
         hover.markdown
     );
 }
+
+#[test]
+fn a_linked_result_field_hovers_with_the_type_lf_check_resolved() {
+    let text = "//- app/sources/app.lf
+app {
+  port done child(\"work\").result.wei$0ght > 1
+  --> work <- motion {
+    port done -> work
+  }
+}
+//- app/sources/motion.lf
+motion {
+  port done true
+  resultType { float weight; }
+}
+";
+    let fixture = Fixture::analysed("linked-result", text);
+    let hover =
+        lf_ide::hover::hover(&fixture.resolver(), &fixture.file, fixture.offset).expect("a hover");
+    assert!(
+        hover
+            .markdown
+            .starts_with("**field** `child(\"work\").result.weight`\n```lf\nfloat weight;\n```"),
+        "{}",
+        hover.markdown
+    );
+    assert!(
+        hover.markdown.contains("`motion` (linked by `work`)"),
+        "{}",
+        hover.markdown
+    );
+}

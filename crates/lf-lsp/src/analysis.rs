@@ -82,13 +82,17 @@ pub fn changed(
 }
 
 /// Every workspace file with diagnostics, for the first publish after `initialized`: the
-/// `.lf` files, then the manifests and library files with problems.
+/// `.lf` files, then the manifests and library files with problems. Files without diagnostics
+/// are not published, but their snapshot copies take lf-check's model all the same.
 pub fn initial(checker: &mut Checker, snapshot: &Snapshot, encoding: Encoding) -> Vec<Published> {
-    let mut out: Vec<Published> = checker
-        .all_with_diagnostics()
-        .into_iter()
-        .filter_map(|checked| publish(snapshot, checked, encoding))
-        .collect();
+    let mut out: Vec<Published> = Vec::new();
+    for checked in checker.all() {
+        if checked.analysis.diagnostics.is_empty() {
+            adopt(snapshot, &checked);
+        } else {
+            out.extend(publish(snapshot, checked, encoding));
+        }
+    }
     for document in checker.bundle_documents() {
         out.extend(convert_document(&document, encoding));
     }
@@ -189,6 +193,16 @@ fn publish(snapshot: &Snapshot, checked: Checked, encoding: Encoding) -> Option<
         version: source.version,
         diagnostics: convert_all(&source, &checked.analysis.diagnostics, encoding, &related),
     })
+}
+
+/// Hands lf-check's analysis to the snapshot's copy of a file with the same text, if any.
+fn adopt(snapshot: &Snapshot, checked: &Checked) {
+    if let Some(source) = snapshot
+        .by_path(&checked.path)
+        .filter(|s| s.text.as_str() == &*checked.text)
+    {
+        source.adopt_analysis(&checked.text, checked.parse.clone(), &checked.analysis);
+    }
 }
 
 fn convert_all(

@@ -138,38 +138,19 @@ impl Checker {
     /// The analysis of the file at `path`, if the workspace holds it.
     pub fn check(&mut self, path: &Path) -> Option<Checked> {
         let id = self.file_id(path)?;
-        let analysis = self.analysis()?;
-        let result = analysis.file(id);
-        let file = analysis.workspace().file(id)?;
-        Some(Checked {
-            path: file.path.clone(),
-            text: file.text.clone(),
-            parse: file.parse.clone(),
-            analysis: result,
-        })
+        checked(self.analysis()?, id)
     }
 
-    /// Every workspace file with at least one diagnostic (for the first publish).
-    pub fn all_with_diagnostics(&mut self) -> Vec<Checked> {
+    /// Every workspace file's analysis (for the first publish, and so that every file's
+    /// navigation reads lf-check's model).
+    pub fn all(&mut self) -> Vec<Checked> {
         let Some(analysis) = self.analysis() else {
             return Vec::new();
         };
         analysis.analyse_all();
         let ids: Vec<FileId> = analysis.workspace().files().map(|(id, _)| id).collect();
         ids.into_iter()
-            .filter_map(|id| {
-                let result = analysis.file(id);
-                if result.diagnostics.is_empty() {
-                    return None;
-                }
-                let file = analysis.workspace().file(id)?;
-                Some(Checked {
-                    path: file.path.clone(),
-                    text: file.text.clone(),
-                    parse: file.parse.clone(),
-                    analysis: result,
-                })
-            })
+            .filter_map(|id| checked(analysis, id))
             .collect()
     }
 
@@ -188,6 +169,18 @@ impl Checker {
         let bundle = analysis.workspace().file(id)?.bundle;
         analysis.lookup(bundle, target)
     }
+}
+
+/// The analysis of file `id` with the text and parse it was computed from.
+fn checked(analysis: &mut Analysis, id: FileId) -> Option<Checked> {
+    let result = analysis.file(id);
+    let file = analysis.workspace().file(id)?;
+    Some(Checked {
+        path: file.path.clone(),
+        text: file.text.clone(),
+        parse: file.parse.clone(),
+        analysis: result,
+    })
 }
 
 /// Whether `path` names a configuration file (`lfc.toml`).
