@@ -8,7 +8,7 @@
 //! ([`Resolved`]). Uses inside Lua scripts (issue 4/5) will be more roles of the same list.
 
 use crate::analysis::LinkTarget;
-use crate::interface::{MachineInterface, Machines};
+use crate::interface::{MachineInterface, Machines, Origin};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
@@ -159,6 +159,19 @@ pub struct FileModel {
 /// No machine is known: a model built before any analysis, or for a file on its own.
 pub struct NoMachines;
 
+/// The link resolutions of an earlier analysis ([`FileModel::resolved_links`]).
+#[derive(Clone, Debug, Default)]
+pub struct ResolvedLinks {
+    interfaces: Vec<MachineInterface>,
+    pub links: Vec<(String, LinkTarget)>,
+}
+
+impl Machines for ResolvedLinks {
+    fn interface(&self, target: &str) -> Option<&MachineInterface> {
+        self.interfaces.iter().find(|known| known.name == target)
+    }
+}
+
 impl Machines for NoMachines {
     fn interface(&self, _target: &str) -> Option<&MachineInterface> {
         None
@@ -189,6 +202,49 @@ impl FileModel {
             occurrences,
             states: builder.states,
             links,
+        }
+    }
+
+    /// What this analysis resolved its links to: the interfaces of the machines its static
+    /// links reached, and where each target was found. An editor builds the model of a
+    /// just-edited text with these until the new text is analysed, so links keep resolving
+    /// as they did a keystroke ago.
+    pub fn resolved_links(&self) -> ResolvedLinks {
+        let mut interfaces: Vec<MachineInterface> = Vec::new();
+        for scope in self.states.iter().filter_map(|state| state.scope.as_ref()) {
+            for child in &scope.children {
+                let crate::types::ChildKind::Link(target) = &child.kind else {
+                    continue;
+                };
+                let (Some(ports), Some(found)) = (&child.ports, self.link(target)) else {
+                    continue;
+                };
+                if interfaces.iter().any(|known| &known.name == target) {
+                    continue;
+                }
+                let origin = match found {
+                    LinkTarget::File { path, .. } => Origin::Source {
+                        path: path.clone(),
+                        bundle: None,
+                    },
+                    LinkTarget::Library { path, bundle } => Origin::Library {
+                        path: path.clone(),
+                        bundle: bundle.clone(),
+                    },
+                    LinkTarget::Unresolved => continue,
+                };
+                interfaces.push(MachineInterface {
+                    name: target.clone(),
+                    ports: ports.clone(),
+                    parameter: child.parameter.clone(),
+                    result: child.result.clone(),
+                    origin,
+                });
+            }
+        }
+        ResolvedLinks {
+            interfaces,
+            links: self.links.clone(),
         }
     }
 

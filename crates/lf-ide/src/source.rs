@@ -3,7 +3,7 @@
 //! A file is named by an opaque `key` (the language server uses the document's URI) and, when
 //! it is a file on disk, its `path`.
 
-use lf_check::model::{FileModel, NoMachines};
+use lf_check::model::{FileModel, ResolvedLinks};
 use lf_check::LinkTarget;
 use lf_syntax::{LineIndex, Parse};
 use std::{
@@ -25,9 +25,10 @@ pub struct Source {
     parse: OnceLock<Arc<Parse>>,
     /// lf-check's semantic model of this text, once analysed (links resolved, types known).
     analysed: OnceLock<Arc<FileModel>>,
-    /// The same model built from this text alone, for requests before the analysis: names
-    /// resolve inside the file, link targets are not known.
+    /// The same model built before the analysis: names resolve inside the file, link targets
+    /// as the earlier text's analysis resolved them ([`Source::inherit`]), else not at all.
     local: OnceLock<FileModel>,
+    earlier: ResolvedLinks,
     /// lf-check's diagnostics for this text, once analysed (code actions read their fixes).
     checked: OnceLock<Vec<lf_syntax::Diagnostic>>,
 }
@@ -50,7 +51,19 @@ impl Source {
             parse: OnceLock::new(),
             analysed: OnceLock::new(),
             local: OnceLock::new(),
+            earlier: ResolvedLinks::default(),
             checked: OnceLock::new(),
+        }
+    }
+
+    /// Takes the link resolutions of `earlier` (this document's previous text), so that a
+    /// request right after an edit, before lf-check has analysed the new text, still knows
+    /// the linked machines' ports and types.
+    pub fn inherit(&mut self, earlier: &Source) {
+        if let Some(model) = earlier.analysed.get() {
+            self.earlier = model.resolved_links();
+        } else {
+            self.earlier = earlier.earlier.clone();
         }
     }
 
@@ -89,7 +102,13 @@ impl Source {
             return model;
         }
         self.local.get_or_init(|| {
-            FileModel::build(&self.parse().file, &self.text, &NoMachines, Vec::new())
+            let earlier = &self.earlier;
+            FileModel::build(
+                &self.parse().file,
+                &self.text,
+                earlier,
+                earlier.links.clone(),
+            )
         })
     }
 

@@ -122,3 +122,61 @@ motion {
     let labels: Vec<&str> = items.iter().map(|i| i.label.as_str()).collect();
     assert_eq!(labels, ["weight", "cause"]);
 }
+
+#[test]
+fn a_half_typed_member_at_the_end_of_a_line_leaves_the_next_element_alone() {
+    // `result.` at the end of a line, `parameterType {` on the next: the type block stays a
+    // type block, so the dynamic link it types still has its result fields.
+    let text = "app {\n  port probe true and child(\"ask\").result.$0\n  parameterType {\n    { port done resultType { string name; } } asker;\n  }\n  --> ask <- parameter.asker {\n    port done\n  }\n}\n";
+    assert_eq!(labels(text), ["name"]);
+}
+
+#[test]
+fn an_edited_text_completes_links_as_the_last_analysis_resolved_them() {
+    let text = "//- app/sources/app.lf
+app {
+  port done child(\"work\").result.weight > 0.0
+  --> work <- motion {
+    port done -> work
+  }
+}
+//- app/sources/motion.lf
+motion {
+  port done true
+  resultType { float weight; string cause; }
+}
+$0";
+    let fixture = Fixture::analysed("inherited-completion", text);
+    let analysed = fixture.file("app.lf");
+    let typing = analysed
+        .text
+        .replacen(".result.weight > 0.0", ".result.", 1);
+    let offset = typing.find(".result.").expect("typed") as u32 + 8;
+    let complete = |edited: lf_ide::Source| {
+        let edited = std::sync::Arc::new(edited);
+        let mut snapshot = fixture.snapshot.clone();
+        for file in &mut snapshot.files {
+            if file.key == edited.key {
+                *file = edited.clone();
+            }
+        }
+        completion::complete(&snapshot, &edited, offset)
+    };
+    let edited = || {
+        lf_ide::Source::from_text(
+            analysed.key.clone(),
+            analysed.path.clone(),
+            Some(2),
+            typing.clone(),
+        )
+    };
+    assert!(
+        complete(edited()).is_empty(),
+        "nothing known without the earlier analysis"
+    );
+    let mut inheriting = edited();
+    inheriting.inherit(&analysed);
+    let items = complete(inheriting);
+    let labels: Vec<&str> = items.iter().map(|i| i.label.as_str()).collect();
+    assert_eq!(labels, ["weight", "cause"]);
+}

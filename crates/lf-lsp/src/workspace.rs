@@ -40,7 +40,11 @@ pub struct Workspace {
 
 impl Workspace {
     pub fn open(&mut self, uri: Uri, version: i32, text: String) -> Arc<Source> {
-        let source = Arc::new(uri::buffer(&uri, Some(version), text));
+        let mut source = uri::buffer(&uri, Some(version), text);
+        if let Some(earlier) = self.open.get(&uri) {
+            source.inherit(earlier);
+        }
+        let source = Arc::new(source);
         self.open.insert(uri, source.clone());
         source
     }

@@ -357,6 +357,15 @@ fn primary<'s>(
     })
 }
 
+/// Whether the word at `name_at` after the `.` at `dot_at` is an element keyword on a later line.
+fn element_on_next_line(cx: &Cx<'_>, dot_at: usize, name_at: usize, kind: K) -> bool {
+    let between = Span {
+        start: cx.token_span(dot_at).end,
+        end: cx.token_span(name_at).start,
+    };
+    is_element_keyword(kind) && cx.text_of(between).contains('\n')
+}
+
 /// The suffixes [`postfix_chain`] tries after a primary.
 struct Suffixes<'s> {
     index: B<'s, (Expr, Span)>,
@@ -378,7 +387,11 @@ fn postfix_chain<'s>(
                 inp.skip();
                 let name_at = index(inp);
                 match kind_at(cx, name_at) {
-                    Some(kind) if kind.is_word() => {
+                    // A half-typed `result.` at the end of a line leaves the next line's
+                    // element (`parameterType {`, `port …`) to the body, not a member name.
+                    Some(kind)
+                        if kind.is_word() && !element_on_next_line(cx, at, name_at, kind) =>
+                    {
                         inp.skip();
                         let span = cx.token_span(name_at);
                         let name = Name {
