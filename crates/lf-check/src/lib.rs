@@ -8,11 +8,12 @@
 //! ```
 //!
 //! Division of the checks: `names` owns every LF1xxx (including `child("x")`, `.port("p")` and
-//! unknown names, LF1010/LF1011/LF1014/LF1015); `links` owns LF5009–LF5012; `manifest` and
+//! unknown names, LF1010/LF1011/LF1014/LF1015); `links` owns LF5009–LF5012; `lf_model::manifest` and
 //! `workspace` own the other LF5xxx; `types` owns LF2xxx, `desk` LF4xxx, `lua` LF3xxx.
 
 pub mod analysis;
 pub mod builtins;
+pub mod bundle;
 pub mod config;
 pub mod desk;
 pub mod fs;
@@ -20,12 +21,15 @@ pub mod interface;
 pub mod library;
 pub mod links;
 pub mod lua;
-pub mod manifest;
 pub mod names;
 mod parallel;
 pub mod ty;
 pub mod types;
 pub mod workspace;
+
+/// The one typed `manifest.json` reader (LF5002–LF5008, LF5017) lives in lf-model, shared with
+/// the bundler and the core.
+pub use lf_model::manifest;
 
 pub use analysis::{Analysis, Document, FileAnalysis, LinkInfo, LinkTarget, Report};
 pub use config::{ConfigError, Level, Severities};

@@ -233,8 +233,10 @@ fn bundle_dir_name(access: &dyn FileAccess, dir: &Path) -> String {
     let from_manifest = access
         .read(&dir.join("manifest.json"))
         .ok()
-        .and_then(|bytes| serde_json::from_slice::<serde_json::Value>(&bytes).ok())
-        .and_then(|v| v.get("name")?.as_str().map(str::to_string));
+        .and_then(|bytes| {
+            let text = String::from_utf8_lossy(&bytes);
+            crate::manifest::parse(&text, "").0.name
+        });
     from_manifest.unwrap_or_else(|| {
         dir.file_name()
             .and_then(|n| n.to_str())

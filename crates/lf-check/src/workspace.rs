@@ -2,7 +2,7 @@
 //! All paths given together form one workspace, so links resolve across them (spec §4.4, §6.1).
 
 use crate::{
-    config::{ConfigError, Severities},
+    config::{ConfigError, ConfigFile, Severities},
     fs::{normalize, EntryKind, FileAccess},
     library::Library,
     manifest::{self, Manifest},
@@ -889,30 +889,12 @@ fn find_config(
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."))
     };
-    let absolute = if start.is_absolute() {
-        start
-    } else {
-        std::env::current_dir()
-            .map(|cwd| normalize(&cwd.join(&start)))
-            .unwrap_or(start)
+    let config = |(path, error)| LoadError::Config { path, error };
+    let Some(file) = ConfigFile::find(access, &start).map_err(config)? else {
+        return Ok((None, Severities::default()));
     };
-    for dir in absolute.ancestors() {
-        let candidate = dir.join("lfc.toml");
-        if access.kind(&candidate) != Some(EntryKind::File) {
-            continue;
-        }
-        let bytes = access.read(&candidate).map_err(|error| LoadError::Io {
-            path: candidate.clone(),
-            error,
-        })?;
-        let severities =
-            Severities::from_toml(&String::from_utf8_lossy(&bytes)).map_err(|error| {
-                LoadError::Config {
-                    path: candidate.clone(),
-                    error,
-                }
-            })?;
-        return Ok((Some(candidate), severities));
-    }
-    Ok((None, Severities::default()))
+    let severities = file
+        .lints()
+        .map_err(|error| config((file.path.clone(), error)))?;
+    Ok((Some(file.path), severities))
 }

@@ -9,7 +9,6 @@ mod store;
 mod time;
 mod tls;
 pub mod validate;
-pub mod version;
 
 pub use auth::{constant_time_eq, Auth};
 pub use server::{

@@ -15,8 +15,8 @@
 
 use crate::api::{ApiError, BundleInfo, Link};
 use crate::validate::Candidate;
-use crate::version;
 use axum::http::StatusCode;
+use lf_model::manifest::Version;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::{BTreeMap, BTreeSet};
@@ -219,8 +219,10 @@ impl Store {
     /// Check the consistency rules for `candidate` against what is installed.
     pub fn check(&self, candidate: &Candidate) -> Result<(), ApiError> {
         if let Some(installed) = self.bundles.get(&candidate.name) {
-            let installed_parts = version::parse(&installed.version).unwrap_or_default();
-            if version::compare(&candidate.version_parts, &installed_parts).is_lt() {
+            // An installed version that does not parse (a hand-edited index) blocks nothing.
+            let older = Version::parse(&installed.version)
+                .is_some_and(|installed| candidate.version < installed);
+            if older {
                 return Err(ApiError::new(
                     StatusCode::CONFLICT,
                     "version_conflict",
@@ -232,7 +234,7 @@ impl Store {
                 .with_details(json!({
                     "name": candidate.name,
                     "installed": installed.version,
-                    "uploaded": candidate.version,
+                    "uploaded": candidate.version.as_str(),
                 })));
             }
         }
@@ -350,7 +352,7 @@ impl Store {
 
         let entry = Entry {
             name: candidate.name.clone(),
-            version: candidate.version.clone(),
+            version: candidate.version.to_string(),
             dependencies: candidate.dependencies.clone(),
             statemachines: candidate.statemachines.clone(),
             links: candidate.links.clone(),

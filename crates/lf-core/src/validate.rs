@@ -3,18 +3,17 @@
 //! manifest, and every state machine (lf-model's strict JSON reader). Collects the links.
 
 use crate::api::{ApiError, Link};
-use crate::version;
 use axum::http::StatusCode;
 use lf_model::bundle::{self, BundleError, Limits};
+use lf_model::manifest::{self, Version};
 use lf_model::model::{Body, Child, State};
-use serde_json::{json, Value};
+use serde_json::json;
 
 /// A bundle that passed every check that does not depend on what is installed.
 #[derive(Debug, Clone)]
 pub struct Candidate {
     pub name: String,
-    pub version: String,
-    pub version_parts: Vec<u64>,
+    pub version: Version,
     pub dependencies: Vec<String>,
     pub statemachines: Vec<String>,
     pub links: Vec<Link>,
@@ -36,19 +35,10 @@ pub fn check(url_name: &str, bytes: &[u8], limits: &Limits) -> Result<Candidate,
     let contents = bundle::read(bytes, limits).map_err(container_error)?;
 
     let invalid = |message: String| ApiError::bad_request("invalid_bundle", message);
-    let manifest = contents
-        .manifest
-        .as_object()
-        .ok_or_else(|| invalid("manifest.json must hold an object".into()))?;
-    let name = match manifest.get("name") {
-        Some(Value::String(name)) => name.clone(),
-        Some(_) => return Err(invalid("manifest.json: `name` must be a string".into())),
-        None => {
-            return Err(invalid(
-                "manifest.json has no `name`; upload a compiled bundle (`lfc bundle`)".into(),
-            ))
-        }
-    };
+    // The same typed reader as the checker's (lf-model), plus the compiled form's `name`.
+    let manifest =
+        manifest::read_compiled(&contents.manifest).map_err(|error| invalid(error.to_string()))?;
+    let name = manifest.name.unwrap_or_default();
     if name != url_name {
         return Err(ApiError::bad_request(
             "name_mismatch",
@@ -56,41 +46,20 @@ pub fn check(url_name: &str, bytes: &[u8], limits: &Limits) -> Result<Candidate,
         )
         .with_details(json!({ "manifest": name, "url": url_name })));
     }
-    let version = match manifest.get("version") {
-        Some(Value::String(version)) => version.clone(),
-        _ => return Err(invalid("manifest.json: `version` must be a string".into())),
+    let Some(version) = manifest.version else {
+        return Err(invalid("manifest.json: `version` must be a string".into()));
     };
-    let version_parts = version::parse(&version).ok_or_else(|| {
-        invalid(format!(
-            "manifest.json: version `{version}` is not dotted numbers like `1.2.0`"
-        ))
-    })?;
-    let dependencies = match manifest.get("dependencies") {
-        None => Vec::new(),
-        Some(Value::Array(items)) => {
-            let mut names = Vec::new();
-            for item in items {
-                match item.as_str() {
-                    Some(dependency) if valid_name(dependency) => {
-                        if !names.iter().any(|known| known == dependency) {
-                            names.push(dependency.to_owned());
-                        }
-                    }
-                    _ => {
-                        return Err(invalid(
-                            "manifest.json: `dependencies` must be an array of bundle names".into(),
-                        ))
-                    }
-                }
-            }
-            names
-        }
-        Some(_) => {
+    let mut dependencies: Vec<String> = Vec::new();
+    for dependency in manifest.dependencies {
+        if !valid_name(&dependency) {
             return Err(invalid(
                 "manifest.json: `dependencies` must be an array of bundle names".into(),
-            ))
+            ));
         }
-    };
+        if !dependencies.contains(&dependency) {
+            dependencies.push(dependency);
+        }
+    }
 
     let mut statemachines = Vec::new();
     let mut links = Vec::new();
@@ -118,7 +87,6 @@ pub fn check(url_name: &str, bytes: &[u8], limits: &Limits) -> Result<Candidate,
     Ok(Candidate {
         name,
         version,
-        version_parts,
         dependencies,
         statemachines,
         links,

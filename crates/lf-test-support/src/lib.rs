@@ -4,6 +4,15 @@
 
 use lf_model::bundle::BundleContents;
 use serde_json::json;
+use std::path::PathBuf;
+
+/// The real Franka files every suite reads (`../shared/corpus` beside the repository).
+pub const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+
+/// `relative` inside [`CORPUS`].
+pub fn corpus(relative: &str) -> PathBuf {
+    PathBuf::from(CORPUS).join(relative)
+}
 
 /// A compiled state machine (spec §5 JSON) whose root has one linked child per target, the
 /// first of them the first child.

@@ -3,7 +3,6 @@
 //! The CLI talks to a core only through the [`CoreClient`] trait: [`HttpCore`] for an lfc core,
 //! [`RideCli`] for a robot reached through Franka's own `ride` CLI.
 
-mod config;
 mod error;
 mod http;
 mod pinned;
@@ -11,7 +10,6 @@ mod progress;
 mod ride;
 mod types;
 
-pub use config::{ConfigError, ConfigFile, PushSection};
 pub use error::{UnresolvedLink, UploadError};
 pub use http::{HttpCore, HttpCoreOptions, RetryPolicy, DEFAULT_CORE};
 pub use progress::{NoProgress, Progress, TerminalProgress};

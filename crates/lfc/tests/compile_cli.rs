@@ -18,10 +18,7 @@ fn fixture(name: &str) -> PathBuf {
 }
 
 fn corpus() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus"
-    ))
+    PathBuf::from(lf_test_support::CORPUS)
 }
 
 /// A fresh, empty folder for one test.

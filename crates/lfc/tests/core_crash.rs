@@ -109,12 +109,15 @@ fn killed_during_a_burst_of_uploads_leaves_only_complete_bundles() {
             (name, bytes)
         })
         .collect();
-    // Whole uploads racing the kill: some land, some are cut anywhere in between.
+    // Whole uploads racing the kill: some land, some are cut anywhere in between. Each sender
+    // reports the uploads the core confirmed (2xx), which must survive the kill.
+    let (confirmed_tx, confirmed) = std::sync::mpsc::channel::<String>();
     let senders: Vec<_> = bodies
         .iter()
         .cloned()
         .map(|(name, body)| {
             let addr = core.addr;
+            let confirmed_tx = confirmed_tx.clone();
             std::thread::spawn(move || {
                 let Ok(mut stream) = TcpStream::connect(addr) else {
                     return;
@@ -128,14 +131,23 @@ fn killed_during_a_burst_of_uploads_leaves_only_complete_bundles() {
                 }
                 let mut answer = Vec::new();
                 let _ = stream.read_to_end(&mut answer);
+                if answer.starts_with(b"HTTP/1.1 20") {
+                    let _ = confirmed_tx.send(name);
+                }
             })
         })
         .collect();
-    std::thread::sleep(Duration::from_millis(40));
+    drop(confirmed_tx);
+    // Kill only once at least one upload has landed, so that there is something to check.
+    let first = confirmed
+        .recv_timeout(Duration::from_secs(30))
+        .expect("no upload was confirmed within 30 s");
     core.kill();
     for sender in senders {
         let _ = sender.join();
     }
+    let mut landed: Vec<String> = std::iter::once(first).chain(confirmed.try_iter()).collect();
+    landed.sort();
 
     let core = CoreProcess::start(home.path(), &data, &["--no-auth", "--quiet"]);
     let listed = list_json(home.path(), &core.url);
@@ -145,6 +157,14 @@ fn killed_during_a_burst_of_uploads_leaves_only_complete_bundles() {
         let name = entry["name"].as_str().unwrap();
         let sent = &bodies.iter().find(|(n, _)| n == name).unwrap().1;
         assert_eq!(&pull(home.path(), &core.url, name), sent, "{name}");
+    }
+    // Every confirmed upload is there after the restart.
+    let names: Vec<&str> = listed.iter().filter_map(|e| e["name"].as_str()).collect();
+    for name in &landed {
+        assert!(
+            names.contains(&name.as_str()),
+            "{name} confirmed but lost: {names:?}"
+        );
     }
     assert!(files_under(&data.join("tmp")).is_empty());
     assert_eq!(files_under(&data.join("bundles")).len(), listed.len());

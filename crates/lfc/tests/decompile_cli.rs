@@ -11,10 +11,7 @@ fn lfc() -> Command {
 }
 
 fn corpus() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus"
-    ))
+    PathBuf::from(lf_test_support::CORPUS)
 }
 
 fn scratch(name: &str) -> PathBuf {

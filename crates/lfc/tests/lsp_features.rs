@@ -527,8 +527,7 @@ fn hover_on_a_library_machine_says_where_it_comes_from() {
     let dir = temp_dir("library");
     let text = "lib_user {\n  --> w <- fe_lib_weight__wait { port success }\n}\n";
     write_files(&dir, &[("lib_user.lf", text)]);
-    let library = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/corpus/measure_beer/5.3.0/extracted/statemachines");
+    let library = lf_test_support::corpus("measure_beer/5.3.0/extracted/statemachines");
     let mut client = Client::start_with_options(
         Some(&dir),
         &["utf-8"],

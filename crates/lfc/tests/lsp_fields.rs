@@ -323,8 +323,7 @@ fn result_fields_of_a_library_machine_complete_and_hover_from_its_compiled_json(
     let dir = temp_dir("fields-library");
     let text = "weigh {\n  port failed child(\"w\").result.error_cause ~= \"\"\n  --> w <- fe_lib_weight__wait {\n    port success\n  } where { timeout: 5.0; desired_weight: 0.3; }\n}\n";
     write_files(&dir, &[("weigh.lf", text)]);
-    let library = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/corpus/measure_beer/5.3.0/extracted/statemachines");
+    let library = lf_test_support::corpus("measure_beer/5.3.0/extracted/statemachines");
     let mut client = Client::start_with_options(
         Some(&dir),
         &["utf-16"],

@@ -96,18 +96,31 @@ fn a_change_republishes_the_files_that_link_the_changed_machine() {
     let mut client = Client::start(Some(&dir), &["utf-8"]);
     let app_uri = uri(&app);
     let motion_uri = uri(&motion);
+    // Errors that name `motion`'s port `failed` (app.lf uses it twice).
+    let about_failed = |diagnostics: &[Value]| -> Vec<Value> {
+        diagnostics
+            .iter()
+            .filter(|d| {
+                d["severity"] == 1 && d["message"].as_str().unwrap_or("").contains("failed")
+            })
+            .cloned()
+            .collect()
+    };
     client.open(&app_uri, 1, APP);
-    client.diagnostics(&app_uri, Some(1));
+    let before = client.diagnostics(&app_uri, Some(1));
+    assert!(about_failed(&before).is_empty(), "{before:?}");
     client.open(&motion_uri, 1, MOTION);
     client.diagnostics(&motion_uri, Some(1));
-    // app.lf links motion: changing motion re-checks app (still at its open version).
+    // app.lf links motion: renaming motion's port re-checks app (still at its open version),
+    // and app's uses of the old name become errors.
     client.change(
         &motion_uri,
         2,
         &MOTION.replace("port failed false", "port broken false"),
     );
     client.diagnostics(&motion_uri, Some(2));
-    client.diagnostics(&app_uri, Some(1));
+    let after = client.diagnostics(&app_uri, Some(1));
+    assert!(!about_failed(&after).is_empty(), "{after:?}");
     client.shutdown();
 }
 
@@ -236,14 +249,15 @@ fn a_file_deleted_while_open_keeps_working_from_the_buffer() {
     let mut client = Client::start(Some(&dir), &["utf-8"]);
     let file = uri(&dir.join("gone.lf"));
     client.open(&file, 1, text);
-    client.diagnostics(&file, Some(1));
+    let from_disk = client.diagnostics(&file, Some(1));
     std::fs::remove_file(dir.join("gone.lf")).unwrap();
     client.notify(
         "workspace/didChangeWatchedFiles",
         json!({ "changes": [{ "uri": file, "type": 3 }] }),
     );
     client.change(&file, 2, text);
-    client.diagnostics(&file, Some(2));
+    // The buffer is checked as before: the same diagnostics, not "cannot read".
+    assert_eq!(client.diagnostics(&file, Some(2)), from_disk);
     let result = client.call(
         "textDocument/definition",
         text_document_position(&file, position_of(text, "-> b", 0, 3, true)),

@@ -80,8 +80,7 @@ fn refusals_and_usage_errors() {
 
 #[test]
 fn compiled_machines_from_the_corpus() {
-    let corpus = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/corpus/measure_beer/5.3.0/extracted");
+    let corpus = lf_test_support::corpus("measure_beer/5.3.0/extracted");
     let world =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../lf-run/tests/worlds/weight_success.toml");
     let json = corpus.join("statemachines/measure_beer.json");

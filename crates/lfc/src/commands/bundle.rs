@@ -2,11 +2,11 @@
 //! packs `<bundle>.bundle` (spec §6.3) next to the folder, or to `-o` (a file for one bundle, a
 //! folder for several). Identical input gives identical bytes. A bundle with errors is not packed.
 
-use super::compile::{check, write_atomic, Checked};
-use crate::{render::ColorChoice, Outcome};
-use anyhow::{bail, Context};
-use lf_check::FileId;
-use lf_model::bundle::BundleContents;
+use super::compile::{print_diagnostics, write_atomic};
+use crate::{render::ColorChoice, source::SourceFile, Outcome};
+use anyhow::Context;
+use lf_check::bundle::Packed;
+use lf_check::Options;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -30,42 +30,47 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color = args.color.enabled(std::io::stderr().is_terminal());
-    for dir in &args.bundles {
-        if !dir.is_dir() {
-            bail!("`{}` is not a bundle folder", dir.display());
-        }
-    }
-    // All bundles are checked together, so that links between them resolve.
-    let Some(checked) = check(&args.bundles, &args.lib_path, args.deny_warnings, color)? else {
+    let Some(packed) = build(&args.bundles, &args.lib_path, args.deny_warnings, color)? else {
         eprintln!("lfc: nothing written: a bundle has errors");
         return Ok(Outcome::Errors);
     };
-    let mut packed = Vec::new();
-    let mut failed = false;
-    for dir in &args.bundles {
-        match pack(&checked, dir, color)? {
-            Some((name, bytes)) => packed.push((dir, name, bytes)),
-            None => failed = true,
-        }
-    }
-    if failed {
-        eprintln!("lfc: nothing written: a bundle has errors");
-        return Ok(Outcome::Errors);
-    }
     if let (Some(out), true) = (&args.output, packed.len() > 1) {
         std::fs::create_dir_all(out)
             .with_context(|| format!("cannot create `{}`", out.display()))?;
     }
-    for (dir, name, bytes) in &packed {
+    for bundle in &packed {
         let target = match &args.output {
             Some(out) if packed.len() == 1 => out.clone(),
-            Some(out) => out.join(format!("{name}.bundle")),
-            None => bundle_parent(dir)?.join(format!("{name}.bundle")),
+            Some(out) => out.join(format!("{}.bundle", bundle.name)),
+            None => bundle_parent(&bundle.dir)?.join(format!("{}.bundle", bundle.name)),
         };
-        write_atomic(&target, bytes)?;
+        write_atomic(&target, &bundle.bytes)?;
         eprintln!("wrote {}", target.display());
     }
     Ok(Outcome::Clean)
+}
+
+/// Checks the bundle folders together and packs each (lf-check's `bundle::build`), printing
+/// every diagnostic through the one renderer; `None` when a diagnostic blocks packing.
+pub(crate) fn build(
+    dirs: &[PathBuf],
+    lib_path: &[PathBuf],
+    deny_warnings: bool,
+    color: bool,
+) -> anyhow::Result<Option<Vec<Packed>>> {
+    let options = Options {
+        read_config_file: true,
+        ..Options::from_env(lib_path.to_vec())
+    };
+    let build = lf_check::bundle::build(dirs, options, deny_warnings)?;
+    for document in &build.documents {
+        let file = SourceFile::new(
+            document.path.display().to_string(),
+            document.text.to_string(),
+        );
+        print_diagnostics(&file, &document.diagnostics, color)?;
+    }
+    Ok((!build.bundles.is_empty()).then_some(build.bundles))
 }
 
 /// The folder holding a bundle folder.
@@ -76,74 +81,4 @@ fn bundle_parent(dir: &Path) -> anyhow::Result<PathBuf> {
         .parent()
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("/")))
-}
-
-/// Compiles one bundle folder into `.bundle` bytes; `None` when it has errors (printed).
-pub(crate) fn pack(
-    checked: &Checked,
-    dir: &Path,
-    color: bool,
-) -> anyhow::Result<Option<(String, Vec<u8>)>> {
-    let absolute = std::fs::canonicalize(dir)
-        .with_context(|| format!("cannot find bundle folder `{}`", dir.display()))?;
-    if !absolute.is_dir() {
-        bail!("`{}` is not a bundle folder", dir.display());
-    }
-    let name = absolute
-        .file_name()
-        .and_then(|n| n.to_str())
-        .with_context(|| format!("`{}` has no usable folder name", dir.display()))?
-        .to_string();
-    let manifest_path = dir.join("manifest.json");
-    let Ok(manifest_bytes) = std::fs::read(&manifest_path) else {
-        eprintln!("error[LF5001]: bundle `{name}` has no manifest.json");
-        return Ok(None);
-    };
-    let manifest = match lf_model::manifest::compile(&manifest_bytes, &name) {
-        Ok(manifest) => manifest,
-        Err(error) => {
-            eprintln!("error: {}: {error}", manifest_path.display());
-            return Ok(None);
-        }
-    };
-
-    let workspace = checked.analysis.workspace();
-    let files: Vec<FileId> = workspace
-        .bundles()
-        .filter(|(_, bundle)| std::fs::canonicalize(&bundle.dir).ok().as_ref() == Some(&absolute))
-        .flat_map(|(_, bundle)| bundle.files.iter().copied())
-        .collect();
-    let mut ok = true;
-    let mut state_machines = Vec::new();
-    for id in files {
-        let Some(file) = workspace.file(id) else {
-            continue;
-        };
-        // Only `sources/*.lf` compile (§6.1); the checker warns about the rest (LF5013).
-        let in_sources = file
-            .path
-            .parent()
-            .and_then(|p| std::fs::canonicalize(p).ok())
-            .is_some_and(|p| p == absolute.join("sources"));
-        if !in_sources {
-            continue;
-        }
-        match checked.compile(id, color)? {
-            Some(compiled) => state_machines.push((compiled.root, compiled.json.into_bytes())),
-            None => ok = false,
-        }
-    }
-    if !ok {
-        return Ok(None);
-    }
-    let resources = lf_model::folder::resources(&dir.join("resources"))
-        .with_context(|| format!("cannot read `{}`", dir.join("resources").display()))?;
-    let contents = BundleContents {
-        manifest,
-        state_machines,
-        resources,
-    };
-    let bytes = lf_model::bundle::write(&contents)
-        .with_context(|| format!("cannot pack bundle `{name}`"))?;
-    Ok(Some((name, bytes)))
 }

@@ -48,9 +48,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     Ok(Outcome::Clean)
 }
 
-/// A compiled source: its root name and JSON text.
+/// A compiled source: its JSON text.
 pub(crate) struct Compiled {
-    pub root: String,
     pub json: String,
 }
 
@@ -95,10 +94,6 @@ impl Checked {
         };
         match lf_model::lower(&source.parse.file, &source.text) {
             Ok(root) => Ok(Some(Compiled {
-                root: source
-                    .root_name()
-                    .unwrap_or_else(|| source.stem())
-                    .to_string(),
                 json: lf_model::to_json(&root),
             })),
             Err(error) => {

@@ -8,7 +8,8 @@
 use crate::render::ColorChoice;
 use crate::Outcome;
 use anyhow::{bail, Context};
-use lf_upload::{ConfigFile, CoreClient, HttpCore, HttpCoreOptions, RideCli, TerminalProgress};
+use lf_check::config::{ConfigFile, PushSection};
+use lf_upload::{CoreClient, HttpCore, HttpCoreOptions, RideCli, TerminalProgress};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -105,11 +106,16 @@ impl CoreArgs {
     }
 }
 
-/// The `[push]` table of the config file found from the current folder (empty without one).
-fn config_section() -> anyhow::Result<lf_upload::PushSection> {
+/// The `[push]` table of the config file found from the current folder (empty without one),
+/// read by lf-check's one `lfc.toml` reader.
+fn config_section() -> anyhow::Result<PushSection> {
     let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    let file = ConfigFile::discover(&cwd)?;
-    Ok(file.map(|file| file.push).unwrap_or_default())
+    let invalid = |path: &Path, error| anyhow::anyhow!("{}: {error}", path.display());
+    match ConfigFile::discover(&cwd) {
+        Ok(Some(file)) => file.push().map_err(|error| invalid(&file.path, error)),
+        Ok(None) => Ok(PushSection::default()),
+        Err((path, error)) => Err(invalid(&path, error)),
+    }
 }
 
 #[derive(clap::Args)]
@@ -177,22 +183,26 @@ pub(crate) fn bundles(
     color: bool,
 ) -> anyhow::Result<Option<Vec<NamedBundle>>> {
     let folders: Vec<PathBuf> = paths.iter().filter(|path| path.is_dir()).cloned().collect();
-    let checked = if folders.is_empty() {
-        None
+    // The same build as `lfc bundle`; warnings do not block a push.
+    let mut built = if folders.is_empty() {
+        Vec::new()
     } else {
-        match super::compile::check(&folders, lib_path, false, color)? {
-            Some(checked) => Some(checked),
+        match super::bundle::build(&folders, lib_path, false, color)? {
+            Some(built) => built,
             None => return Ok(None),
         }
-    };
+    }
+    .into_iter();
     let mut bundles = Vec::new();
     for path in paths {
-        match &checked {
-            Some(checked) if path.is_dir() => match super::bundle::pack(checked, path, color)? {
-                Some(bundle) => bundles.push(bundle),
-                None => return Ok(None),
-            },
-            _ => bundles.push(bundle_file(path)?),
+        if path.is_dir() {
+            // `build` returns one bundle per folder, in the order given.
+            let packed = built
+                .next()
+                .with_context(|| format!("internal: `{}` was not built", path.display()))?;
+            bundles.push((packed.name, packed.bytes));
+        } else {
+            bundles.push(bundle_file(path)?);
         }
     }
     Ok(Some(bundles))
