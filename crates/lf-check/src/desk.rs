@@ -342,10 +342,7 @@ fn string_array(expr: &Expr) -> Option<Vec<String>> {
 
 /// The state at a path of child names below the root (barriers name no state).
 fn state_at<'s>(root: &'s ast::State, path: &[String]) -> Option<&'s ast::State> {
-    let mut state = root;
-    for name in path {
-        state = state.children().find(|child| child.name.text == *name)?;
-    }
+    let state = crate::model::descendant(root, path)?;
     (!state.is_barrier() && !std::ptr::eq(state, root)).then_some(state)
 }
 

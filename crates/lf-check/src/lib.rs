@@ -36,7 +36,7 @@ pub use analysis::{Analysis, Document, FileAnalysis, LinkInfo, LinkTarget, Repor
 pub use config::{ConfigError, Level, Severities};
 pub use fs::{DiskFiles, FileAccess, Overlay};
 pub use interface::{MachineInterface, Machines, Origin};
-pub use library::{paths_from_env, Library};
+pub use library::Library;
 pub use ty::Ty;
 pub use workspace::{
     Bundle, BundleId, BundleKind, DependencyFound, FileId, LoadError, Options, SourceFile,

@@ -248,6 +248,19 @@ impl FileModel {
         }
     }
 
+    /// What a static link to `target` reached, as a child's scope (ports and types), if a link
+    /// of this file names it and it resolved.
+    pub fn linked(&self, target: &str) -> Option<&crate::types::ChildScope> {
+        self.states
+            .iter()
+            .filter_map(|state| state.scope.as_ref())
+            .flat_map(|scope| &scope.children)
+            .find(|child| {
+                child.ports.is_some()
+                    && matches!(&child.kind, crate::types::ChildKind::Link(name) if name == target)
+            })
+    }
+
     pub fn occurrences(&self) -> &[Occurrence] {
         &self.occurrences
     }
@@ -944,8 +957,13 @@ pub fn state_at<'a>(file: &'a ast::File, path: &[String]) -> Option<&'a State> {
     if &root.name.text != first {
         return None;
     }
-    let mut state = root;
-    for name in rest {
+    descendant(root, rest)
+}
+
+/// The state at a path of child names below `state` (`state` itself for an empty path).
+pub fn descendant<'a>(state: &'a State, path: &[String]) -> Option<&'a State> {
+    let mut state = state;
+    for name in path {
         state = state.children().find(|c| &c.name.text == name)?;
     }
     Some(state)

@@ -10,6 +10,16 @@ pub mod model;
 
 pub use model::{LinkedMachines, NoLinks};
 
+/// The ports of the machines a file's links reached, as its semantic model knows them
+/// (lf-check's resolution once analysed, the last analysis's just after an edit).
+pub struct ModelLinks<'a>(pub &'a lf_check::model::FileModel);
+
+impl LinkedMachines for ModelLinks<'_> {
+    fn ports(&self, target: &str) -> Option<Vec<String>> {
+        self.0.linked(target)?.ports.clone()
+    }
+}
+
 use lf_syntax::ast;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]

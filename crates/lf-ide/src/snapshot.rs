@@ -58,16 +58,13 @@ impl Snapshot {
             _ => None,
         }
     }
-    /// The library machine a static link to `name` from `from` reaches: the checker resolved it
-    /// to the library path (or, before the file was analysed, no workspace file defines it).
+    /// The library machine a static link to `name` from `from` reaches (spec §4.4, as the
+    /// checker resolved it).
     pub fn library_machine(&self, name: &str, from: &Source) -> Option<&LibraryMachine> {
-        let reaches_library = match from.link_target(name) {
-            Some(target) => matches!(target, lf_check::LinkTarget::Library { .. }),
-            None => self.machine(name, Some(from)).is_none(),
-        };
-        reaches_library
-            .then(|| self.library.iter().find(|m| m.name == name))
-            .flatten()
+        match from.link_target(name)? {
+            lf_check::LinkTarget::Library { .. } => self.library.iter().find(|m| m.name == name),
+            _ => None,
+        }
     }
 
     /// The file whose key is `key`.
@@ -78,31 +75,12 @@ impl Snapshot {
             .map(|i| &self.files[i])
     }
 
-    /// The workspace file defining state machine `name`, as a link from `from` sees it: a file
-    /// named `name.lf` whose root is `name`, preferring one in the same folder.
+    /// The workspace file a static link to `name` from `from` reaches (spec §4.4, as the
+    /// checker resolved it; before the first analysis of `from`, nothing).
     pub fn machine(&self, name: &str, from: Option<&Source>) -> Option<&Arc<Source>> {
-        // The checker's resolution (spec §4.4) when the file has been analysed.
-        if let Some(target) = from.and_then(|f| f.link_target(name)) {
-            return match target {
-                lf_check::LinkTarget::File { path, .. } => self.by_path(path),
-                _ => None,
-            };
+        match from?.link_target(name)? {
+            lf_check::LinkTarget::File { path, .. } => self.by_path(path),
+            _ => None,
         }
-        let from_dir = from.and_then(|s| s.path.as_deref()).and_then(Path::parent);
-        let mut best: Option<&Arc<Source>> = None;
-        for source in &self.files {
-            if source.stem().as_deref() != Some(name) || source.machine_name() != Some(name) {
-                continue;
-            }
-            let same_dir =
-                from_dir.is_some() && source.path.as_deref().and_then(Path::parent) == from_dir;
-            if same_dir {
-                return Some(source);
-            }
-            if best.is_none() {
-                best = Some(source);
-            }
-        }
-        best
     }
 }

@@ -134,7 +134,7 @@ impl Source {
 
     /// How lf-check resolved the static link target `name` in this file, once analysed.
     pub fn link_target(&self, name: &str) -> Option<&LinkTarget> {
-        self.analysed.get()?.link(name)
+        self.model().link(name)
     }
 
     /// The file name without `.lf`, which the root must match (LF1001).

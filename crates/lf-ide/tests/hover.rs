@@ -95,7 +95,7 @@ motion {
   port done true
 }
 ";
-    let fixture = Fixture::new(text);
+    let fixture = Fixture::workspace(text);
     let hover =
         lf_ide::hover::hover(&fixture.resolver(), &fixture.file, fixture.offset).expect("a hover");
     assert!(
@@ -103,13 +103,10 @@ motion {
         "{}",
         hover.markdown
     );
-    assert!(
-        hover
-            .markdown
-            .contains("defined in [app/sources/motion.lf:1](file:///w/app/sources/motion.lf#L1)"),
-        "{}",
-        hover.markdown
-    );
+    let root = fixture.snapshot.roots[0].display();
+    let link =
+        format!("defined in [app/sources/motion.lf:1](file://{root}/app/sources/motion.lf#L1)");
+    assert!(hover.markdown.contains(&link), "{}", hover.markdown);
 }
 
 #[test]

@@ -4,7 +4,7 @@ mod support;
 use support::Fixture;
 
 fn definition(text: &str) -> Option<(String, String)> {
-    let fixture = Fixture::new(text);
+    let fixture = Fixture::workspace(text);
     let (file, span) =
         lf_ide::navigation::definition(&fixture.resolver(), &fixture.file, fixture.offset)?;
     let name = file
@@ -115,7 +115,7 @@ motion {
   port do$0ne true
 }
 ";
-    let fixture = Fixture::new(text);
+    let fixture = Fixture::workspace(text);
     let uses =
         lf_ide::navigation::references(&fixture.resolver(), &fixture.file, fixture.offset, false)
             .expect("references");
@@ -123,7 +123,8 @@ motion {
         .iter()
         .map(|u| u.file.path.as_ref().unwrap().display().to_string())
         .collect();
-    assert_eq!(files, vec!["/w/app.lf".to_string()]);
+    let root = &fixture.snapshot.roots[0];
+    assert_eq!(files, vec![root.join("app.lf").display().to_string()]);
 }
 
 #[test]

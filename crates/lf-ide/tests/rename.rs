@@ -5,7 +5,7 @@ use lf_ide::rename::{self, RenameError};
 use support::Fixture;
 
 fn renamed(text: &str, new_name: &str) -> Result<Vec<(String, String)>, RenameError> {
-    let fixture = Fixture::new(text);
+    let fixture = Fixture::workspace(text);
     let edits = rename::rename(&fixture.resolver(), &fixture.file, fixture.offset, new_name)?;
     let mut out = Vec::new();
     for (file, spans) in edits {

@@ -760,13 +760,13 @@ impl LanguageServer for Server {
 
 impl Server {
     /// `lfc/stateMachineDiagram`: Mermaid (and on request DOT) text of a document's machine;
-    /// links show their machine's ports as the snapshot resolves them (workspace or library).
+    /// links show their machine's ports as the file's model resolved them (workspace or library).
     pub async fn state_machine_diagram(&self, params: DiagramParams) -> Result<DiagramResult> {
         let uri = params.text_document.uri.clone();
-        self.with_document(&uri, move |snapshot, source, _| {
+        self.with_document(&uri, move |_, source, _| {
             let file = &source.parse().file;
             let state = params.state.as_deref();
-            let links = DiagramLinks { snapshot, source };
+            let links = lf_ide::diagram::ModelLinks(source.model());
             let render = |format| {
                 lf_ide::diagram::render(file, state, format, &links)
                     .map_err(|e| Error::invalid_params(e.to_string()))
@@ -779,23 +779,5 @@ impl Server {
             Ok(DiagramResult { mermaid, dot })
         })
         .await?
-    }
-}
-
-/// The ports of the machines that a document's links name, for its diagram.
-struct DiagramLinks<'a> {
-    snapshot: &'a Snapshot,
-    source: &'a Source,
-}
-
-impl lf_ide::diagram::LinkedMachines for DiagramLinks<'_> {
-    fn ports(&self, target: &str) -> Option<Vec<String>> {
-        if let Some(machine) = self.snapshot.machine(target, Some(self.source)) {
-            let root = machine.parse().file.root.as_ref()?;
-            return Some(root.ports().iter().map(|p| p.name.text.clone()).collect());
-        }
-        self.snapshot
-            .library_machine(target, self.source)
-            .map(|machine| machine.ports.clone())
     }
 }

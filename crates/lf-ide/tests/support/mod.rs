@@ -65,7 +65,7 @@ fn snapshot(root: &Path, sources: &[Arc<Source>]) -> Snapshot {
 }
 
 impl Fixture {
-    /// The files parsed only (navigation works by name before any analysis).
+    /// The files parsed only: answers within one file (links reach nothing before analysis).
     pub fn new(text: &str) -> Fixture {
         let (files, cursor) = split(text);
         let sources = sources(Path::new("/w"), &files);
@@ -100,7 +100,19 @@ impl Fixture {
             let parse = analysis.workspace().file(id).expect("file").parse.clone();
             source.adopt_analysis(&source.text, parse, &result);
         }
+        // Every text is in memory now; the folder was only for the workspace walk.
+        let _ = std::fs::remove_dir_all(&root);
         Fixture::finish(&root, sources, cursor)
+    }
+
+    /// [`Fixture::analysed`] in a folder of its own: what an editor shows once lf-check has
+    /// resolved the links (cross-file answers come from that resolution, spec §4.4).
+    pub fn workspace(text: &str) -> Fixture {
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let thread = format!("{:?}", std::thread::current().id());
+        let thread: String = thread.chars().filter(char::is_ascii_digit).collect();
+        Fixture::analysed(&format!("ws-{thread}-{n}"), text)
     }
 
     fn finish(root: &Path, sources: Vec<Arc<Source>>, cursor: Option<(usize, u32)>) -> Fixture {

@@ -73,10 +73,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         )?;
         outcome = Outcome::Errors;
     }
-    let mut lib_path = args.lib_path.clone();
-    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
-        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
-    }
+    let lib_path = lf_check::Options::from_env(args.lib_path.clone()).lib_path;
     let links = Links::load(&args.file, lib_path);
     let text = diagram::render(&parse.file, args.state.as_deref(), format, &links)
         .with_context(|| format!("cannot draw `{}`", args.file.display()))?;
@@ -103,8 +100,9 @@ fn write_whole(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
-/// The ports of linked machines as `lfc check` finds them from the file's bundle. A workspace
-/// that cannot be loaded leaves every link with the ports its body names.
+/// The ports of linked machines as `lfc check` finds them from the file's bundle (with its
+/// declared dependencies beside it, as lf-check's loader finds them). A workspace that cannot
+/// be loaded leaves every link with the ports its body names.
 struct Links {
     found: Option<(Analysis, BundleId)>,
 }
@@ -116,39 +114,14 @@ impl Links {
             drop_tokens: true,
             ..Options::default()
         };
-        let load = |paths: &[PathBuf]| {
-            let workspace = Workspace::load(Arc::new(DiskFiles), paths, options.clone()).ok()?;
-            let id = workspace.file_id(&lf_check::fs::normalize(file))?;
-            let bundle = workspace.file(id)?.bundle;
-            Some((workspace, bundle))
-        };
-        let Some((workspace, bundle)) = load(&[file.to_path_buf()]) else {
-            return Links { found: None };
-        };
-        // The bundle's declared dependencies beside it in the workspace folder.
-        let own = workspace.bundle(bundle);
-        let beside: Vec<PathBuf> = own
-            .dir
-            .parent()
-            .map(|parent| {
-                own.manifest
-                    .dependencies
-                    .iter()
-                    .map(|dependency| parent.join(dependency))
-                    .filter(|dir| dir.is_dir())
-                    .collect()
-            })
-            .unwrap_or_default();
-        let found = if beside.is_empty() {
-            Some((workspace, bundle))
-        } else {
-            let mut paths = vec![file.to_path_buf()];
-            paths.extend(beside);
-            load(&paths).or(Some((workspace, bundle)))
-        };
-        Links {
-            found: found.map(|(workspace, bundle)| (Analysis::new(workspace), bundle)),
-        }
+        let found = Workspace::load(Arc::new(DiskFiles), &[file.to_path_buf()], options)
+            .ok()
+            .and_then(|workspace| {
+                let id = workspace.file_id(&lf_check::fs::normalize(file))?;
+                let bundle = workspace.file(id)?.bundle;
+                Some((Analysis::new(workspace), bundle))
+            });
+        Links { found }
     }
 }
 

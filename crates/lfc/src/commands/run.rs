@@ -148,12 +148,9 @@ pub(crate) fn load_world(path: &Path) -> anyhow::Result<World> {
     World::load(path).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
+/// The command line's library folders, then `LFC_LIB_PATH`'s (read by lf-check's one reader).
 pub(crate) fn lib_path(given: &[PathBuf]) -> Vec<PathBuf> {
-    let mut lib_path = given.to_vec();
-    if let Some(value) = std::env::var_os("LFC_LIB_PATH") {
-        lib_path.extend(lf_check::paths_from_env(&value.to_string_lossy()));
-    }
-    lib_path
+    lf_check::Options::from_env(given.to_vec()).lib_path
 }
 
 pub(crate) fn seconds_to_ms(seconds: f64, what: &str) -> anyhow::Result<u64> {
