@@ -2,11 +2,20 @@
 // modules: which server it starts and how, what it says when lfc is missing, and that the
 // commands reach tasks and the diagram webview. (No VS Code instance is needed.)
 import assert from "node:assert/strict";
-import { chmodSync, mkdirSync, mkdtempSync, writeFileSync } from "node:fs";
+import { chmodSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from "node:fs";
 import Module from "node:module";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { afterEach, beforeEach, describe, it } from "node:test";
+import { after, afterEach, beforeEach, describe, it } from "node:test";
+
+/** Temporary folders made by these tests, removed when they end. */
+const temporary: string[] = [];
+function temp(prefix: string): string {
+  const directory = mkdtempSync(join(tmpdir(), prefix));
+  temporary.push(directory);
+  return directory;
+}
+after(() => temporary.forEach((directory) => rmSync(directory, { recursive: true, force: true })));
 
 type Handler = (...args: unknown[]) => unknown;
 
@@ -199,7 +208,7 @@ function context(extensionPath: string) {
 }
 
 function fakeLfc(): { directory: string; binary: string } {
-  const directory = mkdtempSync(join(tmpdir(), "lfc-activation-"));
+  const directory = temp("lfc-activation-");
   const binary = join(directory, "lfc");
   writeFileSync(binary, "#!/bin/sh\nexit 0\n");
   chmodSync(binary, 0o755);
@@ -223,7 +232,7 @@ describe("extension activation", { skip: process.platform === "win32" }, () => {
     const { directory, binary } = fakeLfc();
     process.env.PATH = directory;
     settings = { libraryPath: ["libs"] };
-    await extension.activate(context(mkdtempSync(join(tmpdir(), "lfc-ext-"))) as never);
+    await extension.activate(context(temp("lfc-ext-")) as never);
     assert.equal(recorded.clients.length, 1);
     const client = recorded.clients[0];
     assert.ok(client.started);
@@ -276,7 +285,7 @@ describe("extension activation", { skip: process.platform === "win32" }, () => {
     assert.equal(recorded.clients[0].serverOptions.command, binary);
     await extension.deactivate();
 
-    const extensionPath = mkdtempSync(join(tmpdir(), "lfc-ext-"));
+    const extensionPath = temp("lfc-ext-");
     mkdirSync(join(extensionPath, "bin"));
     writeFileSync(join(extensionPath, "bin", "lfc"), "#!/bin/sh\n");
     chmodSync(join(extensionPath, "bin", "lfc"), 0o755);
@@ -288,7 +297,7 @@ describe("extension activation", { skip: process.platform === "win32" }, () => {
   it("says how to fix a missing lfc and opens the setting", async () => {
     process.env.PATH = "";
     recorded.answer = "Set lfc.path";
-    await extension.activate(context(mkdtempSync(join(tmpdir(), "lfc-ext-"))) as never);
+    await extension.activate(context(temp("lfc-ext-")) as never);
     await new Promise((resolve) => setImmediate(resolve));
     assert.equal(recorded.clients.length, 0, "no client without a binary");
     assert.equal(recorded.errors.length, 1);

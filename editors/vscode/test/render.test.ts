@@ -4,11 +4,11 @@
 // Chromium or an lfc binary.
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
-import { existsSync, mkdtempSync, readdirSync, statSync } from "node:fs";
+import { existsSync, mkdtempSync, readdirSync, rmSync, statSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { basename, dirname, join } from "node:path";
 import { pathToFileURL } from "node:url";
-import { describe, it } from "node:test";
+import { after, describe, it } from "node:test";
 import { resolveLfc } from "../src/resolve";
 import { extensionRoot, repoRoot } from "./textmate";
 
@@ -45,6 +45,8 @@ function corpusSources(): string[] {
 
 describe("diagram page in Chromium", { skip }, () => {
   const work = mkdtempSync(join(tmpdir(), "lfc-render-"));
+  // Chromium profiles are ~4 MB each: leave nothing behind.
+  after(() => rmSync(work, { recursive: true, force: true }));
   for (const source of corpusSources()) {
     const name = basename(source, ".lf");
     it(`draws ${name}`, () => {
