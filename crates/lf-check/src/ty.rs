@@ -246,13 +246,12 @@ mod tests {
 
     #[test]
     fn from_model_reads_a_compiled_library_interface() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/corpus/measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json"
+        let path = lf_test_support::corpus(
+            "measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json",
         );
-        let bytes = std::fs::read(path).unwrap_or_default();
+        let bytes = std::fs::read(&path).unwrap_or_default();
         let Ok(root) = lf_model::read::from_json(&bytes) else {
-            panic!("cannot read {path}");
+            panic!("cannot read {}", path.display());
         };
         let interface = lf_model::Interface::of(&root);
         let parameter = Ty::from_model(&interface.parameter_type);

@@ -4,7 +4,7 @@
 //! `…_ok` twin must not; the diagnostics (file, code, range, message) are snapshotted.
 
 use lf_check::{Options, Report};
-use lf_syntax::{Code, Encoding, LineIndex};
+use lf_syntax::Code;
 use std::path::{Path, PathBuf};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
@@ -12,24 +12,14 @@ const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
 fn render(report: &Report, base: &Path) -> String {
     let mut out = String::new();
     for document in &report.documents {
-        let index = LineIndex::new(&document.text);
         let path = document.path.strip_prefix(base).unwrap_or(&document.path);
-        for d in &document.diagnostics {
-            let start = index.line_col(&document.text, d.span.start, Encoding::Scalar);
-            let end = index.line_col(&document.text, d.span.end, Encoding::Scalar);
-            let message = d.message.replace(&format!("{}/", base.display()), "");
-            out.push_str(&format!(
-                "{}:{}:{}-{}:{} {}[{}] {}\n",
-                path.display(),
-                start.line + 1,
-                start.column + 1,
-                end.line + 1,
-                end.column + 1,
-                d.severity,
-                d.code,
-                message
-            ));
+        let mut diagnostics = document.diagnostics.clone();
+        let folder = format!("{}/", base.display());
+        for d in &mut diagnostics {
+            d.message = d.message.replace(&folder, "");
         }
+        let path = path.display().to_string();
+        lf_test_support::render_file(&mut out, Some(&path), &document.text, &diagnostics);
     }
     if out.is_empty() {
         out.push_str("(no diagnostics)\n");
@@ -55,43 +45,51 @@ fn expected_code(case: &str) -> Option<Code> {
     Code::parse(case.get(..6)?)
 }
 
+/// Checks one case folder: its expected code (`lfNNNN_…` must report it, `…_ok` must not) and
+/// its snapshot `{area}@{case}.snap`.
+fn run_case(area: &str, dir: &Path) {
+    let case = dir
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("")
+        .to_string();
+    let report = check_case(dir);
+    let rendered = render(&report, dir);
+    if let Some(code) = expected_code(&case) {
+        let found = report
+            .documents
+            .iter()
+            .flat_map(|d| &d.diagnostics)
+            .any(|d| d.code == code);
+        if case.ends_with("_ok") {
+            assert!(!found, "{case} must not report {code:?}:\n{rendered}");
+            assert!(
+                !report.has_errors(),
+                "{case} must have no errors:\n{rendered}"
+            );
+        } else {
+            assert!(found, "{case} must report {code:?}:\n{rendered}");
+        }
+    }
+    insta::with_settings!({ snapshot_suffix => case.clone(), prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!(area, rendered);
+    });
+}
+
+/// Every case folder of `area`, each its own snapshot (glob! reports every failing case).
 fn run_area(area: &str) {
     let root = PathBuf::from(FIXTURES).join(area);
-    let mut cases: Vec<PathBuf> = std::fs::read_dir(&root)
+    let cases = std::fs::read_dir(&root)
         .expect("fixture folder")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .collect();
-    cases.sort();
-    assert!(cases.len() >= 20, "too few fixtures in {area}");
-    for dir in cases {
-        let case = dir
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("")
-            .to_string();
-        let report = check_case(&dir);
-        let rendered = render(&report, &dir);
-        if let Some(code) = expected_code(&case) {
-            let found = report
-                .documents
-                .iter()
-                .flat_map(|d| &d.diagnostics)
-                .any(|d| d.code == code);
-            if case.ends_with("_ok") {
-                assert!(!found, "{case} must not report {code:?}:\n{rendered}");
-                assert!(
-                    !report.has_errors(),
-                    "{case} must have no errors:\n{rendered}"
-                );
-            } else {
-                assert!(found, "{case} must report {code:?}:\n{rendered}");
-            }
+        .filter(|e| e.as_ref().is_ok_and(|e| e.path().is_dir()))
+        .count();
+    assert!(cases >= 20, "too few fixtures in {area}");
+    insta::glob!(&root, "*", |dir| {
+        // The walk yields the folder itself too (its empty relative path matches `*`).
+        if dir.is_dir() && dir != root {
+            run_case(area, dir);
         }
-        insta::with_settings!({ snapshot_suffix => case.clone(), prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!(area, rendered);
-        });
-    }
+    });
 }
 
 #[test]

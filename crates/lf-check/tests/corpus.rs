@@ -13,7 +13,7 @@ use lf_check::{Options, Report};
 use lf_syntax::{Code, LineIndex};
 use std::path::PathBuf;
 
-const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+use lf_test_support::CORPUS;
 
 fn render(report: &Report) -> String {
     let mut out = String::new();

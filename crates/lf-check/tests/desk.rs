@@ -11,7 +11,7 @@ mod common;
 use common::render;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/desk");
-const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+use lf_test_support::CORPUS;
 
 fn fixture_bundle() -> BundleInfo {
     BundleInfo {
@@ -71,7 +71,7 @@ fn resources_of_a_non_dependency_are_lf5010() {
     let diagnostics = check(text, &fixture_bundle());
     assert_eq!(
         render(text, &diagnostics),
-        "LF5010 warning 7:13-7:39 `bundles/other_bundle/x.svg` is from bundle `other_bundle`, not a dependency of `desk_bundle`\n"
+        "7:13-7:39 warning[LF5010] `bundles/other_bundle/x.svg` is from bundle `other_bundle`, not a dependency of `desk_bundle`\n"
     );
     let mut with_dependency = fixture_bundle();
     with_dependency.dependencies.push("other_bundle".into());

@@ -14,7 +14,7 @@ mod common;
 use common::{corpus_sources, render};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/types");
-const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+use lf_test_support::CORPUS;
 
 /// Interfaces of the roots of some `.lf` files, by root name.
 struct TestMachines(BTreeMap<String, MachineInterface>);
@@ -193,7 +193,7 @@ fn compiled_library_interface_types_where_values() {
     let diagnostics = check_text(&mistyped, &machines);
     assert_eq!(
         render(&mistyped, &diagnostics),
-        "LF2003 error 3:52-3:55 expected `float`, found `string`\n"
+        "3:52-3:55 error[LF2003] expected `float`, found `string`\n"
     );
 }
 

@@ -8,7 +8,7 @@ use std::{
     sync::Arc,
 };
 
-const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+use lf_test_support::CORPUS;
 
 struct TempDir(PathBuf);
 

@@ -7,10 +7,7 @@ use lf_ide::diagram::{self, Format, LinkedMachines};
 use std::{collections::HashMap, path::Path};
 
 const REPO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-const RIDE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/corpus/the_reference_platform/2_RIDE/statemachines/bundles/ride_tutorial/sources"
-);
+const RIDE: &str = "the_reference_platform/2_RIDE/statemachines/bundles/ride_tutorial/sources";
 
 /// Root name → root port names of every `.lf` file in `folders`.
 struct Folders(HashMap<String, Vec<String>>);
@@ -71,10 +68,10 @@ fn pick_and_place_shows_every_state_and_port() {
 fn franka_files_draw_the_ports_their_parents_read() {
     // The library machines (fe_lib_*) are not in the corpus: links show the ports their bodies
     // connect and the ports their parent reads.
-    let links = Folders::new(&[Path::new(RIDE)]);
+    let links = Folders::new(&[&lf_test_support::corpus(RIDE)]);
     for name in ["plug_in", "plug_in_vision", "plug_in_wrapper"] {
         let mermaid = draw(
-            &Path::new(RIDE).join(format!("{name}.lf")),
+            &lf_test_support::corpus(RIDE).join(format!("{name}.lf")),
             &links,
             Format::Mermaid,
         );

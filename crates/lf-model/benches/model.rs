@@ -6,10 +6,7 @@ use lf_model::bundle::{self, BundleContents, Limits};
 use std::path::PathBuf;
 
 fn corpus() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus"
-    ))
+    PathBuf::from(lf_test_support::CORPUS)
 }
 
 fn plug_in() -> String {

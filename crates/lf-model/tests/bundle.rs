@@ -4,10 +4,7 @@ use lf_model::bundle::{self, BundleContents, BundleError, Limits};
 use std::path::{Path, PathBuf};
 
 fn corpus() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus"
-    ))
+    PathBuf::from(lf_test_support::CORPUS)
 }
 
 fn files_under(root: &Path, dir: &Path, out: &mut Vec<(String, Vec<u8>)>) {

@@ -5,10 +5,7 @@ use lf_model::model::Root;
 use std::path::{Path, PathBuf};
 
 fn corpus() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus"
-    ))
+    PathBuf::from(lf_test_support::CORPUS)
 }
 
 fn examples() -> PathBuf {

@@ -34,8 +34,11 @@ fn compiled(source: &str) -> Option<String> {
 fn formatting_never_changes_the_compiled_json() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
+    lf_files(
+        &lf_test_support::corpus("the_reference_platform"),
+        &mut files,
+    );
     for folder in [
-        "../../../shared/corpus/the_reference_platform",
         "../lf-syntax/tests/fixtures",
         "tests/fixtures",
         "../lf-check/tests/fixtures",

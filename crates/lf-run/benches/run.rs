@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 fn setup() -> (Program, World) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let dir = root.join("../../../shared/corpus/measure_beer/5.3.0/extracted");
+    let dir = lf_test_support::corpus("measure_beer/5.3.0/extracted");
     let world = World::load(&root.join("tests/worlds/weight_timeout.toml")).expect("world");
     let mut machines = CompiledMachines::open(
         &dir.join("statemachines/measure_beer.json"),

@@ -196,8 +196,7 @@ fn a_missing_descriptor_folder_is_an_error_at_the_world_entry() {
 
 #[test]
 fn every_descriptor_of_the_corpus_reads() {
-    let platform =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus/the_reference_platform");
+    let platform = lf_test_support::corpus("the_reference_platform");
     let folders = [
         "2_RIDE/services/msg",
         "3_FCI/ride_integration/services/msg",

@@ -66,11 +66,7 @@ fn corpus_files() -> Vec<std::path::PathBuf> {
         }
     }
     let mut out = Vec::new();
-    let root = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus/the_reference_platform"
-    );
-    walk(std::path::Path::new(root), &mut out);
+    walk(&lf_test_support::corpus("the_reference_platform"), &mut out);
     out
 }
 

@@ -39,12 +39,28 @@ impl LexError {
     }
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
-pub enum TokenKind {
-    // Trivia.
-    Whitespace,
-    Comment,
-    Bom,
+/// Declares [`TokenKind`] and [`TokenKind::SIGNIFICANT`] from one list, so that the parser's
+/// expectation set (one bit per significant kind) can never miss a kind.
+macro_rules! token_kinds {
+    ($($kind:ident,)*) => {
+        #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+        pub enum TokenKind {
+            // Trivia.
+            Whitespace,
+            Comment,
+            Bom,
+            $($kind,)*
+            Error(LexError),
+        }
+
+        impl TokenKind {
+            /// Every kind that is neither trivia nor an error, in declaration order.
+            pub const SIGNIFICANT: &'static [TokenKind] = &[$(TokenKind::$kind,)*];
+        }
+    };
+}
+
+token_kinds! {
     // Literals and words.
     Script,
     String,
@@ -96,7 +112,6 @@ pub enum TokenKind {
     Slash,
     Percent,
     Hash,
-    Error(LexError),
 }
 
 impl TokenKind {

@@ -103,7 +103,7 @@ fn depth_bomb_is_one_diagnostic() {
     assert!(started.elapsed().as_secs() < 5, "must be fast");
     assert_eq!(
         render_diagnostics(&text, &parse.diagnostics),
-        "LF0023 2:268-2:269 error: nesting is deeper than 256 levels\n"
+        "2:268-2:269 error[LF0023] nesting is deeper than 256 levels\n"
     );
     assert_lossless(&text, &parse.tokens);
 }

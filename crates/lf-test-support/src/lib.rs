@@ -1,9 +1,11 @@
 //! Fixtures shared by several crates' test suites (a dev-dependency only): compiled state
 //! machines and `.bundle` archives written with lf-model's bundle writer, for the core's and the
-//! uploader's tests alike.
+//! uploader's tests alike; the corpus path; the one snapshot form of diagnostics.
 
 use lf_model::bundle::BundleContents;
+use lf_syntax::{Diagnostic, Encoding, LineIndex};
 use serde_json::json;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// The real Franka files every suite reads (`../shared/corpus` beside the repository).
@@ -12,6 +14,40 @@ pub const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/c
 /// `relative` inside [`CORPUS`].
 pub fn corpus(relative: &str) -> PathBuf {
     PathBuf::from(CORPUS).join(relative)
+}
+
+/// The one snapshot form of diagnostics, for every suite: a line each,
+/// `line:col-line:col severity[CODE] message` (1-based, columns in Unicode scalars), or
+/// `(no diagnostics)`.
+pub fn render_diagnostics(text: &str, diagnostics: &[Diagnostic]) -> String {
+    let mut out = String::new();
+    render_file(&mut out, None, text, diagnostics);
+    if out.is_empty() {
+        out.push_str("(no diagnostics)\n");
+    }
+    out
+}
+
+/// [`render_diagnostics`] for one file of several, each line prefixed with `path:`, appended to
+/// `out` (nothing for a clean file).
+pub fn render_file(out: &mut String, path: Option<&str>, text: &str, diagnostics: &[Diagnostic]) {
+    let index = LineIndex::new(text);
+    for d in diagnostics {
+        let start = index.line_col(text, d.span.start, Encoding::Scalar);
+        let end = index.line_col(text, d.span.end, Encoding::Scalar);
+        let prefix = path.map(|p| format!("{p}:")).unwrap_or_default();
+        let _ = writeln!(
+            out,
+            "{prefix}{}:{}-{}:{} {}[{}] {}",
+            start.line + 1,
+            start.column + 1,
+            end.line + 1,
+            end.column + 1,
+            d.severity,
+            d.code,
+            d.message
+        );
+    }
 }
 
 /// A compiled state machine (spec §5 JSON) whose root has one linked child per target, the

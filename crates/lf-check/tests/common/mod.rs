@@ -1,33 +1,10 @@
 //! Helpers shared by the rule test files (types, desk, lua).
 
-use lf_syntax::{Diagnostic, Encoding, LineIndex};
 use std::path::{Path, PathBuf};
 
-const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+use lf_test_support::CORPUS;
 
-/// One line per diagnostic: `CODE severity line:col-line:col message` (1-based, scalars).
-pub fn render(text: &str, diagnostics: &[Diagnostic]) -> String {
-    let index = LineIndex::new(text);
-    let mut out = String::new();
-    for d in diagnostics {
-        let start = index.line_col(text, d.span.start, Encoding::Scalar);
-        let end = index.line_col(text, d.span.end, Encoding::Scalar);
-        out.push_str(&format!(
-            "{} {} {}:{}-{}:{} {}\n",
-            d.code,
-            d.severity,
-            start.line + 1,
-            start.column + 1,
-            end.line + 1,
-            end.column + 1,
-            d.message
-        ));
-    }
-    if out.is_empty() {
-        out.push_str("(no diagnostics)\n");
-    }
-    out
-}
+pub use lf_test_support::render_diagnostics as render;
 
 /// The 11 official `.lf` sources of the corpus (files in a `sources/` folder), sorted.
 #[allow(dead_code)] // not every test file walks the corpus

@@ -67,57 +67,8 @@ impl Label {
 }
 
 /// The non-trivia token kinds in a fixed order, for the expectation bit set.
-const KINDS: &[TokenKind] = {
-    use TokenKind::*;
-    &[
-        Script,
-        String,
-        Number,
-        Ident,
-        Port,
-        Entry,
-        Exit,
-        Action,
-        Barrier,
-        Where,
-        ClientData,
-        ParameterType,
-        ResultType,
-        VariableType,
-        True,
-        False,
-        Nil,
-        And,
-        Or,
-        Not,
-        LBrace,
-        RBrace,
-        LBracket,
-        RBracket,
-        LParen,
-        RParen,
-        Dot,
-        Comma,
-        Semicolon,
-        Colon,
-        FirstChild,
-        Arrow,
-        LinkArrow,
-        EqEq,
-        NotEq,
-        LtEq,
-        GtEq,
-        DotDot,
-        Lt,
-        Gt,
-        Plus,
-        Minus,
-        Star,
-        Slash,
-        Percent,
-        Hash,
-    ]
-};
+const KINDS: &[TokenKind] = TokenKind::SIGNIFICANT;
+const _: () = assert!(KINDS.len() <= 64, "the expectation set is a u64");
 
 fn kind_bit(kind: TokenKind) -> u64 {
     KINDS

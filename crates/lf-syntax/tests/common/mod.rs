@@ -2,11 +2,11 @@
 //! and a diagnostics renderer with exact positions.
 #![allow(dead_code)]
 
-use lf_syntax::{ast::*, Diagnostic, Encoding, LineIndex};
+use lf_syntax::ast::*;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-pub const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
+pub use lf_test_support::CORPUS;
 pub const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
 
 /// The 11 reference `.lf` files, sorted by path.
@@ -42,30 +42,8 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// `LF0010 3:5-3:6 error: message`, 1-based lines and columns in Unicode scalars.
-pub fn render_diagnostics(text: &str, diagnostics: &[Diagnostic]) -> String {
-    let index = LineIndex::new(text);
-    let mut out = String::new();
-    for d in diagnostics {
-        let start = index.line_col(text, d.span.start, Encoding::Scalar);
-        let end = index.line_col(text, d.span.end, Encoding::Scalar);
-        let _ = writeln!(
-            out,
-            "{} {}:{}-{}:{} {}: {}",
-            d.code,
-            start.line + 1,
-            start.column + 1,
-            end.line + 1,
-            end.column + 1,
-            d.severity,
-            d.message
-        );
-    }
-    if out.is_empty() {
-        out.push_str("(no diagnostics)\n");
-    }
-    out
-}
+#[allow(unused_imports)] // not every test file renders diagnostics
+pub use lf_test_support::render_diagnostics;
 
 /// A compact, readable form of the AST: one line per state and element, expressions as
 /// S-expressions. With `spans`, states and elements carry their byte ranges.
