@@ -1,49 +1,18 @@
 //! `lfc bundle` run as a real binary: deterministic bytes, the §6.3 layout as the system `tar`
 //! and `gzip` see it, `-o` for one and several bundles, refusal on errors.
 
+mod cli_support;
+use cli_support::{copy_dir, lfc, run_ok};
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn lfc() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_lfc"));
-    command.env("NO_COLOR", "1");
-    command
+fn scratch(name: &str) -> PathBuf {
+    cli_support::scratch("bundle-cli", name)
 }
 
 fn examples() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lfc-bundle-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).unwrap();
-        }
-    }
-}
-
-fn run_ok(command: &mut Command) -> std::process::Output {
-    let output = command.output().unwrap();
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "stdout: {}\nstderr: {}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
+    PathBuf::from(cli_support::EXAMPLES)
 }
 
 fn shell(script: &str, dir: &Path) -> String {

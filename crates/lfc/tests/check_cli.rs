@@ -1,48 +1,18 @@
 //! `lfc check` end to end: the real binary, exit code + stdout + stderr in one snapshot.
 
-use std::{
-    io::Write,
-    path::{Path, PathBuf},
-    process::{Command, Stdio},
-};
+mod cli_support;
+
+use std::path::{Path, PathBuf};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/check");
 use lf_test_support::CORPUS;
 
+/// The transcript of `lfc check ARGS` in `cwd`.
 fn lfc(cwd: &Path, args: &[&str], stdin: Option<&str>, env: &[(&str, &str)]) -> String {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_lfc"));
-    command
-        .arg("check")
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("LFC_LIB_PATH")
-        .env("NO_COLOR", "1")
-        .stdin(if stdin.is_some() {
-            Stdio::piped()
-        } else {
-            Stdio::null()
-        })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    for (key, value) in env {
-        command.env(key, value);
-    }
-    let mut child = command.spawn().expect("lfc runs");
-    if let Some(text) = stdin {
-        child
-            .stdin
-            .take()
-            .expect("stdin")
-            .write_all(text.as_bytes())
-            .expect("write stdin");
-    }
-    let output = child.wait_with_output().expect("lfc finishes");
-    format!(
-        "exit: {}\n--- stdout\n{}--- stderr\n{}",
-        output.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    )
+    let args: Vec<&str> = std::iter::once("check")
+        .chain(args.iter().copied())
+        .collect();
+    cli_support::run_with(cwd, &args, stdin, env)
 }
 
 fn fixtures() -> PathBuf {

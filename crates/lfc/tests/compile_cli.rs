@@ -1,12 +1,12 @@
 //! `lfc compile` run as a real binary: exit code, stdout and stderr.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod cli_support;
+use cli_support::lfc;
 
-fn lfc() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_lfc"));
-    command.env("NO_COLOR", "1");
-    command
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    cli_support::scratch("compile-cli", name)
 }
 
 fn fixture(name: &str) -> PathBuf {
@@ -22,12 +22,6 @@ fn corpus() -> PathBuf {
 }
 
 /// A fresh, empty folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lfc-compile-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Exit code, stdout and stderr in one text, with `dir` shown as `[DIR]`.
 fn transcript(output: std::process::Output, dir: &Path) -> String {

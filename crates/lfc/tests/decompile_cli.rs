@@ -1,36 +1,18 @@
 //! `lfc decompile` run as a real binary: JSON and `.bundle` back to sources, rebuilds, and
 //! hostile archives rejected without writing anything outside the output folder.
 
+mod cli_support;
+use cli_support::{lfc, run_ok};
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn lfc() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_lfc"));
-    command.env("NO_COLOR", "1");
-    command
+fn scratch(name: &str) -> PathBuf {
+    cli_support::scratch("decompile-cli", name)
 }
 
 fn corpus() -> PathBuf {
     PathBuf::from(lf_test_support::CORPUS)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lfc-decompile-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn run_ok(command: &mut Command) -> std::process::Output {
-    let output = command.output().unwrap();
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "stdout: {}\nstderr: {}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
 }
 
 /// Every path under `dir`, relative, sorted.

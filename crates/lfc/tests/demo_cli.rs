@@ -1,10 +1,7 @@
 //! `lfc demo`: the quick start's full loop against a throwaway local core.
 
-use std::process::Command;
-
-fn lfc() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_lfc"))
-}
+mod cli_support;
+use cli_support::lfc;
 
 #[test]
 fn demo_installs_the_examples_in_dependency_order() {

@@ -1,19 +1,16 @@
 //! The bundled examples are what new users see first: they check clean and are formatted.
 
-use std::process::Command;
+mod cli_support;
+use cli_support::{lfc, EXAMPLES};
 
-const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
-
-fn lfc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lfc"))
-        .args(args)
-        .output()
-        .unwrap()
+/// `lfc ARGS`, finished.
+fn output(args: &[&str]) -> std::process::Output {
+    lfc().args(args).output().expect("lfc runs")
 }
 
 #[test]
 fn examples_check_without_any_diagnostic() {
-    let output = lfc(&["check", EXAMPLES, "--color", "never"]);
+    let output = output(&["check", EXAMPLES, "--color", "never"]);
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{stdout}{stderr}");
@@ -26,7 +23,7 @@ fn examples_check_without_any_diagnostic() {
 
 #[test]
 fn examples_are_in_the_canonical_style() {
-    let output = lfc(&["fmt", "--check", EXAMPLES]);
+    let output = output(&["fmt", "--check", EXAMPLES]);
     assert!(
         output.status.success(),
         "lfc fmt would change:\n{}{}",

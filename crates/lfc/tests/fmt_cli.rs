@@ -56,8 +56,8 @@ fn formats_in_place_and_refuses_errors() {
     assert!(leftovers.is_empty());
     // A second run changes nothing.
     let again = run(&dir, &["fmt", "--check", "sub", "t.lf"]);
-    assert!(again.starts_with("exit: Some(0)"), "{again}");
+    assert!(again.starts_with("exit: 0"), "{again}");
     let missing = run(&dir, &["fmt", "nope.lf"]);
-    assert!(missing.starts_with("exit: Some(2)"), "{missing}");
+    assert!(missing.starts_with("exit: 2"), "{missing}");
     let _ = std::fs::remove_dir_all(&dir);
 }

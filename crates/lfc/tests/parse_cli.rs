@@ -68,8 +68,8 @@ fn usage_and_io_errors_exit_2() {
     let dir = workdir("io");
     insta::assert_snapshot!("missing_file", run(&dir, &["parse", "nope.lf"]));
     let out = run(&dir, &["parse"]);
-    assert!(out.starts_with("exit: Some(2)"), "{out}");
+    assert!(out.starts_with("exit: 2"), "{out}");
     let out = run(&dir, &["parse", "--format", "tokens", "ok.lf", "tiny.lf"]);
-    assert!(out.starts_with("exit: Some(2)"), "{out}");
+    assert!(out.starts_with("exit: 2"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }
