@@ -21,18 +21,9 @@ fn corpus() -> PathBuf {
     PathBuf::from(lf_test_support::CORPUS)
 }
 
-/// A fresh, empty folder for one test.
-
-/// Exit code, stdout and stderr in one text, with `dir` shown as `[DIR]`.
+/// [`cli_support::transcript`], with `dir` shown as `[DIR]`.
 fn transcript(output: std::process::Output, dir: &Path) -> String {
-    let clean =
-        |bytes: &[u8]| String::from_utf8_lossy(bytes).replace(&dir.display().to_string(), "[DIR]");
-    format!(
-        "exit: {}\n--- stdout\n{}\n--- stderr\n{}",
-        output.status.code().unwrap_or(-1),
-        clean(&output.stdout),
-        clean(&output.stderr)
-    )
+    cli_support::transcript(&output).replace(&dir.display().to_string(), "[DIR]")
 }
 
 #[test]
