@@ -12,7 +12,8 @@
 use crate::breakpoints::{self, Breakpoints};
 use crate::eval;
 use crate::lines::SourceLines;
-use lf_run::debug::{Capture, Note};
+use crate::view::PathStep;
+use lf_run::debug::{Capture, LocalChange, Note};
 use lf_run::{End, EventKind, NodeId, Options, Program, Runner, Snapshot, TraceEvent, Value};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
@@ -82,6 +83,17 @@ pub struct Position {
 /// Lines for the Debug Console (the run's trace, logpoints).
 pub type Output = Vec<(String, String)>;
 
+/// The changes `setVariable` made in one step. They are part of the run from then on: made
+/// again whenever the step runs (replays for stepBack, re-runs for captures), so going back
+/// and forth shows the changed run, never the original one.
+#[derive(Default, Debug)]
+struct StepChanges {
+    /// Lua locals, set when the step reaches their note.
+    locals: Vec<LocalChange>,
+    /// A state's `variable` (a path below it), set after the step.
+    variables: Vec<(NodeId, Vec<PathStep>, Value)>,
+}
+
 pub struct Session {
     pub runner: Runner,
     pub program: Arc<Program>,
@@ -90,6 +102,7 @@ pub struct Session {
     pub breakpoints: Breakpoints,
     initial: Snapshot,
     checkpoints: BTreeMap<u64, Snapshot>,
+    changes: BTreeMap<u64, StepChanges>,
     started: bool,
     /// The snapshot before the current step (to capture notes of it).
     before: Snapshot,
@@ -97,8 +110,9 @@ pub struct Session {
     pub notes: Vec<Note>,
     pub position: Position,
     pub stop: Option<Stop>,
-    /// The furthest step whose trace went to the console (replays print nothing).
-    printed: Option<u64>,
+    /// How far the run's trace went to the console: a step and how many of its events (each
+    /// event is printed once, when a forward motion first passes it; replays print nothing).
+    printed: Option<(u64, usize)>,
     pub output: Output,
     /// Set by the server when a `pause` arrives during a long motion.
     pub pause_requested: Box<dyn FnMut() -> bool>,
@@ -141,6 +155,7 @@ impl Session {
             before: initial.clone(),
             initial,
             checkpoints: BTreeMap::new(),
+            changes: BTreeMap::new(),
             started: false,
             events: Vec::new(),
             notes: Vec::new(),
@@ -174,7 +189,10 @@ impl Session {
     fn run_step(&mut self) -> Result<(), String> {
         self.before = self.runner.snapshot().clone();
         let start = !self.started;
-        let result = self.runner.debug_step(start, None, None)?;
+        let step = if start { 0 } else { self.before.step + 1 };
+        let locals = self.changes.get(&step).map_or(&[][..], |c| &c.locals[..]);
+        let result = self.runner.debug_step(start, None, locals)?;
+        self.apply_variable_changes(step)?;
         self.started = true;
         self.events = result.events;
         self.notes = result.notes;
@@ -184,28 +202,78 @@ impl Session {
             self.checkpoints
                 .insert(step, self.runner.snapshot().clone());
         }
-        if self.printed.is_none_or(|p| step > p) {
-            self.printed = Some(step);
-            for event in &self.events {
-                self.output.push(("stdout".into(), format!("{event}\n")));
-            }
-        }
         Ok(())
     }
 
-    /// Re-runs the current step capturing note `k` (and setting a Lua local there).
+    /// Prints the current step's first `passed` trace events that the console has not seen.
+    fn print_events(&mut self, passed: usize) {
+        let step = self.position.step;
+        let from = match self.printed {
+            Some((s, n)) if s == step => n,
+            Some((s, _)) if s > step => return,
+            _ => 0,
+        };
+        let passed = passed.min(self.events.len());
+        for event in self.events.get(from..passed).unwrap_or_default() {
+            self.output.push(("stdout".into(), format!("{event}\n")));
+        }
+        self.printed = Some((step, passed.max(from)));
+    }
+
+    /// The number of the current step's trace events that happen at or before note `k`.
+    fn events_through(&self, k: usize) -> usize {
+        self.notes
+            .iter()
+            .take(k + 1)
+            .filter(|n| matches!(n, Note::Event(_)))
+            .count()
+    }
+
+    /// Sets the `variable`s changed after step `step` in the runner's state.
+    fn apply_variable_changes(&mut self, step: u64) -> Result<(), String> {
+        let Some(changes) = self.changes.get(&step).filter(|c| !c.variables.is_empty()) else {
+            return Ok(());
+        };
+        let mut snapshot = self.runner.snapshot().clone();
+        for (node, path, value) in &changes.variables {
+            crate::view::set_at(
+                &mut snapshot.instances[node.index()].variable,
+                path,
+                value.clone(),
+            )?;
+        }
+        self.runner.restore(snapshot);
+        Ok(())
+    }
+
+    /// Re-runs the current step capturing note `k` (and, with `set`, changing a Lua local
+    /// there from now on).
     fn capture(&mut self, k: usize, set: Option<(String, Value)>) -> Result<Capture, String> {
         let after = self.runner.snapshot().clone();
+        let step = self.position.step;
+        let start = step == 0;
+        let changed = set.is_some();
+        let mut locals = self
+            .changes
+            .get(&step)
+            .map(|c| c.locals.clone())
+            .unwrap_or_default();
+        if let Some((name, value)) = set {
+            locals.retain(|c| !(c.at == k && c.name == name));
+            locals.push(LocalChange { at: k, name, value });
+        }
         self.runner.restore(self.before.clone());
-        let start = self.position.step == 0;
-        let changes = set.is_some();
-        let result = self.runner.debug_step(start, Some(k), set);
-        if result.is_err() || !changes {
+        let result = self
+            .runner
+            .debug_step(start, Some(k), &locals)
+            .and_then(|result| self.apply_variable_changes(step).map(|()| result));
+        if result.is_err() || !changed {
             // The same step again: the same state after it (deterministic).
             self.runner.restore(after);
         }
         let result = result?;
-        if changes {
+        if changed {
+            self.changes.entry(step).or_default().locals = locals;
             self.events = result.events;
             self.notes = result.notes;
             self.forget_future();
@@ -218,11 +286,17 @@ impl Session {
         })
     }
 
-    /// After a change to the run, the checkpoints past now describe another future.
+    /// After a change to the run, the checkpoints past now describe another future (and its
+    /// trace is printed as the run passes it, even where an earlier future was printed).
     fn forget_future(&mut self) {
         let step = self.position.step;
-        self.checkpoints.retain(|s, _| *s <= step);
-        self.printed = Some(step);
+        // The checkpoint of this step is the state after it: changed too.
+        self.checkpoints.retain(|s, _| *s < step);
+        let passed = match self.position.note {
+            Some(k) => self.events_through(k),
+            None => self.events.len(),
+        };
+        self.printed = Some((step, passed));
     }
 
     /// Puts the run at the end of step `target` (replaying from the nearest checkpoint).
@@ -309,23 +383,24 @@ impl Session {
         let here = self.position;
         let mut segment_end = here.step;
         loop {
-            let segment_start = if segment_end == 0 {
-                None
-            } else {
-                self.checkpoints
-                    .range(..segment_end)
-                    .next_back()
-                    .map(|(s, _)| *s)
-            };
-            // Candidates of steps (segment_start, segment_end], latest first.
-            let first = segment_start.map_or(0, |s| s + 1);
+            // The segment: steps (checkpoint, segment_end], or [0, segment_end] when no
+            // checkpoint after the start is before it.
+            let checkpoint = self
+                .checkpoints
+                .range(..segment_end)
+                .next_back()
+                .map(|(s, _)| *s)
+                .filter(|s| *s > 0);
+            let first = checkpoint.map_or(0, |s| s + 1);
             let mut candidates = Vec::new();
             self.goto_step(first)?;
             loop {
                 let step = self.position.step;
                 for (k, note) in self.notes.iter().enumerate() {
+                    // Before here: an earlier step, or an earlier note of this one (all of
+                    // them when here is the end of the step).
                     let before_here =
-                        step < here.step || (step == here.step && here.note.is_some_and(|n| k < n));
+                        step < here.step || (step == here.step && here.note.is_none_or(|n| k < n));
                     if !before_here {
                         continue;
                     }
@@ -349,9 +424,9 @@ impl Session {
                     return Ok(Outcome::Stopped(stop));
                 }
             }
-            match segment_start {
-                Some(start) if start > 0 => segment_end = start,
-                _ => {
+            match checkpoint {
+                Some(start) => segment_end = start,
+                None => {
                     self.goto_step(0)?;
                     return Ok(self.stop_at_end(Reason::Entry));
                 }
@@ -377,6 +452,9 @@ impl Session {
         loop {
             let start = from.take().unwrap_or(0);
             for k in start..self.notes.len() {
+                if let Note::Event(i) = self.notes[k] {
+                    self.print_events(i + 1);
+                }
                 if let Some(stop) = self.check(k, &until)? {
                     self.position.note = Some(k);
                     self.stop = Some(stop.clone());
@@ -395,6 +473,7 @@ impl Session {
             if steps.is_multiple_of(256) && (self.pause_requested)() {
                 return Ok(self.stop_at_end(Reason::Pause));
             }
+            self.print_events(self.events.len());
             self.run_step()?;
         }
     }
@@ -402,6 +481,7 @@ impl Session {
     /// At a run's end: an exception stop for an error (when asked), else the end.
     fn at_end_of_run(&mut self) -> Option<Outcome> {
         let end = self.runner.end()?.clone();
+        self.print_events(self.events.len());
         if let End::Error(error) = &end {
             if self.breakpoints.runtime_errors && self.position.note.is_none() {
                 let node = self
@@ -433,6 +513,7 @@ impl Session {
 
     fn stop_at_end(&mut self, reason: Reason) -> Outcome {
         self.position.note = None;
+        self.print_events(self.events.len());
         let node = self.innermost_active();
         let stop = Stop {
             reason,
@@ -466,7 +547,7 @@ impl Session {
         let note = &self.notes[k];
         match until {
             Until::Breakpoint | Until::StepEnd(_) => {
-                if let Some(stop) = self.error_port(k) {
+                if let Some(stop) = self.error_port(k)? {
                     return Ok(Some(stop));
                 }
                 self.judge(k, true)
@@ -542,31 +623,37 @@ impl Session {
     }
 
     /// A port named `Error` fired, with the `error-ports` filter on.
-    fn error_port(&mut self, k: usize) -> Option<Stop> {
+    fn error_port(&mut self, k: usize) -> Result<Option<Stop>, String> {
         if !self.breakpoints.error_ports {
-            return None;
+            return Ok(None);
         }
-        let Note::Event(i) = &self.notes[k] else {
-            return None;
+        let note = &self.notes[k];
+        let Note::Event(i) = note else {
+            return Ok(None);
         };
-        let event = self.events.get(*i)?.clone();
-        let EventKind::Exit { port: Some(port) } = &event.kind else {
-            return None;
+        let Some(event) = self.events.get(*i) else {
+            return Ok(None);
         };
-        if port != "Error" {
-            return None;
+        if !matches!(&event.kind, EventKind::Exit { port: Some(port) } if port == "Error") {
+            return Ok(None);
         }
-        let node = *self.paths.get(&event.state)?;
-        let capture = self.capture(k, None).ok();
-        Some(Stop {
+        let text = format!("`{}` left through its `Error` port", event.state);
+        // The port's own line: the stack's first frame shows where it fired.
+        let Some((node, target)) =
+            breakpoints::note_target(&self.program, &self.paths, note, &self.events)
+        else {
+            return Ok(None);
+        };
+        let capture = self.capture(k, None)?;
+        Ok(Some(Stop {
             reason: Reason::Exception,
             node,
             description: Some("port `Error` fired".into()),
-            text: Some(format!("`{}` left through its `Error` port", event.state)),
+            text: Some(text),
             breakpoints: Vec::new(),
-            capture,
-            target: None,
-        })
+            capture: Some(capture),
+            target: Some(target),
+        }))
     }
 
     /// The breakpoints at note `k`, with their conditions, hit counts and logpoints judged;
@@ -715,7 +802,8 @@ impl Session {
         }
     }
 
-    /// `setVariable` on a state's `variable` (a field path below it, or the whole value).
+    /// `setVariable` on a state's `variable` (a field path below it, or the whole value): set
+    /// in the state after the current step, so the run sees it from the next step on.
     pub fn set_state_variable(
         &mut self,
         node: NodeId,
@@ -723,9 +811,11 @@ impl Session {
         value: Value,
     ) -> Result<Value, String> {
         let mut snapshot = self.runner.snapshot().clone();
-        let instance = &mut snapshot.instances[node.index()];
-        crate::view::set_at(&mut instance.variable, path, value.clone())?;
-        let shown = instance.variable.clone();
+        crate::view::set_at(
+            &mut snapshot.instances[node.index()].variable,
+            path,
+            value.clone(),
+        )?;
         self.runner.restore(snapshot);
         if let Some(capture) = self.stop.as_mut().and_then(|s| s.capture.as_mut()) {
             crate::view::set_at(
@@ -734,8 +824,13 @@ impl Session {
                 value.clone(),
             )?;
         }
+        let step = self.position.step;
+        self.changes
+            .entry(step)
+            .or_default()
+            .variables
+            .push((node, path.to_vec(), value.clone()));
         self.forget_future();
-        let _ = shown;
         Ok(value)
     }
 
@@ -752,15 +847,20 @@ impl Session {
         Ok(value)
     }
 
-    /// Back to the start (`restart`): the same program, world and parameter.
+    /// Back to the start (`restart`): the same program, world and parameter, without the
+    /// changes `setVariable` made (and so without the checkpoints of that changed run).
     pub fn restart(&mut self) {
         self.runner.restore(self.initial.clone());
+        self.changes.clear();
+        self.checkpoints.clear();
         self.started = false;
         self.position = Position {
             step: 0,
             note: None,
         };
         self.stop = None;
+        // A restart is a new run: its trace goes to the console again.
+        self.printed = None;
         self.breakpoints.reset_hits();
     }
 }

@@ -43,6 +43,15 @@ pub struct LuaFrame {
     pub upvalues: Vec<(String, Value)>,
 }
 
+/// A change of a Lua local, made when the step reaches note `at` (a [`Note::Line`]): the
+/// debugger's `setVariable`, made again each time the step is run.
+#[derive(Clone, PartialEq, Debug)]
+pub struct LocalChange {
+    pub at: usize,
+    pub name: String,
+    pub value: Value,
+}
+
 /// The debugger's state inside a run (kept out of [`Snapshot`]: it is not part of the run).
 #[derive(Default)]
 pub(crate) struct DebugLog {
@@ -50,7 +59,7 @@ pub(crate) struct DebugLog {
     /// The chunk name of the script running now (line hooks for other chunks are ignored).
     pub(crate) chunk: Option<String>,
     capture_at: Option<usize>,
-    set_local: Option<(String, Value)>,
+    changes: Vec<LocalChange>,
     capture: Option<Capture>,
     /// Why a requested change of a local could not be made.
     set_error: Option<String>,
@@ -93,7 +102,7 @@ fn shown(value: &mlua::Value) -> Value {
 
 /// Called by the Lua hook on every line event while debugging.
 pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
-    let (index, set_local) = {
+    let (capture, changes) = {
         let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() else {
             return Ok(());
         };
@@ -110,28 +119,40 @@ pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
         log.flush(&state.events, &state.snapshot);
         let index = log.notes.len();
         log.notes.push(Note::Line { node, part, line });
-        if log.capture_at != Some(index) {
+        let capture = log.capture_at == Some(index);
+        let changes: Vec<LocalChange> = log
+            .changes
+            .iter()
+            .filter(|c| c.at == index)
+            .cloned()
+            .collect();
+        if !capture && changes.is_empty() {
             return Ok(());
         }
-        (index, log.set_local.take())
+        (capture, changes)
     };
-    let _ = index;
-    // The capture: outside the state's borrow (reading locals converts Lua values).
+    // Changes first, then the capture (so it shows them): outside the state's borrow
+    // (setting and reading locals converts Lua values).
     let mut set_error = None;
-    if let Some((name, value)) = &set_local {
-        if let Err(e) = set_frame_local(lua, chunk, name, value) {
-            set_error = Some(e.to_string());
+    for change in &changes {
+        if let Err(e) = set_frame_local(lua, chunk, &change.name, &change.value) {
+            set_error.get_or_insert(e.to_string());
         }
     }
-    let frame = frame_values(lua, chunk)?;
+    let frame = if capture {
+        Some(frame_values(lua, chunk)?)
+    } else {
+        None
+    };
     if let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() {
-        let snapshot = state.snapshot.clone();
+        let snapshot = frame.is_some().then(|| state.snapshot.clone());
         if let Some(log) = state.debug.as_deref_mut() {
-            log.set_error = set_error;
-            log.capture = Some(Capture {
-                snapshot,
-                frame: Some(frame),
-            });
+            if set_error.is_some() {
+                log.set_error = set_error;
+            }
+            if let Some(snapshot) = snapshot {
+                log.capture = Some(Capture { snapshot, frame });
+            }
         }
     }
     Ok(())
@@ -317,19 +338,19 @@ impl Runner {
         Ok(())
     }
 
-    /// Runs the root's activation (`start`) or one step, logging notes; captures the run at
-    /// note `capture_at` (after setting Lua local `set_local` there, at a Lua line).
-    /// Debugging must be on ([`Runner::set_debug`]).
+    /// Runs the root's activation (`start`) or one step, logging notes; makes `changes` to Lua
+    /// locals at their notes and captures the run at note `capture_at` (after the changes made
+    /// there). Debugging must be on ([`Runner::set_debug`]).
     pub fn debug_step(
         &mut self,
         start: bool,
         capture_at: Option<usize>,
-        set_local: Option<(String, Value)>,
+        changes: &[LocalChange],
     ) -> Result<DebugStep, String> {
         if let Some(log) = self.state.debug.as_deref_mut() {
             *log = DebugLog {
                 capture_at,
-                set_local,
+                changes: changes.to_vec(),
                 ..DebugLog::default()
             };
         }

@@ -97,7 +97,6 @@ fn without_the_filter_an_error_ends_the_run() {
 }
 
 #[test]
-#[ignore = "known bug (issue 12 note): an error-port exception stop shows the state header line, not the port line"]
 fn services_children_evaluate_and_error_ports() {
     let mut client = Client::start();
     let file = fixture("app.lf");

@@ -57,7 +57,6 @@ fn frame_ids(frames: &[serde_json::Value]) -> Vec<i64> {
 }
 
 #[test]
-#[ignore = "known bug (issue 12 note): setVariable on a Lua local is answered but the continued run does not use the new value (line 120)"]
 fn lua_line_breakpoint_locals_evaluate_and_set_variable() {
     let mut client = Client::start();
     let file = fixture("counter.lf");

@@ -76,7 +76,6 @@ fn next_step_in_step_out() {
 }
 
 #[test]
-#[ignore = "known bug (issue 12 note): a stop during the step-back sequence reports reason `entry` where `breakpoint` is expected (line 101)"]
 fn step_back_and_reverse_continue_land_where_the_forward_run_was() {
     let mut client = Client::start();
     let file = fixture("counter.lf");
