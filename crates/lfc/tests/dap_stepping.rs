@@ -157,3 +157,120 @@ fn conditions_hit_counts_and_logpoints() {
     );
     client.disconnect();
 }
+
+#[test]
+fn reverse_continue_reaches_a_hit_in_the_first_step() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    // Line 2: the root's header, hit once, in step 0 (its activation).
+    client.set_breakpoints(&file, &[2]);
+    client.request("configurationDone", json!({}));
+    let stopped = client.stopped();
+    assert_eq!(stopped["reason"], "breakpoint");
+    let thread = stopped["threadId"].as_i64().unwrap();
+    let first = picture(&mut client, thread);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "breakpoint");
+    assert_eq!(picture(&mut client, thread), first);
+    client.disconnect();
+}
+
+#[test]
+fn a_changed_local_stays_changed_when_stepping_back_and_forth() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    client.set_breakpoints(&file, &[12]);
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    // Step 1, line 12: before = 0; make it 2, so the step ends with variable 3.
+    let lua = client.stack(thread)[0]["id"].as_i64().unwrap();
+    let locals = client.request("scopes", json!({ "frameId": lua }))["scopes"][0]
+        ["variablesReference"]
+        .as_i64()
+        .unwrap();
+    client.request(
+        "setVariable",
+        json!({ "variablesReference": locals, "name": "before", "value": "2" }),
+    );
+    client.set_breakpoints(&file, &[]);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let end_of_step_1 = picture(&mut client, thread);
+    let variable = |p: &Picture| {
+        p.last()
+            .and_then(|(_, _, scopes)| value_of(scopes, "State", "variable"))
+            .map(str::to_string)
+    };
+    assert_eq!(variable(&end_of_step_1).as_deref(), Some("3"));
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let end_of_step_2 = picture(&mut client, thread);
+    assert_eq!(variable(&end_of_step_2).as_deref(), Some("4"));
+    // Back to the end of step 0 (before the change) and forwards again: the change is part
+    // of the run now, replayed, not the original run (which would show 1 and 2).
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(
+        variable(&picture(&mut client, thread)).as_deref(),
+        Some("0")
+    );
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), end_of_step_1);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), end_of_step_2);
+    // And the changed run ends sooner: 3, 4, 5.
+    client.request("continue", json!({ "threadId": thread }));
+    assert_eq!(client.event("exited")["body"]["exitCode"], 0);
+    let output = client.output();
+    assert_eq!(output.matches("counted to 5").count(), 1, "{output}");
+    client.disconnect();
+}
+
+#[test]
+fn a_changed_variable_is_seen_from_the_next_step_and_replayed() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file, "stopOnEntry": true }));
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    // The end of step 0: variable 0. Make it 3: step 1 counts to 4.
+    let state = client.stack(thread)[0]["id"].as_i64().unwrap();
+    let scopes = client.request("scopes", json!({ "frameId": state }))["scopes"].clone();
+    let reference = scopes
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == "State")
+        .unwrap()["variablesReference"]
+        .as_i64()
+        .unwrap();
+    let set = client.request(
+        "setVariable",
+        json!({ "variablesReference": reference, "name": "variable", "value": "3" }),
+    );
+    assert_eq!(set["value"], "3");
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let after = picture(&mut client, thread);
+    assert_eq!(
+        value_of(&after[0].2, "State", "variable"),
+        Some("4"),
+        "{after:#?}"
+    );
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), after);
+    client.disconnect();
+}
