@@ -397,13 +397,17 @@ impl Server<'_> {
             .enumerate()
             .map(|(i, p)| {
                 let problem = bad.iter().find(|(j, _)| *j == i).map(|(_, e)| e.clone());
-                json!({
+                let mut breakpoint = json!({
                     "id": p.id,
                     "verified": p.verified && problem.is_none(),
                     "line": p.line,
-                    "message": problem.or(p.message),
                     "source": { "path": path },
-                })
+                });
+                // The schema's `message` is a string: absent, not null, when all is well.
+                if let Some(message) = problem.or(p.message) {
+                    breakpoint["message"] = json!(message);
+                }
+                breakpoint
             })
             .collect();
         Ok(Some(json!({ "breakpoints": breakpoints })))
@@ -518,9 +522,7 @@ impl Server<'_> {
         }
         let container = self
             .refs
-            .containers
-            .get((a.variables_reference - 1).max(0) as usize)
-            .filter(|_| a.variables_reference >= 1)
+            .container_of(a.variables_reference)
             .cloned()
             .ok_or_else(|| format!("no variables reference {}", a.variables_reference))?;
         let step = match a.name.strip_prefix('[').and_then(|n| n.strip_suffix(']')) {
@@ -559,7 +561,8 @@ impl Server<'_> {
                 _ => return Err("only whole Lua locals can be set".into()),
             },
         };
-        self.refs.clear();
+        // The values shown changed; the frames (the same stop) did not.
+        self.refs.clear_variables();
         let reference = view::expandable(&mut self.refs, &value, &Settable::No, Vec::new());
         Ok(Some(
             json!({ "value": view::short(&value), "type": value.kind(), "variablesReference": reference }),

@@ -1,5 +1,6 @@
 //! Serde types for exactly the request arguments the adapter reads, and its capabilities
-//! (checked against the protocol's JSON schema in `tests/schema.rs`).
+//! (checked against the protocol's JSON schema, `tests/schema/`, by every `dap_*` e2e test of
+//! lfc; `dap_schema.rs` covers every request and shows the check refuses a misnamed field).
 
 use serde::Deserialize;
 use serde_json::{json, Value as Json};

@@ -40,11 +40,15 @@ pub struct Container {
     pub path: Vec<PathStep>,
 }
 
-/// Ids handed out for the current stop.
+/// Ids handed out for the current stop. Frame and variables ids are never reused in a session
+/// (each list starts after the ids handed out before it), so an id a client kept from an
+/// earlier stop gets an error, never another stop's frame or value.
 #[derive(Default)]
 pub struct Refs {
-    pub frames: Vec<Frame>,
-    pub containers: Vec<Container>,
+    frames: Vec<Frame>,
+    frames_before: i64,
+    containers: Vec<Container>,
+    containers_before: i64,
     threads: HashMap<String, i64>,
     next_thread: i64,
 }
@@ -52,8 +56,30 @@ pub struct Refs {
 impl Refs {
     /// Forgets frames and variables (the run moved); thread ids stay.
     pub fn clear(&mut self) {
+        self.frames_before += self.frames.len() as i64;
         self.frames.clear();
+        self.clear_variables();
+    }
+
+    /// Forgets variables only (a value changed; the frames are the same).
+    pub fn clear_variables(&mut self) {
+        self.containers_before += self.containers.len() as i64;
         self.containers.clear();
+    }
+
+    pub fn frame(&self, id: i64) -> Option<&Frame> {
+        let index = usize::try_from(id - self.frames_before - 1).ok()?;
+        self.frames.get(index)
+    }
+
+    pub fn container_of(&self, reference: i64) -> Option<&Container> {
+        let index = usize::try_from(reference - self.containers_before - 1).ok()?;
+        self.containers.get(index)
+    }
+
+    fn push_frame(&mut self, frame: Frame) -> i64 {
+        self.frames.push(frame);
+        self.frames_before + self.frames.len() as i64
     }
 
     pub fn thread_id(&mut self, path: &str) -> i64 {
@@ -67,7 +93,7 @@ impl Refs {
 
     fn container(&mut self, container: Container) -> i64 {
         self.containers.push(container);
-        self.containers.len() as i64
+        self.containers_before + self.containers.len() as i64
     }
 }
 
@@ -245,10 +271,8 @@ impl Session {
 
     pub fn scopes(&self, refs: &mut Refs, frame: i64) -> Result<Json, String> {
         let frame = refs
-            .frames
-            .get((frame - 1).max(0) as usize)
+            .frame(frame)
             .cloned()
-            .filter(|_| frame >= 1)
             .ok_or_else(|| format!("no frame {frame} (the run moved on?)"))?;
         let shown = self.shown().clone();
         let mut scopes = Vec::new();
@@ -380,10 +404,8 @@ impl Session {
 
     pub fn variables(&self, refs: &mut Refs, reference: i64) -> Result<Json, String> {
         let container = refs
-            .containers
-            .get((reference - 1).max(0) as usize)
+            .container_of(reference)
             .cloned()
-            .filter(|_| reference >= 1)
             .ok_or_else(|| format!("no variables reference {reference} (the run moved on?)"))?;
         let mut out = Vec::new();
         for (i, (name, value)) in container.children.iter().enumerate() {
@@ -409,9 +431,7 @@ impl Session {
                     .is_some_and(|c| c.frame.is_some()),
             )),
             Some(id) => refs
-                .frames
-                .get((id - 1).max(0) as usize)
-                .filter(|_| id >= 1)
+                .frame(id)
                 .map(|f| (f.node, f.lua))
                 .ok_or_else(|| format!("no frame {id} (the run moved on?)")),
         }
@@ -419,8 +439,7 @@ impl Session {
 }
 
 fn push_frame(refs: &mut Refs, node: NodeId, lua: bool) -> i64 {
-    refs.frames.push(Frame { node, lua });
-    refs.frames.len() as i64
+    refs.push_frame(Frame { node, lua })
 }
 
 fn part_name(part: Part) -> String {

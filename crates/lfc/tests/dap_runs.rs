@@ -195,7 +195,7 @@ fn hostile_input_gets_errors_never_a_crash() {
     // Unknown request, bad arguments.
     let message = client.failing("frobnicate", json!({}));
     assert!(message.contains("unknown request"), "{message}");
-    client.request("initialize", json!({}));
+    client.request("initialize", json!({ "adapterID": "lf" }));
     client.request(
         "launch",
         json!({ "program": fixture("counter.lf"), "stopOnEntry": true }),
@@ -244,7 +244,7 @@ fn hostile_input_gets_errors_never_a_crash() {
 #[test]
 fn the_stream_ending_ends_the_server() {
     let mut client = Client::start();
-    client.request("initialize", json!({}));
+    client.request("initialize", json!({ "adapterID": "lf" }));
     client.send_raw(b"Content-Length: 100\r\n\r\n{\"seq\": 1");
     assert!(
         client.wait(),

@@ -114,7 +114,15 @@ fn lua_line_breakpoint_locals_evaluate_and_set_variable() {
         json!({ "variablesReference": locals, "name": "before", "value": "10" }),
     );
     assert_eq!(set["value"], "10");
+    // The frames are the same stop's: evaluating in the Lua frame sees the new value.
+    assert_eq!(client.evaluate("before", Some(frame_ids(&frames)[0])), "10");
+    // Once the run moves, an old frame id is refused, never taken for a new frame.
+    let old = frame_ids(&frames)[1];
     client.set_breakpoints(&file, &[]);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let message = client.failing("scopes", json!({ "frameId": old }));
+    assert!(message.contains("moved on"), "{message}");
     client.request("continue", json!({ "threadId": thread }));
     assert_eq!(client.event("exited")["body"]["exitCode"], 0);
     assert!(

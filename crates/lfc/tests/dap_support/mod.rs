@@ -1,7 +1,11 @@
 //! A small DAP client for the end-to-end tests: spawns the real `lfc dap`, frames requests with
-//! Content-Length headers and reads responses and events with a timeout.
+//! Content-Length headers and reads responses and events with a timeout. Every message the
+//! server sends, and every request sent as valid, is checked against the protocol's JSON
+//! schema ([`schema`]).
 
 #![allow(dead_code)]
+
+pub mod schema;
 
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Read, Write};
@@ -30,6 +34,9 @@ pub struct Client {
     seq: i64,
     /// Events read while waiting for something else, oldest first.
     pub events: Vec<Value>,
+    /// The transcript: requests sent and messages received, in order.
+    pub sent: Vec<Value>,
+    pub received: Vec<Value>,
 }
 
 impl Client {
@@ -83,6 +90,8 @@ impl Client {
             messages: rx,
             seq: 0,
             events: Vec::new(),
+            sent: Vec::new(),
+            received: Vec::new(),
         }
     }
 
@@ -92,9 +101,18 @@ impl Client {
         self.stdin.flush().expect("flush");
     }
 
+    /// Sends a request, which must be a valid DAP request by the schema.
     pub fn send(&mut self, command: &str, arguments: Value) -> i64 {
+        let seq = self.send_unchecked(command, arguments);
+        schema::assert_conforms(&self.sent[self.sent.len() - 1]);
+        seq
+    }
+
+    /// Sends a request that may break the protocol on purpose (hostile input).
+    pub fn send_unchecked(&mut self, command: &str, arguments: Value) -> i64 {
         self.seq += 1;
         let message = json!({ "seq": self.seq, "type": "request", "command": command, "arguments": arguments });
+        self.sent.push(message.clone());
         let body = serde_json::to_vec(&message).expect("json");
         let mut frame = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
         frame.extend_from_slice(&body);
@@ -104,7 +122,11 @@ impl Client {
 
     fn read(&mut self) -> Value {
         match self.messages.recv_timeout(TIMEOUT) {
-            Ok(Some(value)) => value,
+            Ok(Some(value)) => {
+                schema::assert_conforms(&value);
+                self.received.push(value.clone());
+                value
+            }
             Ok(None) => panic!(
                 "lfc dap closed its output; events so far: {:#?}",
                 self.events
@@ -137,9 +159,9 @@ impl Client {
         response["body"].clone()
     }
 
-    /// Sends a request that must fail; returns the message.
+    /// Sends a request that must fail (its arguments may be hostile); returns the message.
     pub fn failing(&mut self, command: &str, arguments: Value) -> String {
-        let seq = self.send(command, arguments);
+        let seq = self.send_unchecked(command, arguments);
         let response = self.response(seq);
         assert_eq!(
             response["success"], false,
