@@ -379,6 +379,10 @@ impl Session {
     }
 
     /// Back to the latest breakpoint hit before the current position (or to the start).
+    ///
+    /// Segment by segment backwards (the steps after a checkpoint, latest segment first): the
+    /// segment is replayed forwards once, each breakpoint its notes reach is judged on the way
+    /// (conditions included, hit counts not), and the run lands on the segment's latest hit.
     pub fn reverse_continue(&mut self) -> Result<Outcome, String> {
         let here = self.position;
         let mut segment_end = here.step;
@@ -392,23 +396,18 @@ impl Session {
                 .map(|(s, _)| *s)
                 .filter(|s| *s > 0);
             let first = checkpoint.map_or(0, |s| s + 1);
-            let mut candidates = Vec::new();
+            let mut latest = None;
             self.goto_step(first)?;
             loop {
                 let step = self.position.step;
-                for (k, note) in self.notes.iter().enumerate() {
+                for k in 0..self.notes.len() {
                     // Before here: an earlier step, or an earlier note of this one (all of
                     // them when here is the end of the step).
-                    let before_here =
-                        step < here.step || (step == here.step && here.note.is_none_or(|n| k < n));
-                    if !before_here {
-                        continue;
+                    if step == here.step && here.note.is_some_and(|n| k >= n) {
+                        break;
                     }
-                    let ids =
-                        self.breakpoints
-                            .matching(&self.program, &self.paths, note, &self.events);
-                    if !ids.is_empty() {
-                        candidates.push((step, k));
+                    if self.judge(k, false)?.is_some() {
+                        latest = Some((step, k));
                     }
                 }
                 if step >= segment_end || self.runner.end().is_some() {
@@ -416,7 +415,7 @@ impl Session {
                 }
                 self.run_step()?;
             }
-            for (step, k) in candidates.into_iter().rev() {
+            if let Some((step, k)) = latest {
                 self.goto_step(step)?;
                 if let Some(stop) = self.judge(k, false)? {
                     self.position.note = Some(k);
@@ -657,8 +656,9 @@ impl Session {
     }
 
     /// The breakpoints at note `k`, with their conditions, hit counts and logpoints judged;
-    /// a stop when one of them breaks. `count`: hits are counted (forward runs only).
-    fn judge(&mut self, k: usize, count: bool) -> Result<Option<Stop>, String> {
+    /// a stop when one of them breaks. `forward`: a forward run, where hits are counted and
+    /// logpoints print (going backwards, hit conditions are ignored and logpoints are quiet).
+    fn judge(&mut self, k: usize, forward: bool) -> Result<Option<Stop>, String> {
         let note = self.notes[k].clone();
         let ids = self
             .breakpoints
@@ -692,19 +692,21 @@ impl Session {
             let Some(bp) = self.breakpoints.get_mut(id) else {
                 continue;
             };
-            if count {
+            if forward {
                 bp.hits += 1;
             }
             let hits = bp.hits;
             function |= matches!(bp.target, breakpoints::BreakTarget::Function(_));
             if let Some(hit) = options.hit_condition {
-                if count && !hit.holds(hits) {
+                if forward && !hit.holds(hits) {
                     continue;
                 }
             }
             if let Some(message) = &options.log_message {
-                let text = self.log_text(&capture, node, message);
-                self.output.push(("console".into(), format!("{text}\n")));
+                if forward {
+                    let text = self.log_text(&capture, node, message);
+                    self.output.push(("console".into(), format!("{text}\n")));
+                }
                 continue;
             }
             breaking.push(id);

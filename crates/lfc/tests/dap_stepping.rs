@@ -274,3 +274,45 @@ fn a_changed_variable_is_seen_from_the_next_step_and_replayed() {
     assert_eq!(picture(&mut client, thread), after);
     client.disconnect();
 }
+
+#[test]
+fn reverse_continue_judges_conditions_and_keeps_logpoints_quiet() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [{ "line": 12, "condition": "before == 3" }] }),
+    );
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "before"), Some("3"));
+    // Back to the one earlier step where the new condition holds; the logpoint stays quiet.
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [
+            { "line": 11, "logMessage": "passing {variable}" },
+            { "line": 12, "condition": "before == 1" },
+        ] }),
+    );
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "breakpoint");
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 12);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "before"), Some("1"));
+    assert!(!client.output().contains("passing"), "{}", client.output());
+    // Forwards again, the logpoint speaks.
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert!(
+        client.output().contains("passing 2\n"),
+        "{}",
+        client.output()
+    );
+    client.disconnect();
+}
