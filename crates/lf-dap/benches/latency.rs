@@ -1,12 +1,14 @@
 //! The debugger's latency on a run of 100,000 steps (`cargo bench -p lf-dap`), figures in
-//! BENCHMARKS.md: a breakpoint hit to the stop (one step + the capture re-run), `stepBack`
-//! (checkpoint restore + replay), `reverseContinue` to the latest hit, and, for scale, running
-//! the whole run under the debugger without stopping.
+//! BENCHMARKS.md: a breakpoint hit to the stop (one step + the capture re-run), the same plus
+//! what the editor asks next (stack, scopes, variables), `stepBack` (checkpoint restore +
+//! replay), `reverseContinue` to the latest hit; timed once, for scale: the whole run under the
+//! debugger without stopping, and a `reverseContinue` to a conditional hit 50,000 steps back.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lf_check::{Analysis, DiskFiles, Options, Workspace};
 use lf_dap::lines::Target;
 use lf_dap::session::{Outcome, Session};
+use lf_dap::view::Refs;
 use lf_run::load::WorkspaceMachines;
 use lf_run::Program;
 use std::path::{Path, PathBuf};
@@ -50,25 +52,33 @@ fn session() -> Session {
     .expect("session")
 }
 
-/// The `.lf` line of `setVariable(n)`: Lua line 3 of the action.
-fn breakpoint(session: &mut Session) {
+/// A breakpoint on the `.lf` line of `setVariable(n)` (Lua line 3 of the action), hit every
+/// step, with an optional condition.
+fn breakpoint(session: &mut Session, condition: Option<&str>) {
     let file = long_lf();
-    let line = session
-        .lines
-        .line_of(
-            0,
-            "long",
-            Target::Lua {
-                part: lf_run::source::Part::Action(0),
-                line: 3,
-            },
-        )
-        .map(|(_, l)| l)
-        .expect("the action's line 3");
+    let text = std::fs::read_to_string(&file).expect("long.lf");
+    let line = text
+        .lines()
+        .position(|l| l.contains("setVariable(n)"))
+        .map(|i| i as u32 + 1)
+        .expect("the line of setVariable(n)");
+    let target = session.lines.resolve(&file, line).expect("a target");
+    assert!(
+        target.line == line && matches!(target.target, Target::Lua { .. }),
+        "{target:?}"
+    );
     let lines = std::mem::take(&mut session.lines);
-    session
-        .breakpoints
-        .set_lines(&lines, &file, vec![(line, Default::default())]);
+    session.breakpoints.set_lines(
+        &lines,
+        &file,
+        vec![(
+            line,
+            lf_dap::breakpoints::Options {
+                condition: condition.map(str::to_string),
+                ..Default::default()
+            },
+        )],
+    );
     session.lines = lines;
 }
 
@@ -86,7 +96,17 @@ fn latency(c: &mut Criterion) {
         STEPS - 1,
         started.elapsed()
     );
-    breakpoint(&mut session);
+    // For scale, once: back to a conditional hit half the run away.
+    breakpoint(&mut session, Some("n == 50000"));
+    let started = Instant::now();
+    stopped(session.reverse_continue().expect("reverseContinue"));
+    eprintln!(
+        "reverseContinue from step {} to a conditional hit (n == 50000) at step {}: {:.2?}",
+        STEPS - 1,
+        session.position.step,
+        started.elapsed()
+    );
+    breakpoint(&mut session, None);
 
     let mut group = c.benchmark_group("dap_100k_steps");
     group
@@ -104,6 +124,34 @@ fn latency(c: &mut Criterion) {
             total
         })
     });
+    group.bench_function("breakpoint_to_stack_and_variables", |b| {
+        b.iter_custom(|iterations| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iterations {
+                session.goto_step(STEPS - 2).expect("back");
+                let started = Instant::now();
+                stopped(session.continue_().expect("continue"));
+                // What an editor asks on a stop: the stack, each frame's scopes, their variables.
+                let mut refs = Refs::default();
+                let thread = session.stopped_thread(&mut refs);
+                let stack = session.stack_trace(&mut refs, thread);
+                for frame in stack["stackFrames"].as_array().expect("frames") {
+                    let id = frame["id"].as_i64().expect("frame id");
+                    let scopes = session.scopes(&mut refs, id).expect("scopes");
+                    for scope in scopes["scopes"].as_array().expect("scopes") {
+                        let reference = scope["variablesReference"].as_i64().unwrap_or(0);
+                        if reference > 0 {
+                            session.variables(&mut refs, reference).expect("variables");
+                        }
+                    }
+                }
+                total += started.elapsed();
+            }
+            total
+        })
+    });
+    // From the end of step 99,999 to the end of 99,998: the checkpoint at 99,000 restored and
+    // 998 steps replayed (the most a stepBack replays is 1,000).
     group.bench_function("step_back", |b| {
         b.iter_custom(|iterations| {
             let mut total = Duration::ZERO;
@@ -116,11 +164,14 @@ fn latency(c: &mut Criterion) {
             total
         })
     });
-    group.bench_function("reverse_continue", |b| {
+    // From the hit in step 99,999 back to the hit in step 99,998: the segment after the
+    // checkpoint at 99,000 is replayed (998 steps), then the one step landed on again.
+    group.bench_function("reverse_continue_to_the_previous_step", |b| {
         b.iter_custom(|iterations| {
             let mut total = Duration::ZERO;
             for _ in 0..iterations {
-                session.goto_step(STEPS - 1).expect("forward");
+                session.goto_step(STEPS - 2).expect("back");
+                stopped(session.continue_().expect("to the hit in the last step"));
                 let started = Instant::now();
                 stopped(session.reverse_continue().expect("reverseContinue"));
                 total += started.elapsed();

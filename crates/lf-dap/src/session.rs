@@ -103,6 +103,8 @@ pub struct Session {
     initial: Snapshot,
     checkpoints: BTreeMap<u64, Snapshot>,
     changes: BTreeMap<u64, StepChanges>,
+    /// LF expressions parsed so far (conditions, logpoints, evaluations), by their text.
+    parsed: HashMap<String, Result<lf_model::model::Expr, String>>,
     started: bool,
     /// The snapshot before the current step (to capture notes of it).
     before: Snapshot,
@@ -156,6 +158,7 @@ impl Session {
             initial,
             checkpoints: BTreeMap::new(),
             changes: BTreeMap::new(),
+            parsed: HashMap::new(),
             started: false,
             events: Vec::new(),
             notes: Vec::new(),
@@ -380,12 +383,24 @@ impl Session {
 
     /// Back to the latest breakpoint hit before the current position (or to the start).
     ///
-    /// Segment by segment backwards (the steps after a checkpoint, latest segment first): the
-    /// segment is replayed forwards once, each breakpoint its notes reach is judged on the way
-    /// (conditions included, hit counts not), and the run lands on the segment's latest hit.
+    /// First the current step's earlier notes (the snapshot before it is at hand: no replay).
+    /// Then segment by segment backwards (the steps after a checkpoint, latest segment first):
+    /// the segment is replayed forwards once, noting its latest hit and the snapshot before
+    /// that hit's step, and the run lands there by running that one step again. A note whose
+    /// breakpoints are plain is a sure hit; one with a condition is judged on the way (hit
+    /// counts are not: they count forward runs).
     pub fn reverse_continue(&mut self) -> Result<Outcome, String> {
         let here = self.position;
-        let mut segment_end = here.step;
+        let notes_before_here = here.note.unwrap_or(self.notes.len()).min(self.notes.len());
+        for k in (0..notes_before_here).rev() {
+            if let Some(stop) = self.judge(k, false)? {
+                return Ok(self.stopped_at(k, stop));
+            }
+        }
+        let Some(mut segment_end) = here.step.checked_sub(1) else {
+            self.goto_step(0)?;
+            return Ok(self.stop_at_end(Reason::Entry));
+        };
         loop {
             // The segment: steps (checkpoint, segment_end], or [0, segment_end] when no
             // checkpoint after the start is before it.
@@ -396,18 +411,16 @@ impl Session {
                 .map(|(s, _)| *s)
                 .filter(|s| *s > 0);
             let first = checkpoint.map_or(0, |s| s + 1);
-            let mut latest = None;
+            let mut latest: Option<(u64, usize, Snapshot)> = None;
             self.goto_step(first)?;
             loop {
                 let step = self.position.step;
                 for k in 0..self.notes.len() {
-                    // Before here: an earlier step, or an earlier note of this one (all of
-                    // them when here is the end of the step).
-                    if step == here.step && here.note.is_some_and(|n| k >= n) {
-                        break;
-                    }
-                    if self.judge(k, false)?.is_some() {
-                        latest = Some((step, k));
+                    if self.hit_going_back(k)? {
+                        match &mut latest {
+                            Some((s, note, _)) if *s == step => *note = k,
+                            _ => latest = Some((step, k, self.before.clone())),
+                        }
                     }
                 }
                 if step >= segment_end || self.runner.end().is_some() {
@@ -415,13 +428,15 @@ impl Session {
                 }
                 self.run_step()?;
             }
-            if let Some((step, k)) = latest {
-                self.goto_step(step)?;
-                if let Some(stop) = self.judge(k, false)? {
-                    self.position.note = Some(k);
-                    self.stop = Some(stop.clone());
-                    return Ok(Outcome::Stopped(stop));
-                }
+            if let Some((step, k, before)) = latest {
+                // Land: the step again from the snapshot before it.
+                self.runner.restore(before);
+                self.started = step > 0;
+                self.run_step()?;
+                let stop = self.judge(k, false)?.ok_or_else(|| {
+                    format!("internal: the hit at note {k} of step {step} did not recur")
+                })?;
+                return Ok(self.stopped_at(k, stop));
             }
             match checkpoint {
                 Some(start) => segment_end = start,
@@ -431,6 +446,32 @@ impl Session {
                 }
             }
         }
+    }
+
+    /// Whether a backward search stops at note `k` of the current step: a plain breakpoint
+    /// there is a sure hit (no capture); a conditional one is judged; logpoints never stop.
+    fn hit_going_back(&mut self, k: usize) -> Result<bool, String> {
+        let ids =
+            self.breakpoints
+                .matching(&self.program, &self.paths, &self.notes[k], &self.events);
+        let mut conditional = false;
+        for id in ids {
+            let Some(bp) = self.breakpoints.get_mut(id) else {
+                continue;
+            };
+            match (&bp.options.condition, &bp.options.log_message) {
+                (_, Some(_)) => {}
+                (None, None) => return Ok(true),
+                (Some(_), None) => conditional = true,
+            }
+        }
+        Ok(conditional && self.judge(k, false)?.is_some())
+    }
+
+    fn stopped_at(&mut self, k: usize, stop: Stop) -> Outcome {
+        self.position.note = Some(k);
+        self.stop = Some(stop.clone());
+        Outcome::Stopped(stop)
     }
 
     /// Moves forwards until `until` holds at a note (or the step ends, for StepEnd).
@@ -775,8 +816,12 @@ impl Session {
         }
         // In a Lua frame a name means the Lua local first.
         let lua_first = frame.is_some();
-        let lf = eval::parse_lf(text);
-        match (&lf, lua_first) {
+        // A condition is judged at every hit: parse each text once.
+        let lf = self
+            .parsed
+            .entry(text.to_string())
+            .or_insert_with(|| eval::parse_lf(text));
+        match (&*lf, lua_first) {
             (Ok(expr), false) => self.runner.debug_eval(node, expr),
             (Ok(expr), true) => self
                 .runner
