@@ -51,6 +51,7 @@ fn run(args: &[String]) -> Result<(), String> {
             let start = Instant::now();
             let options = Options {
                 drop_tokens: true,
+                drop_syntax: true,
                 ..Options::default()
             };
             let report = lf_check::check_paths(&paths, options).map_err(|e| e.to_string())?;

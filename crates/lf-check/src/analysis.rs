@@ -448,13 +448,7 @@ fn resolve_links(ws: &Workspace, index: &LinkIndex, id: FileId) -> Vec<LinkInfo>
                     Some(f) => LinkTarget::File {
                         file: other,
                         path: f.path.clone(),
-                        root: f
-                            .parse
-                            .file
-                            .root
-                            .as_ref()
-                            .map(|r| r.name.span)
-                            .unwrap_or_default(),
+                        root: f.root_span().unwrap_or_default(),
                     },
                     None => LinkTarget::Unresolved,
                 },
@@ -484,9 +478,11 @@ fn analyse(
         return FileAnalysis::default();
     };
     let source: &str = &file.text;
-    let ast_file: &ast::File = &file.parse.file;
+    // Dropped when this function returns if the workspace keeps no ASTs (drop_syntax).
+    let parse = file.syntax();
+    let ast_file: &ast::File = &parse.file;
     let machines = BundleMachines::new(ws, index, file.bundle, id);
-    let mut diagnostics = file.parse.diagnostics.clone();
+    let mut diagnostics = parse.diagnostics.clone();
     let named = !ws
         .options
         .unnamed

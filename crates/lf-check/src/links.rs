@@ -116,6 +116,39 @@ pub fn local_interface(
     (interface, link)
 }
 
+/// What the link index reads off one file's AST, read once per parse ([`Outline::of`]) and
+/// kept with the file, so that the index never walks an AST (a one-shot check drops the ASTs,
+/// `Options::drop_syntax`).
+#[derive(Clone, Debug, Default)]
+pub struct Outline {
+    /// Every static link, in source order.
+    pub links: Vec<StaticLink>,
+    /// The root's interface as declared, and the machine the root links to (if it is a link).
+    pub declared: Option<(MachineInterface, Option<String>)>,
+    /// The root state's name and the span of that name.
+    pub root: Option<(String, Span)>,
+}
+
+impl Outline {
+    pub fn of(file: &ast::File) -> Outline {
+        let declared = file.root.as_ref().map(|root| {
+            let origin = Origin::Source {
+                path: PathBuf::new(),
+                bundle: None,
+            };
+            local_interface(root, &root.name.text, origin)
+        });
+        Outline {
+            links: static_links(file),
+            declared,
+            root: file
+                .root
+                .as_ref()
+                .map(|root| (root.name.text.clone(), root.name.span)),
+        }
+    }
+}
+
 /// What the whole workspace knows about links; rebuilt (cheaply, without parsing) after a change.
 #[derive(Clone, Debug, Default)]
 pub struct LinkIndex {
@@ -123,21 +156,18 @@ pub struct LinkIndex {
     by_stem: HashMap<String, Vec<FileId>>,
     /// Per file: its interface, root links followed.
     interfaces: Vec<Option<Arc<MachineInterface>>>,
-    /// Per file: its static links.
-    links: Vec<Vec<StaticLink>>,
     /// Per file: LF5012 diagnostics at its links.
     cycles: Vec<Vec<Diagnostic>>,
-    /// Per file: what was read off its AST (links, declared interface), with the revision it
-    /// was read from, so that a rebuild after an edit walks only the edited file's AST.
+    /// Per file: its outline (links, declared interface) with the revision it was read from,
+    /// so that a rebuild after an edit keeps the interfaces of unchanged files.
     read: Vec<Option<FileLinks>>,
 }
 
-/// What one file's AST says about links.
+/// One file's outline as the index saw it.
 #[derive(Clone, Debug)]
 struct FileLinks {
     revision: u64,
-    /// The root's interface as declared, and the machine the root links to (if it is a link).
-    declared: Option<(MachineInterface, Option<String>)>,
+    outline: Arc<Outline>,
 }
 
 impl LinkIndex {
@@ -151,7 +181,6 @@ impl LinkIndex {
         let mut index = LinkIndex {
             by_stem: HashMap::new(),
             interfaces: vec![None; count],
-            links: vec![Vec::new(); count],
             cycles: vec![Vec::new(); count],
             read: vec![None; count],
         };
@@ -163,32 +192,15 @@ impl LinkIndex {
                 .entry(file.stem().to_string())
                 .or_default()
                 .push(id);
-            let unchanged = previous
+            reused[i] = previous
                 .read
                 .get(i)
                 .and_then(Option::as_ref)
-                .filter(|read| read.revision == file.revision);
-            match unchanged {
-                Some(read) => {
-                    index.links[i] = previous.links[i].clone();
-                    index.read[i] = Some(read.clone());
-                    reused[i] = true;
-                }
-                None => {
-                    index.links[i] = static_links(&file.parse.file);
-                    let declared = file.parse.file.root.as_ref().map(|root| {
-                        let origin = Origin::Source {
-                            path: PathBuf::new(),
-                            bundle: None,
-                        };
-                        local_interface(root, &root.name.text, origin)
-                    });
-                    index.read[i] = Some(FileLinks {
-                        revision: file.revision,
-                        declared,
-                    });
-                }
-            }
+                .is_some_and(|read| read.revision == file.revision);
+            index.read[i] = Some(FileLinks {
+                revision: file.revision,
+                outline: file.outline.clone(),
+            });
         }
         for ids in index.by_stem.values_mut() {
             ids.sort_by(|a, b| {
@@ -203,7 +215,8 @@ impl LinkIndex {
         let mut interfaces = vec![None; count];
         for (id, file) in ws.files() {
             let i = id.0 as usize;
-            let Some(Some((declared, link))) = index.read[i].as_ref().map(|r| &r.declared) else {
+            let Some(Some((declared, link))) = index.read[i].as_ref().map(|r| &r.outline.declared)
+            else {
                 continue;
             };
             let origin = Origin::Source {
@@ -229,7 +242,7 @@ impl LinkIndex {
                     Found::File(other) if !seen.contains(&other) => {
                         seen.push(other);
                         let found = index.read[other.0 as usize].as_ref();
-                        if let Some(Some((found, link))) = found.map(|r| &r.declared) {
+                        if let Some(Some((found, link))) = found.map(|r| &r.outline.declared) {
                             interface.ports = found.ports.clone();
                             interface.parameter = found.parameter.clone();
                             interface.result = found.result.clone();
@@ -310,9 +323,10 @@ impl LinkIndex {
 
     /// The static links of a file.
     pub fn links(&self, file: FileId) -> &[StaticLink] {
-        self.links
+        self.read
             .get(file.0 as usize)
-            .map(Vec::as_slice)
+            .and_then(Option::as_ref)
+            .map(|read| read.outline.links.as_slice())
             .unwrap_or(&[])
     }
 
@@ -328,7 +342,7 @@ impl LinkIndex {
         let count = ws.files.len();
         let mut edges: Vec<Vec<(usize, usize)>> = vec![Vec::new(); count]; // (target, link index)
         for (id, file) in ws.files() {
-            for (link_index, link) in self.links[id.0 as usize].iter().enumerate() {
+            for (link_index, link) in self.links(id).iter().enumerate() {
                 if let Found::File(target) = self.resolve(ws, file.bundle, &link.target).found {
                     edges[id.0 as usize].push((target.0 as usize, link_index));
                 }
@@ -350,10 +364,10 @@ impl LinkIndex {
                             .unwrap_or_default()
                     })
                     .collect();
-                let link = &self.links[from][link_index];
+                let target_span = self.links(FileId(from as u32))[link_index].target_span;
                 self.cycles[from].push(Diagnostic::new(
                     Code::LF5012,
-                    link.target_span,
+                    target_span,
                     format!("link cycle: {}", names.join(" -> ")),
                 ));
             }
@@ -541,10 +555,10 @@ pub(crate) fn link_diagnostics(ws: &Workspace, index: &LinkIndex, file: FileId) 
             );
             for id in &resolution.ambiguous {
                 if let Some(f) = ws.file(*id) {
-                    if let Some(root) = &f.parse.file.root {
+                    if let Some(root) = f.root_span() {
                         diagnostic = diagnostic.with_related_in(
                             f.path.display().to_string(),
-                            root.name.span,
+                            root,
                             format!("defined in bundle `{}`", ws.bundle(f.bundle).name),
                         );
                     }

@@ -5,6 +5,7 @@ use crate::{
     config::{ConfigError, Severities},
     fs::{normalize, EntryKind, FileAccess},
     library::Library,
+    links::Outline,
     manifest::{self, Manifest},
 };
 use lf_syntax::{Code, Diagnostic, LineIndex, Parse, Span};
@@ -36,6 +37,10 @@ pub struct Options {
     /// only the AST; the language server keeps tokens for highlighting; saves about half the
     /// memory) and its semantic model once its checks ran (`FileAnalysis::model` is `None`).
     pub drop_tokens: bool,
+    /// Keep no AST after loading (a one-shot check): each file is parsed once to read its
+    /// [`Outline`], and again by its own analysis, which drops it when its rules ran. At most
+    /// one AST per core is alive instead of every file's (the AST is ~5 × the source text).
+    pub drop_syntax: bool,
 }
 
 impl Options {
@@ -79,7 +84,10 @@ pub struct SourceFile {
     pub requested: bool,
     pub text: Arc<str>,
     pub line_index: Arc<LineIndex>,
-    pub parse: Arc<Parse>,
+    /// `None` after loading with [`Options::drop_syntax`]: [`SourceFile::syntax`] parses again.
+    parse: Option<Arc<Parse>>,
+    /// What links need of the AST (links, declared interface, root name), kept either way.
+    pub(crate) outline: Arc<Outline>,
     /// Changes whenever the text is re-read (unique within the workspace).
     pub revision: u64,
 }
@@ -92,7 +100,25 @@ impl SourceFile {
 
     /// The root state's name, if the file has one.
     pub fn root_name(&self) -> Option<&str> {
-        self.parse.file.root.as_ref().map(|r| r.name.text.as_str())
+        self.outline.root.as_ref().map(|(name, _)| name.as_str())
+    }
+
+    /// The span of the root state's name, if the file has one.
+    pub fn root_span(&self) -> Option<Span> {
+        self.outline.root.as_ref().map(|(_, span)| *span)
+    }
+
+    /// The file's parse: the one kept since loading, or (after [`Options::drop_syntax`]) a
+    /// new parse of the same text, without tokens, which the caller drops when done.
+    pub fn syntax(&self) -> Arc<Parse> {
+        match &self.parse {
+            Some(parse) => parse.clone(),
+            None => {
+                let mut parse = lf_syntax::parse(&self.text);
+                parse.tokens = Vec::new();
+                Arc::new(parse)
+            }
+        }
     }
 }
 
@@ -177,10 +203,14 @@ impl Workspace {
             ..
         } = loader;
 
-        let parsed = parse_all(access.as_ref(), &pending, options.drop_tokens);
+        let parsed = parse_all(access.as_ref(), &pending, &options);
         let mut files = Vec::with_capacity(parsed.len());
         for (index, (pending, file)) in pending.into_iter().zip(parsed).enumerate() {
-            let (text, parse) = match file {
+            let Loaded {
+                text,
+                parse,
+                outline,
+            } = match file {
                 Ok(file) => file,
                 // A file too large to address is refused even inside a folder: skipping it
                 // would check the workspace without it and say nothing.
@@ -204,6 +234,7 @@ impl Workspace {
                 line_index: Arc::new(LineIndex::new(&text)),
                 text,
                 parse,
+                outline,
                 path: pending.path,
                 bundle: pending.bundle,
                 requested: pending.requested,
@@ -363,15 +394,16 @@ impl Workspace {
                 true
             }
             Some(id) => {
-                let Some((text, parse)) = read_and_parse(self.access.as_ref(), &path) else {
+                let Some(loaded) = read_and_parse(self.access.as_ref(), &path) else {
                     return false;
                 };
                 let revision = self.bump();
                 if let Some(file) = self.files[id.0 as usize].as_mut() {
                     file.revision = revision;
-                    file.line_index = Arc::new(LineIndex::new(&text));
-                    file.text = text;
-                    file.parse = parse;
+                    file.line_index = Arc::new(LineIndex::new(&loaded.text));
+                    file.text = loaded.text;
+                    file.parse = loaded.parse;
+                    file.outline = loaded.outline;
                 }
                 true
             }
@@ -379,7 +411,12 @@ impl Workspace {
                 let Some(bundle) = self.bundle_for_new_file(&path) else {
                     return false;
                 };
-                let Some((text, parse)) = read_and_parse(self.access.as_ref(), &path) else {
+                let Some(Loaded {
+                    text,
+                    parse,
+                    outline,
+                }) = read_and_parse(self.access.as_ref(), &path)
+                else {
                     return false;
                 };
                 let id = FileId(self.files.len() as u32);
@@ -393,6 +430,7 @@ impl Workspace {
                     line_index: Arc::new(LineIndex::new(&text)),
                     text,
                     parse,
+                    outline,
                 }));
                 let files = &mut self.bundles[bundle.0 as usize].files;
                 files.push(id);
@@ -426,7 +464,12 @@ impl Workspace {
                 }
                 continue;
             }
-            let Some((text, parse)) = read_and_parse(self.access.as_ref(), &pending.path) else {
+            let Some(Loaded {
+                text,
+                parse,
+                outline,
+            }) = read_and_parse(self.access.as_ref(), &pending.path)
+            else {
                 continue;
             };
             let id = FileId(self.files.len() as u32);
@@ -440,6 +483,7 @@ impl Workspace {
                 line_index: Arc::new(LineIndex::new(&text)),
                 text,
                 parse,
+                outline,
             }));
             added.push(id);
         }
@@ -837,39 +881,55 @@ fn read_manifest(access: &dyn FileAccess, dir: &Path, name: &str) -> ManifestRea
     }
 }
 
-fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
-    read_and_parse_with(access, path, false).ok()
+/// A file as read: its text, its parse (unless dropped) and its outline.
+struct Loaded {
+    text: Arc<str>,
+    parse: Option<Arc<Parse>>,
+    outline: Arc<Outline>,
+}
+
+fn read_and_parse(access: &dyn FileAccess, path: &Path) -> Option<Loaded> {
+    read_and_parse_with(access, path, &Options::default()).ok()
 }
 
 fn read_and_parse_with(
     access: &dyn FileAccess,
     path: &Path,
-    drop_tokens: bool,
-) -> std::io::Result<(Arc<str>, Arc<Parse>)> {
-    if let Some(parsed) = access.parsed(path) {
-        return Ok(parsed);
-    }
-    let bytes = access.read(path)?;
-    let mut parse = lf_syntax::parse_bytes(&bytes);
-    if drop_tokens {
-        parse.tokens = Vec::new();
-    }
-    let text: Arc<str> = match String::from_utf8(bytes) {
-        Ok(text) => text.into(),
-        Err(error) => String::from_utf8_lossy(error.as_bytes()).into(),
+    options: &Options,
+) -> std::io::Result<Loaded> {
+    let (text, parse, valid_utf8) = match access.parsed(path) {
+        Some((text, parse)) => (text, parse, true),
+        None => {
+            let bytes = access.read(path)?;
+            let mut parse = lf_syntax::parse_bytes(&bytes);
+            if options.drop_tokens {
+                parse.tokens = Vec::new();
+            }
+            let (text, valid_utf8): (Arc<str>, bool) = match String::from_utf8(bytes) {
+                Ok(text) => (text.into(), true),
+                Err(error) => (String::from_utf8_lossy(error.as_bytes()).into(), false),
+            };
+            (text, Arc::new(parse), valid_utf8)
+        }
     };
-    Ok((text, Arc::new(parse)))
+    let outline = Arc::new(Outline::of(&parse.file));
+    // Text that is not UTF-8 keeps its parse (LF0001, an empty AST): parsing the lossy text
+    // again would give a different answer.
+    let parse = (!options.drop_syntax || !valid_utf8).then_some(parse);
+    Ok(Loaded {
+        text,
+        parse,
+        outline,
+    })
 }
 
 /// Reads and parses files on all cores, keeping their order.
 fn parse_all(
     access: &dyn FileAccess,
     pending: &[PendingFile],
-    drop_tokens: bool,
-) -> Vec<std::io::Result<(Arc<str>, Arc<Parse>)>> {
-    crate::parallel::map(pending, |p| {
-        read_and_parse_with(access, &p.path, drop_tokens)
-    })
+    options: &Options,
+) -> Vec<std::io::Result<Loaded>> {
+    crate::parallel::map(pending, |p| read_and_parse_with(access, &p.path, options))
 }
 
 /// Looks for `lfc.toml` in the first given folder (or a file's folder) and its ancestors.

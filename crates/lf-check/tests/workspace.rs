@@ -378,7 +378,7 @@ fn a_buffer_with_its_parse_is_not_parsed_again() {
     let id = analysis.workspace().file_id(&path).expect("file");
     let file = analysis.workspace().file(id).expect("file");
     assert!(
-        Arc::ptr_eq(&file.parse, &parse),
+        Arc::ptr_eq(&file.syntax(), &parse),
         "the buffer's parse is used"
     );
     assert_eq!(&*file.text, text.as_str());
@@ -387,7 +387,7 @@ fn a_buffer_with_its_parse_is_not_parsed_again() {
     analysis.update(&path);
     let file = analysis.workspace().file(id).expect("file");
     assert!(
-        !Arc::ptr_eq(&file.parse, &parse),
+        !Arc::ptr_eq(&file.syntax(), &parse),
         "text alone is parsed afresh"
     );
     assert_eq!(&*file.text, OTHER);

@@ -251,7 +251,7 @@ fn checked(analysis: &mut Analysis, id: FileId) -> Option<Checked> {
     Some(Checked {
         path: file.path.clone(),
         text: file.text.clone(),
-        parse: file.parse.clone(),
+        parse: file.syntax(),
         analysis: result,
     })
 }

@@ -106,7 +106,8 @@ pub fn load_origin(
             let Some(file) = workspace.file_id(path).and_then(|id| workspace.file(id)) else {
                 return lower_file(path, name);
             };
-            let root = lf_model::lower(&file.parse.file, &file.text).map_err(|e| {
+            let parse = file.syntax();
+            let root = lf_model::lower(&parse.file, &file.text).map_err(|e| {
                 let first = e
                     .diagnostics
                     .first()
@@ -118,7 +119,7 @@ pub fn load_origin(
                 path.clone(),
                 file.text.clone(),
                 file.line_index.clone(),
-                &file.parse.file,
+                &parse.file,
             );
             Ok(Loaded {
                 root,

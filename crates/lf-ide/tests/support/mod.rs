@@ -97,7 +97,7 @@ impl Fixture {
                 .file_id(path)
                 .expect("a workspace file");
             let result = analysis.file(id);
-            let parse = analysis.workspace().file(id).expect("file").parse.clone();
+            let parse = analysis.workspace().file(id).expect("file").syntax();
             source.adopt_analysis(&source.text, parse, &result);
         }
         Fixture::finish(&root, sources, cursor)

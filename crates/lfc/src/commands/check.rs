@@ -67,6 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         read_config_file: true,
         unnamed: Vec::new(),
         drop_tokens: true,
+        drop_syntax: true,
         ..Options::from_env(args.lib_path.clone())
     };
 

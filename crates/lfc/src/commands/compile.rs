@@ -93,7 +93,7 @@ impl Checked {
         let Some(source) = self.analysis.workspace().file(id) else {
             anyhow::bail!("internal: no file {id:?}");
         };
-        match lf_model::lower(&source.parse.file, &source.text) {
+        match lf_model::lower(&source.syntax().file, &source.text) {
             Ok(root) => Ok(Some(Compiled {
                 root: source
                     .root_name()

@@ -243,7 +243,8 @@ pub(crate) fn choose_machine(
 
 /// A root with `clientData { type: "app"; }`.
 fn is_app(file: &lf_check::SourceFile) -> bool {
-    let Some(root) = &file.parse.file.root else {
+    let parse = file.syntax();
+    let Some(root) = &parse.file.root else {
         return false;
     };
     let lf_syntax::ast::StateKind::Inline(body) = &root.kind else {
