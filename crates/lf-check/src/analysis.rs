@@ -8,7 +8,7 @@ use crate::{
     model::FileModel,
     workspace::{BundleId, BundleKind, FileId, Workspace},
 };
-use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
+use lf_syntax::{ast, Code, Diagnostic, LineIndex, Severity, Span};
 use std::{
     path::{Path, PathBuf},
     sync::Arc,
@@ -55,6 +55,8 @@ pub struct Document {
     pub path: PathBuf,
     /// The text the spans point into (empty for folders and binary files).
     pub text: Arc<str>,
+    /// The lines of `text` (the workspace's own index, shared rather than built again).
+    pub line_index: Arc<LineIndex>,
     pub diagnostics: Vec<Diagnostic>,
 }
 
@@ -271,12 +273,12 @@ impl Analysis {
     pub fn into_report(mut self) -> Report {
         self.scripts = None;
         self.analyse_all();
-        let results = std::mem::take(&mut self.results);
+        let mut results = std::mem::take(&mut self.results);
         self.report(|index| {
+            // Taken, not cloned: the last reference moves its diagnostics out without a copy.
             results
-                .get(index)
-                .cloned()
-                .flatten()
+                .get_mut(index)
+                .and_then(Option::take)
                 .map(|r| match Arc::try_unwrap(r) {
                     Ok(analysis) => analysis.diagnostics,
                     Err(shared) => shared.diagnostics.clone(),
@@ -316,6 +318,7 @@ impl Analysis {
             documents.push(Document {
                 path: file.path.clone(),
                 text: file.text.clone(),
+                line_index: file.line_index.clone(),
                 diagnostics,
             });
         }
@@ -375,6 +378,7 @@ impl Analysis {
                         .unwrap_or_else(|| Arc::from(""));
                     documents.push(Document {
                         path,
+                        line_index: Arc::new(LineIndex::new(&text)),
                         text,
                         diagnostics: vec![diagnostic],
                     });

@@ -134,3 +134,45 @@ fn clean_workspace_has_no_diagnostics() {
     let manifest = std::fs::read_to_string(dir.0.join("bundle_2/manifest.json")).expect("manifest");
     assert!(manifest.contains("bundle_"), "{manifest}");
 }
+
+/// A one-shot check that keeps no ASTs (`drop_syntax`, what `lfc check` runs) reports exactly
+/// what a check that keeps them reports: every document, diagnostic, span, fix and related
+/// location, on a noisy workspace (links across bundles, ~every rule firing), the reference
+/// corpus, and a file that is not UTF-8 (whose parse is kept: its lossy text parses otherwise).
+#[test]
+fn dropping_the_syntax_changes_no_diagnostic() {
+    let dir = TempDir::new("drop-syntax");
+    lf_gen::workspace(&dir.0.join("noisy"), 3, 5, 6_000, 11).expect("generate");
+    let sources = dir.0.join("noisy/bundle_0/sources");
+    std::fs::write(sources.join("latin1.lf"), b"caf\xe9 { port done true }\n").expect("write");
+    let corpus = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/corpus/the_reference_platform"
+    ));
+    let paths = [dir.0.join("noisy"), corpus];
+    let check = |drop_syntax| {
+        let options = Options {
+            drop_tokens: true,
+            drop_syntax,
+            ..Options::default()
+        };
+        check_paths(&paths, options).expect("check")
+    };
+    let (kept, dropped) = (check(false), check(true));
+    assert!(total(&kept) > 100, "{}", first_few(&kept));
+    assert!(
+        kept.documents
+            .iter()
+            .flat_map(|d| &d.diagnostics)
+            .any(|d| d.code == lf_syntax::Code::LF0001),
+        "the non-UTF-8 file is reported"
+    );
+    assert_eq!((kept.files, kept.bundles), (dropped.files, dropped.bundles));
+    assert_eq!(kept.checked, dropped.checked);
+    assert_eq!(kept.documents.len(), dropped.documents.len());
+    for (a, b) in kept.documents.iter().zip(&dropped.documents) {
+        assert_eq!(a.path, b.path);
+        assert_eq!(a.text, b.text);
+        assert_eq!(a.diagnostics, b.diagnostics, "{}", a.path.display());
+    }
+}

@@ -1,12 +1,15 @@
 //! A file as the CLI shows it: its display path, text and line index.
 
 use lf_syntax::{Encoding, LineIndex};
+use std::sync::Arc;
 
+/// Text and line index are shared with the workspace that read them (`lfc check` shows every
+/// file with diagnostics at once; copies would double their memory).
 pub struct SourceFile {
     /// The path as the user should read it (relative when given relative; `-` names stdin).
     pub path: String,
-    pub text: String,
-    pub line_index: LineIndex,
+    pub text: Arc<str>,
+    pub line_index: Arc<LineIndex>,
 }
 
 /// A 1-based position for humans: column in Unicode scalars, plus the byte offset.
@@ -18,9 +21,18 @@ pub struct Position {
 }
 
 impl SourceFile {
-    pub fn new(path: impl Into<String>, text: impl Into<String>) -> SourceFile {
+    pub fn new(path: impl Into<String>, text: impl Into<Arc<str>>) -> SourceFile {
         let text = text.into();
-        let line_index = LineIndex::new(&text);
+        let line_index = Arc::new(LineIndex::new(&text));
+        SourceFile {
+            path: path.into(),
+            text,
+            line_index,
+        }
+    }
+
+    /// A file whose text and line index were already made (by a workspace).
+    pub fn shared(path: impl Into<String>, text: Arc<str>, line_index: Arc<LineIndex>) -> Self {
         SourceFile {
             path: path.into(),
             text,

@@ -114,7 +114,13 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let sources: Vec<SourceFile> = report
         .documents
         .iter()
-        .map(|document| SourceFile::new(shown(&document.path), document.text.to_string()))
+        .map(|document| {
+            SourceFile::shared(
+                shown(&document.path),
+                document.text.clone(),
+                document.line_index.clone(),
+            )
+        })
         .collect();
     let checked: Vec<String> = report.checked.iter().map(shown).collect();
     let entries: Vec<FileDiagnostics> = sources
@@ -125,8 +131,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             diagnostics: &document.diagnostics,
         })
         .collect();
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    // Buffered: stdout alone flushes at every line (a syscall per line of a large report).
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     render::write_report(
         &mut out,
         args.format,

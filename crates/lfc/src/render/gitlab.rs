@@ -3,9 +3,10 @@
 //! the message, the marked source text and how many identical issues came before it in the file,
 //! but not the line, so an unrelated edit above an issue keeps its fingerprint.
 
-use super::FileDiagnostics;
+use super::{FileDiagnostics, Streamed};
 use lf_syntax::Severity;
-use serde_json::{json, Value};
+use serde::Serialize;
+use serde_json::json;
 use std::collections::HashMap;
 
 fn severity(severity: Severity) -> &'static str {
@@ -30,42 +31,43 @@ pub fn fingerprint(parts: &[&str]) -> String {
     format!("{hash:032x}")
 }
 
-pub fn report(files: &[FileDiagnostics]) -> Value {
-    let mut issues = Vec::new();
-    for entry in files {
-        let file = entry.file;
-        let mut seen: HashMap<(&str, &str, &str), usize> = HashMap::new();
-        for diagnostic in entry.diagnostics {
-            let marked = diagnostic.span.text(&file.text);
-            let count = seen
-                .entry((diagnostic.code.as_str(), &diagnostic.message, marked))
-                .or_default();
-            let occurrence = count.to_string();
-            *count += 1;
-            let start = file.position(diagnostic.span.start);
-            let end = file.position(diagnostic.span.end);
-            issues.push(json!({
-                "description": format!("{}: {}", diagnostic.code, diagnostic.message),
-                "check_name": diagnostic.code.as_str(),
-                "fingerprint": fingerprint(&[
-                    &file.path,
-                    diagnostic.code.as_str(),
-                    &diagnostic.message,
-                    marked,
-                    &occurrence,
-                ]),
-                "severity": severity(diagnostic.severity),
-                "location": {
-                    "path": file.path,
-                    "positions": {
-                        "begin": { "line": start.line, "column": start.column },
-                        "end": { "line": end.line, "column": end.column },
+/// The issues, each made when it is written (the report is never held whole).
+pub fn report<'a>(files: &'a [FileDiagnostics<'a>]) -> impl Serialize + 'a {
+    Streamed(move || {
+        files.iter().flat_map(|entry| {
+            let file = entry.file;
+            let mut seen: HashMap<(&str, &str, &str), usize> = HashMap::new();
+            entry.diagnostics.iter().map(move |diagnostic| {
+                let marked = diagnostic.span.text(&file.text);
+                let count = seen
+                    .entry((diagnostic.code.as_str(), &diagnostic.message, marked))
+                    .or_default();
+                let occurrence = count.to_string();
+                *count += 1;
+                let start = file.position(diagnostic.span.start);
+                let end = file.position(diagnostic.span.end);
+                json!({
+                    "description": format!("{}: {}", diagnostic.code, diagnostic.message),
+                    "check_name": diagnostic.code.as_str(),
+                    "fingerprint": fingerprint(&[
+                        &file.path,
+                        diagnostic.code.as_str(),
+                        &diagnostic.message,
+                        marked,
+                        &occurrence,
+                    ]),
+                    "severity": severity(diagnostic.severity),
+                    "location": {
+                        "path": file.path,
+                        "positions": {
+                            "begin": { "line": start.line, "column": start.column },
+                            "end": { "line": end.line, "column": end.column },
+                        },
                     },
-                },
-            }));
-        }
-    }
-    Value::Array(issues)
+                })
+            })
+        })
+    })
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 use super::FileDiagnostics;
 use crate::source::SourceFile;
 use lf_syntax::{Diagnostic, Severity};
-use std::fmt::Write as _;
+use std::{fmt::Write as _, io};
 
 /// Text escaped for an XML attribute value (line breaks kept as character references);
 /// characters XML 1.0 cannot hold at all (controls other than tab and line breaks) are written
@@ -59,7 +59,12 @@ fn line(file: &SourceFile, diagnostic: &Diagnostic) -> String {
 
 /// The report. `checked` names every file that was checked, so clean files appear as passing
 /// cases; files with diagnostics that were not asked for (a bundle's manifest) are added.
-pub fn report(files: &[FileDiagnostics], checked: &[String]) -> String {
+/// Written as it is made (never held whole).
+pub fn write(
+    out: &mut dyn io::Write,
+    files: &[FileDiagnostics],
+    checked: &[String],
+) -> io::Result<()> {
     let mut names: Vec<&str> = checked.iter().map(String::as_str).collect();
     for entry in files {
         if !names.contains(&entry.file.path.as_str()) {
@@ -76,30 +81,30 @@ pub fn report(files: &[FileDiagnostics], checked: &[String]) -> String {
                 .any(|f| f.file.path == **name && f.diagnostics.iter().any(fails))
         })
         .count();
-    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let _ = writeln!(
+    out.write_all(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n")?;
+    writeln!(
         out,
         "<testsuites name=\"lfc check\" tests=\"{}\" failures=\"{failed_cases}\">",
         names.len()
-    );
-    let _ = writeln!(
+    )?;
+    writeln!(
         out,
         "  <testsuite name=\"lfc check\" tests=\"{}\" failures=\"{failed_cases}\" errors=\"0\" skipped=\"0\">",
         names.len()
-    );
+    )?;
     for name in names {
         let entry = files.iter().find(|f| f.file.path == name);
         let diagnostics = entry.map_or(&[][..], |e| e.diagnostics);
         let name = escape(name);
-        let _ = write!(
+        write!(
             out,
             "    <testcase classname=\"lfc.check\" name=\"{name}\" file=\"{name}\""
-        );
+        )?;
         let Some(entry) = entry.filter(|_| !diagnostics.is_empty()) else {
-            out.push_str("/>\n");
+            out.write_all(b"/>\n")?;
             continue;
         };
-        out.push_str(">\n");
+        out.write_all(b">\n")?;
         let mut hints = Vec::new();
         for diagnostic in diagnostics {
             if !fails(diagnostic) {
@@ -107,7 +112,7 @@ pub fn report(files: &[FileDiagnostics], checked: &[String]) -> String {
                 continue;
             }
             let at = entry.file.position(diagnostic.span.start);
-            let _ = writeln!(
+            writeln!(
                 out,
                 "      <failure type=\"{}\" message=\"{}:{}: {}\">{}</failure>",
                 diagnostic.code,
@@ -115,19 +120,18 @@ pub fn report(files: &[FileDiagnostics], checked: &[String]) -> String {
                 at.column,
                 escape(&diagnostic.message),
                 escape_text(&line(entry.file, diagnostic))
-            );
+            )?;
         }
         if !hints.is_empty() {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "      <system-out>{}</system-out>",
                 escape_text(&hints.join("\n"))
-            );
+            )?;
         }
-        out.push_str("    </testcase>\n");
+        out.write_all(b"    </testcase>\n")?;
     }
-    out.push_str("  </testsuite>\n</testsuites>\n");
-    out
+    out.write_all(b"  </testsuite>\n</testsuites>\n")
 }
 
 #[cfg(test)]

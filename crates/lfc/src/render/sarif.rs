@@ -6,6 +6,7 @@
 
 use super::FileDiagnostics;
 use lf_syntax::{Code, Diagnostic, Severity};
+use serde::Serialize;
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 
@@ -119,8 +120,43 @@ fn result(entry: &FileDiagnostics, diagnostic: &Diagnostic, rule_index: usize) -
     result
 }
 
-/// The whole log as JSON.
-pub fn log(files: &[FileDiagnostics]) -> Value {
+/// The log: its fields in the order SARIF viewers show them (serialized in declaration order).
+#[derive(Serialize)]
+pub struct Log<R> {
+    #[serde(rename = "$schema")]
+    schema: &'static str,
+    version: &'static str,
+    runs: [Run<R>; 1],
+}
+
+#[derive(Serialize)]
+struct Run<R> {
+    tool: Value,
+    #[serde(rename = "columnKind")]
+    column_kind: &'static str,
+    results: R,
+}
+
+/// The results, each made when it is written: as one JSON tree, 100k results took ~30 × the
+/// input's memory.
+struct Results<'a> {
+    files: &'a [FileDiagnostics<'a>],
+    codes: BTreeMap<Code, usize>,
+}
+
+impl Serialize for Results<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.files.iter().flat_map(|entry| {
+            entry
+                .diagnostics
+                .iter()
+                .map(move |d| result(entry, d, self.codes[&d.code]))
+        }))
+    }
+}
+
+/// The whole log; its results are made one at a time while it is written.
+pub fn log<'a>(files: &'a [FileDiagnostics<'a>]) -> Log<impl Serialize + 'a> {
     // Rules in code order; each result points at its rule by index.
     let codes: BTreeMap<Code, usize> = files
         .iter()
@@ -131,30 +167,22 @@ pub fn log(files: &[FileDiagnostics]) -> Value {
         .map(|(index, code)| (code, index))
         .collect();
     let rules: Vec<Value> = codes.keys().map(|&code| rule(code)).collect();
-    let results: Vec<Value> = files
-        .iter()
-        .flat_map(|entry| {
-            entry
-                .diagnostics
-                .iter()
-                .map(|d| result(entry, d, codes[&d.code]))
-        })
-        .collect();
-    json!({
-        "$schema": SCHEMA,
-        "version": "2.1.0",
-        "runs": [{
-            "tool": {
+    let results = Results { files, codes };
+    Log {
+        schema: SCHEMA,
+        version: "2.1.0",
+        runs: [Run {
+            tool: json!({
                 "driver": {
                     "name": "lfc",
                     "semanticVersion": env!("CARGO_PKG_VERSION"),
                     "rules": rules,
                 },
-            },
-            "columnKind": "unicodeCodePoints",
-            "results": results,
+            }),
+            column_kind: "unicodeCodePoints",
+            results,
         }],
-    })
+    }
 }
 
 #[cfg(test)]
