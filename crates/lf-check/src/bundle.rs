@@ -128,7 +128,7 @@ fn lower_folder(
         if !in_sources {
             continue;
         }
-        match lf_model::lower(&file.parse.file, &file.text) {
+        match lf_model::lower(&file.syntax().file, &file.text) {
             Ok(root) => {
                 let root_name = file.root_name().unwrap_or_else(|| file.stem()).to_string();
                 state_machines.push((root_name, lf_model::to_json(&root).into_bytes()));
@@ -138,6 +138,7 @@ fn lower_folder(
                 documents.push(Document {
                     path: file.path.clone(),
                     text: file.text.clone(),
+                    line_index: file.line_index.clone(),
                     diagnostics: error.diagnostics,
                 });
             }

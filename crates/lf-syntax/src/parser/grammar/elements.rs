@@ -82,57 +82,70 @@ pub(super) struct Rules<'s> {
     /// `{ … }` or `<- target { … }` (barriers are children only).
     pub state_kind: B<'s, StateKind>,
     pub where_clause: B<'s, Where>,
+    /// The element rule itself: the rules above reach it through weak references, so whoever
+    /// parses with them must keep it (the file parser does).
+    pub element: ElementRule<'s>,
 }
 
-type ElementRule<'s> = Recursive<chumsky::recursive::Indirect<'s, 's, In<'s>, Option<Element>, Ex>>;
+type ElementRule<'s> = Recursive<chumsky::recursive::Direct<'s, 's, In<'s>, Option<Element>, Ex>>;
 
 /// Builds the mutually recursive element rules: an element may hold a child state, whose body
 /// holds elements, and an expression may hold an anonymous state's body.
+///
+/// Built with `recursive`, whose inner references to the rule are weak. `Recursive::declare`
+/// made them strong: the rules referred to themselves in a cycle that no drop could free, and
+/// every parse leaked its grammar (~4 KB; 7.9 MB over the 2,000 parses of a 1,000-file check,
+/// and a little more on every edit in the language server).
 pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
-    let mut element: ElementRule<'s> = Recursive::declare();
+    let mut exported = None;
+    let element: ElementRule<'s> = recursive(|element| {
+        let body = state_body(cx, element.clone());
+        let expr = expression(cx, body.clone());
+        let where_clause = where_clause(cx, expr.clone());
+        let target = target(cx);
+        let client_data = client_data(cx, expr.clone());
+        let link_body = link_body(
+            cx,
+            element.clone(),
+            client_data.clone(),
+            expr.clone(),
+            target.clone(),
+        );
+        let state_kind = state_kind(cx, body, link_target(cx, expr.clone()), link_body);
+        let child = choice((
+            named_state(cx, state_kind.clone(), where_clause.clone()),
+            barrier(cx, target.clone(), where_clause.clone()),
+        ))
+        .boxed();
 
-    let body = state_body(cx, element.clone());
-    let expr = expression(cx, body.clone());
-    let where_clause = where_clause(cx, expr.clone());
-    let target = target(cx);
-    let client_data = client_data(cx, expr.clone());
-    let link_body = link_body(
-        cx,
-        element.clone(),
-        client_data.clone(),
-        expr.clone(),
-        target.clone(),
-    );
-    let state_kind = state_kind(cx, body, link_target(cx, expr.clone()), link_body);
-    let child = choice((
-        named_state(cx, state_kind.clone(), where_clause.clone()),
-        barrier(cx, target.clone(), where_clause.clone()),
-    ))
-    .boxed();
-
-    // Most frequent first; the first token decides, so order only matters for speed.
-    let element_core = choice((
-        port(cx, expr.clone(), target).map(Element::Port),
-        action(cx, expr).map(Element::Action),
-        child.map(Element::Child),
-        type_decl(cx, type_parser(cx)).map(Element::TypeDecl),
-        script_element(cx, K::Entry).map(Element::Entry),
-        script_element(cx, K::Exit).map(Element::Exit),
-        client_data.map(Element::ClientData),
-    ))
-    .boxed();
-    element.define(
+        // Most frequent first; the first token decides, so order only matters for speed.
+        let element_core = choice((
+            port(cx, expr.clone(), target).map(Element::Port),
+            action(cx, expr).map(Element::Action),
+            child.map(Element::Child),
+            type_decl(cx, type_parser(cx)).map(Element::TypeDecl),
+            script_element(cx, K::Entry).map(Element::Entry),
+            script_element(cx, K::Exit).map(Element::Exit),
+            client_data.map(Element::ClientData),
+        ))
+        .boxed();
+        exported = Some((state_kind.clone(), where_clause.clone()));
         choice((
             first_marked(cx, element_core.clone()),
             element_core.map(Some),
         ))
         .labelled(Label::Element)
-        .recover_with(via_parser(skip_element(cx, None))),
-    );
-
+        .recover_with(via_parser(skip_element(cx, None)))
+    });
+    // `recursive` calls the closure before it returns, so `exported` is always set.
+    let (state_kind, where_clause) = match exported {
+        Some(rules) => rules,
+        None => unreachable!("recursive() runs its closure at once"),
+    };
     Rules {
         state_kind,
         where_clause,
+        element,
     }
 }
 

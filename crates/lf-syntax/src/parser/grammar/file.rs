@@ -71,8 +71,8 @@ pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
     let root = quiet(cx, K::FirstChild)
         .or_not()
         .then(state_name(cx))
-        .then(rules.state_kind)
-        .then(rules.where_clause.or_not())
+        .then(rules.state_kind.clone())
+        .then(rules.where_clause.clone().or_not())
         .map_with(move |(((first, name), kind), where_clause), e| State {
             name,
             first,
@@ -119,5 +119,10 @@ pub(crate) fn file<'s>(cx: &'s Cx<'s>) -> B<'s, Option<State>> {
         )
         .then_ignore(choice((second_root, require, junk(cx, "end of file", true))).repeated())
         .then_ignore(end())
+        // The file parser owns the element rule, which everything above reaches weakly.
+        .map(move |root| {
+            let _owner = &rules.element;
+            root
+        })
         .boxed()
 }
