@@ -1,7 +1,8 @@
 //! Regression guard for the memory of a one-shot check (`lfc check`, issue 15): the peak of live
 //! heap bytes while a generated workspace of a few MB is checked the way `lfc check` checks it
-//! must stay under 4 × its source text (3.0 × clean, 3.7 × noisy when written). Keeping every
-//! file's AST alive at once, as before `Options::drop_syntax`, peaks at 9.4 × on the clean one.
+//! must stay under 3 × its source text plus 512 KiB per core (1.96 × clean, 2.67 × noisy when
+//! written, on 2 cores). Keeping every file's AST alive at once, as before
+//! `Options::drop_syntax`, peaked at 9.4 × on the clean one.
 //!
 //! Counted by this binary's own global allocator, so the figure is bytes asked for, the same on
 //! every machine and run up to which two files the two worker threads hold at the peak; no
@@ -103,8 +104,11 @@ fn peak_of_check(dir: &Path) -> (usize, usize) {
     (peak, diagnostics)
 }
 
+/// What one worker thread may hold besides the input's share (generated files are ~7 KB).
+const PER_WORKER: usize = 512 * 1024;
+
 #[test]
-fn a_one_shot_check_peaks_under_four_times_its_input() {
+fn a_one_shot_check_peaks_under_three_times_its_input() {
     let dir = TempDir(std::env::temp_dir().join(format!("lf-check-memory-{}", std::process::id())));
     let _ = std::fs::remove_dir_all(&dir.0);
     // Two shapes of 2-2.5 MB: clean (finished apps), and noisy (tens of thousands of diagnostics,
@@ -117,6 +121,10 @@ fn a_one_shot_check_peaks_under_four_times_its_input() {
         let input = source_bytes(path);
         assert!(input > 2_000_000, "{name}: generated only {input} bytes");
         let (peak, diagnostics) = peak_of_check(path);
+        // Each worker thread holds one file's AST, its Lua state and its analysis at a time:
+        // a fixed allowance per core keeps the bound independent of the machine's core count.
+        let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let limit = 3 * input + workers * PER_WORKER;
         let ratio = peak as f64 / input as f64;
         println!(
             "{name}: {input} bytes of source, {diagnostics} diagnostics, peak heap {peak} bytes ({ratio:.2} x)"
@@ -126,8 +134,9 @@ fn a_one_shot_check_peaks_under_four_times_its_input() {
             "{name}: the workspace should give at least {least_diagnostics} diagnostics, got {diagnostics}"
         );
         assert!(
-            ratio < 4.0,
-            "{name}: peak heap {peak} bytes is {ratio:.2} x the {input} bytes of source (limit 4 x)"
+            peak < limit,
+            "{name}: peak heap {peak} bytes is {ratio:.2} x the {input} bytes of source \
+             (limit 3 x + {workers} x {PER_WORKER} bytes = {limit})"
         );
     }
 }
