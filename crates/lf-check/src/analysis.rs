@@ -513,6 +513,7 @@ fn analyse(
             Some(cache) => crate::lua::check_cached(ast_file, source, &machine, cache),
             None => crate::lua::check(ast_file, source, &machine),
         });
+        diagnostics.extend(model.lua_diagnostics().iter().cloned());
     }
     ws.severities.apply(&mut diagnostics);
     lf_syntax::diagnostic::sort(&mut diagnostics);

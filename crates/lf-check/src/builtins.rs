@@ -86,6 +86,30 @@ pub const BUILTINS: &[Builtin] = &[
         completes: false,
         doc: "`setResult(v)` (Lua) — sets the state's `result`; `nil` clears it.",
     },
+    Builtin {
+        name: "setVariable",
+        place: Place::Lua,
+        completes: false,
+        doc: "`setVariable(v)` (Lua) — sets the state's `variable`, of its `variableType`.",
+    },
+    Builtin {
+        name: "print",
+        place: Place::Lua,
+        completes: false,
+        doc: "`print(v, …)` (Lua) — prints its arguments to the robot's log; tables print as structures.",
+    },
+    Builtin {
+        name: "printf",
+        place: Place::Lua,
+        completes: false,
+        doc: "`printf(fmt, …)` (Lua) — prints `fmt` with `%1`, `%2`, … replaced by the arguments after it.",
+    },
+    Builtin {
+        name: "abs",
+        place: Place::Lua,
+        completes: false,
+        doc: "`abs(x)` (Lua) — the absolute value of the number `x`.",
+    },
 ];
 
 /// The built-in called `name`.

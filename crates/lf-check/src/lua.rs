@@ -6,6 +6,9 @@
 //! line (`<eof>`: the `}@`; otherwise the first non-blank). One Lua state per thread: mlua values
 //! never cross threads.
 
+pub mod sema;
+pub mod stdlib;
+
 use lf_syntax::ast::{self, Element, StateKind};
 use lf_syntax::{Code, Diagnostic, Span};
 use mlua::chunk::ChunkMode;

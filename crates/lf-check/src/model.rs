@@ -9,10 +9,11 @@
 
 use crate::analysis::LinkTarget;
 use crate::interface::{MachineInterface, Machines, Origin};
+use crate::lua::sema::{self, LocalInfo, LuaUse};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
-use lf_syntax::Span;
+use lf_syntax::{Diagnostic, Span};
 use std::collections::HashMap;
 
 /// A state's position in its file: the names from the root to it, root included.
@@ -71,6 +72,11 @@ pub enum Role {
     TypeKeyword { state: Path, decl: TypeDeclKind },
     /// A known name: `child`, `service`, `parameter`, `port`, `setResult` …
     Builtin(&'static str),
+    /// A Lua local in a script: its declaration (resolved to itself) or a use.
+    LuaLocal { name: String },
+    /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
+    /// `name` is the dotted path) or one that scripts set.
+    LuaGlobal { name: String },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -94,6 +100,10 @@ pub enum Def {
         state: Path,
         decl: TypeDeclKind,
         fields: Vec<String>,
+    },
+    /// A Lua local, declared at `decl` (a span of this file: each local's is unique).
+    LuaLocal {
+        decl: Span,
     },
 }
 
@@ -145,9 +155,25 @@ pub struct StateInfo {
     pub scope: Option<Scope>,
 }
 
+/// One `entry`/`exit`/`action` script block of a state, as the Lua analysis saw it.
+#[derive(Clone, Debug)]
+pub struct ScriptInfo {
+    /// Between `@{` and `}@`.
+    pub content: Span,
+    /// The state whose script it is.
+    pub state: Path,
+    pub locals: Vec<LocalInfo>,
+    /// Whether full_moon parsed it without errors.
+    pub parsed: bool,
+}
+
 /// The semantic model of one file.
 #[derive(Clone, Debug, Default)]
 pub struct FileModel {
+    /// The script blocks, in source order.
+    scripts: Vec<ScriptInfo>,
+    /// LF31xx: what the scripts' Lua means (spec §4.5.4: warnings at most).
+    lua_diagnostics: Vec<Diagnostic>,
     /// Sorted by position.
     occurrences: Vec<Occurrence>,
     /// Sorted by the start of the state's name (which is source order).
@@ -192,16 +218,35 @@ impl FileModel {
             machines,
             occurrences: Vec::new(),
             states: Vec::new(),
+            scripts: Vec::new(),
+            lua: LuaFile::default(),
         };
         if let Some(root) = &file.root {
             builder.state(root, None);
         }
         let mut occurrences = builder.occurrences;
         occurrences.sort_by_key(|o| (o.span.start, o.span.end));
+        let mut lua_diagnostics = builder.lua.diagnostics;
+        for (state, missing) in &builder.lua.missing {
+            let given: Vec<(TypeDeclKind, String)> = builder
+                .lua
+                .given
+                .iter()
+                .filter(|(s, _)| s == state)
+                .map(|(_, g)| g.clone())
+                .collect();
+            lua_diagnostics.extend(missing.diagnostic(&given));
+        }
+        lua_diagnostics.extend(sema::undefined_globals(
+            &builder.lua.global_reads,
+            &builder.lua.global_writes,
+        ));
         FileModel {
             occurrences,
             states: builder.states,
             links,
+            scripts: builder.scripts,
+            lua_diagnostics,
         }
     }
 
@@ -250,6 +295,24 @@ impl FileModel {
 
     pub fn occurrences(&self) -> &[Occurrence] {
         &self.occurrences
+    }
+
+    /// The script blocks of the file, in source order.
+    pub fn scripts(&self) -> &[ScriptInfo] {
+        &self.scripts
+    }
+
+    /// The script block whose content holds `offset` (its ends included).
+    pub fn script_at(&self, offset: u32) -> Option<&ScriptInfo> {
+        let index = self.scripts.partition_point(|s| s.content.end < offset);
+        self.scripts
+            .get(index)
+            .filter(|s| s.content.start <= offset && offset <= s.content.end)
+    }
+
+    /// The LF31xx diagnostics of the scripts (severities not yet configured).
+    pub fn lua_diagnostics(&self) -> &[Diagnostic] {
+        &self.lua_diagnostics
     }
 
     pub fn states(&self) -> &[StateInfo] {
@@ -356,6 +419,7 @@ impl FileModel {
                     | Role::FieldDecl { .. }
                     | Role::TypeKeyword { .. }
             ) && matches!(&o.resolved, Resolved::Local(d) if d == def)
+                || matches!((&o.role, def), (Role::LuaLocal { .. }, Def::LuaLocal { decl }) if *decl == o.span)
         })
     }
 
@@ -379,6 +443,20 @@ struct Builder<'a> {
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
     states: Vec<StateInfo>,
+    scripts: Vec<ScriptInfo>,
+    lua: LuaFile,
+}
+
+/// What the scripts of a file found, gathered for the checks that need the whole file.
+#[derive(Default)]
+struct LuaFile {
+    diagnostics: Vec<Diagnostic>,
+    global_reads: Vec<(Span, String)>,
+    global_writes: Vec<String>,
+    /// Per state: the top-level fields its `setResult{…}`/`setVariable{…}` literals give, and
+    /// the literals that lack some.
+    given: Vec<(Path, (TypeDeclKind, String))>,
+    missing: Vec<(Path, sema::Missing)>,
 }
 
 impl<'a> Builder<'a> {
@@ -469,7 +547,9 @@ impl<'a> Builder<'a> {
                 if let Some(condition) = &action.condition {
                     self.expr(condition, Some(frame));
                 }
+                self.script(&action.script, frame);
             }
+            Element::Entry(entry) | Element::Exit(entry) => self.script(&entry.script, frame),
             Element::TypeDecl(decl) => {
                 self.push(
                     decl.keyword,
@@ -487,7 +567,7 @@ impl<'a> Builder<'a> {
                 self.fields(&decl.ty, path, decl.kind, &mut Vec::new());
             }
             Element::Child(child) => self.state(child, Some(frame)),
-            Element::Entry(_) | Element::Exit(_) | Element::ClientData(_) => {}
+            Element::ClientData(_) => {}
         }
     }
 
@@ -532,6 +612,65 @@ impl<'a> Builder<'a> {
                 if let Some(target) = &port.target {
                     self.target(target, parent, Via::Target);
                 }
+            }
+        }
+    }
+
+    /// The uses of the robot API in a script block of the state `frame`, resolved like the
+    /// same names in conditions. The string form (`entry "…"`, LF0020) is not analysed: its
+    /// positions are those of an escaped string.
+    fn script(&mut self, script: &ast::Script, frame: &Frame<'a>) {
+        if script.form != ast::ScriptForm::Block {
+            return;
+        }
+        let Some(content) = self.source.get(script.content.range()) else {
+            return;
+        };
+        let facts = sema::analyse(content, script.content.start, self.scope(frame));
+        for used in facts.uses {
+            self.lua_use(used, frame);
+        }
+        self.lua.diagnostics.extend(facts.diagnostics);
+        self.lua.global_reads.extend(facts.global_reads);
+        self.lua.global_writes.extend(facts.global_writes);
+        let state = &frame.path;
+        self.lua
+            .given
+            .extend(facts.given.into_iter().map(|g| (state.clone(), g)));
+        self.lua
+            .missing
+            .extend(facts.missing.into_iter().map(|m| (state.clone(), m)));
+        self.scripts.push(ScriptInfo {
+            content: script.content,
+            state: frame.path.clone(),
+            locals: facts.locals,
+            parsed: facts.parsed,
+        });
+    }
+
+    fn lua_use(&mut self, used: LuaUse, frame: &Frame<'a>) {
+        match used {
+            LuaUse::Member { span, decl, fields } => self.member(span, decl, fields, Some(frame)),
+            LuaUse::ChildRef { span, name } => self.child_ref(span, &name, Some(frame)),
+            LuaUse::PortRef { span, child, name } => {
+                self.port_ref(span, &child, &name, Some(frame))
+            }
+            LuaUse::ChildResult {
+                span,
+                child,
+                fields,
+            } => self.child_result(span, &child, fields, Some(frame)),
+            LuaUse::Builtin { span, name } => {
+                self.push(span, Role::Builtin(name), Resolved::Unresolved, None)
+            }
+            LuaUse::Local { span, name, decl } => self.push(
+                span,
+                Role::LuaLocal { name },
+                Resolved::Local(Def::LuaLocal { decl }),
+                None,
+            ),
+            LuaUse::Global { span, name } => {
+                self.push(span, Role::LuaGlobal { name }, Resolved::Unresolved, None)
             }
         }
     }

@@ -701,7 +701,7 @@ pub fn is_valid_name(name: &str) -> bool {
 
 /// "Did you mean": the help line and the fix replacing `span` (the misspelt name, inside the
 /// quotes for a string) with `close`.
-trait DidYouMean {
+pub(crate) trait DidYouMean {
     fn did_you_mean(self, wanted: &str, close: &str, span: Span) -> Self;
 }
 

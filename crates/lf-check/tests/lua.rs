@@ -25,6 +25,22 @@ fn check(text: &str) -> Vec<Diagnostic> {
     lua::check(&parse.file, text, &machine)
 }
 
+/// Syntax (LF30xx) and meaning (LF31xx) of the scripts.
+fn check_all(text: &str) -> Vec<Diagnostic> {
+    let parse = lf_syntax::parse(text);
+    let mut diagnostics = check(text);
+    // What the scripts mean (LF31xx) comes with the semantic model.
+    let model = lf_check::model::FileModel::build(
+        &parse.file,
+        text,
+        &lf_check::model::NoMachines,
+        Vec::new(),
+    );
+    diagnostics.extend(model.lua_diagnostics().iter().cloned());
+    lf_syntax::diagnostic::sort(&mut diagnostics);
+    diagnostics
+}
+
 /// `line:col` (1-based, Unicode scalars) of the first diagnostic, and its message.
 fn first(text: &str) -> (String, String) {
     let diagnostics = check(text);
@@ -43,7 +59,7 @@ fn first(text: &str) -> (String, String) {
 fn fixtures() {
     insta::glob!("fixtures/lua/*.lf", |path| {
         let text = std::fs::read_to_string(path).unwrap_or_default();
-        let diagnostics = check(&text);
+        let diagnostics = check_all(&text);
         let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         if name.ends_with("_ok") {
             assert!(

@@ -67,6 +67,8 @@ pub fn highlights(source: &Source) -> Vec<Highlight> {
                 _ => (TokenClass::Function, PLAIN, true),
             },
             Role::PortRef { .. } => continue,
+            // Inside scripts: classified with the script's Lua tokens.
+            Role::LuaLocal { .. } | Role::LuaGlobal { .. } => continue,
         };
         words.insert(occurrence.span.start, class);
     }

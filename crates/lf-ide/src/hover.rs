@@ -51,6 +51,8 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
                 scope.as_ref().map(|s| s.join(".")).unwrap_or_default()
             ),
         },
+        Role::LuaGlobal { name } => lua_global_hover(name),
+        Role::LuaLocal { name } => lua_local_hover(resolver, source, occurrence, name)?,
         Role::ChildResult {
             parent,
             child,
@@ -69,6 +71,7 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
                 Symbol::State { .. } => state_hover(resolver, &symbol)?,
                 Symbol::Port { .. } => port_hover(resolver, &symbol)?,
                 Symbol::Field { .. } => field_hover(resolver, &symbol)?,
+                Symbol::Local { .. } => return None,
                 Symbol::External { machine, port } => external_hover(
                     machine,
                     port.as_deref(),
@@ -78,6 +81,52 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
         }
     };
     Some(HoverText { markdown, span })
+}
+
+/// A standard Lua name (`string.format`), a sandboxed one, or a global the scripts set.
+fn lua_global_hover(name: &str) -> String {
+    use lf_check::lua::stdlib;
+    if let Some(std) = stdlib::std_name(name) {
+        return match std.signature {
+            Some(signature) => format!("```lua\n{signature}\n```\n{} (Lua 5.3)", std.doc),
+            None => format!("`{name}` — {} (Lua 5.3)", std.doc),
+        };
+    }
+    if stdlib::is_sandboxed(name) {
+        return format!("`{name}` — not available on the robot: scripts cannot reach the host (Lua 5.3's `{name}` is removed).");
+    }
+    format!("`{name}` — a global set by this file's scripts")
+}
+
+/// A local: what it holds when known, and where it is declared.
+fn lua_local_hover(
+    resolver: &Resolver,
+    source: &Source,
+    occurrence: &Occurrence,
+    name: &str,
+) -> Option<String> {
+    let Resolved::Local(model::Def::LuaLocal { decl }) = &occurrence.resolved else {
+        return None;
+    };
+    let holds = source
+        .model()
+        .script_at(decl.start)
+        .and_then(|script| script.locals.iter().find(|l| l.decl == *decl))
+        .and_then(|local| local.holds.clone());
+    let mut text = format!("```lua\nlocal {name}\n```\n");
+    if let Some(holds) = holds {
+        text.push_str(&format!("holds `{holds}`; "));
+    }
+    let _ = resolver;
+    text.push_str(&format!(
+        "declared at line {}",
+        source
+            .line_index
+            .line_col(&source.text, decl.start, lf_syntax::Encoding::Scalar)
+            .line
+            + 1
+    ));
+    Some(text)
 }
 
 fn decl_word(decl: TypeDeclKind) -> &'static str {

@@ -29,6 +29,12 @@ pub enum Symbol {
         decl: TypeDeclKind,
         fields: Vec<String>,
     },
+    /// A Lua local of a script in the file `key`, declared at `decl`.
+    Local {
+        key: String,
+        name: String,
+        decl: Span,
+    },
     /// A machine that is not a workspace file (a library, or not found), and one of its ports.
     External {
         machine: String,
@@ -47,12 +53,13 @@ impl Symbol {
             Symbol::State { path, .. } => path.last().map(String::as_str).unwrap_or(""),
             Symbol::Port { name, .. } => name,
             Symbol::Field { fields, .. } => fields.last().map(String::as_str).unwrap_or(""),
+            Symbol::Local { name, .. } => name,
             Symbol::External { machine, port } => port.as_deref().unwrap_or(machine),
         }
     }
 
     /// The symbol of a definition in the file `key`.
-    fn local(key: &str, def: &Def) -> Symbol {
+    fn local(key: &str, def: &Def, source: &str) -> Symbol {
         let key = key.to_string();
         match def.clone() {
             Def::State(path) => Symbol::State { key, path },
@@ -66,6 +73,11 @@ impl Symbol {
                 state,
                 decl,
                 fields,
+            },
+            Def::LuaLocal { decl } => Symbol::Local {
+                key,
+                name: source.get(decl.range()).unwrap_or("").to_string(),
+                decl,
             },
         }
     }
@@ -85,15 +97,17 @@ impl Symbol {
                 decl,
                 fields,
             },
+            Symbol::Local { decl, .. } => Def::LuaLocal { decl },
             Symbol::External { .. } => return None,
         })
     }
 
     fn key(&self) -> Option<&str> {
         match self {
-            Symbol::State { key, .. } | Symbol::Port { key, .. } | Symbol::Field { key, .. } => {
-                Some(key)
-            }
+            Symbol::State { key, .. }
+            | Symbol::Port { key, .. }
+            | Symbol::Field { key, .. }
+            | Symbol::Local { key, .. } => Some(key),
             Symbol::External { .. } => None,
         }
     }
@@ -114,7 +128,7 @@ impl<'a> Resolver<'a> {
             return None; // a keyword, not a name
         }
         match &occurrence.resolved {
-            Resolved::Local(def) => Some(Symbol::local(&source.key, def)),
+            Resolved::Local(def) => Some(Symbol::local(&source.key, def, &source.text)),
             Resolved::Linked { machine, part } => match self.linked(source, machine) {
                 Some(target) => {
                     let key = target.key.clone();

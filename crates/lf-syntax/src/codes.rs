@@ -111,6 +111,17 @@ codes! {
     LF3002 Error "`<{attr}>` needs Lua 5.4; the robot runs Lua 5.3.5, which rejects it" "local x <const> = 1";
     LF3003 Hint "field `{f}` is a Lua keyword; scripts need `parameter[\"{f}\"]`" "parameterType { float end; }";
     LF3004 Hint "empty script" "entry @{ }@";
+    LF3101 Warning "`{path}` has no field `{f}`" "parameter.widht";
+    LF3102 Warning "`{path}` is read-only: assigning to it fails on the robot" "parameter.width = 1";
+    LF3103 Warning "`{state}` has no child `{x}`" "child(\"clsoe\")";
+    LF3104 Warning "child `{x}` has no port `{p}`" "child(\"close\").port(\"don\")";
+    LF3105 Warning "this table for `{path}` lacks the field(s) {f}, which are declared" "setResult({ grasped = true })";
+    LF3106 Warning "`{path}` has no field `{f}`" "setResult({ grasped = true, widht = 1 })";
+    LF3107 Warning "`{path}` is `{T}`, but this is {kind}" "setResult({ grasped = \"yes\" })";
+    LF3108 Warning "`{name}` is not defined: no script of this file sets it and Lua has no such global" "prnt(\"hi\")";
+    LF3109 Warning "the format uses `%{n}` but {m} argument(s) follow it" "printf(\"%1 of %2\", done)";
+    LF3110 Warning "`{name}` is not available on the robot: scripts cannot reach the host" "io.write(\"x\")";
+    LF3111 Warning "`parent` is reserved; its meaning is unknown and using it fails at run time" "parent.result";
     // §4.5.5 Desk apps and clientData
     LF4001 Error "{kind} `{root}` needs a port `{port}`" "app with port success …";
     LF4002 Error "{kind} needs a `name`" "the docs' Timer example";

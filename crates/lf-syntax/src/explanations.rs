@@ -383,6 +383,61 @@ explanations! {
         "It does nothing on the robot; often a leftover or an unfinished edit."
         "Write the script, or remove the element."
     }
+    LF3101 "lua/lf3101_unknown_field" {
+        "A script reads a field that the type of `parameter`, `result`, `variable` or a child's `result` does not declare."
+        "Lua gives `nil` for it without complaint; the robot then moves with a missing value, or the script fails later where the value is used."
+        "Use a declared field (the quick fix offers the closest one), or declare the field in the type."
+    }
+    LF3102 "lua/lf3102_parameter_assignment" {
+        "A script assigns to `parameter` or to a field inside it."
+        "`parameter` is read-only while the state runs; the assignment fails at run time and the state ends in an error."
+        "Keep the value in a local, or in `variable` through `setVariable`."
+    }
+    LF3103 "lua/lf3103_unknown_child" {
+        "A script calls `child(\"x\")` with a name that is not a child of its state."
+        "`child` gives `nil` for it, so `.port(…)` or `.result` fails at run time (Franka's compiler does not notice: `fe_lib_weight__wait` reads a non-existent `child(\"service_error\")`)."
+        "Name one of the state's children (the quick fix offers the closest one)."
+    }
+    LF3104 "lua/lf3104_unknown_port" {
+        "A script asks `child(\"x\").port(\"p\")` for a port that child x does not have."
+        "The port never fires, so the script waits forever or takes the wrong branch."
+        "Name one of the child's ports (the quick fix offers the closest one)."
+    }
+    LF3105 "lua/lf3105_missing_field" {
+        "A table literal given to `setResult` or `setVariable` lacks fields that the type declares."
+        "A value that does not fit the declared type is a run-time error naming the state and the field."
+        "Give every declared field in the table."
+    }
+    LF3106 "lua/lf3106_unknown_table_field" {
+        "A table literal given to `setResult` or `setVariable` has a field that the type does not declare (often a misspelling)."
+        "The value does not fit the declared type: a run-time error, and the declared field stays unset."
+        "Use the declared field name (the quick fix offers the closest one), or declare the field."
+    }
+    LF3107 "lua/lf3107_wrong_literal" {
+        "A literal in `setResult`/`setVariable` (a number, string, boolean or table) is of another kind than the declared type of its field."
+        "The value does not fit the declared type: a run-time error naming the state and the field."
+        "Give a value of the declared type, or change the declaration."
+    }
+    LF3108 "lua/lf3108_undefined_global" {
+        "A script reads a global that no script of the file sets and that is neither the robot's nor Lua 5.3's (often a misspelling such as `prnt`)."
+        "It is `nil`: calling it fails at run time, comparing with it silently gives `false`."
+        "Fix the name (the quick fix offers the closest known one), declare it `local`, or set it in an `entry` script."
+    }
+    LF3109 "lua/lf3109_printf_arguments" {
+        "The placeholders `%1`, `%2`, … of a `printf` format and the arguments after it do not match."
+        "The log shows a raw `%2`, or drops a value you meant to see, exactly when you need it to find a problem."
+        "Give one argument per placeholder."
+    }
+    LF3110 "lua/lf3110_sandboxed_library" {
+        "A script uses a part of Lua's library the robot removes: `io`, `os` (except `os.time` and `os.clock`), `debug`, `package`, `require`, `load`, `loadfile`, `dofile`."
+        "Robot scripts cannot reach the host; the name is `nil` there and the script fails at run time."
+        "Use the robot's API instead (`print`/`printf` for output, `os.clock` for time)."
+    }
+    LF3111 "lua/lf3111_parent" {
+        "A script uses `parent`, a name Franka's editor lists but whose meaning is unknown."
+        "Using it is a run-time error under `lfc run`; on the robot its behaviour is undocumented."
+        "Read what you need from `parameter` (given by the parent's `where`), or pass it down explicitly."
+    }
     LF4001 "desk/lf4001_port_case" {
         "A Desk app or group lacks a port `Success` or `Error` (names are case-sensitive; `success` does not count)."
         "Desk connects apps through `Success` and `Error`; without them the app cannot be placed in a task, or never reports how it ended."

@@ -310,6 +310,8 @@ fn references_of_a_result_field_include_child_result_uses_in_other_files() {
     let mut expected = vec![
         (s.gripper.clone(), s.range(GRIPPER, "width;", 0, 0, 5)),
         (s.cell.clone(), s.range(CELL, "result.width", 0, 7, 5)),
+        // The key of the `setResult{…}` literal in the entry script (issue 14).
+        (s.gripper.clone(), s.range(GRIPPER, "width = 0.1", 0, 0, 5)),
     ];
     expected.sort_by_key(|(u, r)| (u.clone(), r.to_string()));
     assert_eq!(found, expected);
