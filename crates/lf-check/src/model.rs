@@ -72,6 +72,9 @@ pub enum Role {
     TypeKeyword { state: Path, decl: TypeDeclKind },
     /// A known name: `child`, `service`, `parameter`, `port`, `setResult` …
     Builtin(&'static str),
+    /// A field name in the `where` value of `state`: it gives the field `fields` of the
+    /// state's parameterType.
+    WhereField { state: Path, fields: Vec<String> },
     /// A Lua local in a script: its declaration (resolved to itself) or a use.
     LuaLocal { name: String },
     /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
@@ -130,6 +133,8 @@ pub enum Part {
     Port(String),
     /// Its `resultType` (`fields` empty) or a field of it.
     Result(Vec<String>),
+    /// A field of its `parameterType` (given by a `where` value).
+    Parameter(Vec<String>),
 }
 
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -517,6 +522,7 @@ impl<'a> Builder<'a> {
         }
         if let Some(where_clause) = &state.where_clause {
             self.expr(&where_clause.value, parent);
+            self.where_fields(&where_clause.value, state, &frame.path, &mut Vec::new());
         }
     }
 
@@ -672,6 +678,63 @@ impl<'a> Builder<'a> {
             LuaUse::Global { span, name } => {
                 self.push(span, Role::LuaGlobal { name }, Resolved::Unresolved, None)
             }
+        }
+    }
+
+    /// The field names of a `where` value: uses of the fields of `state`'s parameterType (its
+    /// own declaration, or a linked machine's), so that renaming a field renames them.
+    fn where_fields(
+        &mut self,
+        value: &ast::Expr,
+        state: &State,
+        path: &Path,
+        prefix: &mut Vec<String>,
+    ) {
+        match &value.kind {
+            ExprKind::Struct(fields) => {
+                for field in fields {
+                    prefix.push(field.name.text.clone());
+                    let resolved = match &state.kind {
+                        StateKind::Inline(_) => match state
+                            .type_decl(TypeDeclKind::Parameter)
+                            .and_then(|d| field_in(&d.ty, prefix))
+                        {
+                            Some(_) => Resolved::Local(Def::Field {
+                                state: path.clone(),
+                                decl: TypeDeclKind::Parameter,
+                                fields: prefix.clone(),
+                            }),
+                            None => Resolved::Unresolved,
+                        },
+                        StateKind::Link(ast::Link {
+                            target: ast::LinkTarget::Static(target),
+                            ..
+                        }) => Resolved::Linked {
+                            machine: target.text.clone(),
+                            part: Part::Parameter(prefix.clone()),
+                        },
+                        _ => Resolved::Unresolved,
+                    };
+                    self.push(
+                        field.name.span,
+                        Role::WhereField {
+                            state: path.clone(),
+                            fields: prefix.clone(),
+                        },
+                        resolved,
+                        None,
+                    );
+                    self.where_fields(&field.value, state, path, prefix);
+                    prefix.pop();
+                }
+            }
+            ExprKind::Array(items) => {
+                for item in items {
+                    self.where_fields(item, state, path, prefix);
+                }
+            }
+            ExprKind::Paren(inner) => self.where_fields(inner, state, path, prefix),
+            _ => {}
         }
     }
 

@@ -217,6 +217,10 @@ fn enclosing_block(before: &[&Token], source: &str) -> Option<Block> {
 }
 
 pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<CompletionItem> {
+    // Inside a script: Lua, never the state body's elements.
+    if let Some(items) = crate::script::complete(snapshot, source, offset) {
+        return items;
+    }
     let parse = source.parse();
     let text = source.text.as_str();
     let (before, current) = context(&parse.tokens, offset);

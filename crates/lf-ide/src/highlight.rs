@@ -57,7 +57,9 @@ pub fn highlights(source: &Source) -> Vec<Highlight> {
             Role::PortDecl { .. } => (TokenClass::Property, true, PLAIN),
             Role::LinkPort { .. } => (TokenClass::Property, PLAIN, PLAIN),
             Role::LinkTarget { .. } => (TokenClass::Namespace, PLAIN, PLAIN),
-            Role::Member { .. } | Role::ChildResult { .. } => (TokenClass::Property, PLAIN, PLAIN),
+            Role::Member { .. } | Role::ChildResult { .. } | Role::WhereField { .. } => {
+                (TokenClass::Property, PLAIN, PLAIN)
+            }
             Role::FieldDecl { .. } => (TokenClass::Property, true, PLAIN),
             Role::TypeKeyword { .. } => continue,
             Role::Builtin(name) => match name {

@@ -112,7 +112,7 @@ fn lua_local_hover(
         .model()
         .script_at(decl.start)
         .and_then(|script| script.locals.iter().find(|l| l.decl == *decl))
-        .and_then(|local| local.holds.clone());
+        .and_then(|local| local.holds.describe());
     let mut text = format!("```lua\nlocal {name}\n```\n");
     if let Some(holds) = holds {
         text.push_str(&format!("holds `{holds}`; "));
@@ -396,21 +396,23 @@ fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
     else {
         return None;
     };
-    let (_, file_model) = resolver.model_of(symbol)?;
+    let (owner, file_model) = resolver.model_of(symbol)?;
     let def = model::Def::Field {
         state: state.clone(),
         decl: *decl,
         fields: fields.clone(),
     };
-    let ty = file_model.declared(&def)?.ty.as_ref()?;
+    let declared = file_model.declared(&def)?;
+    let ty = declared.ty.as_ref()?;
     Some(format!(
-        "**field** `{}.{}`\n```lf\n{} {};\n```\nin the {} of `{}`",
+        "**field** `{}.{}`\n```lf\n{} {};\n```\nin the {} of `{}` ({})",
         decl_word(*decl),
         fields.join("."),
         ty.display(),
         fields.last()?,
         decl.keyword(),
-        state.join(".")
+        state.join("."),
+        location_note(resolver.snapshot, owner, declared.span.start)
     ))
 }
 

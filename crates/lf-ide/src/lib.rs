@@ -14,6 +14,7 @@ pub mod navigation;
 pub mod outline;
 pub mod rename;
 pub mod resolve;
+pub mod script;
 pub mod snapshot;
 pub mod source;
 

@@ -9,7 +9,9 @@ use std::sync::Arc;
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum RenameError {
-    #[error("nothing to rename here: only states and ports can be renamed")]
+    #[error(
+        "nothing to rename here: only states, ports, type fields and Lua locals can be renamed"
+    )]
     NotRenamable,
     #[error("`{0}` is defined outside the workspace and cannot be renamed here")]
     OutsideWorkspace(String),
@@ -23,6 +25,10 @@ pub enum RenameError {
     StateClash { parent: String, name: String },
     #[error("`{state}` already has a port `{name}`")]
     PortClash { state: String, name: String },
+    #[error("`{owner}` already has a field `{name}`")]
+    FieldClash { owner: String, name: String },
+    #[error("`{0}` is a Lua keyword: scripts could not write `parameter.{0}`")]
+    LuaKeyword(String),
 }
 
 /// Whether `name` is a keyword (`port`, `true`, `and` …) rather than an identifier, asked of the
@@ -48,7 +54,7 @@ pub fn prepare(
         Symbol::External { machine, port } => Err(RenameError::OutsideWorkspace(
             port.clone().unwrap_or_else(|| machine.clone()),
         )),
-        Symbol::Field { .. } => Err(RenameError::NotRenamable),
+        Symbol::Field { fields, .. } if fields.is_empty() => Err(RenameError::NotRenamable),
         Symbol::State { path, .. } if path.len() == 1 => Err(RenameError::Root(path[0].clone())),
         _ => Ok((symbol, occurrence.span)),
     }
@@ -95,7 +101,52 @@ pub fn rename(
                 });
             }
         }
+        Symbol::Field {
+            key,
+            state,
+            decl,
+            fields,
+        } => {
+            if is_keyword(new_name) || lf_check::lua::is_lua_keyword(new_name) {
+                return Err(RenameError::LuaKeyword(new_name.to_string()));
+            }
+            let owner = resolver.source(key).ok_or(RenameError::NotRenamable)?;
+            let node =
+                model::state_at(&owner.parse().file, state).ok_or(RenameError::NotRenamable)?;
+            let declared = node.type_decl(*decl).ok_or(RenameError::NotRenamable)?;
+            let (last, init) = fields.split_last().ok_or(RenameError::NotRenamable)?;
+            let siblings = match init.is_empty() {
+                true => Some(&declared.ty),
+                false => model::field_in(&declared.ty, init).map(|f| &f.ty),
+            };
+            let clash = siblings.is_some_and(|ty| struct_has(ty, new_name));
+            if new_name != last && clash {
+                let mut owner = vec![decl.keyword().to_string()];
+                owner.extend(init.iter().cloned());
+                return Err(RenameError::FieldClash {
+                    owner: owner.join("."),
+                    name: new_name.to_string(),
+                });
+            }
+        }
+        Symbol::Local { .. } => {
+            if lf_check::lua::is_lua_keyword(new_name) {
+                return Err(RenameError::Keyword(new_name.to_string()));
+            }
+        }
         _ => return Err(RenameError::NotRenamable),
     }
     Ok(resolver.references(&symbol))
+}
+
+/// Whether the struct `ty` leads to (through arrays) has a field `name`.
+fn struct_has(ty: &lf_syntax::ast::Type, name: &str) -> bool {
+    let mut ty = ty;
+    while let lf_syntax::ast::TypeKind::Array { element, .. } = &ty.kind {
+        ty = element;
+    }
+    match &ty.kind {
+        lf_syntax::ast::TypeKind::Struct(fields) => fields.iter().any(|f| f.name.text == name),
+        _ => false,
+    }
 }

@@ -146,6 +146,12 @@ impl<'a> Resolver<'a> {
                             decl: TypeDeclKind::Result,
                             fields: fields.clone(),
                         },
+                        Part::Parameter(fields) => Symbol::Field {
+                            key,
+                            state: root,
+                            decl: TypeDeclKind::Parameter,
+                            fields: fields.clone(),
+                        },
                     })
                     // A part the target does not declare names nothing.
                     .filter(|symbol| self.declaration(symbol).is_some())
@@ -159,7 +165,7 @@ impl<'a> Resolver<'a> {
                         machine: machine.clone(),
                         port: Some(name.clone()),
                     }),
-                    Part::Result(_) => None,
+                    Part::Result(_) | Part::Parameter(_) => None,
                 },
             },
             Resolved::InterfaceResult { .. } | Resolved::Unresolved => None,

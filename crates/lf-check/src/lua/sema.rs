@@ -65,8 +65,8 @@ pub struct LocalInfo {
     pub decl: Span,
     /// From the end of its declaration to the end of its block.
     pub visible: Span,
-    /// What it holds when known (`child "x"`, `parameter.a`), for hovers.
-    pub holds: Option<String>,
+    /// What it holds when known (`child("x")`, `parameter.a`), for hovers and completion.
+    pub holds: Value,
 }
 
 /// What one walk found in a script.
@@ -136,8 +136,8 @@ fn missing_fields(
 }
 
 /// What an expression is known to hold.
-#[derive(Clone, PartialEq, Debug)]
-enum Value {
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Value {
     Unknown,
     /// `parameter` / `result` / `variable` followed by fields.
     Root(TypeDeclKind, Vec<String>),
@@ -153,7 +153,8 @@ enum Value {
 }
 
 impl Value {
-    fn describe(&self) -> Option<String> {
+    /// How hovers name it (`child("x").result.f`); `None` when nothing is known.
+    pub fn describe(&self) -> Option<String> {
         Some(match self {
             Value::Root(decl, fields) => path_text(decl_word(*decl), fields),
             Value::Child(x) => format!("child(\"{x}\")"),
@@ -282,7 +283,7 @@ impl Walker<'_> {
             name: name.clone(),
             decl: span,
             visible: Span::new(from.max(span.end), to.max(from)),
-            holds: value.describe(),
+            holds: value.clone(),
         });
         if let Some(block) = self.blocks.last_mut() {
             block.push(Local {
