@@ -8,6 +8,7 @@
 
 pub mod sema;
 pub mod stdlib;
+pub mod tokens;
 
 use lf_syntax::ast::{self, Element, StateKind};
 use lf_syntax::{Code, Diagnostic, Span};

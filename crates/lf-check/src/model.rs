@@ -232,15 +232,13 @@ impl FileModel {
         let mut occurrences = builder.occurrences;
         occurrences.sort_by_key(|o| (o.span.start, o.span.end));
         let mut lua_diagnostics = builder.lua.diagnostics;
+        let mut given: HashMap<&Path, Vec<(TypeDeclKind, String)>> = HashMap::new();
+        for (state, field) in &builder.lua.given {
+            given.entry(state).or_default().push(field.clone());
+        }
         for (state, missing) in &builder.lua.missing {
-            let given: Vec<(TypeDeclKind, String)> = builder
-                .lua
-                .given
-                .iter()
-                .filter(|(s, _)| s == state)
-                .map(|(_, g)| g.clone())
-                .collect();
-            lua_diagnostics.extend(missing.diagnostic(&given));
+            let fields = given.get(state).map(Vec::as_slice).unwrap_or_default();
+            lua_diagnostics.extend(missing.diagnostic(fields));
         }
         lua_diagnostics.extend(sema::undefined_globals(
             &builder.lua.global_reads,

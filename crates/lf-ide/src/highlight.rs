@@ -69,8 +69,15 @@ pub fn highlights(source: &Source) -> Vec<Highlight> {
                 _ => (TokenClass::Function, PLAIN, true),
             },
             Role::PortRef { .. } => continue,
-            // Inside scripts: classified with the script's Lua tokens.
-            Role::LuaLocal { .. } | Role::LuaGlobal { .. } => continue,
+            Role::LuaLocal { .. } => {
+                let declared = matches!(
+                    occurrence.resolved,
+                    lf_check::model::Resolved::Local(lf_check::model::Def::LuaLocal { decl })
+                        if decl == occurrence.span
+                );
+                (TokenClass::Variable, declared, PLAIN)
+            }
+            Role::LuaGlobal { ref name } => lua_global(name),
         };
         words.insert(occurrence.span.start, class);
     }
@@ -86,6 +93,9 @@ pub fn highlights(source: &Source) -> Vec<Highlight> {
                 Some((TokenClass::String, PLAIN, PLAIN))
             }
             TokenKind::Script | TokenKind::Error(lf_syntax::token::LexError::UnclosedScript) => {
+                if script_tokens(&source.text, token.span, &words, &mut out) {
+                    continue;
+                }
                 Some((TokenClass::Macro, PLAIN, PLAIN))
             }
             TokenKind::Number => Some((TokenClass::Number, PLAIN, PLAIN)),
@@ -118,6 +128,70 @@ pub fn highlights(source: &Source) -> Vec<Highlight> {
         }
     }
     out
+}
+
+/// A Lua global: a standard function or library (built-in), or a name the scripts set.
+fn lua_global(name: &str) -> Classified {
+    use lf_check::lua::stdlib;
+    match stdlib::std_name(name) {
+        Some(std) if std.signature.is_some() => (TokenClass::Function, PLAIN, true),
+        Some(_) => (TokenClass::Namespace, PLAIN, true),
+        None if stdlib::is_sandboxed(name) => (TokenClass::Namespace, PLAIN, true),
+        None => (TokenClass::Variable, PLAIN, PLAIN),
+    }
+}
+
+/// The highlights of a script block `@{ … }@` by its Lua tokens: keywords, strings, numbers,
+/// comments, operators, and names by what the model says they are (robot API, fields,
+/// locals, globals). `false` for the string form and unclosed blocks (one span, as before).
+fn script_tokens(
+    text: &str,
+    span: Span,
+    words: &HashMap<u32, Classified>,
+    out: &mut Vec<Highlight>,
+) -> bool {
+    let Some(whole) = text.get(span.range()) else {
+        return false;
+    };
+    if !whole.starts_with("@{") || !whole.ends_with("}@") || whole.len() < 4 {
+        return false;
+    }
+    let content = Span::new(span.start + 2, span.end - 2);
+    let mut push = |span: Span, (class, declaration, builtin): Classified| {
+        out.push(Highlight {
+            span,
+            class,
+            declaration,
+            builtin,
+        })
+    };
+    push(
+        Span::new(span.start, span.start + 2),
+        (TokenClass::Macro, PLAIN, PLAIN),
+    );
+    let mut after_dot = false;
+    for (token, class) in lf_check::lua::tokens::classify(&text[content.range()], content.start) {
+        use lf_check::lua::tokens::LuaClass;
+        let classified = match class {
+            LuaClass::Keyword => (TokenClass::Keyword, PLAIN, PLAIN),
+            LuaClass::String => (TokenClass::String, PLAIN, PLAIN),
+            LuaClass::Number => (TokenClass::Number, PLAIN, PLAIN),
+            LuaClass::Comment => (TokenClass::Comment, PLAIN, PLAIN),
+            LuaClass::Operator => (TokenClass::Operator, PLAIN, PLAIN),
+            LuaClass::Name => words.get(&token.start).copied().unwrap_or(match after_dot {
+                true => (TokenClass::Property, PLAIN, PLAIN),
+                false => (TokenClass::Variable, PLAIN, PLAIN),
+            }),
+        };
+        after_dot =
+            class == LuaClass::Operator && matches!(text.get(token.range()), Some("." | ":"));
+        push(token, classified);
+    }
+    push(
+        Span::new(span.end - 2, span.end),
+        (TokenClass::Macro, PLAIN, PLAIN),
+    );
+    true
 }
 
 /// Type words in type positions and clientData keys / struct literal field names.

@@ -57,5 +57,9 @@ fn types_links_and_scripts() {
     assert_eq!(find("float"), Some((TokenClass::Type, false, true)));
     assert_eq!(find("x"), Some((TokenClass::Property, true, false)));
     assert_eq!(find("motion"), Some((TokenClass::Namespace, false, false)));
-    assert_eq!(find("@{ x = 1 }@"), Some((TokenClass::Macro, false, false)));
+    // A script block is highlighted by its Lua tokens between its delimiters (issue 14).
+    assert_eq!(find("@{"), Some((TokenClass::Macro, false, false)));
+    assert_eq!(find("="), Some((TokenClass::Operator, false, false)));
+    assert_eq!(find("1"), Some((TokenClass::Number, false, false)));
+    assert_eq!(find("}@"), Some((TokenClass::Macro, false, false)));
 }

@@ -303,3 +303,73 @@ fn references_and_highlights_include_lua_uses() {
     );
     assert_eq!(uses.iter().filter(|u| u.declaration).count(), 1);
 }
+
+#[test]
+fn scripts_are_highlighted_by_meaning() {
+    use lf_ide::highlight::TokenClass;
+    let text =
+        cell("local g = child(\"close\") -- c\n      print(parameter.width, g, 1, string.format)");
+    let fixture = Fixture::new(&text);
+    let highlights = lf_ide::highlight::highlights(&fixture.file);
+    let class_of = |needle: &str, n: usize| {
+        let at = text
+            .match_indices(needle)
+            .nth(n)
+            .map(|(i, _)| i as u32)
+            .expect("needle");
+        highlights
+            .iter()
+            .find(|h| h.span.start == at)
+            .map(|h| (h.class, h.declaration, h.builtin))
+    };
+    assert_eq!(
+        class_of("local g", 0),
+        Some((TokenClass::Keyword, false, false))
+    );
+    assert_eq!(
+        class_of("g = child", 0),
+        Some((TokenClass::Variable, true, false))
+    );
+    assert_eq!(
+        class_of("child(\"close\") --", 0),
+        Some((TokenClass::Function, false, true))
+    );
+    assert_eq!(
+        class_of("\"close\") --", 0),
+        Some((TokenClass::String, false, false))
+    );
+    assert_eq!(
+        class_of("-- c", 0),
+        Some((TokenClass::Comment, false, false))
+    );
+    assert_eq!(
+        class_of("print(", 0),
+        Some((TokenClass::Function, false, true))
+    );
+    assert_eq!(
+        class_of("parameter.width", 0),
+        Some((TokenClass::Variable, false, true))
+    );
+    assert_eq!(
+        class_of("width, g", 0),
+        Some((TokenClass::Property, false, false))
+    );
+    assert_eq!(
+        class_of("g, 1", 0),
+        Some((TokenClass::Variable, false, false))
+    );
+    assert_eq!(
+        class_of("1, string", 0),
+        Some((TokenClass::Number, false, false))
+    );
+    assert_eq!(
+        class_of("string.format", 0),
+        Some((TokenClass::Namespace, false, true))
+    );
+    assert_eq!(
+        class_of("format)", 0),
+        Some((TokenClass::Function, false, true))
+    );
+    // The script's delimiters stay marked as the embedded language's.
+    assert_eq!(class_of("@{", 0), Some((TokenClass::Macro, false, false)));
+}

@@ -1203,6 +1203,7 @@ fn single_table(args: &FunctionArgs) -> Option<&ast::TableConstructor> {
 
 /// LF3108 for globals read in a file's scripts that none of them sets and nobody defines.
 pub fn undefined_globals(reads: &[(Span, String)], writes: &[String]) -> Vec<Diagnostic> {
+    let written: std::collections::BTreeSet<&str> = writes.iter().map(String::as_str).collect();
     let mut known: Vec<&str> = crate::builtins::BUILTINS
         .iter()
         .filter(|b| {
@@ -1217,10 +1218,10 @@ pub fn undefined_globals(reads: &[(Span, String)], writes: &[String]) -> Vec<Dia
             .filter(|s| !s.name.contains('.'))
             .map(|s| s.name),
     );
-    known.extend(writes.iter().map(String::as_str));
+    known.extend(written.iter().copied());
     reads
         .iter()
-        .filter(|(_, name)| !writes.iter().any(|w| w == name))
+        .filter(|(_, name)| !written.contains(name.as_str()))
         .map(|(span, name)| {
             let mut diagnostic = Diagnostic::new(
                 Code::LF3108,
