@@ -235,3 +235,60 @@ fn agrees_with_luac_5_3() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The uses of the robot API in scripts are occurrences at exact `.lf` bytes: a script on the
+/// `@{` line, CRLF line ends, non-ASCII text before the name.
+#[test]
+fn script_uses_keep_exact_positions() {
+    use lf_check::model::{Def, FileModel, NoMachines, Resolved, Role};
+    let text = "m {\r\n  port done child(\"c\").port(\"ok\")\r\n  parameterType { float width; }\r\n  entry @{ print(\"🤖\", parameter.width) }@\r\n  exit @{\r\n    -- ロボット\r\n    local g = child(\"c\")\r\n    print(g.result.ok, g.port(\"ok\"))\r\n  }@\r\n  --> c { port ok true resultType { bool ok; } }\r\n}\r\n";
+    let parse = lf_syntax::parse(text);
+    assert!(!parse.has_errors(), "{:?}", parse.diagnostics);
+    let model = FileModel::build(&parse.file, text, &NoMachines, Vec::new());
+    let written = |role: fn(&Role) -> bool| -> Vec<&str> {
+        model
+            .occurrences()
+            .iter()
+            .filter(|o| role(&o.role))
+            .filter(|o| {
+                text.find("entry @{")
+                    .is_some_and(|at| o.span.start as usize > at)
+            })
+            .map(|o| &text[o.span.range()])
+            .collect()
+    };
+    assert_eq!(written(|r| matches!(r, Role::Member { .. })), vec!["width"]);
+    assert_eq!(
+        written(|r| matches!(r, Role::ChildResult { fields, .. } if !fields.is_empty())),
+        vec!["ok"]
+    );
+    assert_eq!(
+        written(|r| matches!(r, Role::LuaLocal { .. })),
+        vec!["g", "g", "g"]
+    );
+    // `child("c")` in the script names the state c; `g.port("ok")` its port.
+    let child = model
+        .occurrences()
+        .iter()
+        .filter(|o| matches!(o.role, Role::StateRef { .. }))
+        .last()
+        .expect("child(\"c\") in the script");
+    assert_eq!(&text[child.span.range()], "c");
+    assert_eq!(
+        child.resolved,
+        Resolved::Local(Def::State(vec!["m".into(), "c".into()]))
+    );
+    let port = model
+        .occurrences()
+        .iter()
+        .filter(|o| matches!(o.role, Role::PortRef { .. }))
+        .last()
+        .expect("g.port(\"ok\")");
+    assert_eq!(&text[port.span.range()], "ok");
+    assert!(matches!(port.resolved, Resolved::Local(Def::Port { .. })));
+    assert!(
+        model.lua_diagnostics().is_empty(),
+        "{:?}",
+        model.lua_diagnostics()
+    );
+}
