@@ -109,7 +109,23 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     let definition_at = after(&text, "-> ");
     let mut hovers = Vec::new();
     let mut definitions = Vec::new();
+    let mut completions = Vec::new();
     for _ in 0..rounds * 3 {
+        // Completion inside the script being typed into (Lua names: locals, the robot's API,
+        // the standard library).
+        let start = Instant::now();
+        let result = client.call(
+            "textDocument/completion",
+            text_document_position(&file, at.clone()),
+        );
+        completions.push(start.elapsed());
+        assert!(
+            result.as_array().is_some_and(|items| !items.is_empty())
+                || result["items"]
+                    .as_array()
+                    .is_some_and(|items| !items.is_empty()),
+            "completion answered inside the script: {result}"
+        );
         let start = Instant::now();
         let result = client.call(
             "textDocument/hover",
@@ -130,7 +146,7 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     }
     println!(
         "{label} ({} bytes, {count} diagnostics): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
-         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
+         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; completion in a script p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
         text.len(),
         ms(percentile(&mut first, 0.5)),
         ms(percentile(&mut first, 0.95)),
@@ -140,6 +156,8 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         ms(percentile(&mut hovers, 0.95)),
         ms(percentile(&mut definitions, 0.5)),
         ms(percentile(&mut definitions, 0.95)),
+        ms(percentile(&mut completions, 0.5)),
+        ms(percentile(&mut completions, 0.95)),
         client.server_peak_rss_kib().unwrap_or(0) / 1024,
     );
     client.shutdown();

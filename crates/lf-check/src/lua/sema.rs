@@ -428,7 +428,18 @@ impl Walker<'_> {
             .offset_of(body.parameters_parentheses().tokens().1, true)
             .unwrap_or(self.base);
         let to = self.base + body.end_token().token().start_position().bytes() as u32;
-        let _ = method; // `self` has no declaration to point at.
+        if method {
+            // `self` is declared by the `:` of `function t:m()`; it has no name to point at,
+            // so it is in scope without an occurrence.
+            let at = Span::new(from, from);
+            if let Some(block) = self.blocks.last_mut() {
+                block.push(Local {
+                    name: "self".to_string(),
+                    decl: at,
+                    value: Value::Unknown,
+                });
+            }
+        }
         for parameter in body.parameters() {
             if let Parameter::Name(token) = parameter {
                 self.declare(token, Value::Unknown, from, to);
@@ -518,7 +529,7 @@ impl Walker<'_> {
         let span = self.span(token);
         if let Some(local) = self.lookup(&word) {
             let (decl, value) = (local.decl, local.value.clone());
-            if let Some(span) = span {
+            if let (Some(span), false) = (span, decl.is_empty()) {
                 self.facts.uses.push(LuaUse::Local {
                     span,
                     name: word,
@@ -1266,6 +1277,12 @@ mod tests {
             &text[(span.start - 10) as usize..(span.end - 10) as usize],
             "f"
         );
+    }
+
+    #[test]
+    fn self_is_a_local_of_methods() {
+        let facts = analyse("local t = {}\nfunction t:m() return self end", 0, None);
+        assert!(facts.global_reads.is_empty(), "{:?}", facts.global_reads);
     }
 
     #[test]
