@@ -270,8 +270,7 @@ fn script_uses_keep_exact_positions() {
     let child = model
         .occurrences()
         .iter()
-        .filter(|o| matches!(o.role, Role::StateRef { .. }))
-        .last()
+        .rfind(|o| matches!(o.role, Role::StateRef { .. }))
         .expect("child(\"c\") in the script");
     assert_eq!(&text[child.span.range()], "c");
     assert_eq!(
@@ -281,8 +280,7 @@ fn script_uses_keep_exact_positions() {
     let port = model
         .occurrences()
         .iter()
-        .filter(|o| matches!(o.role, Role::PortRef { .. }))
-        .last()
+        .rfind(|o| matches!(o.role, Role::PortRef { .. }))
         .expect("g.port(\"ok\")");
     assert_eq!(&text[port.span.range()], "ok");
     assert!(matches!(port.resolved, Resolved::Local(Def::Port { .. })));
