@@ -643,7 +643,7 @@ impl<'a> Builder<'a> {
         let Some(content) = self.source.get(script.content.range()) else {
             return;
         };
-        let facts = sema::analyse(content, script.content.start, self.scope(frame));
+        let facts = sema::analyse_cached(content, script.content.start, self.scope(frame));
         for used in facts.uses {
             self.lua_use(used, frame);
         }

@@ -21,6 +21,8 @@ use full_moon::tokenizer::{Symbol, TokenReference, TokenType};
 use full_moon::LuaVersion;
 use lf_syntax::ast::TypeDeclKind;
 use lf_syntax::{Code, Diagnostic, Span};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// A use of a name inside a script, before lf-check's model resolves it.
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -187,6 +189,101 @@ struct Local {
     name: String,
     decl: Span,
     value: Value,
+}
+
+/// Facts of scripts analysed before, at base 0, by script text (with the scope they were
+/// analysed in). An edit changes few scripts, but every model build walks all of them: the
+/// language server rebuilds a file's model on each keystroke. Bounded like the Lua verdicts
+/// (`ScriptCache`): cleared when the texts it holds pass [`FACTS_LIMIT`] bytes.
+struct FactsCache {
+    entries: HashMap<Box<str>, Vec<(Option<Scope>, Arc<ScriptFacts>)>>,
+    bytes: usize,
+}
+
+const FACTS_LIMIT: usize = 32 << 20;
+
+static FACTS: Mutex<Option<FactsCache>> = Mutex::new(None);
+
+/// [`analyse`], answered from the process's cache when the same text was analysed in an equal
+/// scope before.
+pub fn analyse_cached(content: &str, base: u32, scope: Option<&Scope>) -> ScriptFacts {
+    let lock = || FACTS.lock().unwrap_or_else(|p| p.into_inner());
+    let found = lock()
+        .as_ref()
+        .and_then(|cache| cache.entries.get(content))
+        .and_then(|known| {
+            known
+                .iter()
+                .find(|(s, _)| s.as_ref() == scope)
+                .map(|(_, facts)| facts.clone())
+        });
+    let facts = match found {
+        Some(facts) => facts,
+        None => {
+            let facts = Arc::new(analyse(content, 0, scope));
+            let mut guard = lock();
+            let cache = guard.get_or_insert_with(|| FactsCache {
+                entries: HashMap::new(),
+                bytes: 0,
+            });
+            cache.bytes += content.len();
+            if cache.bytes > FACTS_LIMIT {
+                cache.entries.clear();
+                cache.bytes = content.len();
+            }
+            cache
+                .entries
+                .entry(content.into())
+                .or_default()
+                .push((scope.cloned(), facts.clone()));
+            facts
+        }
+    };
+    facts.shifted(base)
+}
+
+impl ScriptFacts {
+    /// A copy with every span moved `base` bytes on.
+    fn shifted(&self, base: u32) -> ScriptFacts {
+        let at = |span: Span| Span::new(span.start + base, span.end + base);
+        let mut facts = self.clone();
+        for used in &mut facts.uses {
+            match used {
+                LuaUse::Member { span, .. }
+                | LuaUse::ChildRef { span, .. }
+                | LuaUse::PortRef { span, .. }
+                | LuaUse::ChildResult { span, .. }
+                | LuaUse::Builtin { span, .. }
+                | LuaUse::Global { span, .. } => *span = at(*span),
+                LuaUse::Local { span, decl, .. } => {
+                    *span = at(*span);
+                    *decl = at(*decl);
+                }
+            }
+        }
+        for local in &mut facts.locals {
+            local.decl = at(local.decl);
+            local.visible = at(local.visible);
+        }
+        for diagnostic in &mut facts.diagnostics {
+            diagnostic.span = at(diagnostic.span);
+            for related in &mut diagnostic.related {
+                related.span = at(related.span);
+            }
+            for fix in &mut diagnostic.fixes {
+                for edit in &mut fix.edits {
+                    edit.span = at(edit.span);
+                }
+            }
+        }
+        for (span, _) in &mut facts.global_reads {
+            *span = at(*span);
+        }
+        for missing in &mut facts.missing {
+            missing.span = at(missing.span);
+        }
+        facts
+    }
 }
 
 /// Analyses the Lua text `content` that starts at byte `base` of the `.lf` file, in the scope
@@ -1277,6 +1374,19 @@ mod tests {
             &text[(span.start - 10) as usize..(span.end - 10) as usize],
             "f"
         );
+    }
+
+    #[test]
+    fn cached_facts_equal_fresh_ones_at_any_base() {
+        let text = "local g = child(\"x\")\nprnt(g.result.f, parameter.zz)";
+        for base in [0, 7, 1000] {
+            let fresh = analyse(text, base, None);
+            let cached = analyse_cached(text, base, None);
+            assert_eq!(fresh.uses, cached.uses);
+            assert_eq!(fresh.locals, cached.locals);
+            assert_eq!(fresh.global_reads, cached.global_reads);
+            assert_eq!(fresh.diagnostics, cached.diagnostics);
+        }
     }
 
     #[test]
