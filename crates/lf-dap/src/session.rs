@@ -12,7 +12,8 @@
 use crate::breakpoints::{self, Breakpoints};
 use crate::eval;
 use crate::lines::SourceLines;
-use lf_run::debug::{Capture, Note};
+use crate::view::PathStep;
+use lf_run::debug::{Capture, LocalChange, Note};
 use lf_run::{End, EventKind, NodeId, Options, Program, Runner, Snapshot, TraceEvent, Value};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
@@ -82,6 +83,17 @@ pub struct Position {
 /// Lines for the Debug Console (the run's trace, logpoints).
 pub type Output = Vec<(String, String)>;
 
+/// The changes `setVariable` made in one step. They are part of the run from then on: made
+/// again whenever the step runs (replays for stepBack, re-runs for captures), so going back
+/// and forth shows the changed run, never the original one.
+#[derive(Default, Debug)]
+struct StepChanges {
+    /// Lua locals, set when the step reaches their note.
+    locals: Vec<LocalChange>,
+    /// A state's `variable` (a path below it), set after the step.
+    variables: Vec<(NodeId, Vec<PathStep>, Value)>,
+}
+
 pub struct Session {
     pub runner: Runner,
     pub program: Arc<Program>,
@@ -90,6 +102,9 @@ pub struct Session {
     pub breakpoints: Breakpoints,
     initial: Snapshot,
     checkpoints: BTreeMap<u64, Snapshot>,
+    changes: BTreeMap<u64, StepChanges>,
+    /// LF expressions parsed so far (conditions, logpoints, evaluations), by their text.
+    parsed: HashMap<String, Result<lf_model::model::Expr, String>>,
     started: bool,
     /// The snapshot before the current step (to capture notes of it).
     before: Snapshot,
@@ -97,8 +112,9 @@ pub struct Session {
     pub notes: Vec<Note>,
     pub position: Position,
     pub stop: Option<Stop>,
-    /// The furthest step whose trace went to the console (replays print nothing).
-    printed: Option<u64>,
+    /// How far the run's trace went to the console: a step and how many of its events (each
+    /// event is printed once, when a forward motion first passes it; replays print nothing).
+    printed: Option<(u64, usize)>,
     pub output: Output,
     /// Set by the server when a `pause` arrives during a long motion.
     pub pause_requested: Box<dyn FnMut() -> bool>,
@@ -141,6 +157,8 @@ impl Session {
             before: initial.clone(),
             initial,
             checkpoints: BTreeMap::new(),
+            changes: BTreeMap::new(),
+            parsed: HashMap::new(),
             started: false,
             events: Vec::new(),
             notes: Vec::new(),
@@ -174,7 +192,10 @@ impl Session {
     fn run_step(&mut self) -> Result<(), String> {
         self.before = self.runner.snapshot().clone();
         let start = !self.started;
-        let result = self.runner.debug_step(start, None, None)?;
+        let step = if start { 0 } else { self.before.step + 1 };
+        let locals = self.changes.get(&step).map_or(&[][..], |c| &c.locals[..]);
+        let result = self.runner.debug_step(start, None, locals)?;
+        self.apply_variable_changes(step)?;
         self.started = true;
         self.events = result.events;
         self.notes = result.notes;
@@ -184,28 +205,78 @@ impl Session {
             self.checkpoints
                 .insert(step, self.runner.snapshot().clone());
         }
-        if self.printed.is_none_or(|p| step > p) {
-            self.printed = Some(step);
-            for event in &self.events {
-                self.output.push(("stdout".into(), format!("{event}\n")));
-            }
-        }
         Ok(())
     }
 
-    /// Re-runs the current step capturing note `k` (and setting a Lua local there).
+    /// Prints the current step's first `passed` trace events that the console has not seen.
+    fn print_events(&mut self, passed: usize) {
+        let step = self.position.step;
+        let from = match self.printed {
+            Some((s, n)) if s == step => n,
+            Some((s, _)) if s > step => return,
+            _ => 0,
+        };
+        let passed = passed.min(self.events.len());
+        for event in self.events.get(from..passed).unwrap_or_default() {
+            self.output.push(("stdout".into(), format!("{event}\n")));
+        }
+        self.printed = Some((step, passed.max(from)));
+    }
+
+    /// The number of the current step's trace events that happen at or before note `k`.
+    fn events_through(&self, k: usize) -> usize {
+        self.notes
+            .iter()
+            .take(k + 1)
+            .filter(|n| matches!(n, Note::Event(_)))
+            .count()
+    }
+
+    /// Sets the `variable`s changed after step `step` in the runner's state.
+    fn apply_variable_changes(&mut self, step: u64) -> Result<(), String> {
+        let Some(changes) = self.changes.get(&step).filter(|c| !c.variables.is_empty()) else {
+            return Ok(());
+        };
+        let mut snapshot = self.runner.snapshot().clone();
+        for (node, path, value) in &changes.variables {
+            crate::view::set_at(
+                &mut snapshot.instances[node.index()].variable,
+                path,
+                value.clone(),
+            )?;
+        }
+        self.runner.restore(snapshot);
+        Ok(())
+    }
+
+    /// Re-runs the current step capturing note `k` (and, with `set`, changing a Lua local
+    /// there from now on).
     fn capture(&mut self, k: usize, set: Option<(String, Value)>) -> Result<Capture, String> {
         let after = self.runner.snapshot().clone();
+        let step = self.position.step;
+        let start = step == 0;
+        let changed = set.is_some();
+        let mut locals = self
+            .changes
+            .get(&step)
+            .map(|c| c.locals.clone())
+            .unwrap_or_default();
+        if let Some((name, value)) = set {
+            locals.retain(|c| !(c.at == k && c.name == name));
+            locals.push(LocalChange { at: k, name, value });
+        }
         self.runner.restore(self.before.clone());
-        let start = self.position.step == 0;
-        let changes = set.is_some();
-        let result = self.runner.debug_step(start, Some(k), set);
-        if result.is_err() || !changes {
+        let result = self
+            .runner
+            .debug_step(start, Some(k), &locals)
+            .and_then(|result| self.apply_variable_changes(step).map(|()| result));
+        if result.is_err() || !changed {
             // The same step again: the same state after it (deterministic).
             self.runner.restore(after);
         }
         let result = result?;
-        if changes {
+        if changed {
+            self.changes.entry(step).or_default().locals = locals;
             self.events = result.events;
             self.notes = result.notes;
             self.forget_future();
@@ -218,11 +289,17 @@ impl Session {
         })
     }
 
-    /// After a change to the run, the checkpoints past now describe another future.
+    /// After a change to the run, the checkpoints past now describe another future (and its
+    /// trace is printed as the run passes it, even where an earlier future was printed).
     fn forget_future(&mut self) {
         let step = self.position.step;
-        self.checkpoints.retain(|s, _| *s <= step);
-        self.printed = Some(step);
+        // The checkpoint of this step is the state after it: changed too.
+        self.checkpoints.retain(|s, _| *s < step);
+        let passed = match self.position.note {
+            Some(k) => self.events_through(k),
+            None => self.events.len(),
+        };
+        self.printed = Some((step, passed));
     }
 
     /// Puts the run at the end of step `target` (replaying from the nearest checkpoint).
@@ -305,35 +382,45 @@ impl Session {
     }
 
     /// Back to the latest breakpoint hit before the current position (or to the start).
+    ///
+    /// First the current step's earlier notes (the snapshot before it is at hand: no replay).
+    /// Then segment by segment backwards (the steps after a checkpoint, latest segment first):
+    /// the segment is replayed forwards once, noting its latest hit and the snapshot before
+    /// that hit's step, and the run lands there by running that one step again. A note whose
+    /// breakpoints are plain is a sure hit; one with a condition is judged on the way (hit
+    /// counts are not: they count forward runs).
     pub fn reverse_continue(&mut self) -> Result<Outcome, String> {
         let here = self.position;
-        let mut segment_end = here.step;
+        let notes_before_here = here.note.unwrap_or(self.notes.len()).min(self.notes.len());
+        for k in (0..notes_before_here).rev() {
+            if let Some(stop) = self.judge(k, false)? {
+                return Ok(self.stopped_at(k, stop));
+            }
+        }
+        let Some(mut segment_end) = here.step.checked_sub(1) else {
+            self.goto_step(0)?;
+            return Ok(self.stop_at_end(Reason::Entry));
+        };
         loop {
-            let segment_start = if segment_end == 0 {
-                None
-            } else {
-                self.checkpoints
-                    .range(..segment_end)
-                    .next_back()
-                    .map(|(s, _)| *s)
-            };
-            // Candidates of steps (segment_start, segment_end], latest first.
-            let first = segment_start.map_or(0, |s| s + 1);
-            let mut candidates = Vec::new();
+            // The segment: steps (checkpoint, segment_end], or [0, segment_end] when no
+            // checkpoint after the start is before it.
+            let checkpoint = self
+                .checkpoints
+                .range(..segment_end)
+                .next_back()
+                .map(|(s, _)| *s)
+                .filter(|s| *s > 0);
+            let first = checkpoint.map_or(0, |s| s + 1);
+            let mut latest: Option<(u64, usize, Snapshot)> = None;
             self.goto_step(first)?;
             loop {
                 let step = self.position.step;
-                for (k, note) in self.notes.iter().enumerate() {
-                    let before_here =
-                        step < here.step || (step == here.step && here.note.is_some_and(|n| k < n));
-                    if !before_here {
-                        continue;
-                    }
-                    let ids =
-                        self.breakpoints
-                            .matching(&self.program, &self.paths, note, &self.events);
-                    if !ids.is_empty() {
-                        candidates.push((step, k));
+                for k in 0..self.notes.len() {
+                    if self.hit_going_back(k)? {
+                        match &mut latest {
+                            Some((s, note, _)) if *s == step => *note = k,
+                            _ => latest = Some((step, k, self.before.clone())),
+                        }
                     }
                 }
                 if step >= segment_end || self.runner.end().is_some() {
@@ -341,22 +428,50 @@ impl Session {
                 }
                 self.run_step()?;
             }
-            for (step, k) in candidates.into_iter().rev() {
-                self.goto_step(step)?;
-                if let Some(stop) = self.judge(k, false)? {
-                    self.position.note = Some(k);
-                    self.stop = Some(stop.clone());
-                    return Ok(Outcome::Stopped(stop));
-                }
+            if let Some((step, k, before)) = latest {
+                // Land: the step again from the snapshot before it.
+                self.runner.restore(before);
+                self.started = step > 0;
+                self.run_step()?;
+                let stop = self.judge(k, false)?.ok_or_else(|| {
+                    format!("internal: the hit at note {k} of step {step} did not recur")
+                })?;
+                return Ok(self.stopped_at(k, stop));
             }
-            match segment_start {
-                Some(start) if start > 0 => segment_end = start,
-                _ => {
+            match checkpoint {
+                Some(start) => segment_end = start,
+                None => {
                     self.goto_step(0)?;
                     return Ok(self.stop_at_end(Reason::Entry));
                 }
             }
         }
+    }
+
+    /// Whether a backward search stops at note `k` of the current step: a plain breakpoint
+    /// there is a sure hit (no capture); a conditional one is judged; logpoints never stop.
+    fn hit_going_back(&mut self, k: usize) -> Result<bool, String> {
+        let ids =
+            self.breakpoints
+                .matching(&self.program, &self.paths, &self.notes[k], &self.events);
+        let mut conditional = false;
+        for id in ids {
+            let Some(bp) = self.breakpoints.get_mut(id) else {
+                continue;
+            };
+            match (&bp.options.condition, &bp.options.log_message) {
+                (_, Some(_)) => {}
+                (None, None) => return Ok(true),
+                (Some(_), None) => conditional = true,
+            }
+        }
+        Ok(conditional && self.judge(k, false)?.is_some())
+    }
+
+    fn stopped_at(&mut self, k: usize, stop: Stop) -> Outcome {
+        self.position.note = Some(k);
+        self.stop = Some(stop.clone());
+        Outcome::Stopped(stop)
     }
 
     /// Moves forwards until `until` holds at a note (or the step ends, for StepEnd).
@@ -377,6 +492,9 @@ impl Session {
         loop {
             let start = from.take().unwrap_or(0);
             for k in start..self.notes.len() {
+                if let Note::Event(i) = self.notes[k] {
+                    self.print_events(i + 1);
+                }
                 if let Some(stop) = self.check(k, &until)? {
                     self.position.note = Some(k);
                     self.stop = Some(stop.clone());
@@ -395,6 +513,7 @@ impl Session {
             if steps.is_multiple_of(256) && (self.pause_requested)() {
                 return Ok(self.stop_at_end(Reason::Pause));
             }
+            self.print_events(self.events.len());
             self.run_step()?;
         }
     }
@@ -402,6 +521,7 @@ impl Session {
     /// At a run's end: an exception stop for an error (when asked), else the end.
     fn at_end_of_run(&mut self) -> Option<Outcome> {
         let end = self.runner.end()?.clone();
+        self.print_events(self.events.len());
         if let End::Error(error) = &end {
             if self.breakpoints.runtime_errors && self.position.note.is_none() {
                 let node = self
@@ -433,6 +553,7 @@ impl Session {
 
     fn stop_at_end(&mut self, reason: Reason) -> Outcome {
         self.position.note = None;
+        self.print_events(self.events.len());
         let node = self.innermost_active();
         let stop = Stop {
             reason,
@@ -466,7 +587,7 @@ impl Session {
         let note = &self.notes[k];
         match until {
             Until::Breakpoint | Until::StepEnd(_) => {
-                if let Some(stop) = self.error_port(k) {
+                if let Some(stop) = self.error_port(k)? {
                     return Ok(Some(stop));
                 }
                 self.judge(k, true)
@@ -542,36 +663,43 @@ impl Session {
     }
 
     /// A port named `Error` fired, with the `error-ports` filter on.
-    fn error_port(&mut self, k: usize) -> Option<Stop> {
+    fn error_port(&mut self, k: usize) -> Result<Option<Stop>, String> {
         if !self.breakpoints.error_ports {
-            return None;
+            return Ok(None);
         }
-        let Note::Event(i) = &self.notes[k] else {
-            return None;
+        let note = &self.notes[k];
+        let Note::Event(i) = note else {
+            return Ok(None);
         };
-        let event = self.events.get(*i)?.clone();
-        let EventKind::Exit { port: Some(port) } = &event.kind else {
-            return None;
+        let Some(event) = self.events.get(*i) else {
+            return Ok(None);
         };
-        if port != "Error" {
-            return None;
+        if !matches!(&event.kind, EventKind::Exit { port: Some(port) } if port == "Error") {
+            return Ok(None);
         }
-        let node = *self.paths.get(&event.state)?;
-        let capture = self.capture(k, None).ok();
-        Some(Stop {
+        let text = format!("`{}` left through its `Error` port", event.state);
+        // The port's own line: the stack's first frame shows where it fired.
+        let Some((node, target)) =
+            breakpoints::note_target(&self.program, &self.paths, note, &self.events)
+        else {
+            return Ok(None);
+        };
+        let capture = self.capture(k, None)?;
+        Ok(Some(Stop {
             reason: Reason::Exception,
             node,
             description: Some("port `Error` fired".into()),
-            text: Some(format!("`{}` left through its `Error` port", event.state)),
+            text: Some(text),
             breakpoints: Vec::new(),
-            capture,
-            target: None,
-        })
+            capture: Some(capture),
+            target: Some(target),
+        }))
     }
 
     /// The breakpoints at note `k`, with their conditions, hit counts and logpoints judged;
-    /// a stop when one of them breaks. `count`: hits are counted (forward runs only).
-    fn judge(&mut self, k: usize, count: bool) -> Result<Option<Stop>, String> {
+    /// a stop when one of them breaks. `forward`: a forward run, where hits are counted and
+    /// logpoints print (going backwards, hit conditions are ignored and logpoints are quiet).
+    fn judge(&mut self, k: usize, forward: bool) -> Result<Option<Stop>, String> {
         let note = self.notes[k].clone();
         let ids = self
             .breakpoints
@@ -605,19 +733,21 @@ impl Session {
             let Some(bp) = self.breakpoints.get_mut(id) else {
                 continue;
             };
-            if count {
+            if forward {
                 bp.hits += 1;
             }
             let hits = bp.hits;
             function |= matches!(bp.target, breakpoints::BreakTarget::Function(_));
             if let Some(hit) = options.hit_condition {
-                if count && !hit.holds(hits) {
+                if forward && !hit.holds(hits) {
                     continue;
                 }
             }
             if let Some(message) = &options.log_message {
-                let text = self.log_text(&capture, node, message);
-                self.output.push(("console".into(), format!("{text}\n")));
+                if forward {
+                    let text = self.log_text(&capture, node, message);
+                    self.output.push(("console".into(), format!("{text}\n")));
+                }
                 continue;
             }
             breaking.push(id);
@@ -686,8 +816,12 @@ impl Session {
         }
         // In a Lua frame a name means the Lua local first.
         let lua_first = frame.is_some();
-        let lf = eval::parse_lf(text);
-        match (&lf, lua_first) {
+        // A condition is judged at every hit: parse each text once.
+        let lf = self
+            .parsed
+            .entry(text.to_string())
+            .or_insert_with(|| eval::parse_lf(text));
+        match (&*lf, lua_first) {
             (Ok(expr), false) => self.runner.debug_eval(node, expr),
             (Ok(expr), true) => self
                 .runner
@@ -715,7 +849,8 @@ impl Session {
         }
     }
 
-    /// `setVariable` on a state's `variable` (a field path below it, or the whole value).
+    /// `setVariable` on a state's `variable` (a field path below it, or the whole value): set
+    /// in the state after the current step, so the run sees it from the next step on.
     pub fn set_state_variable(
         &mut self,
         node: NodeId,
@@ -723,9 +858,11 @@ impl Session {
         value: Value,
     ) -> Result<Value, String> {
         let mut snapshot = self.runner.snapshot().clone();
-        let instance = &mut snapshot.instances[node.index()];
-        crate::view::set_at(&mut instance.variable, path, value.clone())?;
-        let shown = instance.variable.clone();
+        crate::view::set_at(
+            &mut snapshot.instances[node.index()].variable,
+            path,
+            value.clone(),
+        )?;
         self.runner.restore(snapshot);
         if let Some(capture) = self.stop.as_mut().and_then(|s| s.capture.as_mut()) {
             crate::view::set_at(
@@ -734,8 +871,13 @@ impl Session {
                 value.clone(),
             )?;
         }
+        let step = self.position.step;
+        self.changes
+            .entry(step)
+            .or_default()
+            .variables
+            .push((node, path.to_vec(), value.clone()));
         self.forget_future();
-        let _ = shown;
         Ok(value)
     }
 
@@ -752,15 +894,20 @@ impl Session {
         Ok(value)
     }
 
-    /// Back to the start (`restart`): the same program, world and parameter.
+    /// Back to the start (`restart`): the same program, world and parameter, without the
+    /// changes `setVariable` made (and so without the checkpoints of that changed run).
     pub fn restart(&mut self) {
         self.runner.restore(self.initial.clone());
+        self.changes.clear();
+        self.checkpoints.clear();
         self.started = false;
         self.position = Position {
             step: 0,
             note: None,
         };
         self.stop = None;
+        // A restart is a new run: its trace goes to the console again.
+        self.printed = None;
         self.breakpoints.reset_hits();
     }
 }

@@ -97,7 +97,6 @@ fn without_the_filter_an_error_ends_the_run() {
 }
 
 #[test]
-#[ignore = "known bug (issue 12 note): an error-port exception stop shows the state header line, not the port line"]
 fn services_children_evaluate_and_error_ports() {
     let mut client = Client::start();
     let file = fixture("app.lf");
@@ -196,7 +195,7 @@ fn hostile_input_gets_errors_never_a_crash() {
     // Unknown request, bad arguments.
     let message = client.failing("frobnicate", json!({}));
     assert!(message.contains("unknown request"), "{message}");
-    client.request("initialize", json!({}));
+    client.request("initialize", json!({ "adapterID": "lf" }));
     client.request(
         "launch",
         json!({ "program": fixture("counter.lf"), "stopOnEntry": true }),
@@ -245,7 +244,7 @@ fn hostile_input_gets_errors_never_a_crash() {
 #[test]
 fn the_stream_ending_ends_the_server() {
     let mut client = Client::start();
-    client.request("initialize", json!({}));
+    client.request("initialize", json!({ "adapterID": "lf" }));
     client.send_raw(b"Content-Length: 100\r\n\r\n{\"seq\": 1");
     assert!(
         client.wait(),

@@ -92,7 +92,7 @@ impl Checked {
         let Some(source) = self.analysis.workspace().file(id) else {
             anyhow::bail!("internal: no file {id:?}");
         };
-        match lf_model::lower(&source.parse.file, &source.text) {
+        match lf_model::lower(&source.syntax().file, &source.text) {
             Ok(root) => Ok(Some(Compiled {
                 json: lf_model::to_json(&root),
             })),
