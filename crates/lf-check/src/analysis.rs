@@ -498,7 +498,9 @@ fn analyse(
         .iter()
         .map(|info| (info.link.target.clone(), info.target.clone()))
         .collect();
-    let model = FileModel::build(ast_file, source, &machines, resolved);
+    // One-shot runs (no model kept) see each script once: nothing to cache.
+    let cache_scripts = !ws.options.drop_tokens;
+    let model = FileModel::build_with(ast_file, source, &machines, resolved, cache_scripts);
     diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
     diagnostics.extend(links::link_diagnostics(ws, index, id));
     if ast_file.root.is_some() {

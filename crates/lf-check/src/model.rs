@@ -218,7 +218,20 @@ impl FileModel {
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
     ) -> FileModel {
+        FileModel::build_with(file, source, machines, links, true)
+    }
+
+    /// [`FileModel::build`]; `cache_scripts: false` analyses every script afresh and keeps
+    /// nothing for later builds (one-shot runs, which see each script once).
+    pub fn build_with(
+        file: &ast::File,
+        source: &str,
+        machines: &dyn Machines,
+        links: Vec<(String, LinkTarget)>,
+        cache_scripts: bool,
+    ) -> FileModel {
         let mut builder = Builder {
+            cache_scripts,
             source,
             machines,
             occurrences: Vec::new(),
@@ -455,6 +468,8 @@ struct Frame<'a> {
 }
 
 struct Builder<'a> {
+    /// Whether script facts come from (and go into) the process's cache.
+    cache_scripts: bool,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
@@ -643,7 +658,11 @@ impl<'a> Builder<'a> {
         let Some(content) = self.source.get(script.content.range()) else {
             return;
         };
-        let facts = sema::analyse_cached(content, script.content.start, self.scope(frame));
+        let (base, scope) = (script.content.start, self.scope(frame));
+        let facts = match self.cache_scripts {
+            true => sema::analyse_cached(content, base, scope),
+            false => sema::analyse(content, base, scope),
+        };
         for used in facts.uses {
             self.lua_use(used, frame);
         }

@@ -196,9 +196,12 @@ struct Local {
 /// language server rebuilds a file's model on each keystroke. Bounded like the Lua verdicts
 /// (`ScriptCache`): cleared when the texts it holds pass [`FACTS_LIMIT`] bytes.
 struct FactsCache {
-    entries: HashMap<Box<str>, Vec<(Option<Scope>, Arc<ScriptFacts>)>>,
+    entries: HashMap<Box<str>, Vec<ScopedFacts>>,
     bytes: usize,
 }
+
+/// The facts of one script text in the scope they were found in.
+type ScopedFacts = (Option<Scope>, Arc<ScriptFacts>);
 
 const FACTS_LIMIT: usize = 32 << 20;
 
