@@ -150,7 +150,10 @@ fn apply(edit: &Value, uri: &str, text: &str) -> String {
 fn renaming_a_field_edits_the_type_the_scripts_and_the_where_blocks_at_once() {
     let (mut client, dir, grip, cell) = start("rename", &["utf-8"]);
     client.open(&grip, 1, GRIP);
+    client.open(&cell, 1, CELL);
     client.diagnostics(&grip, Some(1));
+    // The linking file's link resolves once lf-check has analysed it.
+    client.diagnostics(&cell, Some(1));
     let edit = client.call(
         "textDocument/rename",
         json!({
