@@ -9,10 +9,11 @@
 
 use crate::analysis::LinkTarget;
 use crate::interface::{MachineInterface, Machines, Origin};
+use crate::lua::sema::{self, LocalInfo, LuaUse};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
-use lf_syntax::Span;
+use lf_syntax::{Diagnostic, Span};
 use std::collections::HashMap;
 
 /// A state's position in its file: the names from the root to it, root included.
@@ -71,6 +72,14 @@ pub enum Role {
     TypeKeyword { state: Path, decl: TypeDeclKind },
     /// A known name: `child`, `service`, `parameter`, `port`, `setResult` …
     Builtin(&'static str),
+    /// A field name in the `where` value of `state`: it gives the field `fields` of the
+    /// state's parameterType.
+    WhereField { state: Path, fields: Vec<String> },
+    /// A Lua local in a script: its declaration (resolved to itself) or a use.
+    LuaLocal { name: String },
+    /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
+    /// `name` is the dotted path) or one that scripts set.
+    LuaGlobal { name: String },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -94,6 +103,10 @@ pub enum Def {
         state: Path,
         decl: TypeDeclKind,
         fields: Vec<String>,
+    },
+    /// A Lua local, declared at `decl` (a span of this file: each local's is unique).
+    LuaLocal {
+        decl: Span,
     },
 }
 
@@ -120,6 +133,8 @@ pub enum Part {
     Port(String),
     /// Its `resultType` (`fields` empty) or a field of it.
     Result(Vec<String>),
+    /// A field of its `parameterType` (given by a `where` value).
+    Parameter(Vec<String>),
 }
 
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -145,9 +160,25 @@ pub struct StateInfo {
     pub scope: Option<Scope>,
 }
 
+/// One `entry`/`exit`/`action` script block of a state, as the Lua analysis saw it.
+#[derive(Clone, Debug)]
+pub struct ScriptInfo {
+    /// Between `@{` and `}@`.
+    pub content: Span,
+    /// The state whose script it is.
+    pub state: Path,
+    pub locals: Vec<LocalInfo>,
+    /// Whether full_moon parsed it without errors.
+    pub parsed: bool,
+}
+
 /// The semantic model of one file.
 #[derive(Clone, Debug, Default)]
 pub struct FileModel {
+    /// The script blocks, in source order.
+    scripts: Vec<ScriptInfo>,
+    /// LF31xx: what the scripts' Lua means (spec §4.5.4: warnings at most).
+    lua_diagnostics: Vec<Diagnostic>,
     /// Sorted by position.
     occurrences: Vec<Occurrence>,
     /// Sorted by the start of the state's name (which is source order).
@@ -187,21 +218,51 @@ impl FileModel {
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
     ) -> FileModel {
+        FileModel::build_with(file, source, machines, links, true)
+    }
+
+    /// [`FileModel::build`]; `cache_scripts: false` analyses every script afresh and keeps
+    /// nothing for later builds (one-shot runs, which see each script once).
+    pub fn build_with(
+        file: &ast::File,
+        source: &str,
+        machines: &dyn Machines,
+        links: Vec<(String, LinkTarget)>,
+        cache_scripts: bool,
+    ) -> FileModel {
         let mut builder = Builder {
+            cache_scripts,
             source,
             machines,
             occurrences: Vec::new(),
             states: Vec::new(),
+            scripts: Vec::new(),
+            lua: LuaFile::default(),
         };
         if let Some(root) = &file.root {
             builder.state(root, None);
         }
         let mut occurrences = builder.occurrences;
         occurrences.sort_by_key(|o| (o.span.start, o.span.end));
+        let mut lua_diagnostics = builder.lua.diagnostics;
+        let mut given: HashMap<&Path, Vec<(TypeDeclKind, String)>> = HashMap::new();
+        for (state, field) in &builder.lua.given {
+            given.entry(state).or_default().push(field.clone());
+        }
+        for (state, missing) in &builder.lua.missing {
+            let fields = given.get(state).map(Vec::as_slice).unwrap_or_default();
+            lua_diagnostics.extend(missing.diagnostic(fields));
+        }
+        lua_diagnostics.extend(sema::undefined_globals(
+            &builder.lua.global_reads,
+            &builder.lua.global_writes,
+        ));
         FileModel {
             occurrences,
             states: builder.states,
             links,
+            scripts: builder.scripts,
+            lua_diagnostics,
         }
     }
 
@@ -263,6 +324,24 @@ impl FileModel {
 
     pub fn occurrences(&self) -> &[Occurrence] {
         &self.occurrences
+    }
+
+    /// The script blocks of the file, in source order.
+    pub fn scripts(&self) -> &[ScriptInfo] {
+        &self.scripts
+    }
+
+    /// The script block whose content holds `offset` (its ends included).
+    pub fn script_at(&self, offset: u32) -> Option<&ScriptInfo> {
+        let index = self.scripts.partition_point(|s| s.content.end < offset);
+        self.scripts
+            .get(index)
+            .filter(|s| s.content.start <= offset && offset <= s.content.end)
+    }
+
+    /// The LF31xx diagnostics of the scripts (severities not yet configured).
+    pub fn lua_diagnostics(&self) -> &[Diagnostic] {
+        &self.lua_diagnostics
     }
 
     pub fn states(&self) -> &[StateInfo] {
@@ -369,6 +448,7 @@ impl FileModel {
                     | Role::FieldDecl { .. }
                     | Role::TypeKeyword { .. }
             ) && matches!(&o.resolved, Resolved::Local(d) if d == def)
+                || matches!((&o.role, def), (Role::LuaLocal { .. }, Def::LuaLocal { decl }) if *decl == o.span)
         })
     }
 
@@ -388,10 +468,26 @@ struct Frame<'a> {
 }
 
 struct Builder<'a> {
+    /// Whether script facts come from (and go into) the process's cache.
+    cache_scripts: bool,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
     states: Vec<StateInfo>,
+    scripts: Vec<ScriptInfo>,
+    lua: LuaFile,
+}
+
+/// What the scripts of a file found, gathered for the checks that need the whole file.
+#[derive(Default)]
+struct LuaFile {
+    diagnostics: Vec<Diagnostic>,
+    global_reads: Vec<(Span, String)>,
+    global_writes: Vec<String>,
+    /// Per state: the top-level fields its `setResult{…}`/`setVariable{…}` literals give, and
+    /// the literals that lack some.
+    given: Vec<(Path, (TypeDeclKind, String))>,
+    missing: Vec<(Path, sema::Missing)>,
 }
 
 impl<'a> Builder<'a> {
@@ -452,6 +548,7 @@ impl<'a> Builder<'a> {
         }
         if let Some(where_clause) = &state.where_clause {
             self.expr(&where_clause.value, parent);
+            self.where_fields(&where_clause.value, state, &frame.path, &mut Vec::new());
         }
     }
 
@@ -482,7 +579,9 @@ impl<'a> Builder<'a> {
                 if let Some(condition) = &action.condition {
                     self.expr(condition, Some(frame));
                 }
+                self.script(&action.script, frame);
             }
+            Element::Entry(entry) | Element::Exit(entry) => self.script(&entry.script, frame),
             Element::TypeDecl(decl) => {
                 self.push(
                     decl.keyword,
@@ -500,7 +599,7 @@ impl<'a> Builder<'a> {
                 self.fields(&decl.ty, path, decl.kind, &mut Vec::new());
             }
             Element::Child(child) => self.state(child, Some(frame)),
-            Element::Entry(_) | Element::Exit(_) | Element::ClientData(_) => {}
+            Element::ClientData(_) => {}
         }
     }
 
@@ -546,6 +645,126 @@ impl<'a> Builder<'a> {
                     self.target(target, parent, Via::Target);
                 }
             }
+        }
+    }
+
+    /// The uses of the robot API in a script block of the state `frame`, resolved like the
+    /// same names in conditions. The string form (`entry "…"`, LF0020) is not analysed: its
+    /// positions are those of an escaped string.
+    fn script(&mut self, script: &ast::Script, frame: &Frame<'a>) {
+        if script.form != ast::ScriptForm::Block {
+            return;
+        }
+        let Some(content) = self.source.get(script.content.range()) else {
+            return;
+        };
+        let (base, scope) = (script.content.start, self.scope(frame));
+        let facts = match self.cache_scripts {
+            true => sema::analyse_cached(content, base, scope),
+            false => sema::analyse(content, base, scope),
+        };
+        for used in facts.uses {
+            self.lua_use(used, frame);
+        }
+        self.lua.diagnostics.extend(facts.diagnostics);
+        self.lua.global_reads.extend(facts.global_reads);
+        self.lua.global_writes.extend(facts.global_writes);
+        let state = &frame.path;
+        self.lua
+            .given
+            .extend(facts.given.into_iter().map(|g| (state.clone(), g)));
+        self.lua
+            .missing
+            .extend(facts.missing.into_iter().map(|m| (state.clone(), m)));
+        self.scripts.push(ScriptInfo {
+            content: script.content,
+            state: frame.path.clone(),
+            locals: facts.locals,
+            parsed: facts.parsed,
+        });
+    }
+
+    fn lua_use(&mut self, used: LuaUse, frame: &Frame<'a>) {
+        match used {
+            LuaUse::Member { span, decl, fields } => self.member(span, decl, fields, Some(frame)),
+            LuaUse::ChildRef { span, name } => self.child_ref(span, &name, Some(frame)),
+            LuaUse::PortRef { span, child, name } => {
+                self.port_ref(span, &child, &name, Some(frame))
+            }
+            LuaUse::ChildResult {
+                span,
+                child,
+                fields,
+            } => self.child_result(span, &child, fields, Some(frame)),
+            LuaUse::Builtin { span, name } => {
+                self.push(span, Role::Builtin(name), Resolved::Unresolved, None)
+            }
+            LuaUse::Local { span, name, decl } => self.push(
+                span,
+                Role::LuaLocal { name },
+                Resolved::Local(Def::LuaLocal { decl }),
+                None,
+            ),
+            LuaUse::Global { span, name } => {
+                self.push(span, Role::LuaGlobal { name }, Resolved::Unresolved, None)
+            }
+        }
+    }
+
+    /// The field names of a `where` value: uses of the fields of `state`'s parameterType (its
+    /// own declaration, or a linked machine's), so that renaming a field renames them.
+    fn where_fields(
+        &mut self,
+        value: &ast::Expr,
+        state: &State,
+        path: &Path,
+        prefix: &mut Vec<String>,
+    ) {
+        match &value.kind {
+            ExprKind::Struct(fields) => {
+                for field in fields {
+                    prefix.push(field.name.text.clone());
+                    let resolved = match &state.kind {
+                        StateKind::Inline(_) => match state
+                            .type_decl(TypeDeclKind::Parameter)
+                            .and_then(|d| field_in(&d.ty, prefix))
+                        {
+                            Some(_) => Resolved::Local(Def::Field {
+                                state: path.clone(),
+                                decl: TypeDeclKind::Parameter,
+                                fields: prefix.clone(),
+                            }),
+                            None => Resolved::Unresolved,
+                        },
+                        StateKind::Link(ast::Link {
+                            target: ast::LinkTarget::Static(target),
+                            ..
+                        }) => Resolved::Linked {
+                            machine: target.text.clone(),
+                            part: Part::Parameter(prefix.clone()),
+                        },
+                        _ => Resolved::Unresolved,
+                    };
+                    self.push(
+                        field.name.span,
+                        Role::WhereField {
+                            state: path.clone(),
+                            fields: prefix.clone(),
+                        },
+                        resolved,
+                        None,
+                    );
+                    self.where_fields(&field.value, state, path, prefix);
+                    prefix.pop();
+                }
+            }
+            ExprKind::Array(items) => {
+                for item in items {
+                    self.where_fields(item, state, path, prefix);
+                }
+            }
+            ExprKind::Paren(inner) => self.where_fields(inner, state, path, prefix),
+            _ => {}
         }
     }
 

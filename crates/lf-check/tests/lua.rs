@@ -25,6 +25,22 @@ fn check(text: &str) -> Vec<Diagnostic> {
     lua::check(&parse.file, text, &machine)
 }
 
+/// Syntax (LF30xx) and meaning (LF31xx) of the scripts.
+fn check_all(text: &str) -> Vec<Diagnostic> {
+    let parse = lf_syntax::parse(text);
+    let mut diagnostics = check(text);
+    // What the scripts mean (LF31xx) comes with the semantic model.
+    let model = lf_check::model::FileModel::build(
+        &parse.file,
+        text,
+        &lf_check::model::NoMachines,
+        Vec::new(),
+    );
+    diagnostics.extend(model.lua_diagnostics().iter().cloned());
+    lf_syntax::diagnostic::sort(&mut diagnostics);
+    diagnostics
+}
+
 /// `line:col` (1-based, Unicode scalars) of the first diagnostic, and its message.
 fn first(text: &str) -> (String, String) {
     let diagnostics = check(text);
@@ -43,7 +59,7 @@ fn first(text: &str) -> (String, String) {
 fn fixtures() {
     insta::glob!("fixtures/lua/*.lf", |path| {
         let text = std::fs::read_to_string(path).unwrap_or_default();
-        let diagnostics = check(&text);
+        let diagnostics = check_all(&text);
         let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         if name.ends_with("_ok") {
             assert!(
@@ -218,4 +234,59 @@ fn agrees_with_luac_5_3() {
         assert_eq!(errors == 0, compiles, "lfc on {script:?}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The uses of the robot API in scripts are occurrences at exact `.lf` bytes: a script on the
+/// `@{` line, CRLF line ends, non-ASCII text before the name.
+#[test]
+fn script_uses_keep_exact_positions() {
+    use lf_check::model::{Def, FileModel, NoMachines, Resolved, Role};
+    let text = "m {\r\n  port done child(\"c\").port(\"ok\")\r\n  parameterType { float width; }\r\n  entry @{ print(\"🤖\", parameter.width) }@\r\n  exit @{\r\n    -- ロボット\r\n    local g = child(\"c\")\r\n    print(g.result.ok, g.port(\"ok\"))\r\n  }@\r\n  --> c { port ok true resultType { bool ok; } }\r\n}\r\n";
+    let parse = lf_syntax::parse(text);
+    assert!(!parse.has_errors(), "{:?}", parse.diagnostics);
+    let model = FileModel::build(&parse.file, text, &NoMachines, Vec::new());
+    let written = |role: fn(&Role) -> bool| -> Vec<&str> {
+        model
+            .occurrences()
+            .iter()
+            .filter(|o| role(&o.role))
+            .filter(|o| {
+                text.find("entry @{")
+                    .is_some_and(|at| o.span.start as usize > at)
+            })
+            .map(|o| &text[o.span.range()])
+            .collect()
+    };
+    assert_eq!(written(|r| matches!(r, Role::Member { .. })), vec!["width"]);
+    assert_eq!(
+        written(|r| matches!(r, Role::ChildResult { fields, .. } if !fields.is_empty())),
+        vec!["ok"]
+    );
+    assert_eq!(
+        written(|r| matches!(r, Role::LuaLocal { .. })),
+        vec!["g", "g", "g"]
+    );
+    // `child("c")` in the script names the state c; `g.port("ok")` its port.
+    let child = model
+        .occurrences()
+        .iter()
+        .rfind(|o| matches!(o.role, Role::StateRef { .. }))
+        .expect("child(\"c\") in the script");
+    assert_eq!(&text[child.span.range()], "c");
+    assert_eq!(
+        child.resolved,
+        Resolved::Local(Def::State(vec!["m".into(), "c".into()]))
+    );
+    let port = model
+        .occurrences()
+        .iter()
+        .rfind(|o| matches!(o.role, Role::PortRef { .. }))
+        .expect("g.port(\"ok\")");
+    assert_eq!(&text[port.span.range()], "ok");
+    assert!(matches!(port.resolved, Resolved::Local(Def::Port { .. })));
+    assert!(
+        model.lua_diagnostics().is_empty(),
+        "{:?}",
+        model.lua_diagnostics()
+    );
 }
