@@ -193,13 +193,13 @@ pub struct NoMachines;
 /// The link resolutions of an earlier analysis ([`FileModel::resolved_links`]).
 #[derive(Clone, Debug, Default)]
 pub struct ResolvedLinks {
-    interfaces: Vec<MachineInterface>,
+    interfaces: HashMap<String, MachineInterface>,
     pub links: Vec<(String, LinkTarget)>,
 }
 
 impl Machines for ResolvedLinks {
     fn interface(&self, target: &str) -> Option<&MachineInterface> {
-        self.interfaces.iter().find(|known| known.name == target)
+        self.interfaces.get(target)
     }
 }
 
@@ -271,16 +271,22 @@ impl FileModel {
     /// just-edited text with these until the new text is analysed, so links keep resolving
     /// as they did a keystroke ago.
     pub fn resolved_links(&self) -> ResolvedLinks {
-        let mut interfaces: Vec<MachineInterface> = Vec::new();
+        // Hash lookups: a generated machine can link thousands of children.
+        let found: HashMap<&str, &LinkTarget> = self
+            .links
+            .iter()
+            .map(|(name, target)| (name.as_str(), target))
+            .collect();
+        let mut interfaces: HashMap<String, MachineInterface> = HashMap::new();
         for scope in self.states.iter().filter_map(|state| state.scope.as_ref()) {
             for child in &scope.children {
                 let crate::types::ChildKind::Link(target) = &child.kind else {
                     continue;
                 };
-                let (Some(ports), Some(found)) = (&child.ports, self.link(target)) else {
+                let (Some(ports), Some(found)) = (&child.ports, found.get(target.as_str())) else {
                     continue;
                 };
-                if interfaces.iter().any(|known| &known.name == target) {
+                if interfaces.contains_key(target) {
                     continue;
                 }
                 let origin = match found {
@@ -294,13 +300,14 @@ impl FileModel {
                     },
                     LinkTarget::Unresolved => continue,
                 };
-                interfaces.push(MachineInterface {
+                let interface = MachineInterface {
                     name: target.clone(),
                     ports: ports.clone(),
                     parameter: child.parameter.clone(),
                     result: child.result.clone(),
                     origin,
-                });
+                };
+                interfaces.insert(target.clone(), interface);
             }
         }
         ResolvedLinks {
