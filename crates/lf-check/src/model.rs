@@ -242,8 +242,7 @@ impl FileModel {
         if let Some(root) = &file.root {
             builder.state(root, None);
         }
-        let mut occurrences = builder.occurrences;
-        occurrences.sort_by_key(|o| (o.span.start, o.span.end));
+        let occurrences = sort_by_position(builder.occurrences);
         let mut lua_diagnostics = builder.lua.diagnostics;
         let mut given: HashMap<&Path, Vec<(TypeDeclKind, String)>> = HashMap::new();
         for (state, field) in &builder.lua.given {
@@ -1211,6 +1210,26 @@ pub fn field_in<'a>(ty: &'a ast::Type, fields: &[String]) -> Option<&'a ast::Fie
         current = &field.ty;
     }
     found
+}
+
+/// Occurrences by position (a stable order), moving each (large) occurrence once: a sort of
+/// the occurrences themselves was a fifth of a 2 MB file's analysis, mostly `memmove`.
+fn sort_by_position(occurrences: Vec<Occurrence>) -> Vec<Occurrence> {
+    let key = |o: &Occurrence| (o.span.start, o.span.end);
+    if occurrences.is_sorted_by_key(key) {
+        return occurrences;
+    }
+    let mut order: Vec<((u32, u32), usize)> = occurrences
+        .iter()
+        .enumerate()
+        .map(|(index, o)| (key(o), index))
+        .collect();
+    order.sort_unstable();
+    let mut slots: Vec<Option<Occurrence>> = occurrences.into_iter().map(Some).collect();
+    order
+        .into_iter()
+        .filter_map(|(_, index)| slots[index].take())
+        .collect()
 }
 
 #[cfg(test)]
