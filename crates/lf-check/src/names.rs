@@ -291,9 +291,7 @@ impl<'a> Checker<'a> {
                 target.name.text, state.name.text
             ),
         );
-        if let Some(close) = closest(&target.name.text, &names) {
-            diagnostic = diagnostic.did_you_mean(&target.name.text, close, target.name.span);
-        }
+        diagnostic = suggest(diagnostic, &target.name.text, &names, target.name.span);
         self.out.push(diagnostic);
     }
 
@@ -481,9 +479,7 @@ impl<'a> Checker<'a> {
                 target.name.span,
                 format!("barrier target `{}` is not a sibling", target.name.text),
             );
-            if let Some(close) = closest(&target.name.text, &names) {
-                diagnostic = diagnostic.did_you_mean(&target.name.text, close, target.name.span);
-            }
+            diagnostic = suggest(diagnostic, &target.name.text, &names, target.name.span);
             self.out.push(diagnostic);
         }
     }
@@ -499,9 +495,7 @@ impl<'a> Checker<'a> {
                         format!("unknown name `{}`", name.text),
                     );
                     let roots: Vec<&str> = crate::builtins::roots().map(|b| b.name).collect();
-                    if let Some(close) = closest(&name.text, &roots) {
-                        diagnostic = diagnostic.did_you_mean(&name.text, close, name.span);
-                    }
+                    diagnostic = suggest(diagnostic, &name.text, &roots, name.span);
                     self.out.push(diagnostic);
                 }
             }
@@ -614,9 +608,7 @@ impl<'a> Checker<'a> {
             message.push_str(" (in a `where`, child() names siblings)");
         }
         let mut diagnostic = Diagnostic::new(Code::LF1010, arg.span, message);
-        if let Some(close) = closest(wanted, &names) {
-            diagnostic = diagnostic.did_you_mean(wanted, close, string_inner(arg.span));
-        }
+        diagnostic = suggest(diagnostic, wanted, &names, string_inner(arg.span));
         self.out.push(diagnostic);
         ChildRef::Unresolved
     }
@@ -660,9 +652,7 @@ impl<'a> Checker<'a> {
                 list(&names)
             ),
         );
-        if let Some(close) = closest(wanted, &names) {
-            diagnostic = diagnostic.did_you_mean(wanted, close, string_inner(arg.span));
-        }
+        diagnostic = suggest(diagnostic, wanted, &names, string_inner(arg.span));
         self.out.push(diagnostic);
     }
 }
@@ -750,6 +740,20 @@ pub fn closest<'n>(name: &str, candidates: &[&'n str]) -> Option<&'n str> {
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
+}
+
+/// `diagnostic` with a "did you mean" fix at `span` when one of `candidates` is [`closest`] to
+/// `wanted`.
+pub fn suggest(
+    diagnostic: Diagnostic,
+    wanted: &str,
+    candidates: &[&str],
+    span: Span,
+) -> Diagnostic {
+    match closest(wanted, candidates) {
+        Some(close) => diagnostic.did_you_mean(wanted, close, span),
+        None => diagnostic,
+    }
 }
 
 #[cfg(test)]

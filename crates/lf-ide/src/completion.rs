@@ -117,7 +117,7 @@ fn plain_snippet(snippet: &str) -> String {
     out
 }
 
-fn item(label: &str, kind: CompletionKind, detail: Option<String>) -> CompletionItem {
+pub(crate) fn item(label: &str, kind: CompletionKind, detail: Option<String>) -> CompletionItem {
     CompletionItem {
         label: label.to_string(),
         kind,
@@ -667,7 +667,7 @@ fn child_result_fields(
 }
 
 /// The fields of the struct that `fields` leads to inside `ty` (through arrays), as items.
-fn struct_fields(ty: &Ty, fields: &[String]) -> Vec<CompletionItem> {
+pub(crate) fn struct_fields(ty: &Ty, fields: &[String]) -> Vec<CompletionItem> {
     let Some(mut ty) = ty.field_path(fields) else {
         return Vec::new();
     };

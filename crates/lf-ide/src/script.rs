@@ -4,13 +4,12 @@
 //! mean comes from lf-check's model (the state's scope, the script's locals and what they
 //! hold).
 
-use crate::completion::{CompletionItem, CompletionKind};
+use crate::completion::{item, struct_fields, CompletionItem, CompletionKind};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_check::lua::sema::Value;
 use lf_check::lua::{stdlib, LUA_KEYWORDS};
 use lf_check::types::scope::Scope;
-use lf_check::Ty;
 use lf_syntax::ast::TypeDeclKind;
 use lf_syntax::{Span, TokenKind};
 
@@ -67,15 +66,6 @@ struct Context<'a> {
     source: &'a Source,
     offset: u32,
     scope: Option<&'a Scope>,
-}
-
-fn item(label: &str, kind: CompletionKind, detail: Option<String>) -> CompletionItem {
-    CompletionItem {
-        label: label.to_string(),
-        kind,
-        detail,
-        insert: None,
-    }
 }
 
 /// One step of a member chain written before the cursor.
@@ -332,20 +322,6 @@ impl Context<'_> {
         }
         items
     }
-}
-
-/// The fields of the struct `fields` lead to inside `ty` (through arrays).
-fn struct_fields(ty: &Ty, fields: &[String]) -> Vec<CompletionItem> {
-    let Some(mut ty) = ty.field_path(fields) else {
-        return Vec::new();
-    };
-    while let Ty::Array { element, .. } = ty {
-        ty = element;
-    }
-    ty.fields()
-        .iter()
-        .map(|(name, ty)| item(name, CompletionKind::Field, Some(ty.display())))
-        .collect()
 }
 
 /// Whether a line (up to the cursor) has entered a `--` comment outside strings.

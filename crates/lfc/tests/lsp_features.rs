@@ -255,44 +255,14 @@ fn semantic_tokens_classify_names() {
     let text = "sem {\n  port done child(\"a\").port(\"p\") -- c\n  --> a { port p true }\n}\n";
     write_files(&dir, &[("sem.lf", text)]);
     let mut client = Client::start(Some(&dir), &["utf-8"]);
-    let legend = client.initialize_result["capabilities"]["semanticTokensProvider"]["legend"]
-        ["tokenTypes"]
-        .clone();
     let file = uri(&dir.join("sem.lf"));
     client.open(&file, 1, text);
-    let result = client.call(
-        "textDocument/semanticTokens/full",
-        json!({ "textDocument": { "uri": file } }),
-    );
-    let data: Vec<u64> = result["data"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_u64().unwrap())
-        .collect();
-    assert_eq!(data.len() % 5, 0);
-    // Decode to (line, column, length, type name).
-    let mut decoded = Vec::new();
-    let (mut line, mut column) = (0, 0);
-    for chunk in data.chunks(5) {
-        if chunk[0] > 0 {
-            line += chunk[0];
-            column = chunk[1];
-        } else {
-            column += chunk[1];
-        }
-        decoded.push((
-            line,
-            column,
-            chunk[2],
-            legend[chunk[3] as usize].as_str().unwrap().to_string(),
-        ));
-    }
+    let decoded = client.semantic_tokens(&file);
     let kind_at = |l: u64, c: u64| {
         decoded
             .iter()
-            .find(|t| t.0 == l && t.1 == c)
-            .map(|t| t.3.clone())
+            .find(|t| t.line == l && t.column == c)
+            .map(|t| t.kind.clone())
     };
     assert_eq!(kind_at(0, 0).as_deref(), Some("class")); // sem
     assert_eq!(kind_at(1, 2).as_deref(), Some("keyword")); // port

@@ -184,42 +184,15 @@ fn renaming_a_field_edits_the_type_the_scripts_and_the_where_blocks_at_once() {
 #[test]
 fn semantic_tokens_cover_the_lua_inside_scripts() {
     let (mut client, dir, grip, _) = start("tokens", &["utf-8"]);
-    let legend = client.initialize_result["capabilities"]["semanticTokensProvider"]["legend"]
-        ["tokenTypes"]
-        .clone();
     client.open(&grip, 1, GRIP);
-    let result = client.call(
-        "textDocument/semanticTokens/full",
-        json!({ "textDocument": { "uri": grip } }),
-    );
-    let data: Vec<u64> = result["data"]
-        .as_array()
-        .expect("data")
-        .iter()
-        .map(|v| v.as_u64().unwrap_or_default())
-        .collect();
-    let mut decoded = Vec::new();
-    let (mut line, mut column) = (0, 0);
-    for chunk in data.chunks(5) {
-        if chunk[0] > 0 {
-            line += chunk[0];
-            column = chunk[1];
-        } else {
-            column += chunk[1];
-        }
-        decoded.push((
-            line,
-            column,
-            legend[chunk[3] as usize].as_str().unwrap_or("").to_string(),
-        ));
-    }
+    let decoded = client.semantic_tokens(&grip);
     let kind_at = |needle: &str, n: usize| {
         let position = position_of(GRIP, needle, n, 0, true);
         let (l, c) = (position["line"].as_u64(), position["character"].as_u64());
         decoded
             .iter()
-            .find(|t| Some(t.0) == l && Some(t.1) == c)
-            .map(|t| t.2.clone())
+            .find(|t| Some(t.line) == l && Some(t.column) == c)
+            .map(|t| t.kind.clone())
     };
     assert_eq!(kind_at("local p", 0).as_deref(), Some("keyword"));
     assert_eq!(kind_at("\"🤖\"", 0).as_deref(), Some("string"));

@@ -9,7 +9,7 @@
 //! gives the uses of the tree it recovered (for the editor while typing), but no checks.
 
 use super::stdlib;
-use crate::names::{closest, DidYouMean};
+use crate::names::suggest;
 use crate::ty::Ty;
 use crate::types::scope::Scope;
 use full_moon::ast::{
@@ -920,10 +920,8 @@ impl Walker<'_> {
             true => format!("`{owner}` has no fields, so `{last}` is nil"),
             false => format!("`{owner}` has no field `{last}`"),
         };
-        let mut diagnostic = Diagnostic::new(Code::LF3101, span, message);
-        if let Some(close) = closest(last, &names) {
-            diagnostic = diagnostic.did_you_mean(last, close, span);
-        }
+        let diagnostic = Diagnostic::new(Code::LF3101, span, message);
+        let diagnostic = suggest(diagnostic, last, &names, span);
         self.warn(diagnostic);
     }
 
@@ -1017,10 +1015,8 @@ impl Walker<'_> {
             true => format!("`{state}` has no children, so `child(\"{name}\")` is nil"),
             false => format!("`{state}` has no child `{name}`"),
         };
-        let mut diagnostic = Diagnostic::new(Code::LF3103, span, message);
-        if let Some(close) = closest(name, &names) {
-            diagnostic = diagnostic.did_you_mean(name, close, span);
-        }
+        let diagnostic = Diagnostic::new(Code::LF3103, span, message);
+        let diagnostic = suggest(diagnostic, name, &names, span);
         self.warn(diagnostic);
     }
 
@@ -1041,14 +1037,12 @@ impl Walker<'_> {
             return;
         }
         let names: Vec<&str> = ports.iter().map(String::as_str).collect();
-        let mut diagnostic = Diagnostic::new(
+        let diagnostic = Diagnostic::new(
             Code::LF3104,
             span,
             format!("child `{child}` has no port `{name}`"),
         );
-        if let Some(close) = closest(name, &names) {
-            diagnostic = diagnostic.did_you_mean(name, close, span);
-        }
+        let diagnostic = suggest(diagnostic, name, &names, span);
         self.warn(diagnostic);
     }
 
@@ -1125,14 +1119,12 @@ impl Walker<'_> {
                 (Some(fields), None) => {
                     let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
                     let owner = path_text(decl_word(decl), &path[..path.len() - 1]);
-                    let mut diagnostic = Diagnostic::new(
+                    let diagnostic = Diagnostic::new(
                         Code::LF3106,
                         span,
                         format!("`{owner}` has no field `{name}`"),
                     );
-                    if let Some(close) = closest(&name, &names) {
-                        diagnostic = diagnostic.did_you_mean(&name, close, span);
-                    }
+                    let diagnostic = suggest(diagnostic, &name, &names, span);
                     self.warn(diagnostic);
                     self.expr(value);
                 }
@@ -1334,15 +1326,12 @@ pub fn undefined_globals(reads: &[(Span, String)], writes: &[String]) -> Vec<Dia
         .iter()
         .filter(|(_, name)| !written.contains(name.as_str()))
         .map(|(span, name)| {
-            let mut diagnostic = Diagnostic::new(
+            let diagnostic = Diagnostic::new(
                 Code::LF3108,
                 *span,
                 format!("`{name}` is not defined: no script of this file sets it and Lua has no such global"),
             );
-            if let Some(close) = closest(name, &known) {
-                diagnostic = diagnostic.did_you_mean(name, close, *span);
-            }
-            diagnostic
+            suggest(diagnostic, name, &known, *span)
         })
         .collect()
 }

@@ -85,6 +85,15 @@ fn read_message(reader: &mut impl BufRead) -> Option<Received> {
 }
 
 /// A message with its Content-Length header, as sent on the wire.
+/// One semantic token at an absolute position (line and column in the negotiated encoding).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SemanticToken {
+    pub line: u64,
+    pub column: u64,
+    pub length: u64,
+    pub kind: String,
+}
+
 pub fn framed(message: &Value) -> Vec<u8> {
     let body = serde_json::to_vec(message).expect("serialize");
     let mut framed = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
@@ -280,6 +289,45 @@ impl Client {
     }
 
     /// The server process's peak resident memory so far, in KiB (Linux: `VmHWM`).
+    /// `textDocument/semanticTokens/full` of `uri`, decoded from the relative five-number
+    /// encoding into absolute tokens named by the server's legend.
+    pub fn semantic_tokens(&mut self, uri: &str) -> Vec<SemanticToken> {
+        let legend = self.initialize_result["capabilities"]["semanticTokensProvider"]["legend"]
+            ["tokenTypes"]
+            .clone();
+        let result = self.call(
+            "textDocument/semanticTokens/full",
+            json!({ "textDocument": { "uri": uri } }),
+        );
+        let data: Vec<u64> = result["data"]
+            .as_array()
+            .expect("semantic tokens data")
+            .iter()
+            .map(|v| v.as_u64().expect("a token number"))
+            .collect();
+        assert_eq!(data.len() % 5, 0, "tokens come in fives: {data:?}");
+        let (mut line, mut column) = (0, 0);
+        data.chunks(5)
+            .map(|chunk| {
+                if chunk[0] > 0 {
+                    line += chunk[0];
+                    column = chunk[1];
+                } else {
+                    column += chunk[1];
+                }
+                let kind = legend[chunk[3] as usize]
+                    .as_str()
+                    .expect("a token type in the legend");
+                SemanticToken {
+                    line,
+                    column,
+                    length: chunk[2],
+                    kind: kind.to_string(),
+                }
+            })
+            .collect()
+    }
+
     pub fn server_peak_rss_kib(&self) -> Option<u64> {
         let status = std::fs::read_to_string(format!("/proc/{}/status", self.child.id())).ok()?;
         let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
