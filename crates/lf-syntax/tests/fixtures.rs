@@ -159,3 +159,25 @@ fn string_script_is_a_warning_only() {
     assert_eq!(parse.diagnostics[0].code, Code::LF0020);
     assert_eq!(parse.diagnostics[0].severity, Severity::Warning);
 }
+
+#[test]
+fn a_member_left_unfinished_at_a_line_end_leaves_the_next_element_to_the_body() {
+    // Typing `result.` at the end of a line: the `parameterType` on the next line is the next
+    // element, not a member name, so its block is still a type declaration.
+    let text = "a {\n  port p true and result.\n  parameterType { float x; }\n}\n";
+    let parse = lf_syntax::parse(text);
+    assert_eq!(
+        render_diagnostics(text, &parse.diagnostics),
+        "3:3-3:16 error[LF0010] expected a member name, found `parameterType`\n"
+    );
+    let root = parse.file.root.as_ref().expect("a root");
+    assert!(
+        root.type_decl(lf_syntax::ast::TypeDeclKind::Parameter)
+            .is_some(),
+        "{}",
+        print_file(&parse.file, text, false)
+    );
+    // On the same line, a structural keyword is a member name as before.
+    let same_line = "a {\n  port p result.parameterType\n}\n";
+    assert!(lf_syntax::parse(same_line).diagnostics.is_empty());
+}
