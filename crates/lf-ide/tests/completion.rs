@@ -2,15 +2,7 @@
 
 mod support;
 use lf_ide::completion::{self, CompletionKind, Insert};
-use support::Fixture;
-
-fn labels(text: &str) -> Vec<String> {
-    let fixture = Fixture::new(text);
-    completion::complete(&fixture.snapshot, &fixture.file, fixture.offset)
-        .into_iter()
-        .map(|item| item.label)
-        .collect()
-}
+use support::{labels, Fixture};
 
 #[test]
 fn child_call_offers_the_children() {

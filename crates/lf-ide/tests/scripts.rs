@@ -5,7 +5,7 @@
 mod support;
 use lf_ide::completion::{self, CompletionKind};
 use lf_ide::rename;
-use support::Fixture;
+use support::{labels, Fixture};
 
 /// A gripper with typed parameter, result and variable, two children and a parent whose
 /// `where` fills its parameter.
@@ -37,14 +37,6 @@ const CELL: &str = "cell {
 
 fn cell(script: &str) -> String {
     CELL.replace("CURSOR", script)
-}
-
-fn labels(text: &str) -> Vec<String> {
-    let fixture = Fixture::new(text);
-    completion::complete(&fixture.snapshot, &fixture.file, fixture.offset)
-        .into_iter()
-        .map(|item| item.label)
-        .collect()
 }
 
 fn fields(text: &str) -> Vec<(String, String)> {

@@ -144,6 +144,15 @@ impl Fixture {
     }
 }
 
+/// The labels completion offers at the cursor of a parsed-only fixture, in order.
+pub fn labels(text: &str) -> Vec<String> {
+    let fixture = Fixture::new(text);
+    lf_ide::completion::complete(&fixture.snapshot, &fixture.file, fixture.offset)
+        .into_iter()
+        .map(|item| item.label)
+        .collect()
+}
+
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lf-ide-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
