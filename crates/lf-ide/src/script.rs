@@ -51,7 +51,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec
 }
 
 /// lf-check's model of the snapshot's copy of `source` when it has one (resolved links).
-fn analysed_model<'s>(
+pub(crate) fn analysed_model<'s>(
     snapshot: &'s Snapshot,
     source: &'s Source,
 ) -> &'s lf_check::model::FileModel {
@@ -62,15 +62,15 @@ fn analysed_model<'s>(
         .unwrap_or_else(|| source.model())
 }
 
-struct Context<'a> {
-    source: &'a Source,
-    offset: u32,
-    scope: Option<&'a Scope>,
+pub(crate) struct Context<'a> {
+    pub(crate) source: &'a Source,
+    pub(crate) offset: u32,
+    pub(crate) scope: Option<&'a Scope>,
 }
 
 /// One step of a member chain written before the cursor.
 #[derive(Debug, PartialEq)]
-enum Step {
+pub(crate) enum Step {
     Name(String),
     /// A call; with its argument when that is one string literal.
     Call(Option<String>),
@@ -169,7 +169,7 @@ impl Context<'_> {
     }
 
     /// What a chain written before the cursor holds.
-    fn evaluate(&self, steps: &[Step]) -> Option<Value> {
+    pub(crate) fn evaluate(&self, steps: &[Step]) -> Option<Value> {
         let (Step::Name(root), rest) = steps.split_first()? else {
             return None;
         };
@@ -181,7 +181,11 @@ impl Context<'_> {
                 "variable" => Value::Root(TypeDeclKind::Variable, Vec::new()),
                 "child" => Value::Function("child"),
                 "service" => Value::Function("service"),
-                name => Value::Library(stdlib::std_name(name).map(|s| s.name)?),
+                name => match lf_check::builtins::builtin(name) {
+                    // `setResult`, `printf`, … (signature help reads them as callees).
+                    Some(b) if b.place == lf_check::builtins::Place::Lua => Value::Function(b.name),
+                    _ => Value::Library(stdlib::std_name(name).map(|s| s.name)?),
+                },
             },
         };
         for step in rest {
@@ -420,7 +424,7 @@ fn matching(text: &str, open: char, close: char) -> Option<usize> {
 }
 
 /// `"x"` or `'x'` (no escapes) → `x`.
-fn string_literal(text: &str) -> Option<String> {
+pub(crate) fn string_literal(text: &str) -> Option<String> {
     let quote = text.chars().next().filter(|c| *c == '"' || *c == '\'')?;
     let inner = text.strip_prefix(quote)?.strip_suffix(quote)?;
     (!inner.contains(quote) && !inner.contains('\\')).then(|| inner.to_string())
