@@ -55,6 +55,8 @@ pub struct CompletionItem {
     pub kind: CompletionKind,
     /// A short description (Markdown for built-ins, plain for types and places).
     pub detail: Option<String>,
+    /// Markdown shown beside the list (the language server sends it as the client reads it).
+    pub documentation: Option<String>,
     /// What to insert instead of the label.
     pub insert: Option<Insert>,
 }
@@ -77,6 +79,10 @@ pub enum Insert {
     Text(String),
     /// A snippet with tab stops (`${1:name}`, `$0`), for clients that support snippets.
     Snippet(String),
+    /// A snippet that adds a call's parentheses to the label (`print($0)`, `child("$1")$0`);
+    /// a client without snippets inserts the label alone (empty parentheses would leave the
+    /// cursor after them).
+    Call(String),
 }
 
 impl CompletionItem {
@@ -86,6 +92,15 @@ impl CompletionItem {
         match self.insert.as_ref()? {
             Insert::Text(text) => Some(text.clone()),
             Insert::Snippet(snippet) => Some(plain_snippet(snippet)),
+            Insert::Call(_) => None,
+        }
+    }
+
+    /// The snippet to insert for a client with snippet support.
+    pub fn snippet(&self) -> Option<&str> {
+        match self.insert.as_ref()? {
+            Insert::Snippet(snippet) | Insert::Call(snippet) => Some(snippet),
+            Insert::Text(_) => None,
         }
     }
 }
@@ -122,7 +137,21 @@ pub(crate) fn item(label: &str, kind: CompletionKind, detail: Option<String>) ->
         label: label.to_string(),
         kind,
         detail,
+        documentation: None,
         insert: None,
+    }
+}
+
+/// An item with a plain `detail` and Markdown `documentation`.
+pub(crate) fn documented(
+    label: &str,
+    kind: CompletionKind,
+    detail: Option<String>,
+    documentation: &str,
+) -> CompletionItem {
+    CompletionItem {
+        documentation: Some(documentation.to_string()),
+        ..item(label, kind, detail)
     }
 }
 

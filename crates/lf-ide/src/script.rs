@@ -4,7 +4,7 @@
 //! mean comes from lf-check's model (the state's scope, the script's locals and what they
 //! hold).
 
-use crate::completion::{item, struct_fields, CompletionItem, CompletionKind};
+use crate::completion::{documented, item, struct_fields, CompletionItem, CompletionKind, Insert};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_check::lua::sema::Value;
@@ -47,7 +47,18 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec
         offset,
         scope,
     };
-    Some(context.items(before))
+    let mut items = context.items(before);
+    // A call already written after the name (`pri|nt(x)`) keeps its arguments.
+    let after = source.text.get(offset as usize..).unwrap_or("");
+    let after = after.trim_start_matches(|c: char| c.is_ascii_alphanumeric() || c == '_');
+    if after.starts_with(['(', '"', '\'', '{']) {
+        for item in &mut items {
+            if matches!(item.insert, Some(Insert::Call(_))) {
+                item.insert = None;
+            }
+        }
+    }
+    Some(items)
 }
 
 /// lf-check's model of the snapshot's copy of `source` when it has one (resolved links).
@@ -246,11 +257,7 @@ impl Context<'_> {
                 None => Vec::new(),
             },
             Value::Child(_) => vec![
-                item(
-                    "port",
-                    CompletionKind::Method,
-                    crate::hover::builtin_doc("port").map(Into::into),
-                ),
+                builtin_item("port", CompletionKind::Method),
                 item(
                     "result",
                     CompletionKind::Field,
@@ -259,26 +266,12 @@ impl Context<'_> {
             ],
             Value::Service(_) => ["operation", "event"]
                 .iter()
-                .map(|name| {
-                    item(
-                        name,
-                        CompletionKind::Method,
-                        crate::hover::builtin_doc(name).map(Into::into),
-                    )
-                })
+                .map(|name| builtin_item(name, CompletionKind::Method))
                 .collect(),
             Value::Library(library) => stdlib::members(library)
                 .map(|member| {
                     let name = member.name.rsplit('.').next().unwrap_or(member.name);
-                    let kind = match member.signature {
-                        Some(_) => CompletionKind::Function,
-                        None => CompletionKind::Value,
-                    };
-                    item(
-                        name,
-                        kind,
-                        Some(member.signature.unwrap_or(member.doc).to_string()),
-                    )
+                    std_item(name, member)
                 })
                 .collect(),
             _ => Vec::new(),
@@ -303,28 +296,53 @@ impl Context<'_> {
         }
         for builtin in lf_check::builtins::BUILTINS {
             if builtin.place != lf_check::builtins::Place::Member && builtin.name != "parent" {
-                items.push(item(
-                    builtin.name,
-                    CompletionKind::Function,
-                    Some(builtin.doc.to_string()),
-                ));
+                items.push(builtin_item(builtin.name, CompletionKind::Function));
             }
         }
         for std in stdlib::STD.iter().filter(|s| !s.name.contains('.')) {
-            let kind = match std.signature {
-                Some(_) => CompletionKind::Function,
-                None => CompletionKind::Value,
-            };
-            items.push(item(
-                std.name,
-                kind,
-                Some(std.signature.unwrap_or(std.doc).to_string()),
-            ));
+            items.push(std_item(std.name, std));
         }
         for keyword in LUA_KEYWORDS {
             items.push(item(keyword, CompletionKind::Keyword, None));
         }
         items
+    }
+}
+
+/// A robot built-in: its form as the detail (`setResult(v)`, the doc's first code span, plain
+/// text), its doc as the documentation.
+/// Functions are called: `print` inserts `print($0)`, `child` `child("$1")$0` (for clients
+/// with snippets).
+fn builtin_item(name: &str, kind: CompletionKind) -> CompletionItem {
+    let doc = crate::hover::builtin_doc(name).unwrap_or("");
+    let form = doc
+        .split('`')
+        .nth(1)
+        .filter(|form| !form.is_empty() && *form != name);
+    let call = match name {
+        "child" | "service" | "port" | "operation" | "event" => Some(format!("{name}(\"$1\")$0")),
+        "parameter" | "result" | "variable" | "parent" => None,
+        _ => Some(format!("{name}($0)")),
+    };
+    CompletionItem {
+        insert: call.map(Insert::Call),
+        ..documented(name, kind, form.map(str::to_string), doc)
+    }
+}
+
+/// A standard function (its signature as the detail, `name($0)` inserted) or value, its doc as
+/// the documentation.
+fn std_item(label: &str, std: &stdlib::StdName) -> CompletionItem {
+    let (kind, insert) = match std.signature {
+        Some(_) => (
+            CompletionKind::Function,
+            Some(Insert::Call(format!("{label}($0)"))),
+        ),
+        None => (CompletionKind::Value, None),
+    };
+    CompletionItem {
+        insert,
+        ..documented(label, kind, std.signature.map(str::to_string), std.doc)
     }
 }
 

@@ -140,7 +140,40 @@ fn a_name_start_offers_locals_in_scope_robot_names_and_the_standard_library() {
     assert!(!has("entry") && !has("port"), "no state-body snippets");
     let speed = items.iter().find(|i| i.label == "speed").expect("speed");
     assert_eq!(speed.kind, CompletionKind::Value);
-    assert!(items.iter().all(|i| i.insert.is_none()), "no snippets");
+    // Functions insert their call; nothing else inserts anything (no state-body snippets).
+    for item in &items {
+        match &item.insert {
+            Some(completion::Insert::Call(call)) => {
+                assert!(call.starts_with(&format!("{}(", item.label)), "{item:?}")
+            }
+            None => {}
+            other => panic!("{} inserts {other:?}", item.label),
+        }
+    }
+    let insert = |label: &str| {
+        items
+            .iter()
+            .find(|i| i.label == label)
+            .and_then(|i| i.insert.clone())
+    };
+    assert_eq!(
+        insert("printf"),
+        Some(completion::Insert::Call("printf($0)".into()))
+    );
+    assert_eq!(
+        insert("child"),
+        Some(completion::Insert::Call("child(\"$1\")$0".into()))
+    );
+    assert_eq!(
+        insert("tostring"),
+        Some(completion::Insert::Call("tostring($0)".into()))
+    );
+    assert_eq!(insert("speed"), None);
+    assert_eq!(insert("parameter"), None);
+    // A call already written keeps its parentheses.
+    let written = Fixture::new(&cell("prin$0(1)"));
+    let items = completion::complete(&written.snapshot, &written.file, written.offset);
+    assert!(items.iter().all(|i| i.insert.is_none()), "{items:?}");
     let members = labels(&cell("print(string.$0)"));
     assert!(members.contains(&"format".to_string()), "{members:?}");
 }
@@ -364,4 +397,34 @@ fn scripts_are_highlighted_by_meaning() {
     );
     // The script's delimiters stay marked as the embedded language's.
     assert_eq!(class_of("@{", 0), Some((TokenClass::Macro, false, false)));
+}
+
+#[test]
+fn script_items_carry_a_plain_detail_and_markdown_documentation() {
+    let fixture = Fixture::new(&cell("$0"));
+    let items = completion::complete(&fixture.snapshot, &fixture.file, fixture.offset);
+    let set = items
+        .iter()
+        .find(|i| i.label == "setResult")
+        .expect("setResult");
+    assert_eq!(set.detail.as_deref(), Some("setResult(v)"));
+    assert!(set
+        .documentation
+        .as_deref()
+        .is_some_and(|d| d.contains("sets the state's `result`")));
+    let fixture = Fixture::new(&cell("print(string.$0)"));
+    let items = completion::complete(&fixture.snapshot, &fixture.file, fixture.offset);
+    let format = items.iter().find(|i| i.label == "format").expect("format");
+    assert_eq!(
+        format.detail.as_deref(),
+        Some("string.format(formatstring, ...)")
+    );
+    assert_eq!(
+        format.documentation.as_deref(),
+        Some("Formats its arguments like C's `printf`.")
+    );
+    assert_eq!(
+        format.insert,
+        Some(completion::Insert::Call("format($0)".into()))
+    );
 }

@@ -1,9 +1,20 @@
 //! What the client declared at `initialize` that changes the answers: the position encoding,
-//! whether completion may insert snippets, whether hovers may be Markdown and whether code
-//! actions may say which one is preferred.
+//! whether completion may insert snippets, where Markdown may be sent (hovers, completion and
+//! signature documentation), how signature parameters may be given, and whether code actions
+//! may say which one is preferred.
 
 use lf_syntax::Encoding;
 use tower_lsp_server::ls_types::{ClientCapabilities, MarkupKind};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SignatureSupport {
+    /// `markdown` in `documentationFormat`.
+    pub markdown: bool,
+    /// `parameterInformation.labelOffsetSupport`: parameters as offsets into the label.
+    pub label_offsets: bool,
+    /// `activeParameterSupport`: `activeParameter` on each signature.
+    pub active_parameter: bool,
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ClientSupport {
@@ -12,6 +23,10 @@ pub struct ClientSupport {
     pub snippets: bool,
     /// `markdown` in `textDocument.hover.contentFormat`.
     pub hover_markdown: bool,
+    /// `markdown` in `textDocument.completion.completionItem.documentationFormat`.
+    pub completion_markdown: bool,
+    /// What `textDocument.signatureHelp.signatureInformation` declares.
+    pub signature: SignatureSupport,
     /// `textDocument.codeAction.isPreferredSupport` (Neovim 0.7 does not declare it).
     pub preferred_actions: bool,
 }
@@ -23,6 +38,8 @@ impl Default for ClientSupport {
             encoding: Encoding::Utf16,
             snippets: false,
             hover_markdown: false,
+            completion_markdown: false,
+            signature: SignatureSupport::default(),
             preferred_actions: false,
         }
     }
@@ -44,6 +61,27 @@ impl ClientSupport {
             .and_then(|t| t.hover.as_ref())
             .and_then(|h| h.content_format.as_ref())
             .is_some_and(|formats| formats.contains(&MarkupKind::Markdown));
+        let completion_markdown = text
+            .and_then(|t| t.completion.as_ref())
+            .and_then(|c| c.completion_item.as_ref())
+            .and_then(|i| i.documentation_format.as_ref())
+            .is_some_and(|formats| formats.contains(&MarkupKind::Markdown));
+        let signature = text
+            .and_then(|t| t.signature_help.as_ref())
+            .and_then(|s| s.signature_information.as_ref())
+            .map(|info| SignatureSupport {
+                markdown: info
+                    .documentation_format
+                    .as_ref()
+                    .is_some_and(|formats| formats.contains(&MarkupKind::Markdown)),
+                label_offsets: info
+                    .parameter_information
+                    .as_ref()
+                    .and_then(|p| p.label_offset_support)
+                    .unwrap_or(false),
+                active_parameter: info.active_parameter_support.unwrap_or(false),
+            })
+            .unwrap_or_default();
         let preferred_actions = text
             .and_then(|t| t.code_action.as_ref())
             .and_then(|c| c.is_preferred_support)
@@ -52,6 +90,8 @@ impl ClientSupport {
             encoding: crate::convert::negotiate(offered),
             snippets,
             hover_markdown,
+            completion_markdown,
+            signature,
             preferred_actions,
         }
     }

@@ -124,9 +124,15 @@ pub fn diagnostic(
 }
 
 /// A completion in LSP terms. Snippets are sent only to clients that declared
-/// `snippetSupport`; others get the snippet's plain text.
-pub fn completion(item: lf_ide::completion::CompletionItem, snippets: bool) -> lsp::CompletionItem {
-    use lf_ide::completion::{CompletionKind as K, Insert};
+/// `snippetSupport`; others get the snippet's plain text. `detail` is plain text in LSP (a
+/// built-in's Markdown loses its marks); the documentation is Markdown only for clients that
+/// read it there (`markdown`).
+pub fn completion(
+    item: lf_ide::completion::CompletionItem,
+    snippets: bool,
+    markdown: bool,
+) -> lsp::CompletionItem {
+    use lf_ide::completion::CompletionKind as K;
     let kind = match item.kind {
         K::Keyword => lsp::CompletionItemKind::KEYWORD,
         K::Value => lsp::CompletionItemKind::VALUE,
@@ -138,20 +144,65 @@ pub fn completion(item: lf_ide::completion::CompletionItem, snippets: bool) -> l
         K::Method => lsp::CompletionItemKind::METHOD,
         K::Field => lsp::CompletionItemKind::FIELD,
     };
-    let (insert_text, insert_text_format) = match &item.insert {
-        Some(Insert::Snippet(snippet)) if snippets => {
-            (Some(snippet.clone()), Some(lsp::InsertTextFormat::SNIPPET))
-        }
-        Some(_) => (item.plain_insert(), None),
-        None => (None, None),
+    let (insert_text, insert_text_format) = match (item.snippet(), &item.insert) {
+        (Some(snippet), _) if snippets => (
+            Some(snippet.to_string()),
+            Some(lsp::InsertTextFormat::SNIPPET),
+        ),
+        (_, Some(_)) => (item.plain_insert(), None),
+        (_, None) => (None, None),
     };
     lsp::CompletionItem {
         label: item.label,
         kind: Some(kind),
-        detail: item.detail,
+        detail: item.detail.map(|detail| lf_ide::markup::plain(&detail)),
+        documentation: item
+            .documentation
+            .map(|doc| lsp::Documentation::MarkupContent(markup(doc, markdown))),
         insert_text,
         insert_text_format,
         ..lsp::CompletionItem::default()
+    }
+}
+
+/// Signature help in LSP terms, as the client declared it can read it: documentation as
+/// Markdown or plain text, parameters as UTF-16 offsets into the label or as their text,
+/// the active parameter on the signature or only on the whole answer.
+pub fn signature_help(
+    help: lf_ide::signature::SignatureHelp,
+    support: crate::client::SignatureSupport,
+) -> lsp::SignatureHelp {
+    let utf16 = |byte: usize| {
+        help.label
+            .get(..byte)
+            .map_or(0, |before| before.encode_utf16().count() as u32)
+    };
+    let parameters = help
+        .parameters
+        .iter()
+        .map(|range| lsp::ParameterInformation {
+            label: match support.label_offsets {
+                true => lsp::ParameterLabel::LabelOffsets([utf16(range.start), utf16(range.end)]),
+                false => lsp::ParameterLabel::Simple(
+                    help.label.get(range.clone()).unwrap_or("").to_string(),
+                ),
+            },
+            documentation: None,
+        })
+        .collect();
+    let active = help.active_parameter;
+    lsp::SignatureHelp {
+        signatures: vec![lsp::SignatureInformation {
+            label: help.label.clone(),
+            documentation: Some(lsp::Documentation::MarkupContent(markup(
+                help.documentation,
+                support.markdown,
+            ))),
+            parameters: Some(parameters),
+            active_parameter: support.active_parameter.then_some(active),
+        }],
+        active_signature: Some(0),
+        active_parameter: Some(active),
     }
 }
 

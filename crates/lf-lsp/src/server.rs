@@ -323,6 +323,11 @@ impl LanguageServer for Server {
                     ),
                     ..CompletionOptions::default()
                 }),
+                signature_help_provider: Some(SignatureHelpOptions {
+                    trigger_characters: Some(vec!["(".to_string(), ",".to_string()]),
+                    retrigger_characters: Some(vec![",".to_string()]),
+                    work_done_progress_options: WorkDoneProgressOptions::default(),
+                }),
                 definition_provider: Some(OneOf::Left(true)),
                 references_provider: Some(OneOf::Left(true)),
                 document_highlight_provider: Some(OneOf::Left(true)),
@@ -598,16 +603,30 @@ impl LanguageServer for Server {
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
         let at = params.text_document_position;
-        let snippets = self.support().snippets;
+        let support = self.support();
         self.at_position(
             &at.text_document.uri,
             at.position,
             move |resolver, source, offset, _| {
                 let items = lf_ide::completion::complete(resolver.snapshot, source, offset);
-                let items = items
-                    .into_iter()
-                    .map(|item| convert::completion(item, snippets));
+                let items = items.into_iter().map(|item| {
+                    convert::completion(item, support.snippets, support.completion_markdown)
+                });
                 Some(CompletionResponse::Array(items.collect()))
+            },
+        )
+        .await
+    }
+
+    async fn signature_help(&self, params: SignatureHelpParams) -> Result<Option<SignatureHelp>> {
+        let at = params.text_document_position_params;
+        let support = self.support().signature;
+        self.at_position(
+            &at.text_document.uri,
+            at.position,
+            move |resolver, source, offset, _| {
+                lf_ide::signature::signature_help(resolver.snapshot, source, offset)
+                    .map(|help| convert::signature_help(help, support))
             },
         )
         .await
