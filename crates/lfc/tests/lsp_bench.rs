@@ -1,5 +1,6 @@
-//! Latency harness for `lfc lsp` (ignored by default): didChange → publishDiagnostics, hover and
-//! definition on generated 200 KB and 2 MB files (crates/lf-gen), measured over real JSON-RPC.
+//! Latency harness for `lfc lsp` (ignored by default): didChange → publishDiagnostics, hover,
+//! definition, and completion and signature help inside a script, on generated 200 KB and 2 MB
+//! files (crates/lf-gen), measured over real JSON-RPC.
 //!
 //! ```text
 //! cargo test -p lfc --release --test lsp_bench -- --ignored --nocapture
@@ -105,12 +106,32 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
             .map_or(0, Vec::len);
     }
 
+    // Signature help inside the string of a script's `local v = service("s").event("e")`
+    // before the edited place (its position stays the same in every version).
+    let local = text[..script]
+        .rfind(" = service(\"")
+        .expect("a script's service call before the edit");
+    let event = local + text[local..].find(".event(\"").expect("its .event(") + 8;
+    let signature_at = position_at(&text, event, true);
     let hover_at = after(&text, "--> ");
     let definition_at = after(&text, "-> ");
     let mut hovers = Vec::new();
     let mut definitions = Vec::new();
     let mut completions = Vec::new();
+    let mut signatures = Vec::new();
     for _ in 0..rounds * 3 {
+        let start = Instant::now();
+        let result = client.call(
+            "textDocument/signatureHelp",
+            text_document_position(&file, signature_at.clone()),
+        );
+        signatures.push(start.elapsed());
+        assert!(
+            result["signatures"][0]["label"]
+                .as_str()
+                .is_some_and(|label| label.contains(".event(")),
+            "signature help answered inside the script: {result}"
+        );
         // Completion inside the script being typed into (Lua names: locals, the robot's API,
         // the standard library).
         let start = Instant::now();
@@ -146,7 +167,7 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     }
     println!(
         "{label} ({} bytes, {count} diagnostics): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
-         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; completion in a script p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
+         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; completion in a script p50 {:.1} ms p95 {:.1} ms; signature help in a script p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
         text.len(),
         ms(percentile(&mut first, 0.5)),
         ms(percentile(&mut first, 0.95)),
@@ -158,6 +179,8 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         ms(percentile(&mut definitions, 0.95)),
         ms(percentile(&mut completions, 0.5)),
         ms(percentile(&mut completions, 0.95)),
+        ms(percentile(&mut signatures, 0.5)),
+        ms(percentile(&mut signatures, 0.95)),
         client.server_peak_rss_kib().unwrap_or(0) / 1024,
     );
     client.shutdown();
