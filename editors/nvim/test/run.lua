@@ -310,6 +310,41 @@ local ok, err = pcall(function()
     check("the diagram names the states", text:find("start", 1, true) ~= nil and text:find("finish", 1, true) ~= nil, text)
     check("the diagram buffer is a scratch buffer", vim.bo[diagram].buftype == "nofile")
   end
+
+  -- Signature help inside a Lua script: the state's resultType, as the editor shows it.
+  vim.cmd("edit " .. vim.fn.fnameescape(fixture .. "/demo/sources/sig.lf"))
+  local sig = vim.api.nvim_get_current_buf()
+  vim.wait(timeout, function() return lfc.client(sig) ~= nil end, 50)
+  local sig_col = col_of(9, "grasped")
+  vim.api.nvim_win_set_cursor(0, { 9, sig_col - 1 })
+  local params = { textDocument = { uri = vim.uri_from_bufnr(sig) }, position = { line = 8, character = sig_col - 1 } }
+  local responses = vim.lsp.buf_request_sync(sig, "textDocument/signatureHelp", params, timeout) or {}
+  local help
+  for _, response in pairs(responses) do
+    if response.result then help = response.result end
+  end
+  local signature = help and help.signatures and help.signatures[1]
+  check("signature help in a script shows setResult with the state's resultType",
+    signature ~= nil and signature.label == "setResult({ grasped: bool, width: float })", vim.inspect(help))
+  check("…with Markdown documentation and label offsets, as Neovim declares", signature ~= nil
+    and type(signature.documentation) == "table" and signature.documentation.kind == "markdown"
+    and vim.deep_equal(signature.parameters[1].label, { 10, 41 }), vim.inspect(signature))
+  vim.lsp.buf.signature_help()
+  local shown
+  vim.wait(timeout, function()
+    for _, win in ipairs(vim.api.nvim_list_wins()) do
+      if vim.api.nvim_win_get_config(win).relative ~= "" then
+        local lines = vim.api.nvim_buf_get_lines(vim.api.nvim_win_get_buf(win), 0, -1, false)
+        local text = table.concat(lines, "\n")
+        if text:find("setResult({ grasped: bool", 1, true) then
+          shown = text
+          return true
+        end
+      end
+    end
+    return false
+  end, 50)
+  check("vim.lsp.buf.signature_help() shows it in a floating window", shown ~= nil, tostring(shown))
 end)
 if not ok then check("test script ran to the end", false, tostring(err)) end
 finish()
