@@ -310,3 +310,88 @@ fn a_local_shadowing_a_robot_function_is_not_it() {
     // A local holding one is.
     assert_eq!(at("local say = print\n      say(1, $0)").0, "print(...)");
 }
+
+/// Every `.lf` source of Franka's corpus.
+fn corpus_sources() -> Vec<std::path::PathBuf> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).expect("corpus folder").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "lf") {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(std::path::Path::new(lf_test_support::CORPUS), &mut out);
+    out.sort();
+    out
+}
+
+#[test]
+fn every_call_in_frankas_scripts_gets_the_signature_of_its_callee() {
+    use lf_check::lua::tokens::{classify, LuaClass};
+    let sources = corpus_sources();
+    assert!(sources.len() >= 11, "{sources:?}");
+    let (mut answered, mut robot) = (0, 0);
+    for path in sources {
+        let text = std::fs::read_to_string(&path).expect("a corpus source");
+        let fixture = Fixture::new(&text);
+        let source = &fixture.file;
+        let parse = source.parse();
+        for token in &parse.tokens {
+            if token.kind != lf_syntax::TokenKind::Script {
+                continue;
+            }
+            let content = lf_syntax::Span::new(token.span.start + 2, token.span.end - 2);
+            for (span, class) in classify(&text[content.range()], content.start) {
+                let symbol = &text[span.range()];
+                if class != LuaClass::Operator || (symbol != "(" && symbol != ",") {
+                    continue;
+                }
+                // What an editor asks after each trigger character: never a panic.
+                let found = signature_help(&fixture.snapshot, source, span.end);
+                if symbol != "(" {
+                    continue;
+                }
+                let before = &text[..span.start as usize];
+                let callee_start = before
+                    .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+                    .len();
+                let callee = &before[callee_start..];
+                let is_robot = [
+                    "setResult",
+                    "setVariable",
+                    "print",
+                    "printf",
+                    "abs",
+                    "child",
+                ]
+                .contains(&callee);
+                let std = lf_check::lua::stdlib::std_name(callee).and_then(|s| s.signature);
+                let where_ = format!("{}:{}", path.display(), span.start);
+                if is_robot {
+                    let help = found
+                        .as_ref()
+                        .unwrap_or_else(|| panic!("{callee} at {where_}"));
+                    assert!(
+                        help.label.starts_with(&format!("{callee}(")),
+                        "{where_}: {help:?}"
+                    );
+                    robot += 1;
+                } else if let Some(signature) = std {
+                    let help = found
+                        .as_ref()
+                        .unwrap_or_else(|| panic!("{callee} at {where_}"));
+                    assert_eq!(help.label, signature, "{where_}");
+                }
+                if found.is_some() {
+                    answered += 1;
+                }
+            }
+        }
+    }
+    assert!(robot >= 50, "robot calls answered: {robot}");
+    assert!(answered >= robot, "{answered}");
+}

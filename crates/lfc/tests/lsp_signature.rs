@@ -230,3 +230,24 @@ fn an_edit_is_answered_at_once_in_the_new_text() {
     assert!(client.shutdown().success());
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn a_backtick_typed_into_a_script_is_lua_s_error_not_a_crash() {
+    // full_moon's lexer panicked on a backtick; the session must go on and answer.
+    let (mut client, dir, file) = start("backtick", full_support(), &["utf-8"]);
+    let text = CELL.replace("print(\"🤖\")", "print(`🤖`)");
+    client.change(&file, 2, &text);
+    let diagnostics = client.diagnostics(&file, Some(2));
+    assert!(
+        diagnostics.iter().any(|d| d["code"] == "LF3001"),
+        "{diagnostics:?}"
+    );
+    let position = position_of(&text, "setResult()", 0, 10, true);
+    let help = client.call(
+        "textDocument/signatureHelp",
+        text_document_position(&file, position),
+    );
+    assert_eq!(help["signatures"][0]["label"], SET_RESULT, "{help}");
+    assert!(client.shutdown().success());
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

@@ -292,7 +292,7 @@ impl ScriptFacts {
 /// Analyses the Lua text `content` that starts at byte `base` of the `.lf` file, in the scope
 /// of its state (`None`: a state whose scope is not known, e.g. while the file is half-typed).
 pub fn analyse(content: &str, base: u32, scope: Option<&Scope>) -> ScriptFacts {
-    let parsed = full_moon::parse_fallible(content, LuaVersion::lua53());
+    let parsed = full_moon::parse_fallible(&super::tokens::lexable(content), LuaVersion::lua53());
     let mut walker = Walker {
         text: content,
         base,

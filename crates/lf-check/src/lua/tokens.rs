@@ -15,9 +15,21 @@ pub enum LuaClass {
     Operator,
 }
 
+/// `content` as full_moon can read it without panicking: its lexer takes a backtick for a
+/// string quote and then, built without the `cfxlua`/`luau` features, reaches `unreachable!`
+/// (full_moon 3.0). A backtick is never Lua 5.3 outside strings and comments, so each becomes
+/// `$`, another character Lua does not have, of the same width (positions stay).
+pub fn lexable(content: &str) -> std::borrow::Cow<'_, str> {
+    match content.contains('`') {
+        true => content.replace('`', "$").into(),
+        false => content.into(),
+    }
+}
+
 /// The tokens of the Lua text `content` that starts at byte `base` of the `.lf` file, in
 /// order, whitespace left out. A text the lexer cannot read at all gives nothing.
 pub fn classify(content: &str, base: u32) -> Vec<(Span, LuaClass)> {
+    let content = &*lexable(content);
     let tokens = match Lexer::new(content, LuaVersion::lua53()).collect() {
         LexerResult::Ok(tokens) | LexerResult::Recovered(tokens, _) => tokens,
         LexerResult::Fatal(_) => return Vec::new(),
@@ -55,6 +67,26 @@ pub fn classify(content: &str, base: u32) -> Vec<(Span, LuaClass)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_backtick_does_not_crash_the_lexer_or_the_analysis() {
+        // In a string and a comment it is text; as code, Lua's error (no panic).
+        let text = "x = \"a`b\" -- `c`";
+        let classes: Vec<LuaClass> = classify(text, 0).into_iter().map(|(_, c)| c).collect();
+        assert_eq!(
+            classes,
+            [
+                LuaClass::Name,
+                LuaClass::Operator,
+                LuaClass::String,
+                LuaClass::Comment
+            ]
+        );
+        let code = classify("print(`x`)", 0);
+        assert_eq!(code.first(), Some(&(Span::new(0, 5), LuaClass::Name)));
+        let facts = super::super::sema::analyse("print(`x`)", 0, None);
+        assert!(!facts.parsed);
+    }
 
     #[test]
     fn classes_and_positions() {
