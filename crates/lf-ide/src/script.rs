@@ -34,6 +34,18 @@ pub fn script_content_at(source: &Source, offset: u32) -> Option<Span> {
     (content.start <= offset && offset <= content.end).then_some(content)
 }
 
+/// Whether the script block with `content` is a value (`description: @{ … }@` after a `:`,
+/// in `clientData` or a `where`): text the robot does not run as a state's Lua.
+pub(crate) fn is_value_block(source: &Source, content: Span) -> bool {
+    let tokens = &source.parse().tokens;
+    let index = tokens.partition_point(|t| t.span.start < content.start.saturating_sub(2));
+    tokens[..index]
+        .iter()
+        .rev()
+        .find(|t| !t.kind.is_trivia())
+        .is_some_and(|t| t.kind == TokenKind::Colon)
+}
+
 /// The completions at `offset` when it is inside a script block; `None` outside scripts.
 pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec<CompletionItem>> {
     let content = script_content_at(source, offset)?;

@@ -5,7 +5,9 @@
 //! like completion's member chains (locals followed), and the robot's functions describe this
 //! state: `setResult` its `resultType`, `child` its children, `.port` the child's ports.
 
-use crate::script::{analysed_model, script_content_at, string_literal, Context, Step};
+use crate::script::{
+    analysed_model, is_value_block, script_content_at, string_literal, Context, Step,
+};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_check::lua::sema::{placeholders, Value};
@@ -40,10 +42,14 @@ impl SignatureHelp {
     }
 }
 
-/// The signature help at `offset`: `None` outside scripts, outside a call, in a comment, or
-/// for a callee that is not known (a script's own functions, unknown globals).
+/// The signature help at `offset`: `None` outside scripts (and in script blocks written as
+/// values, such as `description: @{ … }@`), outside a call, in a comment, or for a callee that
+/// is not known (a script's own functions, unknown globals).
 pub fn signature_help(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<SignatureHelp> {
     let content = script_content_at(source, offset)?;
+    if is_value_block(source, content) {
+        return None;
+    }
     let lua = source.text.get(content.range())?;
     let tokens: Vec<Tok> = classify(lua, content.start)
         .into_iter()

@@ -298,6 +298,9 @@ fn no_help_outside_calls_scripts_or_known_functions() {
     ] {
         assert_eq!(help(&cell(script)), None, "{script:?}");
     }
+    // A description block is text, not Lua.
+    let description = "m {\n  clientData { description: @{ print($0 }@; }\n  port done true\n}\n";
+    assert_eq!(help(description), None);
     // In a port condition (not a script).
     let condition =
         "m {\n  port done child($0\"a\").port(\"done\")\n  --> a { port done true }\n}\n";
