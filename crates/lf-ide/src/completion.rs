@@ -53,7 +53,8 @@ const EXPRESSION_KEYWORDS: &[&str] = &["not", "true", "false", "nil"];
 pub struct CompletionItem {
     pub label: String,
     pub kind: CompletionKind,
-    /// A short description (Markdown for built-ins, plain for types and places).
+    /// A short description (some still carry Markdown marks; LSP's detail is plain text, so the
+    /// language server drops them).
     pub detail: Option<String>,
     /// Markdown shown beside the list (the language server sends it as the client reads it).
     pub documentation: Option<String>,

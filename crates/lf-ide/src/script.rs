@@ -322,9 +322,8 @@ impl Context<'_> {
 }
 
 /// A robot built-in: its form as the detail (`setResult(v)`, the doc's first code span, plain
-/// text), its doc as the documentation.
-/// Functions are called: `print` inserts `print($0)`, `child` `child("$1")$0` (for clients
-/// with snippets).
+/// text), its doc as the documentation. Functions insert their call: `print($0)`,
+/// `child("$1")$0` (for clients with snippets).
 fn builtin_item(name: &str, kind: CompletionKind) -> CompletionItem {
     let doc = crate::hover::builtin_doc(name).unwrap_or("");
     let form = doc

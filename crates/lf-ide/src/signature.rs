@@ -239,6 +239,8 @@ struct Label {
     parameters: Vec<Range<usize>>,
     /// Whether the last parameter takes any number of arguments (`...`).
     variadic: bool,
+    /// Whether `text` is the whole label already (a standard signature, `)` included).
+    closed: bool,
     documentation: String,
 }
 
@@ -248,6 +250,7 @@ impl Label {
             text: format!("{head}("),
             parameters: Vec::new(),
             variadic: false,
+            closed: false,
             documentation,
         }
     }
@@ -264,7 +267,7 @@ impl Label {
     }
 
     fn finish(mut self, commas: u32) -> SignatureHelp {
-        if !self.text.ends_with(')') {
+        if !self.closed {
             self.text.push(')');
         }
         let last = self.parameters.len().saturating_sub(1) as u32;
@@ -518,6 +521,7 @@ fn std_function(std: &StdName) -> Option<Label> {
     let open = signature.find('(')?;
     let mut label = Label::new(&signature[..open], std.doc.to_string());
     label.text = signature.to_string();
+    label.closed = true;
     label.parameters = parameter_names(signature, open + 1);
     label.variadic = label
         .parameters
@@ -557,6 +561,7 @@ fn std_method(std: &StdName) -> Label {
         text,
         parameters,
         variadic,
+        closed: true,
         documentation: std.doc.to_string(),
     }
 }
