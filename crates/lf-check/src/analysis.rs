@@ -5,7 +5,7 @@ use crate::{
     interface::{MachineInterface, Origin},
     links::{self, BundleMachines, Found, LinkIndex, StaticLink},
     lua::ScriptCache,
-    model::FileModel,
+    model::{Audience, FileModel},
     workspace::{BundleId, BundleKind, FileId, Workspace},
 };
 use lf_syntax::{ast, Code, Diagnostic, LineIndex, Severity, Span};
@@ -175,17 +175,25 @@ impl Analysis {
         for index in 0..count {
             let id = FileId(index as u32);
             if self.workspace.file(id).is_none() {
-                self.results[index] = None;
+                self.drop_result(index);
                 self.dependencies[index] = None;
                 continue;
             }
             let now = self.dependencies_of(id);
             if self.dependencies[index].as_ref() != Some(&now) {
-                self.results[index] = None;
+                self.drop_result(index);
                 stale.push(id);
             }
         }
         stale
+    }
+
+    /// Forgets a file's result; the memory is freed off the caller's path (an editor waits for
+    /// the next analysis).
+    fn drop_result(&mut self, index: usize) {
+        if let Some(old) = self.results[index].take() {
+            crate::parallel::drop_later(old);
+        }
     }
 
     /// The analysis of one file, computed now if it is not cached.
@@ -498,9 +506,12 @@ fn analyse(
         .iter()
         .map(|info| (info.link.target.clone(), info.target.clone()))
         .collect();
-    // One-shot runs (no model kept) see each script once: nothing to cache.
-    let cache_scripts = !ws.options.drop_tokens;
-    let model = FileModel::build_with(ast_file, source, &machines, resolved, cache_scripts);
+    // One-shot runs keep no model: its rules need only scopes and the scripts' findings.
+    let audience = match ws.options.drop_tokens {
+        true => Audience::Check,
+        false => Audience::Editor,
+    };
+    let model = FileModel::build_for(ast_file, source, &machines, resolved, audience);
     diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
     diagnostics.extend(links::link_diagnostics(ws, index, id));
     if ast_file.root.is_some() {

@@ -23,7 +23,7 @@ pub mod links;
 pub mod lua;
 pub mod model;
 pub mod names;
-mod parallel;
+pub mod parallel;
 pub mod ty;
 pub mod types;
 pub mod workspace;

@@ -15,9 +15,16 @@ use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
 use lf_syntax::{Diagnostic, Span};
 use std::collections::HashMap;
+use std::sync::Arc;
 
-/// A state's position in its file: the names from the root to it, root included.
-pub type Path = Vec<String>;
+/// A state's position in its file: the names from the root to it, root included. Shared: each
+/// occurrence inside a state holds its state's path, so holding one is a reference count, not a
+/// copy of its names (the model is rebuilt on every keystroke).
+pub type Path = Arc<[String]>;
+
+/// The fields from a declaration's root to a member (`parameter.a.b`: `[a, b]`), shared by an
+/// occurrence's role and what it resolves to.
+pub type Fields = Arc<[String]>;
 
 /// What is written at an occurrence (independent of whether it resolves).
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -52,21 +59,21 @@ pub enum Role {
     Member {
         scope: Option<Path>,
         decl: TypeDeclKind,
-        fields: Vec<String>,
+        fields: Fields,
     },
     /// `child("x").result` (`fields` empty: the word `result`) and `child("x").result.a.b`,
     /// seen from `parent`; `fields` runs from the first member after `result` to this one.
     ChildResult {
         parent: Option<Path>,
         child: String,
-        fields: Vec<String>,
+        fields: Fields,
     },
     /// A field name in a type declaration of `state`; `fields` is the path through nested
     /// structs.
     FieldDecl {
         state: Path,
         decl: TypeDeclKind,
-        fields: Vec<String>,
+        fields: Fields,
     },
     /// The keyword of a type declaration (`parameterType` …) of `state`.
     TypeKeyword { state: Path, decl: TypeDeclKind },
@@ -74,7 +81,7 @@ pub enum Role {
     Builtin(&'static str),
     /// A field name in the `where` value of `state`: it gives the field `fields` of the
     /// state's parameterType.
-    WhereField { state: Path, fields: Vec<String> },
+    WhereField { state: Path, fields: Fields },
     /// A Lua local in a script: its declaration (resolved to itself) or a use.
     LuaLocal { name: String },
     /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
@@ -102,7 +109,7 @@ pub enum Def {
     Field {
         state: Path,
         decl: TypeDeclKind,
-        fields: Vec<String>,
+        fields: Fields,
     },
     /// A Lua local, declared at `decl` (a span of this file: each local's is unique).
     LuaLocal {
@@ -132,9 +139,9 @@ pub enum Part {
     Root,
     Port(String),
     /// Its `resultType` (`fields` empty) or a field of it.
-    Result(Vec<String>),
+    Result(Fields),
     /// A field of its `parameterType` (given by a `where` value).
-    Parameter(Vec<String>),
+    Parameter(Fields),
 }
 
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -143,8 +150,6 @@ pub struct Occurrence {
     pub span: Span,
     pub role: Role,
     pub resolved: Resolved,
-    /// The static type of a member path (`parameter.a`, `child("x").result.b`), when known.
-    pub ty: Option<Ty>,
 }
 
 /// One state of the file, in source order (a parent before its children).
@@ -187,6 +192,17 @@ pub struct FileModel {
     links: Vec<(String, LinkTarget)>,
 }
 
+/// Who a model is built for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Audience {
+    /// An editor: every occurrence, and script facts shared through the process's cache (the
+    /// next keystroke builds the model again).
+    Editor,
+    /// A one-shot check: only what the rules read (the states' scopes and the scripts'
+    /// findings). No occurrences, and no cache: each script is seen once.
+    Check,
+}
+
 /// No machine is known: a model built before any analysis, or for a file on its own.
 pub struct NoMachines;
 
@@ -218,20 +234,19 @@ impl FileModel {
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
     ) -> FileModel {
-        FileModel::build_with(file, source, machines, links, true)
+        FileModel::build_for(file, source, machines, links, Audience::Editor)
     }
 
-    /// [`FileModel::build`]; `cache_scripts: false` analyses every script afresh and keeps
-    /// nothing for later builds (one-shot runs, which see each script once).
-    pub fn build_with(
+    /// [`FileModel::build`] for `audience`.
+    pub fn build_for(
         file: &ast::File,
         source: &str,
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
-        cache_scripts: bool,
+        audience: Audience,
     ) -> FileModel {
         let mut builder = Builder {
-            cache_scripts,
+            editor: audience == Audience::Editor,
             source,
             machines,
             occurrences: Vec::new(),
@@ -240,7 +255,7 @@ impl FileModel {
             lua: LuaFile::default(),
         };
         if let Some(root) = &file.root {
-            builder.state(root, None);
+            builder.state(root, Path::from([root.name.text.clone()]), None);
         }
         let occurrences = sort_by_position(builder.occurrences);
         let mut lua_diagnostics = builder.lua.diagnostics;
@@ -391,7 +406,7 @@ impl FileModel {
 
     /// The state at `path`.
     pub fn state(&self, path: &[String]) -> Option<&StateInfo> {
-        self.states.iter().find(|s| s.path == path)
+        self.states.iter().find(|s| *s.path == *path)
     }
 
     /// The state whose name starts at `name_start` (each state's is unique).
@@ -443,8 +458,31 @@ impl FileModel {
         self.scope(self.scope_path_at(offset)?)
     }
 
+    /// The static type of a member path (`parameter.a`, `child("x").result.b`) or of a
+    /// declared field, when known: read from the scope it was resolved in, not kept per use.
+    pub fn ty(&self, occurrence: &Occurrence) -> Option<&Ty> {
+        match &occurrence.role {
+            Role::Member {
+                scope: Some(scope),
+                decl,
+                fields,
+            } => self.scope(scope)?.declared(*decl).field_path(fields),
+            Role::ChildResult {
+                parent: Some(parent),
+                child,
+                fields,
+            } => self.scope(parent)?.child(child)?.result.field_path(fields),
+            Role::FieldDecl {
+                state,
+                decl,
+                fields,
+            } => self.scope(state)?.declared(*decl).field_path(fields),
+            _ => None,
+        }
+    }
+
     /// The occurrence declaring a definition of this file (the name, or a declaration's
-    /// keyword); a field's carries the field's type.
+    /// keyword); a field's type is [`FileModel::ty`].
     pub fn declared(&self, def: &Def) -> Option<&Occurrence> {
         self.occurrences.iter().find(|o| {
             matches!(
@@ -464,18 +502,27 @@ impl FileModel {
     }
 }
 
-/// One inline state or link being walked: its path, and its children by name.
+/// One inline state or link being walked: its path, and its children by name with theirs.
 struct Frame<'a> {
     path: Path,
     state: &'a State,
-    children: HashMap<&'a str, &'a State>,
+    children: HashMap<&'a str, (&'a State, Path)>,
     /// The index of its [`StateInfo`], whose scope is set when the state is entered.
     info: usize,
 }
 
+impl Frame<'_> {
+    /// The path of the child `name`, if the state has one.
+    fn child_path(&self, name: &str) -> Option<Path> {
+        self.children.get(name).map(|(_, path)| path.clone())
+    }
+}
+
 struct Builder<'a> {
-    /// Whether script facts come from (and go into) the process's cache.
-    cache_scripts: bool,
+    /// Whether occurrences are recorded and script facts come from (and go into) the
+    /// process's cache ([`Audience::Editor`]). The walks that only find occurrences return at
+    /// once otherwise.
+    editor: bool,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
@@ -497,12 +544,14 @@ struct LuaFile {
 }
 
 impl<'a> Builder<'a> {
-    fn push(&mut self, span: Span, role: Role, resolved: Resolved, ty: Option<Ty>) {
+    fn push(&mut self, span: Span, role: Role, resolved: Resolved) {
+        if !self.editor {
+            return;
+        }
         self.occurrences.push(Occurrence {
             span,
             role,
             resolved,
-            ty,
         });
     }
 
@@ -510,9 +559,7 @@ impl<'a> Builder<'a> {
         self.states[frame.info].scope.as_ref()
     }
 
-    fn state(&mut self, state: &'a State, parent: Option<&Frame<'a>>) {
-        let mut path = parent.map(|p| p.path.clone()).unwrap_or_default();
-        path.push(state.name.text.clone());
+    fn state(&mut self, state: &'a State, path: Path, parent: Option<&Frame<'a>>) {
         let info = self.states.len();
         self.states.push(StateInfo {
             path: path.clone(),
@@ -528,12 +575,11 @@ impl<'a> Builder<'a> {
             state.name.span,
             Role::StateDecl(path.clone()),
             Resolved::Local(Def::State(path.clone())),
-            None,
         );
         let frame = Frame {
             children: state
                 .children()
-                .map(|c| (c.name.text.as_str(), c))
+                .map(|c| (c.name.text.as_str(), (c, child_path(&path, &c.name.text))))
                 .collect(),
             path,
             state,
@@ -572,7 +618,6 @@ impl<'a> Builder<'a> {
                         state: path.clone(),
                         name: port.name.text.clone(),
                     }),
-                    None,
                 );
                 if let Some(condition) = &port.condition {
                     self.expr(condition, Some(frame));
@@ -598,18 +643,25 @@ impl<'a> Builder<'a> {
                     Resolved::Local(Def::Field {
                         state: path.clone(),
                         decl: decl.kind,
-                        fields: Vec::new(),
+                        fields: Fields::default(),
                     }),
-                    None,
                 );
                 self.fields(&decl.ty, path, decl.kind, &mut Vec::new());
             }
-            Element::Child(child) => self.state(child, Some(frame)),
+            Element::Child(child) => {
+                let path = frame
+                    .child_path(&child.name.text)
+                    .unwrap_or_else(|| child_path(&frame.path, &child.name.text));
+                self.state(child, path, Some(frame))
+            }
             Element::ClientData(_) => {}
         }
     }
 
     fn link(&mut self, link: &'a ast::Link, frame: &Frame<'a>, parent: Option<&Frame<'a>>) {
+        if !self.editor {
+            return;
+        }
         let machine = match &link.target {
             ast::LinkTarget::Static(name) => {
                 self.push(
@@ -622,7 +674,6 @@ impl<'a> Builder<'a> {
                         machine: name.text.clone(),
                         part: Part::Root,
                     },
-                    None,
                 );
                 Some(name.text.as_str())
             }
@@ -645,7 +696,6 @@ impl<'a> Builder<'a> {
                         name: port.name.text.clone(),
                     },
                     resolved,
-                    None,
                 );
                 if let Some(target) = &port.target {
                     self.target(target, parent, Via::Target);
@@ -665,55 +715,77 @@ impl<'a> Builder<'a> {
             return;
         };
         let (base, scope) = (script.content.start, self.scope(frame));
-        let facts = match self.cache_scripts {
-            true => sema::analyse_cached(content, base, scope),
-            false => sema::analyse(content, base, scope),
+        // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
+        let facts = match self.editor {
+            true => sema::analyse_cached(content, scope),
+            false => Arc::new(sema::analyse(content, 0, scope)),
         };
-        for used in facts.uses {
-            self.lua_use(used, frame);
+        let at = |span: Span| Span::new(span.start + base, span.end + base);
+        if self.editor {
+            for used in &facts.uses {
+                self.lua_use(used, at, frame);
+            }
         }
-        self.lua.diagnostics.extend(facts.diagnostics);
-        self.lua.global_reads.extend(facts.global_reads);
-        self.lua.global_writes.extend(facts.global_writes);
+        self.lua.diagnostics.extend(
+            facts
+                .diagnostics
+                .iter()
+                .map(|d| sema::shift_diagnostic(d, base)),
+        );
+        self.lua.global_reads.extend(
+            facts
+                .global_reads
+                .iter()
+                .map(|(span, name)| (at(*span), name.clone())),
+        );
+        self.lua
+            .global_writes
+            .extend(facts.global_writes.iter().cloned());
         let state = &frame.path;
         self.lua
             .given
-            .extend(facts.given.into_iter().map(|g| (state.clone(), g)));
-        self.lua
-            .missing
-            .extend(facts.missing.into_iter().map(|m| (state.clone(), m)));
+            .extend(facts.given.iter().map(|g| (state.clone(), g.clone())));
+        self.lua.missing.extend(
+            facts
+                .missing
+                .iter()
+                .map(|m| (state.clone(), m.shifted(base))),
+        );
         self.scripts.push(ScriptInfo {
             content: script.content,
             state: frame.path.clone(),
-            locals: facts.locals,
+            locals: facts.locals.iter().map(|l| l.shifted(base)).collect(),
             parsed: facts.parsed,
         });
     }
 
-    fn lua_use(&mut self, used: LuaUse, frame: &Frame<'a>) {
+    fn lua_use(&mut self, used: &LuaUse, at: impl Fn(Span) -> Span, frame: &Frame<'a>) {
         match used {
-            LuaUse::Member { span, decl, fields } => self.member(span, decl, fields, Some(frame)),
-            LuaUse::ChildRef { span, name } => self.child_ref(span, &name, Some(frame)),
+            LuaUse::Member { span, decl, fields } => {
+                self.member(at(*span), *decl, fields.as_slice().into(), Some(frame))
+            }
+            LuaUse::ChildRef { span, name } => self.child_ref(at(*span), name, Some(frame)),
             LuaUse::PortRef { span, child, name } => {
-                self.port_ref(span, &child, &name, Some(frame))
+                self.port_ref(at(*span), child, name, Some(frame))
             }
             LuaUse::ChildResult {
                 span,
                 child,
                 fields,
-            } => self.child_result(span, &child, fields, Some(frame)),
+            } => self.child_result(at(*span), child, fields.as_slice().into(), Some(frame)),
             LuaUse::Builtin { span, name } => {
-                self.push(span, Role::Builtin(name), Resolved::Unresolved, None)
+                self.push(at(*span), Role::Builtin(name), Resolved::Unresolved)
             }
             LuaUse::Local { span, name, decl } => self.push(
-                span,
-                Role::LuaLocal { name },
-                Resolved::Local(Def::LuaLocal { decl }),
-                None,
+                at(*span),
+                Role::LuaLocal { name: name.clone() },
+                Resolved::Local(Def::LuaLocal { decl: at(*decl) }),
             ),
-            LuaUse::Global { span, name } => {
-                self.push(span, Role::LuaGlobal { name }, Resolved::Unresolved, None)
-            }
+            LuaUse::Global { span, name } => self.push(
+                at(*span),
+                Role::LuaGlobal { name: name.clone() },
+                Resolved::Unresolved,
+            ),
         }
     }
 
@@ -726,10 +798,14 @@ impl<'a> Builder<'a> {
         path: &Path,
         prefix: &mut Vec<String>,
     ) {
+        if !self.editor {
+            return;
+        }
         match &value.kind {
             ExprKind::Struct(fields) => {
                 for field in fields {
                     prefix.push(field.name.text.clone());
+                    let shared: Fields = prefix.as_slice().into();
                     let resolved = match &state.kind {
                         StateKind::Inline(_) => match state
                             .type_decl(TypeDeclKind::Parameter)
@@ -738,7 +814,7 @@ impl<'a> Builder<'a> {
                             Some(_) => Resolved::Local(Def::Field {
                                 state: path.clone(),
                                 decl: TypeDeclKind::Parameter,
-                                fields: prefix.clone(),
+                                fields: shared.clone(),
                             }),
                             None => Resolved::Unresolved,
                         },
@@ -747,7 +823,7 @@ impl<'a> Builder<'a> {
                             ..
                         }) => Resolved::Linked {
                             machine: target.text.clone(),
-                            part: Part::Parameter(prefix.clone()),
+                            part: Part::Parameter(shared.clone()),
                         },
                         _ => Resolved::Unresolved,
                     };
@@ -755,10 +831,9 @@ impl<'a> Builder<'a> {
                         field.name.span,
                         Role::WhereField {
                             state: path.clone(),
-                            fields: prefix.clone(),
+                            fields: shared,
                         },
                         resolved,
-                        None,
                     );
                     self.where_fields(&field.value, state, path, prefix);
                     prefix.pop();
@@ -788,12 +863,13 @@ impl<'a> Builder<'a> {
 
     /// `-> x` (or a barrier's): a sibling, i.e. a child of `parent`.
     fn target(&mut self, target: &ast::Target, parent: Option<&Frame>, via: Via) {
+        if !self.editor {
+            return;
+        }
         let name = &target.name.text;
-        let resolved = match parent {
-            Some(parent) if parent.children.contains_key(name.as_str()) => {
-                Resolved::Local(Def::State(child_path(&parent.path, name)))
-            }
-            _ => Resolved::Unresolved,
+        let resolved = match parent.and_then(|p| p.child_path(name)) {
+            Some(path) => Resolved::Local(Def::State(path)),
+            None => Resolved::Unresolved,
         };
         self.push(
             target.name.span,
@@ -803,7 +879,6 @@ impl<'a> Builder<'a> {
                 via,
             },
             resolved,
-            None,
         );
     }
 
@@ -814,24 +889,26 @@ impl<'a> Builder<'a> {
         decl: TypeDeclKind,
         prefix: &mut Vec<String>,
     ) {
+        if !self.editor {
+            return;
+        }
         match &ty.kind {
             ast::TypeKind::Struct(fields) => {
                 for field in fields {
                     prefix.push(field.name.text.clone());
-                    let def = Def::Field {
-                        state: state.clone(),
-                        decl,
-                        fields: prefix.clone(),
-                    };
+                    let shared: Fields = prefix.as_slice().into();
                     self.push(
                         field.name.span,
                         Role::FieldDecl {
                             state: state.clone(),
                             decl,
-                            fields: prefix.clone(),
+                            fields: shared.clone(),
                         },
-                        Resolved::Local(def),
-                        Some(Ty::from_ast(&field.ty)),
+                        Resolved::Local(Def::Field {
+                            state: state.clone(),
+                            decl,
+                            fields: shared,
+                        }),
                     );
                     self.fields(&field.ty, state, decl, prefix);
                     prefix.pop();
@@ -845,6 +922,9 @@ impl<'a> Builder<'a> {
     /// The names of an expression typed in the scope of `scope` (`None`: the root's `where`,
     /// where nothing is in scope).
     fn expr(&mut self, expr: &'a ast::Expr, scope: Option<&Frame<'a>>) {
+        if !self.editor {
+            return;
+        }
         match &expr.kind {
             ExprKind::Call { callee, args } => {
                 if let Some(name) = child_call(expr) {
@@ -864,19 +944,19 @@ impl<'a> Builder<'a> {
             ExprKind::Member { object, name } => {
                 if let Some((decl, mut fields)) = member_chain(object) {
                     fields.push(name.text.clone());
-                    self.member(name.span, decl, fields, scope);
+                    self.member(name.span, decl, fields.into(), scope);
                 } else if let Some((child, fields)) = child_result_chain(expr) {
-                    self.child_result(name.span, child, fields, scope);
+                    self.child_result(name.span, child, fields.into(), scope);
                 } else if let Some(word) = builtin(&name.text) {
                     if matches!(word, "port" | "operation" | "event") {
-                        self.push(name.span, Role::Builtin(word), Resolved::Unresolved, None);
+                        self.push(name.span, Role::Builtin(word), Resolved::Unresolved);
                     }
                 }
                 self.expr(object, scope);
             }
             ExprKind::Name(name) => {
                 if let Some(word) = builtin(&name.text) {
-                    self.push(name.span, Role::Builtin(word), Resolved::Unresolved, None);
+                    self.push(name.span, Role::Builtin(word), Resolved::Unresolved);
                 }
             }
             ExprKind::Index { object, index } => {
@@ -910,11 +990,9 @@ impl<'a> Builder<'a> {
     }
 
     fn child_ref(&mut self, span: Span, name: &str, scope: Option<&Frame>) {
-        let resolved = match scope {
-            Some(frame) if frame.children.contains_key(name) => {
-                Resolved::Local(Def::State(child_path(&frame.path, name)))
-            }
-            _ => Resolved::Unresolved,
+        let resolved = match scope.and_then(|frame| frame.child_path(name)) {
+            Some(path) => Resolved::Local(Def::State(path)),
+            None => Resolved::Unresolved,
         };
         self.push(
             span,
@@ -924,24 +1002,28 @@ impl<'a> Builder<'a> {
                 via: Via::Child,
             },
             resolved,
-            None,
         );
     }
 
     fn port_ref(&mut self, span: Span, child: &str, port: &str, scope: Option<&Frame>) {
-        let child_state = scope.and_then(|frame| frame.children.get(child).copied());
-        let resolved = match child_state.map(|s| &s.kind) {
-            Some(StateKind::Inline(body)) => match body.ports().any(|p| p.name.text == port) {
-                true => Resolved::Local(Def::Port {
-                    state: child_path(&scope.map(|f| f.path.clone()).unwrap_or_default(), child),
-                    name: port.to_string(),
+        let child_state = scope.and_then(|frame| frame.children.get(child));
+        let resolved = match child_state.map(|(state, path)| (&state.kind, path)) {
+            Some((StateKind::Inline(body), path)) => {
+                match body.ports().any(|p| p.name.text == port) {
+                    true => Resolved::Local(Def::Port {
+                        state: path.clone(),
+                        name: port.to_string(),
+                    }),
+                    false => Resolved::Unresolved,
+                }
+            }
+            Some((
+                StateKind::Link(ast::Link {
+                    target: ast::LinkTarget::Static(target),
+                    ..
                 }),
-                false => Resolved::Unresolved,
-            },
-            Some(StateKind::Link(ast::Link {
-                target: ast::LinkTarget::Static(target),
-                ..
-            })) => self.machine_port(&target.text, port),
+                _,
+            )) => self.machine_port(&target.text, port),
             _ => Resolved::Unresolved,
         };
         self.push(
@@ -952,29 +1034,14 @@ impl<'a> Builder<'a> {
                 name: port.to_string(),
             },
             resolved,
-            None,
         );
     }
 
-    fn member(
-        &mut self,
-        span: Span,
-        decl: TypeDeclKind,
-        fields: Vec<String>,
-        scope: Option<&Frame>,
-    ) {
+    fn member(&mut self, span: Span, decl: TypeDeclKind, fields: Fields, scope: Option<&Frame>) {
         let declared = scope.and_then(|frame| {
             let ty = &frame.state.type_decl(decl)?.ty;
             field_in(ty, &fields)?;
             Some(frame.path.clone())
-        });
-        let ty = scope.and_then(|frame| self.scope(frame)).and_then(|s| {
-            let whole = match decl {
-                TypeDeclKind::Parameter => &s.parameter,
-                TypeDeclKind::Result => &s.result,
-                TypeDeclKind::Variable => &s.variable,
-            };
-            whole.field_path(&fields).cloned()
         });
         let resolved = match declared {
             Some(state) => Resolved::Local(Def::Field {
@@ -989,20 +1056,10 @@ impl<'a> Builder<'a> {
             decl,
             fields,
         };
-        self.push(span, role, resolved, ty);
+        self.push(span, role, resolved);
     }
 
-    fn child_result(
-        &mut self,
-        span: Span,
-        child: &str,
-        fields: Vec<String>,
-        scope: Option<&Frame>,
-    ) {
-        let ty = scope
-            .and_then(|frame| self.scope(frame))
-            .and_then(|s| s.child(child))
-            .and_then(|c| c.result.field_path(&fields).cloned());
+    fn child_result(&mut self, span: Span, child: &str, fields: Fields, scope: Option<&Frame>) {
         let resolved = match scope {
             Some(frame) => self.child_result_target(frame, child, &fields),
             None => Resolved::Unresolved,
@@ -1012,13 +1069,13 @@ impl<'a> Builder<'a> {
             child: child.to_string(),
             fields,
         };
-        self.push(span, role, resolved, ty);
+        self.push(span, role, resolved);
     }
 
     /// What `child("x").result.<fields>` names (spec §4.2): x's resultType, a linked machine's,
     /// or the resultType in the interface type of a dynamic link's target.
-    fn child_result_target(&self, frame: &Frame, child: &str, fields: &[String]) -> Resolved {
-        let Some(state) = frame.children.get(child) else {
+    fn child_result_target(&self, frame: &Frame, child: &str, fields: &Fields) -> Resolved {
+        let Some((state, path)) = frame.children.get(child) else {
             return Resolved::Unresolved;
         };
         match &state.kind {
@@ -1030,9 +1087,9 @@ impl<'a> Builder<'a> {
                     return Resolved::Unresolved;
                 }
                 Resolved::Local(Def::Field {
-                    state: child_path(&frame.path, child),
+                    state: path.clone(),
                     decl: TypeDeclKind::Result,
-                    fields: fields.to_vec(),
+                    fields: fields.clone(),
                 })
             }
             StateKind::Link(link) => match &link.target {
@@ -1044,7 +1101,7 @@ impl<'a> Builder<'a> {
                     }
                     Resolved::Linked {
                         machine: target.text.clone(),
-                        part: Part::Result(fields.to_vec()),
+                        part: Part::Result(fields.clone()),
                     }
                 }
                 ast::LinkTarget::Dynamic(expr) => {
@@ -1079,9 +1136,7 @@ fn interface_result(scope: &State, target: &ast::Expr, fields: &[String]) -> Opt
 }
 
 fn child_path(parent: &[String], name: &str) -> Path {
-    let mut path = parent.to_vec();
-    path.push(name.to_string());
-    path
+    parent.iter().cloned().chain([name.to_string()]).collect()
 }
 
 /// The built-in called `word` (lf-check's table), as a `'static` name.

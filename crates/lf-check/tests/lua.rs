@@ -275,7 +275,7 @@ fn script_uses_keep_exact_positions() {
     assert_eq!(&text[child.span.range()], "c");
     assert_eq!(
         child.resolved,
-        Resolved::Local(Def::State(vec!["m".into(), "c".into()]))
+        Resolved::Local(Def::State(["m".to_string(), "c".to_string()].into()))
     );
     let port = model
         .occurrences()

@@ -3,7 +3,7 @@
 
 use crate::snapshot::Snapshot;
 use crate::source::Source;
-use lf_check::model::{self, FileModel, Path};
+use lf_check::model::{self, FileModel};
 use lf_check::Ty;
 use lf_syntax::ast;
 use lf_syntax::{Token, TokenKind};
@@ -159,7 +159,7 @@ fn context(tokens: &[Token], offset: u32) -> (Vec<&Token>, Option<&Token>) {
 }
 
 /// The path of the state whose scope holds an expression at `offset` (lf-check's model).
-fn scope_at(source: &Source, offset: u32) -> Option<Path> {
+fn scope_at(source: &Source, offset: u32) -> Option<Vec<String>> {
     source.model().scope_path_at(offset).map(<[String]>::to_vec)
 }
 
@@ -504,9 +504,8 @@ fn siblings(source: &Source, offset: u32) -> Vec<CompletionItem> {
     let Some(state) = source.model().state_containing(offset) else {
         return Vec::new();
     };
-    let mut path = state.path.clone();
-    path.pop();
-    let Some(parent) = model::state_at(file, &path) else {
+    let parent_path = &state.path[..state.path.len().saturating_sub(1)];
+    let Some(parent) = model::state_at(file, parent_path) else {
         return Vec::new();
     };
     state_items(parent)

@@ -403,7 +403,7 @@ fn field_hover(resolver: &Resolver, symbol: &Symbol) -> Option<String> {
         fields: fields.clone(),
     };
     let declared = file_model.declared(&def)?;
-    let ty = declared.ty.as_ref()?;
+    let ty = file_model.ty(declared)?;
     Some(format!(
         "**field** `{}.{}`\n```lf\n{} {};\n```\nin the {} of `{}` ({})",
         decl_word(*decl),
@@ -426,6 +426,7 @@ fn child_result_hover(
     child: &str,
     fields: &[String],
 ) -> Option<String> {
+    let ty = source.model().ty(occurrence);
     let path = if fields.is_empty() {
         format!("child(\"{child}\").result")
     } else {
@@ -454,13 +455,7 @@ fn child_result_hover(
                     }
                     None => match resolver.snapshot.library_machine(&target.text, source) {
                         Some(machine) => {
-                            return Some(library_result_hover(
-                                machine,
-                                occurrence.ty.as_ref(),
-                                child,
-                                &path,
-                                fields,
-                            ))
+                            return Some(library_result_hover(machine, ty, child, &path, fields))
                         }
                         None => {
                             let origin = match resolver.snapshot.library_origin(&target.text, source) {
@@ -481,8 +476,7 @@ fn child_result_hover(
                         source.text.get(expr.span.range()).unwrap_or("")
                     ),
                     None,
-                    matches!(occurrence.resolved, Resolved::InterfaceResult { .. })
-                        || occurrence.ty.is_some(),
+                    matches!(occurrence.resolved, Resolved::InterfaceResult { .. }) || ty.is_some(),
                 ),
             }
         }
@@ -503,16 +497,12 @@ fn child_result_hover(
                 "**result** of child `{child}`\n```lf\nresultType {{}}\n```\nthe resultType of {of}{defined_in} (no `resultType`: the empty struct)"
             ));
         }
-        let shape = occurrence
-            .ty
-            .as_ref()
-            .map(Ty::display)
-            .unwrap_or_else(|| "{}".into());
+        let shape = ty.map(Ty::display).unwrap_or_else(|| "{}".into());
         return Some(format!(
             "**result** of child `{child}`\n```lf\nresultType {shape}\n```\nthe resultType of {of}{defined_in}"
         ));
     }
-    let (Some(ty), Some(last)) = (occurrence.ty.as_ref(), fields.last()) else {
+    let (Some(ty), Some(last)) = (ty, fields.last()) else {
         return Some(format!(
             "`{path}` — not declared in the resultType of {of}{defined_in}"
         ));

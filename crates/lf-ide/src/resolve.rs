@@ -4,7 +4,7 @@
 
 use crate::snapshot::Snapshot;
 use crate::source::Source;
-use lf_check::model::{Def, FileModel, Occurrence, Part, Path, Resolved, Role};
+use lf_check::model::{Def, Fields, FileModel, Occurrence, Part, Path, Resolved, Role};
 use lf_syntax::ast::TypeDeclKind;
 use lf_syntax::Span;
 use std::sync::Arc;
@@ -27,7 +27,7 @@ pub enum Symbol {
         key: String,
         state: Path,
         decl: TypeDeclKind,
-        fields: Vec<String>,
+        fields: Fields,
     },
     /// A Lua local of a script in the file `key`, declared at `decl`.
     Local {
@@ -132,17 +132,20 @@ impl<'a> Resolver<'a> {
             Resolved::Linked { machine, part } => match self.linked(source, machine) {
                 Some(target) => {
                     let key = target.key.clone();
-                    let root = vec![machine.clone()];
+                    let root = Path::from([machine.clone()]);
                     Some(match part {
-                        Part::Root => Symbol::State { key, path: root },
+                        Part::Root => Symbol::State {
+                            key,
+                            path: root.clone(),
+                        },
                         Part::Port(name) => Symbol::Port {
                             key,
-                            state: root,
+                            state: root.clone(),
                             name: name.clone(),
                         },
                         Part::Result(fields) => Symbol::Field {
                             key,
-                            state: root,
+                            state: root.clone(),
                             decl: TypeDeclKind::Result,
                             fields: fields.clone(),
                         },

@@ -45,7 +45,10 @@ impl Workspace {
             source.inherit(earlier);
         }
         let source = Arc::new(source);
-        self.open.insert(uri, source.clone());
+        // The old text's parse and model are freed off the edit's path.
+        if let Some(old) = self.open.insert(uri, source.clone()) {
+            lf_check::parallel::drop_later(old);
+        }
         source
     }
 

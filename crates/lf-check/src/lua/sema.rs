@@ -207,9 +207,10 @@ const FACTS_LIMIT: usize = 32 << 20;
 
 static FACTS: Mutex<Option<FactsCache>> = Mutex::new(None);
 
-/// [`analyse`], answered from the process's cache when the same text was analysed in an equal
-/// scope before.
-pub fn analyse_cached(content: &str, base: u32, scope: Option<&Scope>) -> ScriptFacts {
+/// [`analyse`] at base 0, answered from the process's cache when the same text was analysed in
+/// an equal scope before. Shared, not copied: the caller moves what it keeps to the script's
+/// position ([`shift_diagnostic`], [`Missing::shifted`], [`LocalInfo::shifted`]).
+pub fn analyse_cached(content: &str, scope: Option<&Scope>) -> Arc<ScriptFacts> {
     let lock = || FACTS.lock().unwrap_or_else(|p| p.into_inner());
     let found = lock()
         .as_ref()
@@ -220,72 +221,65 @@ pub fn analyse_cached(content: &str, base: u32, scope: Option<&Scope>) -> Script
                 .find(|(s, _)| s.as_ref() == scope)
                 .map(|(_, facts)| facts.clone())
         });
-    let facts = match found {
-        Some(facts) => facts,
-        None => {
-            let facts = Arc::new(analyse(content, 0, scope));
-            let mut guard = lock();
-            let cache = guard.get_or_insert_with(|| FactsCache {
-                entries: HashMap::new(),
-                bytes: 0,
-            });
-            cache.bytes += content.len();
-            if cache.bytes > FACTS_LIMIT {
-                cache.entries.clear();
-                cache.bytes = content.len();
-            }
-            cache
-                .entries
-                .entry(content.into())
-                .or_default()
-                .push((scope.cloned(), facts.clone()));
-            facts
-        }
-    };
-    facts.shifted(base)
+    if let Some(facts) = found {
+        return facts;
+    }
+    let facts = Arc::new(analyse(content, 0, scope));
+    let mut guard = lock();
+    let cache = guard.get_or_insert_with(|| FactsCache {
+        entries: HashMap::new(),
+        bytes: 0,
+    });
+    cache.bytes += content.len();
+    if cache.bytes > FACTS_LIMIT {
+        cache.entries.clear();
+        cache.bytes = content.len();
+    }
+    cache
+        .entries
+        .entry(content.into())
+        .or_default()
+        .push((scope.cloned(), facts.clone()));
+    facts
 }
 
-impl ScriptFacts {
-    /// A copy with every span moved `base` bytes on.
-    fn shifted(&self, base: u32) -> ScriptFacts {
-        let at = |span: Span| Span::new(span.start + base, span.end + base);
-        let mut facts = self.clone();
-        for used in &mut facts.uses {
-            match used {
-                LuaUse::Member { span, .. }
-                | LuaUse::ChildRef { span, .. }
-                | LuaUse::PortRef { span, .. }
-                | LuaUse::ChildResult { span, .. }
-                | LuaUse::Builtin { span, .. }
-                | LuaUse::Global { span, .. } => *span = at(*span),
-                LuaUse::Local { span, decl, .. } => {
-                    *span = at(*span);
-                    *decl = at(*decl);
-                }
-            }
+fn shift(span: Span, base: u32) -> Span {
+    Span::new(span.start + base, span.end + base)
+}
+
+/// A diagnostic of a script analysed at base 0, moved to the script's position `base`.
+pub fn shift_diagnostic(diagnostic: &Diagnostic, base: u32) -> Diagnostic {
+    let mut diagnostic = diagnostic.clone();
+    diagnostic.span = shift(diagnostic.span, base);
+    for related in &mut diagnostic.related {
+        related.span = shift(related.span, base);
+    }
+    for fix in &mut diagnostic.fixes {
+        for edit in &mut fix.edits {
+            edit.span = shift(edit.span, base);
         }
-        for local in &mut facts.locals {
-            local.decl = at(local.decl);
-            local.visible = at(local.visible);
+    }
+    diagnostic
+}
+
+impl Missing {
+    /// Moved `base` bytes on (see [`analyse_cached`]).
+    pub fn shifted(&self, base: u32) -> Missing {
+        Missing {
+            span: shift(self.span, base),
+            ..self.clone()
         }
-        for diagnostic in &mut facts.diagnostics {
-            diagnostic.span = at(diagnostic.span);
-            for related in &mut diagnostic.related {
-                related.span = at(related.span);
-            }
-            for fix in &mut diagnostic.fixes {
-                for edit in &mut fix.edits {
-                    edit.span = at(edit.span);
-                }
-            }
+    }
+}
+
+impl LocalInfo {
+    /// Moved `base` bytes on (see [`analyse_cached`]).
+    pub fn shifted(&self, base: u32) -> LocalInfo {
+        LocalInfo {
+            decl: shift(self.decl, base),
+            visible: shift(self.visible, base),
+            ..self.clone()
         }
-        for (span, _) in &mut facts.global_reads {
-            *span = at(*span);
-        }
-        for missing in &mut facts.missing {
-            missing.span = at(missing.span);
-        }
-        facts
     }
 }
 
@@ -1371,13 +1365,26 @@ mod tests {
     #[test]
     fn cached_facts_equal_fresh_ones_at_any_base() {
         let text = "local g = child(\"x\")\nprnt(g.result.f, parameter.zz)";
+        let cached = analyse_cached(text, None);
+        assert!(Arc::ptr_eq(&cached, &analyse_cached(text, None)));
+        assert_eq!(analyse(text, 0, None).uses, cached.uses);
         for base in [0, 7, 1000] {
             let fresh = analyse(text, base, None);
-            let cached = analyse_cached(text, base, None);
-            assert_eq!(fresh.uses, cached.uses);
-            assert_eq!(fresh.locals, cached.locals);
-            assert_eq!(fresh.global_reads, cached.global_reads);
-            assert_eq!(fresh.diagnostics, cached.diagnostics);
+            let locals: Vec<LocalInfo> = cached.locals.iter().map(|l| l.shifted(base)).collect();
+            assert_eq!(fresh.locals, locals);
+            let diagnostics: Vec<Diagnostic> = cached
+                .diagnostics
+                .iter()
+                .map(|d| shift_diagnostic(d, base))
+                .collect();
+            assert_eq!(fresh.diagnostics, diagnostics);
+            let reads: Vec<(Span, String)> = cached
+                .global_reads
+                .iter()
+                .map(|(span, name)| (shift(*span, base), name.clone()))
+                .collect();
+            assert_eq!(fresh.global_reads, reads);
+            assert!(!fresh.locals.is_empty() && !fresh.global_reads.is_empty());
         }
     }
 

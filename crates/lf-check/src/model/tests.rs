@@ -12,7 +12,7 @@ fn at<'m>(model: &'m FileModel, text: &str, needle: &str, delta: usize) -> Optio
     model.at(offset)
 }
 
-fn strings(items: &[&str]) -> Vec<String> {
+fn strings(items: &[&str]) -> std::sync::Arc<[String]> {
     items.iter().map(|s| s.to_string()).collect()
 }
 
@@ -128,8 +128,9 @@ fn uses_resolve_to_their_definitions_and_unknown_names_to_nothing() {
 fn member_paths_carry_their_static_types() {
     let text = "r {\n  port ok parameter.pose[2].x > 0 and child(\"a\").result.n == 1\n  parameterType { []{ float x; } pose; }\n  --> a { port p true resultType { int n; } }\n}\n";
     let model = build(text);
-    let ty =
-        |needle: &str, delta: usize| at(&model, text, needle, delta).and_then(|o| o.ty.clone());
+    let ty = |needle: &str, delta: usize| {
+        at(&model, text, needle, delta).and_then(|o| model.ty(o).cloned())
+    };
     assert_eq!(ty(".x >", 1), Some(Ty::Float));
     assert_eq!(
         ty("pose[", 0).map(|t| t.display()),
@@ -195,7 +196,7 @@ fn scopes_follow_the_cursor_and_a_where_belongs_to_the_parent() {
     assert_eq!(root.children.len(), 1);
     assert_eq!(
         root.child("a").and_then(|c| c.ports.clone()),
-        Some(strings(&["p"]))
+        Some(strings(&["p"]).to_vec())
     );
 }
 
@@ -211,7 +212,7 @@ impl Machines for OneMachine {
 fn linked_machines_resolve_through_their_interfaces() {
     let lib = OneMachine(MachineInterface {
         name: "lib".into(),
-        ports: strings(&["done"]),
+        ports: strings(&["done"]).to_vec(),
         parameter: Ty::empty(),
         result: Ty::Struct(vec![("weight".into(), Ty::Float)]),
         origin: Origin::Library {
@@ -246,7 +247,7 @@ fn linked_machines_resolve_through_their_interfaces() {
         })
     );
     assert_eq!(
-        at(&model, text, ".weight", 1).and_then(|o| o.ty.clone()),
+        at(&model, text, ".weight", 1).and_then(|o| model.ty(o).cloned()),
         Some(Ty::Float)
     );
     assert!(matches!(
@@ -266,7 +267,7 @@ fn a_dynamic_link_result_resolves_into_the_interface_type() {
     };
     assert_eq!(span.start as usize, text.find("v; }").expect("declaration"));
     assert_eq!(
-        at(&model, text, ".v >", 1).and_then(|o| o.ty.clone()),
+        at(&model, text, ".v >", 1).and_then(|o| model.ty(o).cloned()),
         Some(Ty::Int)
     );
 }

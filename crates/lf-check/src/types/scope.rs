@@ -49,6 +49,15 @@ pub enum ChildKind {
 }
 
 impl Scope {
+    /// The type `parameter`, `result` or `variable` names here.
+    pub fn declared(&self, decl: TypeDeclKind) -> &Ty {
+        match decl {
+            TypeDeclKind::Parameter => &self.parameter,
+            TypeDeclKind::Result => &self.result,
+            TypeDeclKind::Variable => &self.variable,
+        }
+    }
+
     pub fn child(&self, name: &str) -> Option<&ChildScope> {
         self.children.iter().find(|child| child.name == name)
     }
