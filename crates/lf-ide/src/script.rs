@@ -50,15 +50,7 @@ pub(crate) fn is_value_block(source: &Source, content: Span) -> bool {
 pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec<CompletionItem>> {
     let content = script_content_at(source, offset)?;
     let before = source.text.get(content.start as usize..offset as usize)?;
-    let model = analysed_model(snapshot, source);
-    let scope = model
-        .state_containing(offset)
-        .and_then(|state| model.scope(&state.path));
-    let context = Context {
-        source,
-        offset,
-        scope,
-    };
+    let context = Context::at(snapshot, source, offset);
     let mut items = context.items(before);
     // A call already written after the name (`pri|nt(x)`) keeps its arguments.
     let after = source.text.get(offset as usize..).unwrap_or("");
@@ -74,7 +66,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec
 }
 
 /// lf-check's model of the snapshot's copy of `source` when it has one (resolved links).
-pub(crate) fn analysed_model<'s>(
+fn analysed_model<'s>(
     snapshot: &'s Snapshot,
     source: &'s Source,
 ) -> &'s lf_check::model::FileModel {
@@ -85,9 +77,11 @@ pub(crate) fn analysed_model<'s>(
         .unwrap_or_else(|| source.model())
 }
 
+/// A cursor inside a script, with what lf-check knows there.
 pub(crate) struct Context<'a> {
-    pub(crate) source: &'a Source,
-    pub(crate) offset: u32,
+    source: &'a Source,
+    offset: u32,
+    /// The scope of the state whose script it is.
     pub(crate) scope: Option<&'a Scope>,
 }
 
@@ -100,7 +94,21 @@ pub(crate) enum Step {
     Index,
 }
 
-impl Context<'_> {
+impl<'a> Context<'a> {
+    /// The context at `offset` (inside a script of `source`): its state's scope from the
+    /// snapshot's analysis (resolved links) when it has one, else from the text alone.
+    pub(crate) fn at(snapshot: &'a Snapshot, source: &'a Source, offset: u32) -> Context<'a> {
+        let model = analysed_model(snapshot, source);
+        let scope = model
+            .state_containing(offset)
+            .and_then(|state| model.scope(&state.path));
+        Context {
+            source,
+            offset,
+            scope,
+        }
+    }
+
     fn items(&self, before: &str) -> Vec<CompletionItem> {
         let line = before.rsplit(['\n', '\r']).next().unwrap_or("");
         if in_comment(line) {

@@ -5,9 +5,7 @@
 //! like completion's member chains (locals followed), and the robot's functions describe this
 //! state: `setResult` its `resultType`, `child` its children, `.port` the child's ports.
 
-use crate::script::{
-    analysed_model, is_value_block, script_content_at, string_literal, Context, Step,
-};
+use crate::script::{is_value_block, script_content_at, string_literal, Context, Step};
 use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_check::lua::sema::{placeholders, Value};
@@ -67,15 +65,7 @@ pub fn signature_help(snapshot: &Snapshot, source: &Source, offset: u32) -> Opti
     }
     let call = enclosing_call(&tokens)?;
     let (steps, method) = callee(&tokens, call.open)?;
-    let model = analysed_model(snapshot, source);
-    let scope = model
-        .state_containing(offset)
-        .and_then(|state| model.scope(&state.path));
-    let context = Context {
-        source,
-        offset,
-        scope,
-    };
+    let context = Context::at(snapshot, source, offset);
     let arguments = &tokens[call.open + 1..];
     let signature = describe(&context, &steps, method, arguments)?;
     Some(signature.finish(call.commas))
