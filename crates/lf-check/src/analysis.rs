@@ -506,12 +506,12 @@ fn analyse(
         .iter()
         .map(|info| (info.link.target.clone(), info.target.clone()))
         .collect();
-    // One-shot runs keep no model: its rules need only scopes and the scripts' findings.
-    let audience = match ws.options.drop_tokens {
-        true => Audience::Check,
-        false => Audience::Editor,
+    // One-shot runs keep no model: its rules need only scopes and the scripts' findings. An
+    // editor's model builds its occurrences when a request first reads them.
+    let model = match ws.options.drop_tokens {
+        true => FileModel::build_for(ast_file, source, &machines, resolved, Audience::Check),
+        false => FileModel::build_deferred(parse.clone(), file.text.clone(), &machines, resolved),
     };
-    let model = FileModel::build_for(ast_file, source, &machines, resolved, audience);
     diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
     diagnostics.extend(links::link_diagnostics(ws, index, id));
     if ast_file.root.is_some() {

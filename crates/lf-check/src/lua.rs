@@ -77,9 +77,15 @@ pub struct ScriptCache {
     entries: Mutex<CacheEntries>,
 }
 
+/// A chunk name and Lua's verdict on the text under that name (`None`: it compiles).
+type ChunkVerdict = (Box<str>, Option<String>);
+
 #[derive(Default, Debug)]
 struct CacheEntries {
-    verdicts: HashMap<(Box<str>, Box<str>), Option<String>>,
+    /// By text, then chunk name: looked up with borrowed strings, since every analysis asks
+    /// for every script of its file (copying each text into a key made the lookups cost as
+    /// much as a small file's other rules).
+    verdicts: HashMap<Box<str>, Vec<ChunkVerdict>>,
     bytes: usize,
 }
 
@@ -87,9 +93,14 @@ impl ScriptCache {
     pub const LIMIT: usize = 64 << 20;
 
     fn compile(&self, text: &str, chunk_name: &str) -> Option<String> {
-        let key = (Box::<str>::from(chunk_name), Box::<str>::from(text));
-        if let Some(verdict) = self.lock().verdicts.get(&key) {
-            return verdict.clone();
+        let known = self.lock().verdicts.get(text).and_then(|chunks| {
+            chunks
+                .iter()
+                .find(|(name, _)| &**name == chunk_name)
+                .map(|(_, verdict)| verdict.clone())
+        });
+        if let Some(verdict) = known {
+            return verdict;
         }
         let verdict = compile(text, chunk_name);
         let mut entries = self.lock();
@@ -98,7 +109,11 @@ impl ScriptCache {
             entries.verdicts.clear();
             entries.bytes = text.len() + chunk_name.len();
         }
-        entries.verdicts.insert(key, verdict.clone());
+        entries
+            .verdicts
+            .entry(text.into())
+            .or_default()
+            .push((chunk_name.into(), verdict.clone()));
         verdict
     }
 

@@ -13,9 +13,9 @@ use crate::lua::sema::{self, LocalInfo, LuaUse};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
-use lf_syntax::{Diagnostic, Span};
+use lf_syntax::{Diagnostic, Parse, Span};
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// A state's position in its file: the names from the root to it, root included. Shared: each
 /// occurrence inside a state holds its state's path, so holding one is a reference count, not a
@@ -184,12 +184,22 @@ pub struct FileModel {
     scripts: Vec<ScriptInfo>,
     /// LF31xx: what the scripts' Lua means (spec §4.5.4: warnings at most).
     lua_diagnostics: Vec<Diagnostic>,
-    /// Sorted by position.
-    occurrences: Vec<Occurrence>,
+    /// Sorted by position. Built on first use in a deferred model.
+    occurrences: OnceLock<Vec<Occurrence>>,
+    /// What building the occurrences on first use needs ([`FileModel::build_deferred`]).
+    deferred: Option<Arc<Deferred>>,
     /// Sorted by the start of the state's name (which is source order).
     states: Vec<StateInfo>,
     /// How each static link target resolved (§4.4), as the analysis found it.
     links: Vec<(String, LinkTarget)>,
+}
+
+/// The file and the machines its links reached, kept for the occurrences of a deferred model.
+#[derive(Debug)]
+struct Deferred {
+    parse: Arc<Parse>,
+    text: Arc<str>,
+    machines: ResolvedLinks,
 }
 
 /// Who a model is built for.
@@ -245,14 +255,57 @@ impl FileModel {
         links: Vec<(String, LinkTarget)>,
         audience: Audience,
     ) -> FileModel {
+        let editor = audience == Audience::Editor;
+        FileModel::walk(file, source, machines, links, editor, editor).0
+    }
+
+    /// The model of an analysed file that an editor holds: the scopes and the scripts'
+    /// findings now, which the checks need, and the occurrences, which only requests read
+    /// and which are most of the work, on first use ([`FileModel::occurrences`]). So an edit's
+    /// diagnostics do not wait for them.
+    pub fn build_deferred(
+        parse: Arc<Parse>,
+        text: Arc<str>,
+        machines: &dyn Machines,
+        links: Vec<(String, LinkTarget)>,
+    ) -> FileModel {
+        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, false, true);
+        let interfaces = linked
+            .into_iter()
+            .filter_map(|name| Some((name.clone(), machines.interface(&name)?.clone())))
+            .collect();
+        model.occurrences = OnceLock::new();
+        model.deferred = Some(Arc::new(Deferred {
+            parse,
+            text,
+            machines: ResolvedLinks {
+                interfaces,
+                links: Vec::new(),
+            },
+        }));
+        model
+    }
+
+    /// One walk over `file`: occurrences only if `record`. Also returns the machines its
+    /// static links name.
+    fn walk(
+        file: &ast::File,
+        source: &str,
+        machines: &dyn Machines,
+        links: Vec<(String, LinkTarget)>,
+        record: bool,
+        cache_scripts: bool,
+    ) -> (FileModel, Vec<String>) {
         let mut builder = Builder {
-            editor: audience == Audience::Editor,
+            record,
+            cache_scripts,
             source,
             machines,
             occurrences: Vec::new(),
             states: Vec::new(),
             scripts: Vec::new(),
             lua: LuaFile::default(),
+            linked: Vec::new(),
         };
         if let Some(root) = &file.root {
             builder.state(root, Path::from([root.name.text.clone()]), None);
@@ -271,13 +324,15 @@ impl FileModel {
             &builder.lua.global_reads,
             &builder.lua.global_writes,
         ));
-        FileModel {
-            occurrences,
+        let model = FileModel {
+            occurrences: OnceLock::from(occurrences),
+            deferred: None,
             states: builder.states,
             links,
             scripts: builder.scripts,
             lua_diagnostics,
-        }
+        };
+        (model, builder.linked)
     }
 
     /// What this analysis resolved its links to: the interfaces of the machines its static
@@ -343,8 +398,17 @@ impl FileModel {
             })
     }
 
+    /// Every use and declaration of a name, by position (in a deferred model, built by the
+    /// first call; other callers wait for it).
     pub fn occurrences(&self) -> &[Occurrence] {
-        &self.occurrences
+        self.occurrences.get_or_init(|| match &self.deferred {
+            Some(d) => {
+                let (full, _) =
+                    FileModel::walk(&d.parse.file, &d.text, &d.machines, Vec::new(), true, true);
+                full.occurrences.into_inner().unwrap_or_default()
+            }
+            None => Vec::new(),
+        })
     }
 
     /// The script blocks of the file, in source order.
@@ -371,9 +435,10 @@ impl FileModel {
 
     /// The occurrence under a cursor at `offset` (a cursor right after a name counts).
     pub fn at(&self, offset: u32) -> Option<&Occurrence> {
-        let first = self.occurrences.partition_point(|o| o.span.end < offset);
+        let occurrences = self.occurrences();
+        let first = occurrences.partition_point(|o| o.span.end < offset);
         let mut best: Option<&Occurrence> = None;
-        for occurrence in &self.occurrences[first..] {
+        for occurrence in &occurrences[first..] {
             if occurrence.span.start > offset {
                 break;
             }
@@ -484,7 +549,7 @@ impl FileModel {
     /// The occurrence declaring a definition of this file (the name, or a declaration's
     /// keyword); a field's type is [`FileModel::ty`].
     pub fn declared(&self, def: &Def) -> Option<&Occurrence> {
-        self.occurrences.iter().find(|o| {
+        self.occurrences().iter().find(|o| {
             matches!(
                 o.role,
                 Role::StateDecl(_)
@@ -519,16 +584,19 @@ impl Frame<'_> {
 }
 
 struct Builder<'a> {
-    /// Whether occurrences are recorded and script facts come from (and go into) the
-    /// process's cache ([`Audience::Editor`]). The walks that only find occurrences return at
-    /// once otherwise.
-    editor: bool,
+    /// Whether occurrences are recorded; the walks that only find occurrences return at once
+    /// otherwise.
+    record: bool,
+    /// Whether script facts come from (and go into) the process's cache.
+    cache_scripts: bool,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
     states: Vec<StateInfo>,
     scripts: Vec<ScriptInfo>,
     lua: LuaFile,
+    /// The machines static links name.
+    linked: Vec<String>,
 }
 
 /// What the scripts of a file found, gathered for the checks that need the whole file.
@@ -545,7 +613,7 @@ struct LuaFile {
 
 impl<'a> Builder<'a> {
     fn push(&mut self, span: Span, role: Role, resolved: Resolved) {
-        if !self.editor {
+        if !self.record {
             return;
         }
         self.occurrences.push(Occurrence {
@@ -659,7 +727,10 @@ impl<'a> Builder<'a> {
     }
 
     fn link(&mut self, link: &'a ast::Link, frame: &Frame<'a>, parent: Option<&Frame<'a>>) {
-        if !self.editor {
+        if let ast::LinkTarget::Static(name) = &link.target {
+            self.linked.push(name.text.clone());
+        }
+        if !self.record {
             return;
         }
         let machine = match &link.target {
@@ -716,12 +787,12 @@ impl<'a> Builder<'a> {
         };
         let (base, scope) = (script.content.start, self.scope(frame));
         // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
-        let facts = match self.editor {
+        let facts = match self.cache_scripts {
             true => sema::analyse_cached(content, scope),
             false => Arc::new(sema::analyse(content, 0, scope)),
         };
         let at = |span: Span| Span::new(span.start + base, span.end + base);
-        if self.editor {
+        if self.record {
             for used in &facts.uses {
                 self.lua_use(used, at, frame);
             }
@@ -798,7 +869,7 @@ impl<'a> Builder<'a> {
         path: &Path,
         prefix: &mut Vec<String>,
     ) {
-        if !self.editor {
+        if !self.record {
             return;
         }
         match &value.kind {
@@ -863,7 +934,7 @@ impl<'a> Builder<'a> {
 
     /// `-> x` (or a barrier's): a sibling, i.e. a child of `parent`.
     fn target(&mut self, target: &ast::Target, parent: Option<&Frame>, via: Via) {
-        if !self.editor {
+        if !self.record {
             return;
         }
         let name = &target.name.text;
@@ -889,7 +960,7 @@ impl<'a> Builder<'a> {
         decl: TypeDeclKind,
         prefix: &mut Vec<String>,
     ) {
-        if !self.editor {
+        if !self.record {
             return;
         }
         match &ty.kind {
@@ -922,7 +993,7 @@ impl<'a> Builder<'a> {
     /// The names of an expression typed in the scope of `scope` (`None`: the root's `where`,
     /// where nothing is in scope).
     fn expr(&mut self, expr: &'a ast::Expr, scope: Option<&Frame<'a>>) {
-        if !self.editor {
+        if !self.record {
             return;
         }
         match &expr.kind {

@@ -214,6 +214,10 @@ impl Server {
                     }
                 }
             }
+            let edited = match &trigger {
+                Trigger::Buffer(uri) => snapshot.get(uri.as_str()).cloned(),
+                _ => None,
+            };
             let Ok(published) = tokio::task::spawn_blocking(move || {
                 let mut checker = lock(&checker);
                 let published = match &trigger {
@@ -248,6 +252,15 @@ impl Server {
                         .publish_diagnostics(item.uri, item.diagnostics, item.version)
                         .await;
                 }
+            }
+            // The analysis defers the occurrences, which requests (highlighting, hover) read:
+            // build the edited file's now that its diagnostics are out, not in its next request.
+            let edited = edited.filter(|source| {
+                lock(&workspace).is_current(&crate::uri::of(source), source.version)
+            });
+            if let Some(source) = edited {
+                let _ =
+                    tokio::task::spawn_blocking(move || source.model().occurrences().len()).await;
             }
         });
     }

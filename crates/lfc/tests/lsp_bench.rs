@@ -61,6 +61,8 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     let mut first = Vec::new();
     let mut full = Vec::new();
     let mut ranged = Vec::new();
+    let mut hovers_after_edit = Vec::new();
+    let hover_at = after(&text, "--> ");
     let mut count = 0;
     for round in 0..rounds * 2 {
         let version = round as i64 + 2;
@@ -103,9 +105,19 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
         count = arrived.message["params"]["diagnostics"]
             .as_array()
             .map_or(0, Vec::len);
+        if !whole {
+            // The first request after an edit's diagnostics: it waits for whatever of the new
+            // text's model is not built yet.
+            let start = Instant::now();
+            let result = client.call(
+                "textDocument/hover",
+                text_document_position(&file, hover_at.clone()),
+            );
+            hovers_after_edit.push(start.elapsed());
+            assert!(result.get("contents").is_some(), "hover answered: {result}");
+        }
     }
 
-    let hover_at = after(&text, "--> ");
     let definition_at = after(&text, "-> ");
     let mut hovers = Vec::new();
     let mut definitions = Vec::new();
@@ -146,12 +158,14 @@ fn run(label: &str, input: Input, bytes: usize, rounds: usize) {
     }
     println!(
         "{label} ({} bytes, {count} diagnostics): didChange→first publishDiagnostics p50 {:.1} ms p95 {:.1} ms; \
-         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; completion in a script p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
+         →full analysis p50 {:.1} ms (ranged edit {:.1} ms); hover right after an edit p50 {:.1} ms p95 {:.1} ms; hover p50 {:.1} ms p95 {:.1} ms; definition p50 {:.1} ms p95 {:.1} ms; completion in a script p50 {:.1} ms p95 {:.1} ms; server peak RSS {} MiB",
         text.len(),
         ms(percentile(&mut first, 0.5)),
         ms(percentile(&mut first, 0.95)),
         ms(percentile(&mut full, 0.5)),
         ms(percentile(&mut ranged, 0.5)),
+        ms(percentile(&mut hovers_after_edit, 0.5)),
+        ms(percentile(&mut hovers_after_edit, 0.95)),
         ms(percentile(&mut hovers, 0.5)),
         ms(percentile(&mut hovers, 0.95)),
         ms(percentile(&mut definitions, 0.5)),

@@ -257,6 +257,42 @@ fn linked_machines_resolve_through_their_interfaces() {
 }
 
 #[test]
+fn a_deferred_model_builds_the_same_occurrences_on_first_use() {
+    let lib = OneMachine(MachineInterface {
+        name: "lib".into(),
+        ports: strings(&["done"]).to_vec(),
+        parameter: Ty::Struct(vec![("n".into(), Ty::Int)]),
+        result: Ty::Struct(vec![("weight".into(), Ty::Float)]),
+        origin: Origin::Library {
+            path: PathBuf::from("/lib/lib.json"),
+            bundle: None,
+        },
+    });
+    let text = "r {\n  parameterType { int k; }\n  port ok child(\"w\").port(\"done\") and child(\"w\").result.weight > parameter.k -> a\n  --> w <- lib { port done -> a } where { n: 1 }\n  a {\n    action @{ local g = child(\"b\") }@\n    b { port x true }\n  }\n}\n";
+    let parse = Arc::new(lf_syntax::parse(text));
+    let eager = FileModel::build(&parse.file, text, &lib, Vec::new());
+    let deferred = FileModel::build_deferred(parse.clone(), text.into(), &lib, Vec::new());
+    assert_eq!(deferred.states().len(), eager.states().len());
+    assert_eq!(deferred.scripts().len(), 1);
+    assert!(
+        deferred.occurrences.get().is_none(),
+        "nothing built before the first read"
+    );
+    assert_eq!(deferred.occurrences(), eager.occurrences());
+    // The link resolved through the machine the analysis saw, not a guess.
+    assert!(deferred.occurrences().iter().any(|o| o.resolved
+        == Resolved::Linked {
+            machine: "lib".into(),
+            part: Part::Parameter(strings(&["n"])),
+        }));
+    // A one-shot check's model has scopes but no occurrences.
+    let check = FileModel::build_for(&parse.file, text, &lib, Vec::new(), Audience::Check);
+    assert!(check.occurrences().is_empty());
+    assert_eq!(check.states().len(), eager.states().len());
+    assert!(check.scope(&strings(&["r"])).is_some());
+}
+
+#[test]
 fn a_dynamic_link_result_resolves_into_the_interface_type() {
     let text = "r {\n  port ok child(\"d\").result.v > 0\n  parameterType { { port done resultType { int v; } } target; }\n  --> d <- parameter.target { port done -> d }\n}\n";
     let model = build(text);
