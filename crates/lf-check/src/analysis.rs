@@ -512,7 +512,9 @@ fn analyse(
         true => FileModel::build_for(ast_file, source, &machines, resolved, Audience::Check),
         false => FileModel::build_deferred(parse.clone(), file.text.clone(), &machines, resolved),
     };
-    diagnostics.extend(crate::names::check(ast_file, source, stem, &machines));
+    diagnostics.extend(crate::names::check(
+        ast_file, source, stem, &machines, &model,
+    ));
     diagnostics.extend(links::link_diagnostics(ws, index, id));
     if ast_file.root.is_some() {
         diagnostics.extend(crate::types::check(ast_file, source, &machines, &model));

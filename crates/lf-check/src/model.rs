@@ -186,6 +186,9 @@ pub struct FileModel {
     lua_diagnostics: Vec<Diagnostic>,
     /// Sorted by position. Built on first use in a deferred model.
     occurrences: OnceLock<Vec<Occurrence>>,
+    /// The occurrences the name rules check, always built: `-> x`, a barrier's targets,
+    /// `child("x")`, `.port("p")` and a link body's ports. Sorted by position.
+    references: Vec<Occurrence>,
     /// What building the occurrences on first use needs ([`FileModel::build_deferred`]).
     deferred: Option<Arc<Deferred>>,
     /// Sorted by the start of the state's name (which is source order).
@@ -256,7 +259,12 @@ impl FileModel {
         audience: Audience,
     ) -> FileModel {
         let editor = audience == Audience::Editor;
-        FileModel::walk(file, source, machines, links, editor, editor).0
+        let walk = Walk {
+            all: editor,
+            references: true,
+            cache_scripts: editor,
+        };
+        FileModel::walk(file, source, machines, links, walk).0
     }
 
     /// The model of an analysed file that an editor holds: the scopes and the scripts'
@@ -269,7 +277,12 @@ impl FileModel {
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
     ) -> FileModel {
-        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, false, true);
+        let walk = Walk {
+            all: false,
+            references: true,
+            cache_scripts: true,
+        };
+        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, walk);
         let interfaces = linked
             .into_iter()
             .filter_map(|name| Some((name.clone(), machines.interface(&name)?.clone())))
@@ -286,22 +299,20 @@ impl FileModel {
         model
     }
 
-    /// One walk over `file`: occurrences only if `record`. Also returns the machines its
-    /// static links name.
+    /// One walk over `file`; also returns the machines its static links name.
     fn walk(
         file: &ast::File,
         source: &str,
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
-        record: bool,
-        cache_scripts: bool,
+        walk: Walk,
     ) -> (FileModel, Vec<String>) {
         let mut builder = Builder {
-            record,
-            cache_scripts,
+            walk,
             source,
             machines,
             occurrences: Vec::new(),
+            references: Vec::new(),
             states: Vec::new(),
             scripts: Vec::new(),
             lua: LuaFile::default(),
@@ -311,6 +322,7 @@ impl FileModel {
             builder.state(root, Path::from([root.name.text.clone()]), None);
         }
         let occurrences = sort_by_position(builder.occurrences);
+        let references = sort_by_position(builder.references);
         let mut lua_diagnostics = builder.lua.diagnostics;
         let mut given: HashMap<&Path, Vec<(TypeDeclKind, String)>> = HashMap::new();
         for (state, field) in &builder.lua.given {
@@ -326,6 +338,7 @@ impl FileModel {
         ));
         let model = FileModel {
             occurrences: OnceLock::from(occurrences),
+            references,
             deferred: None,
             states: builder.states,
             links,
@@ -403,8 +416,13 @@ impl FileModel {
     pub fn occurrences(&self) -> &[Occurrence] {
         self.occurrences.get_or_init(|| match &self.deferred {
             Some(d) => {
+                let walk = Walk {
+                    all: true,
+                    references: false,
+                    cache_scripts: true,
+                };
                 let (full, _) =
-                    FileModel::walk(&d.parse.file, &d.text, &d.machines, Vec::new(), true, true);
+                    FileModel::walk(&d.parse.file, &d.text, &d.machines, Vec::new(), walk);
                 full.occurrences.into_inner().unwrap_or_default()
             }
             None => Vec::new(),
@@ -431,6 +449,20 @@ impl FileModel {
 
     pub fn states(&self) -> &[StateInfo] {
         &self.states
+    }
+
+    /// What the reference written at exactly `span` resolves to (`-> x`, a barrier's target,
+    /// the name in `child("x")` or `.port("p")`, a link body's port); `None` if there is none.
+    /// The name rules ask this instead of resolving names again.
+    pub fn resolution(&self, span: Span) -> Option<&Resolved> {
+        let key = (span.start, span.end);
+        let index = self
+            .references
+            .partition_point(|o| (o.span.start, o.span.end) < key);
+        self.references
+            .get(index)
+            .filter(|o| o.span == span)
+            .map(|o| &o.resolved)
     }
 
     /// The occurrence under a cursor at `offset` (a cursor right after a name counts).
@@ -583,15 +615,24 @@ impl Frame<'_> {
     }
 }
 
-struct Builder<'a> {
-    /// Whether occurrences are recorded; the walks that only find occurrences return at once
+/// What one walk records.
+#[derive(Clone, Copy)]
+struct Walk {
+    /// Every occurrence; the walks that find only other ones than references return at once
     /// otherwise.
-    record: bool,
+    all: bool,
+    /// The references the name rules check ([`FileModel::resolution`]).
+    references: bool,
     /// Whether script facts come from (and go into) the process's cache.
     cache_scripts: bool,
+}
+
+struct Builder<'a> {
+    walk: Walk,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
+    references: Vec<Occurrence>,
     states: Vec<StateInfo>,
     scripts: Vec<ScriptInfo>,
     lua: LuaFile,
@@ -613,14 +654,24 @@ struct LuaFile {
 
 impl<'a> Builder<'a> {
     fn push(&mut self, span: Span, role: Role, resolved: Resolved) {
-        if !self.record {
-            return;
-        }
-        self.occurrences.push(Occurrence {
+        let reference = matches!(
+            role,
+            Role::StateRef { .. } | Role::PortRef { .. } | Role::LinkPort { .. }
+        );
+        let occurrence = Occurrence {
             span,
             role,
             resolved,
-        });
+        };
+        match (self.walk.all, reference && self.walk.references) {
+            (true, true) => {
+                self.references.push(occurrence.clone());
+                self.occurrences.push(occurrence);
+            }
+            (true, false) => self.occurrences.push(occurrence),
+            (false, true) => self.references.push(occurrence),
+            (false, false) => {}
+        }
     }
 
     fn scope(&self, frame: &Frame) -> Option<&Scope> {
@@ -730,9 +781,6 @@ impl<'a> Builder<'a> {
         if let ast::LinkTarget::Static(name) = &link.target {
             self.linked.push(name.text.clone());
         }
-        if !self.record {
-            return;
-        }
         let machine = match &link.target {
             ast::LinkTarget::Static(name) => {
                 self.push(
@@ -787,12 +835,12 @@ impl<'a> Builder<'a> {
         };
         let (base, scope) = (script.content.start, self.scope(frame));
         // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
-        let facts = match self.cache_scripts {
+        let facts = match self.walk.cache_scripts {
             true => sema::analyse_cached(content, scope),
             false => Arc::new(sema::analyse(content, 0, scope)),
         };
         let at = |span: Span| Span::new(span.start + base, span.end + base);
-        if self.record {
+        if self.walk.all {
             for used in &facts.uses {
                 self.lua_use(used, at, frame);
             }
@@ -869,7 +917,7 @@ impl<'a> Builder<'a> {
         path: &Path,
         prefix: &mut Vec<String>,
     ) {
-        if !self.record {
+        if !self.walk.all {
             return;
         }
         match &value.kind {
@@ -934,9 +982,6 @@ impl<'a> Builder<'a> {
 
     /// `-> x` (or a barrier's): a sibling, i.e. a child of `parent`.
     fn target(&mut self, target: &ast::Target, parent: Option<&Frame>, via: Via) {
-        if !self.record {
-            return;
-        }
         let name = &target.name.text;
         let resolved = match parent.and_then(|p| p.child_path(name)) {
             Some(path) => Resolved::Local(Def::State(path)),
@@ -960,7 +1005,7 @@ impl<'a> Builder<'a> {
         decl: TypeDeclKind,
         prefix: &mut Vec<String>,
     ) {
-        if !self.record {
+        if !self.walk.all {
             return;
         }
         match &ty.kind {
@@ -993,18 +1038,15 @@ impl<'a> Builder<'a> {
     /// The names of an expression typed in the scope of `scope` (`None`: the root's `where`,
     /// where nothing is in scope).
     fn expr(&mut self, expr: &'a ast::Expr, scope: Option<&Frame<'a>>) {
-        if !self.record {
-            return;
-        }
         match &expr.kind {
             ExprKind::Call { callee, args } => {
                 if let Some(name) = child_call(expr) {
                     if let Some(arg) = args.first() {
-                        self.child_ref(string_inner(arg.span), name, scope);
+                        self.child_ref(string_inner(arg.unparen().span), name, scope);
                     }
                 } else if let Some((child, port)) = port_call(expr) {
                     if let Some(arg) = args.first() {
-                        self.port_ref(string_inner(arg.span), child, port, scope);
+                        self.port_ref(string_inner(arg.unparen().span), child, port, scope);
                     }
                 }
                 self.expr(callee, scope);
@@ -1109,6 +1151,9 @@ impl<'a> Builder<'a> {
     }
 
     fn member(&mut self, span: Span, decl: TypeDeclKind, fields: Fields, scope: Option<&Frame>) {
+        if !self.walk.all {
+            return;
+        }
         let declared = scope.and_then(|frame| {
             let ty = &frame.state.type_decl(decl)?.ty;
             field_in(ty, &fields)?;
@@ -1131,6 +1176,9 @@ impl<'a> Builder<'a> {
     }
 
     fn child_result(&mut self, span: Span, child: &str, fields: Fields, scope: Option<&Frame>) {
+        if !self.walk.all {
+            return;
+        }
         let resolved = match scope {
             Some(frame) => self.child_result_target(frame, child, &fields),
             None => Resolved::Unresolved,
@@ -1232,10 +1280,11 @@ pub fn child_call(expr: &ast::Expr) -> Option<&str> {
     let ExprKind::Name(name) = &callee.unparen().kind else {
         return None;
     };
-    if name.text != "child" || args.len() != 1 {
+    if name.text != "child" {
         return None;
     }
-    match &args[0].kind {
+    // Like the name rules: the first argument, which must be a string (LF1014 otherwise).
+    match &args.first()?.unparen().kind {
         ExprKind::String(value) => Some(value),
         _ => None,
     }
@@ -1249,11 +1298,11 @@ pub fn port_call(expr: &ast::Expr) -> Option<(&str, &str)> {
     let ExprKind::Member { object, name } = &callee.unparen().kind else {
         return None;
     };
-    if name.text != "port" || args.len() != 1 {
+    if name.text != "port" {
         return None;
     }
     let child = child_call(object)?;
-    match &args[0].kind {
+    match &args.first()?.unparen().kind {
         ExprKind::String(value) => Some((child, value)),
         _ => None,
     }

@@ -5,8 +5,13 @@
 //! Split with `types` (see lib.rs): this module owns LF1010, LF1011 (incl. `child("b").result`
 //! of a barrier), LF1014 and LF1015; `types` owns every LF2xxx and treats `child("x")` that does
 //! not resolve as unknown without reporting it again.
+//!
+//! Whether a reference resolves (`-> x`, a barrier's target, `child("x")`, `.port("p")`, a
+//! link body's port) is the semantic model's answer ([`FileModel::resolution`]); this module
+//! only says so, with the names that were meant.
 
 use crate::interface::Machines;
+use crate::model::{self, Def, FileModel, Resolved};
 use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
 
 /// Runs every LF1xxx check on one file. `stem` is the file name without `.lf` (None: unnamed
@@ -16,11 +21,13 @@ pub fn check(
     _source: &str,
     stem: Option<&str>,
     machines: &dyn Machines,
+    model: &FileModel,
 ) -> Vec<Diagnostic> {
     let mut checker = Checker {
         machines,
+        model,
+        file,
         out: Vec::new(),
-        child_names: std::collections::HashMap::new(),
     };
     let Some(root) = &file.root else {
         return checker.out;
@@ -44,9 +51,9 @@ pub fn check(
 
 struct Checker<'a> {
     machines: &'a dyn Machines,
+    model: &'a FileModel,
+    file: &'a ast::File,
     out: Vec<Diagnostic>,
-    /// The child names of each state (by its span), built once: every port asks its parent.
-    child_names: std::collections::HashMap<Span, std::collections::HashSet<String>>,
 }
 
 /// What an expression is, as far as `child("x")` goes.
@@ -67,6 +74,16 @@ struct Scope<'s> {
 }
 
 impl<'a> Checker<'a> {
+    /// Whether the model found the reference at `span` unresolved.
+    fn unresolved(&self, span: Span) -> bool {
+        let resolution = self.model.resolution(span);
+        debug_assert!(
+            resolution.is_some(),
+            "the model has no reference at {span:?}"
+        );
+        matches!(resolution, Some(Resolved::Unresolved))
+    }
+
     fn file_name(&mut self, root: &ast::State, stem: &str) {
         if !is_valid_name(stem) {
             self.out.push(Diagnostic::new(
@@ -275,11 +292,7 @@ impl<'a> Checker<'a> {
             ));
             return;
         };
-        let siblings = self
-            .child_names
-            .entry(parent.span)
-            .or_insert_with(|| parent.children().map(|c| c.name.text.clone()).collect());
-        if siblings.contains(&target.name.text) {
+        if !self.unresolved(target.name.span) {
             return;
         }
         let names: Vec<&str> = parent.children().map(|c| c.name.text.as_str()).collect();
@@ -426,7 +439,7 @@ impl<'a> Checker<'a> {
                 seen.push(&port.name);
             }
             if let (Some(interface), Some(target)) = (interface, target_name) {
-                if !interface.ports.contains(&port.name.text) {
+                if self.unresolved(port.name.span) {
                     let names: Vec<&str> = interface.ports.iter().map(String::as_str).collect();
                     let mut diagnostic = Diagnostic::new(
                         Code::LF1016,
@@ -471,7 +484,7 @@ impl<'a> Checker<'a> {
         };
         let names: Vec<&str> = parent.children().map(|c| c.name.text.as_str()).collect();
         for target in &barrier.targets {
-            if names.contains(&target.name.text.as_str()) {
+            if !self.unresolved(target.name.span) {
                 continue;
             }
             let mut diagnostic = Diagnostic::new(
@@ -571,7 +584,7 @@ impl<'a> Checker<'a> {
 
     /// Whether `expr` is `child(…)`; if so, checks it (LF1010, LF1014, names in its argument)
     /// and says which child it names.
-    fn child_call<'s>(&mut self, expr: &ast::Expr, scope: &Scope<'s>) -> ChildRef<'s> {
+    fn child_call(&mut self, expr: &ast::Expr, scope: &Scope) -> ChildRef<'a> {
         let ast::ExprKind::Call { callee, args } = &expr.unparen().kind else {
             return ChildRef::NotChild;
         };
@@ -595,8 +608,18 @@ impl<'a> Checker<'a> {
             }
             return ChildRef::Unresolved;
         };
-        if let Some(found) = scope.state.children().find(|c| c.name.text == *wanted) {
-            return ChildRef::Resolved(found);
+        match self.model.resolution(string_inner(arg.unparen().span)) {
+            Some(Resolved::Local(Def::State(path))) => {
+                return match model::state_at(self.file, path) {
+                    Some(found) => ChildRef::Resolved(found),
+                    None => ChildRef::Unresolved,
+                };
+            }
+            Some(_) => {}
+            None => {
+                debug_assert!(false, "the model has no reference at `child({wanted:?})`");
+                return ChildRef::Unresolved;
+            }
         }
         let names: Vec<&str> = scope
             .state
@@ -639,7 +662,7 @@ impl<'a> Checker<'a> {
                 ast::LinkTarget::Dynamic(_) => return,
             },
         };
-        if ports.iter().any(|p| p == wanted) {
+        if !self.unresolved(string_inner(arg.unparen().span)) {
             return;
         }
         let names: Vec<&str> = ports.iter().map(String::as_str).collect();

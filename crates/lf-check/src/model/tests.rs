@@ -290,6 +290,36 @@ fn a_deferred_model_builds_the_same_occurrences_on_first_use() {
     assert!(check.occurrences().is_empty());
     assert_eq!(check.states().len(), eager.states().len());
     assert!(check.scope(&strings(&["r"])).is_some());
+    // ... and the references the name rules check, resolved.
+    let span = |needle: &str, delta: usize, len: usize| {
+        let start = (text.find(needle).expect("needle") + delta) as u32;
+        Span::new(start, start + len as u32)
+    };
+    for model in [&check, &deferred, &eager] {
+        // The root has no siblings; `w`'s port leads to its sibling `a`.
+        assert_eq!(
+            model.resolution(span("-> a\n", 3, 1)),
+            Some(&Resolved::Unresolved)
+        );
+        assert_eq!(
+            model.resolution(span("done -> a", 8, 1)),
+            Some(&Resolved::Local(Def::State(strings(&["r", "a"]))))
+        );
+        assert_eq!(
+            model.resolution(span("\"done\")", 1, 4)),
+            Some(&Resolved::Linked {
+                machine: "lib".into(),
+                part: Part::Port("done".into()),
+            })
+        );
+    }
+    // A script's `child("b")` is the Lua checks' (LF31xx): only the editor's model has it.
+    let script_child = span("\"b\")", 1, 1);
+    assert_eq!(check.resolution(script_child), None);
+    assert_eq!(
+        eager.resolution(script_child),
+        Some(&Resolved::Local(Def::State(strings(&["r", "a", "b"]))))
+    );
 }
 
 #[test]
