@@ -175,6 +175,8 @@ pub struct ScriptInfo {
     pub locals: Vec<LocalInfo>,
     /// Whether full_moon parsed it without errors.
     pub parsed: bool,
+    /// What the analysis found, at base 0 (shared with the process's cache).
+    facts: Arc<sema::ScriptFacts>,
 }
 
 /// The semantic model of one file.
@@ -264,7 +266,7 @@ impl FileModel {
             references: true,
             cache_scripts: editor,
         };
-        FileModel::walk(file, source, machines, links, walk).0
+        FileModel::walk(file, source, machines, links, walk, None).0
     }
 
     /// The model of an analysed file that an editor holds: the scopes and the scripts'
@@ -282,7 +284,7 @@ impl FileModel {
             references: true,
             cache_scripts: true,
         };
-        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, walk);
+        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, walk, None);
         let interfaces = linked
             .into_iter()
             .filter_map(|name| Some((name.clone(), machines.interface(&name)?.clone())))
@@ -299,16 +301,22 @@ impl FileModel {
         model
     }
 
-    /// One walk over `file`; also returns the machines its static links name.
+    /// One walk over `file`; also returns the machines its static links name. With a `prior`
+    /// model of the same text, its states' scopes and its scripts' facts are taken, not made
+    /// again (the states and scripts of the result are then empty).
     fn walk(
         file: &ast::File,
         source: &str,
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
         walk: Walk,
+        prior: Option<&FileModel>,
     ) -> (FileModel, Vec<String>) {
         let mut builder = Builder {
             walk,
+            prior,
+            next_state: 0,
+            next_script: 0,
             source,
             machines,
             occurrences: Vec::new(),
@@ -421,8 +429,9 @@ impl FileModel {
                     references: false,
                     cache_scripts: true,
                 };
+                let file = &d.parse.file;
                 let (full, _) =
-                    FileModel::walk(&d.parse.file, &d.text, &d.machines, Vec::new(), walk);
+                    FileModel::walk(file, &d.text, &d.machines, Vec::new(), walk, Some(self));
                 full.occurrences.into_inner().unwrap_or_default()
             }
             None => Vec::new(),
@@ -629,6 +638,11 @@ struct Walk {
 
 struct Builder<'a> {
     walk: Walk,
+    /// A model of the same text whose states and scripts are reused ([`FileModel::walk`]).
+    prior: Option<&'a FileModel>,
+    /// The index of the next state and script in walk order (which is source order).
+    next_state: usize,
+    next_script: usize,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
@@ -675,20 +689,26 @@ impl<'a> Builder<'a> {
     }
 
     fn scope(&self, frame: &Frame) -> Option<&Scope> {
-        self.states[frame.info].scope.as_ref()
+        let states = self
+            .prior
+            .map_or(&self.states[..], |prior| &prior.states[..]);
+        states.get(frame.info)?.scope.as_ref()
     }
 
     fn state(&mut self, state: &'a State, path: Path, parent: Option<&Frame<'a>>) {
-        let info = self.states.len();
-        self.states.push(StateInfo {
-            path: path.clone(),
-            span: state.span,
-            name: state.name.span,
-            where_start: state.where_clause.as_ref().map(|w| w.keyword.start),
-            scope: None,
-        });
-        if state.body().is_some() {
-            self.states[info].scope = Some(state_scope(state, self.source, self.machines));
+        let info = self.next_state;
+        self.next_state += 1;
+        if self.prior.is_none() {
+            let scope = state
+                .body()
+                .map(|_| state_scope(state, self.source, self.machines));
+            self.states.push(StateInfo {
+                path: path.clone(),
+                span: state.span,
+                name: state.name.span,
+                where_start: state.where_clause.as_ref().map(|w| w.keyword.start),
+                scope,
+            });
         }
         self.push(
             state.name.span,
@@ -833,13 +853,28 @@ impl<'a> Builder<'a> {
         let Some(content) = self.source.get(script.content.range()) else {
             return;
         };
-        let (base, scope) = (script.content.start, self.scope(frame));
+        let base = script.content.start;
+        let at = |span: Span| Span::new(span.start + base, span.end + base);
+        let index = self.next_script;
+        self.next_script += 1;
+        if let Some(prior) = self.prior {
+            // The same text walked before: only its uses are new here.
+            let facts = prior.scripts.get(index).map(|s| s.facts.clone());
+            debug_assert!(prior
+                .scripts
+                .get(index)
+                .is_some_and(|s| s.content == script.content));
+            for used in facts.iter().flat_map(|f| &f.uses) {
+                self.lua_use(used, at, frame);
+            }
+            return;
+        }
         // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
+        let scope = self.scope(frame);
         let facts = match self.walk.cache_scripts {
             true => sema::analyse_cached(content, scope),
             false => Arc::new(sema::analyse(content, 0, scope)),
         };
-        let at = |span: Span| Span::new(span.start + base, span.end + base);
         if self.walk.all {
             for used in &facts.uses {
                 self.lua_use(used, at, frame);
@@ -875,6 +910,7 @@ impl<'a> Builder<'a> {
             state: frame.path.clone(),
             locals: facts.locals.iter().map(|l| l.shifted(base)).collect(),
             parsed: facts.parsed,
+            facts,
         });
     }
 
