@@ -218,7 +218,10 @@ pub fn analyse_cached(content: &str, scope: Option<&Scope>) -> Arc<ScriptFacts> 
         .and_then(|known| {
             known
                 .iter()
-                .find(|(s, _)| s.as_ref() == scope)
+                .find(|(s, _)| match (s, scope) {
+                    (Some(known), Some(scope)) => known.same_but_positions(scope),
+                    (known, scope) => known.is_none() && scope.is_none(),
+                })
                 .map(|(_, facts)| facts.clone())
         });
     if let Some(facts) = found {

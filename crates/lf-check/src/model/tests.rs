@@ -337,3 +337,17 @@ fn a_dynamic_link_result_resolves_into_the_interface_type() {
         Some(Ty::Int)
     );
 }
+
+#[test]
+fn an_edit_above_a_state_keeps_its_scripts_cached() {
+    // The edit moves the state's children; what its script means does not change, so the
+    // script's facts are the cached ones (the cache compared positions and missed before).
+    let text = "r {\n  a {\n    entry @{ setResult({ ok = child(\"b\").result.v }) }@\n    b { resultType { int v; } }\n  }\n}\n";
+    let edited = text.replace("r {\n", "r {\n  port p false\n");
+    let facts = |text: &str| {
+        let parse = lf_syntax::parse(text);
+        let model = FileModel::build(&parse.file, text, &NoMachines, Vec::new());
+        model.scripts()[0].facts.clone()
+    };
+    assert!(Arc::ptr_eq(&facts(text), &facts(&edited)));
+}

@@ -58,6 +58,26 @@ impl Scope {
         }
     }
 
+    /// Equal but for where the children are: what a script in the state means does not depend
+    /// on positions, and an edit above a state moves its children (the Lua facts cache would
+    /// miss every script below each edit).
+    pub fn same_but_positions(&self, other: &Scope) -> bool {
+        self.state == other.state
+            && self.parameter == other.parameter
+            && self.result == other.result
+            && self.variable == other.variable
+            && self.declares_result == other.declares_result
+            && self.children.len() == other.children.len()
+            && self.children.iter().zip(&other.children).all(|(a, b)| {
+                a.name == b.name
+                    && a.kind == b.kind
+                    && a.parameter == b.parameter
+                    && a.result == b.result
+                    && a.result_empty == b.result_empty
+                    && a.ports == b.ports
+            })
+    }
+
     pub fn child(&self, name: &str) -> Option<&ChildScope> {
         self.children.iter().find(|child| child.name == name)
     }
