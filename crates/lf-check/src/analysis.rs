@@ -98,6 +98,8 @@ struct Dependencies {
     /// Library machines do not change while a workspace lives, so only files carry one.
     links: Vec<LinkKey>,
     cycles: Vec<Diagnostic>,
+    /// What the bundle's scripts know of services (descriptors and worlds).
+    services: Arc<crate::services::Catalog>,
 }
 
 /// One link as a cache key: target, where it resolved, LF5011 candidates, target interface.
@@ -238,6 +240,7 @@ impl Analysis {
                 resources: Vec::new(),
                 links: Vec::new(),
                 cycles: Vec::new(),
+                services: Arc::default(),
             };
         };
         let bundle = ws.bundle(file.bundle);
@@ -266,6 +269,7 @@ impl Analysis {
             resources: bundle.resources.clone(),
             links,
             cycles: self.index.cycles(id).to_vec(),
+            services: ws.services(file.bundle),
         }
     }
 
@@ -352,8 +356,21 @@ impl Analysis {
     pub fn bundle_documents(&self) -> Vec<Document> {
         let ws = &self.workspace;
         let mut extra: Vec<(PathBuf, Diagnostic)> = Vec::new();
+        // Descriptors and worlds (LF3113) carry their own text; several bundles of one app
+        // see the same descriptors, reported once.
+        let mut texts: Vec<(PathBuf, Arc<str>)> = Vec::new();
         for (id, bundle) in ws.bundles() {
-            if !bundle.requested || bundle.kind != BundleKind::Folder {
+            if !bundle.requested {
+                continue;
+            }
+            for problem in &ws.services(id).problems {
+                let entry = (problem.path.clone(), problem.diagnostic.clone());
+                if !extra.contains(&entry) {
+                    extra.push(entry);
+                    texts.push((problem.path.clone(), problem.text.clone()));
+                }
+            }
+            if bundle.kind != BundleKind::Folder {
                 continue;
             }
             extra.extend(bundle.problems.iter().cloned());
@@ -373,7 +390,9 @@ impl Analysis {
                     let text = ws
                         .bundles
                         .iter()
-                        .find_map(|b| b.manifest_file.as_ref().filter(|(p, _)| *p == path))
+                        .filter_map(|b| b.manifest_file.as_ref())
+                        .chain(texts.iter())
+                        .find(|(p, _)| *p == path)
                         .map(|(_, text)| text.clone())
                         .unwrap_or_else(|| Arc::from(""));
                     documents.push(Document {

@@ -24,6 +24,7 @@ pub mod lua;
 pub mod model;
 pub mod names;
 mod parallel;
+pub mod services;
 pub mod ty;
 pub mod types;
 pub mod workspace;

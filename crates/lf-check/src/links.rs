@@ -473,6 +473,7 @@ pub struct BundleMachines<'a> {
     pub(crate) bundle: BundleId,
     /// Library interfaces looked up for this file (owned, so references can be handed out).
     pub(crate) library: HashMap<String, MachineInterface>,
+    services: Option<std::sync::Arc<crate::services::Catalog>>,
 }
 
 impl<'a> BundleMachines<'a> {
@@ -490,6 +491,7 @@ impl<'a> BundleMachines<'a> {
             index,
             bundle,
             library,
+            services: ws.services.get(bundle.0 as usize).cloned(),
         }
     }
 }
@@ -501,6 +503,10 @@ impl Machines for BundleMachines<'_> {
             Found::Library => self.library.get(target),
             Found::NotFound => None,
         }
+    }
+
+    fn services(&self) -> Option<&std::sync::Arc<crate::services::Catalog>> {
+        self.services.as_ref()
     }
 }
 

@@ -10,11 +10,13 @@
 use crate::analysis::LinkTarget;
 use crate::interface::{MachineInterface, Machines, Origin};
 use crate::lua::sema::{self, LocalInfo, LuaUse};
+use crate::services::{Catalog, Kind};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
 use lf_syntax::{Diagnostic, Span};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// A state's position in its file: the names from the root to it, root included.
 pub type Path = Vec<String>;
@@ -80,6 +82,23 @@ pub enum Role {
     /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
     /// `name` is the dotted path) or one that scripts set.
     LuaGlobal { name: String },
+    /// The name inside `service("s")` (in a script).
+    Service { name: String },
+    /// The name inside `service("s").operation("o")` / `.event("e")` (in a script); its
+    /// descriptor, when known, is [`FileModel::services`]' `described(service, kind, name)`.
+    ServiceItem {
+        service: String,
+        kind: Kind,
+        name: String,
+    },
+    /// A member after an operation (`.status`, `.result.x`, `.error`, `.call`) or an event's
+    /// value (`.x`); `fields` from the first member to this one.
+    ServiceField {
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -185,6 +204,8 @@ pub struct FileModel {
     states: Vec<StateInfo>,
     /// How each static link target resolved (§4.4), as the analysis found it.
     links: Vec<(String, LinkTarget)>,
+    /// What the file's bundle knows of services, when the model was built with it.
+    services: Option<Arc<Catalog>>,
 }
 
 /// No machine is known: a model built before any analysis, or for a file on its own.
@@ -195,11 +216,16 @@ pub struct NoMachines;
 pub struct ResolvedLinks {
     interfaces: HashMap<String, MachineInterface>,
     pub links: Vec<(String, LinkTarget)>,
+    services: Option<Arc<Catalog>>,
 }
 
 impl Machines for ResolvedLinks {
     fn interface(&self, target: &str) -> Option<&MachineInterface> {
         self.interfaces.get(target)
+    }
+
+    fn services(&self) -> Option<&Arc<Catalog>> {
+        self.services.as_ref()
     }
 }
 
@@ -238,6 +264,7 @@ impl FileModel {
             states: Vec::new(),
             scripts: Vec::new(),
             lua: LuaFile::default(),
+            script_parsed: false,
         };
         if let Some(root) = &file.root {
             builder.state(root, None);
@@ -262,7 +289,14 @@ impl FileModel {
             links,
             scripts: builder.scripts,
             lua_diagnostics,
+            services: machines.services().cloned(),
         }
+    }
+
+    /// What the file's bundle knows of services (descriptors, worlds); `None` when the model
+    /// was built without a workspace.
+    pub fn services(&self) -> Option<&Catalog> {
+        self.services.as_deref()
     }
 
     /// What this analysis resolved its links to: the interfaces of the machines its static
@@ -312,6 +346,7 @@ impl FileModel {
         ResolvedLinks {
             interfaces,
             links: self.links.clone(),
+            services: self.services.clone(),
         }
     }
 
@@ -482,6 +517,8 @@ struct Builder<'a> {
     states: Vec<StateInfo>,
     scripts: Vec<ScriptInfo>,
     lua: LuaFile,
+    /// Whether the script being walked parsed (its uses are checked only then, like sema's).
+    script_parsed: bool,
 }
 
 /// What the scripts of a file found, gathered for the checks that need the whole file.
@@ -669,6 +706,7 @@ impl<'a> Builder<'a> {
             true => sema::analyse_cached(content, base, scope),
             false => sema::analyse(content, base, scope),
         };
+        self.script_parsed = facts.parsed;
         for used in facts.uses {
             self.lua_use(used, frame);
         }
@@ -713,6 +751,50 @@ impl<'a> Builder<'a> {
             ),
             LuaUse::Global { span, name } => {
                 self.push(span, Role::LuaGlobal { name }, Resolved::Unresolved, None)
+            }
+            LuaUse::ServiceRef { span, name } => {
+                self.push(span, Role::Service { name }, Resolved::Unresolved, None)
+            }
+            LuaUse::ServiceItemRef {
+                span,
+                service,
+                kind,
+                name,
+            } => {
+                let catalog = self.machines.services().map(Arc::as_ref);
+                let ty =
+                    catalog.and_then(|c| crate::services::value_ty(c, &service, kind, &name, &[]));
+                let checked = catalog
+                    .filter(|_| self.script_parsed)
+                    .and_then(|c| crate::services::unknown_item(c, span, &service, kind, &name));
+                if let Some(diagnostic) = checked {
+                    self.lua.diagnostics.push(diagnostic);
+                }
+                let role = Role::ServiceItem {
+                    service,
+                    kind,
+                    name,
+                };
+                self.push(span, role, Resolved::Unresolved, ty)
+            }
+            LuaUse::ServiceItemField {
+                span,
+                service,
+                kind,
+                name,
+                fields,
+            } => {
+                let ty = self
+                    .machines
+                    .services()
+                    .and_then(|c| crate::services::value_ty(c, &service, kind, &name, &fields));
+                let role = Role::ServiceField {
+                    service,
+                    kind,
+                    name,
+                    fields,
+                };
+                self.push(span, role, Resolved::Unresolved, ty)
             }
         }
     }

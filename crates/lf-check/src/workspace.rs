@@ -7,6 +7,7 @@ use crate::{
     library::Library,
     links::Outline,
     manifest::{self, Manifest},
+    services::Catalog,
 };
 use lf_syntax::{Code, Diagnostic, LineIndex, Parse, Span};
 use std::{
@@ -175,6 +176,8 @@ pub struct Workspace {
     pub(crate) bundles: Vec<Bundle>,
     pub(crate) library: Library,
     pub(crate) next_revision: u64,
+    /// What each bundle's scripts know of services (by bundle index; `services::load`).
+    pub(crate) services: Vec<Arc<Catalog>>,
 }
 
 const SKIPPED_DIRS: &[&str] = &["target", "node_modules"];
@@ -249,6 +252,7 @@ impl Workspace {
             (None, Severities::default())
         };
         severities.extend(&options.severities);
+        let services = crate::services::load(access.as_ref(), &bundles);
         Ok(Workspace {
             access,
             options,
@@ -258,6 +262,7 @@ impl Workspace {
             bundles,
             library,
             next_revision,
+            services,
         })
     }
 
@@ -360,11 +365,39 @@ impl Workspace {
         &self.library
     }
 
+    /// What the scripts of `bundle` know of services (descriptors, worlds).
+    pub fn services(&self, bundle: BundleId) -> Arc<Catalog> {
+        self.services
+            .get(bundle.0 as usize)
+            .cloned()
+            .unwrap_or_default()
+    }
+
+    /// Reads the services of every bundle again (descriptors and worlds are small).
+    fn reload_services(&mut self) {
+        self.services = crate::services::load(self.access.as_ref(), &self.bundles);
+    }
+
+    /// Whether a change of `path` can change what scripts know of services: a descriptor or
+    /// a TOML file (a world or a test file).
+    fn is_service_file(path: &Path) -> bool {
+        matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("op" | "ev" | "toml")
+        ) && path.file_name().and_then(|n| n.to_str()) != Some("lfc.toml")
+    }
+
     /// Re-reads one path after a change on disk or in a buffer: a `.lf` file (changed, created
-    /// or deleted) or a `manifest.json`. Returns whether anything in the workspace changed.
+    /// or deleted), a `manifest.json`, or a RaceCom descriptor or world (`.op`, `.ev`, `.toml`).
+    /// Returns whether anything in the workspace changed.
     /// Call [`crate::Analysis::refresh`] afterwards to learn which files need re-analysis.
     pub fn reload(&mut self, path: &Path) -> bool {
         let path = normalize(path);
+        if Workspace::is_service_file(&path) {
+            let before = self.services.clone();
+            self.reload_services();
+            return before != self.services;
+        }
         if path.file_name().and_then(|n| n.to_str()) == Some("manifest.json") {
             let Some(dir) = path.parent() else {
                 return false;
@@ -454,6 +487,7 @@ impl Workspace {
         } = loader;
         self.bundles = bundles;
         result?;
+        self.reload_services();
         let mut added = Vec::new();
         for pending in pending {
             if let Some(id) = self.file_id(&pending.path) {

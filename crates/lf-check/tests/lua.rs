@@ -82,7 +82,12 @@ fn fixtures() {
 
 #[test]
 fn every_lua_code_has_a_failing_and_a_passing_fixture() {
-    common::assert_fixture_pairs(std::path::Path::new(FIXTURES), "LF3");
+    // Service checks need a workspace (descriptors, worlds): their cases are folders in
+    // `fixtures/bundles/`, run by `checks.rs`.
+    let fixtures = std::path::Path::new(FIXTURES)
+        .parent()
+        .expect("fixtures folder");
+    common::assert_fixture_pairs(fixtures, "LF3");
 }
 
 #[test]

@@ -68,7 +68,9 @@ pub fn highlights(source: &Source) -> Vec<Highlight> {
                 }
                 _ => (TokenClass::Function, PLAIN, true),
             },
-            Role::PortRef { .. } => continue,
+            // Names inside string literals stay strings.
+            Role::PortRef { .. } | Role::Service { .. } | Role::ServiceItem { .. } => continue,
+            Role::ServiceField { .. } => (TokenClass::Property, PLAIN, PLAIN),
             Role::LuaLocal { .. } => {
                 let declared = matches!(
                     occurrence.resolved,

@@ -1195,7 +1195,7 @@ fn event_value<'s>(
     // `nil` is "no value yet" (before a timeline's first point), not a message to check.
     if let Some(descriptors) = shared.world.descriptors.get(service) {
         if !value.is_nil() {
-            let Some(d) = descriptors.events.get(event) else {
+            let Some(d) = descriptors.event(event) else {
                 return Err(format!(
                     "service `{service}` has descriptors but none for event `{event}` (no `{event}.ev`)"
                 ));
@@ -1641,7 +1641,7 @@ fn check_call(
     let Some(descriptors) = shared.world.descriptors.get(service) else {
         return Ok(());
     };
-    let Some(d) = descriptors.operations.get(operation) else {
+    let Some(d) = descriptors.operation(operation) else {
         return Err(format!(
             "service `{service}` has descriptors but none for operation `{operation}` (no `{operation}.op`)"
         ));

@@ -17,7 +17,7 @@
 //! lua = "return { port = 'success', after = parameter }"
 //! ```
 
-use crate::descriptor::ServiceDescriptors;
+use crate::descriptor::Descriptors;
 use crate::source::Location;
 use crate::value::Value;
 use serde::Deserialize;
@@ -32,7 +32,7 @@ pub struct World {
     pub operations: BTreeMap<(String, String), OperationSource>,
     pub stubs: BTreeMap<String, StubSource>,
     /// RaceCom descriptors by service (`[services.<name>] descriptors = [...]`).
-    pub descriptors: BTreeMap<String, ServiceDescriptors>,
+    pub descriptors: BTreeMap<String, Descriptors>,
 }
 
 #[derive(Clone, Debug)]
@@ -253,11 +253,12 @@ impl World {
             self.stubs.insert(machine, source);
         }
         for (service, def) in tables.services {
-            let mut descriptors = ServiceDescriptors::default();
+            let mut descriptors = Descriptors::default();
             for folder in &def.get_ref().descriptors {
                 let at = folder.span().start;
                 let located = |message: String| text.error(at, message);
-                descriptors.add_folder(&resolve(text.file, folder.get_ref()), &located)?;
+                let folder = resolve(text.file, folder.get_ref());
+                crate::descriptor::add_folder(&mut descriptors, &folder, &located)?;
             }
             self.descriptors.insert(service, descriptors);
         }

@@ -202,16 +202,15 @@ fn every_descriptor_of_the_corpus_reads() {
         "3_FCI/ride_integration/services/msg",
         "4_Learning/services/msg",
     ];
-    let mut descriptors = lf_run::descriptor::ServiceDescriptors::default();
+    let mut descriptors = lf_run::descriptor::Descriptors::default();
     for folder in folders {
         let located = |message: String| panic!("{folder}: {message}");
-        descriptors
-            .add_folder(&platform.join(folder), &located)
+        lf_run::descriptor::add_folder(&mut descriptors, &platform.join(folder), &located)
             .unwrap_or_else(|e| panic!("{e}"));
     }
     assert_eq!(descriptors.operations.len(), 5);
     assert_eq!(descriptors.events.len(), 1);
-    let plug_in = &descriptors.operations["PlugIn"];
+    let plug_in = descriptors.operation("PlugIn").expect("PlugIn.op");
     let request = Value::from_json(&serde_json::json!({"duration": 3}));
     let misfit = lf_run::descriptor::check(&request, &plug_in.request).unwrap_err();
     assert_eq!(misfit.path, ".plug_in_params", "{misfit}");

@@ -122,6 +122,8 @@ codes! {
     LF3109 Warning "the format uses `%{n}` but {m} argument(s) follow it" "printf(\"%1 of %2\", done)";
     LF3110 Warning "`{name}` is not available on the robot: scripts cannot reach the host" "io.write(\"x\")";
     LF3111 Warning "`parent` is reserved; its meaning is unknown and using it fails at run time" "parent.result";
+    LF3112 Warning "service `{s}` has no {operation|event} `{o}` (its descriptors give {names})" "service(\"gripper\").operation(\"grsp\")";
+    LF3113 Warning "RaceCom descriptor: {message}" "{ flot x; } result;";
     // §4.5.5 Desk apps and clientData
     LF4001 Error "{kind} `{root}` needs a port `{port}`" "app with port success …";
     LF4002 Error "{kind} needs a `name`" "the docs' Timer example";

@@ -438,6 +438,16 @@ explanations! {
         "Using it is a run-time error under `lfc run`; on the robot its behaviour is undocumented."
         "Read what you need from `parameter` (given by the parent's `where`), or pass it down explicitly."
     }
+    LF3112 "bundles/lf3112_unknown_operation" {
+        "A script names an operation or event of a service whose RaceCom descriptors are known (a world in the bundle's `tests/` binds `[services.S] descriptors = [...]`), and none of them has that name. Names are compared ignoring case, `_` and `-`, so `socket_info` is `SocketInfo.ev`."
+        "RaceCom finds no such operation or event: a call never gets a reply and an event stays `nil`, so the state waits forever; `lfc run` stops with an error."
+        "Use one of the names the descriptors give (the message lists them; the quick fix takes the closest), or add the missing `.op`/`.ev` file."
+    }
+    LF3113 "bundles/lf3113_malformed_descriptor" {
+        "A RaceCom descriptor (`<operation>.op`: `T request; T result; T error;`, `<event>.ev`: `T;`) cannot be read as Lingua Franka types, is described twice, or a world names a descriptor folder that does not exist."
+        "The checker and `lfc run` cannot know that operation's or event's types; `lfc run` refuses a world that names it."
+        "Write the descriptor in the type syntax of `parameterType` (the message points at the first problem), keep one file per name, or fix the folder in `[services.S] descriptors`."
+    }
     LF4001 "desk/lf4001_port_case" {
         "A Desk app or group lacks a port `Success` or `Error` (names are case-sensitive; `success` does not count)."
         "Desk connects apps through `Success` and `Error`; without them the app cannot be placed in a task, or never reports how it ended."

@@ -10,6 +10,7 @@
 
 use super::stdlib;
 use crate::names::suggest;
+use crate::services::Kind;
 use crate::ty::Ty;
 use crate::types::scope::Scope;
 use full_moon::ast::{
@@ -58,6 +59,24 @@ pub enum LuaUse {
     },
     /// A global that is neither the robot's nor a local: a standard name, or one scripts set.
     Global { span: Span, name: String },
+    /// The name inside `service("s")`.
+    ServiceRef { span: Span, name: String },
+    /// The name inside `service("s").operation("o")` or `.event("e")`.
+    ServiceItemRef {
+        span: Span,
+        service: String,
+        kind: Kind,
+        name: String,
+    },
+    /// A member after an operation (`.status`, `.result.x`, `.error`, `.call`) or after an
+    /// event's value (`.x.y`); `fields` from the first member to this one.
+    ServiceItemField {
+        span: Span,
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    },
 }
 
 /// A local of a script and where it can be seen, for completion.
@@ -150,6 +169,16 @@ pub enum Value {
     PortOf(String),
     ChildResult(String, Vec<String>),
     Service(String),
+    /// `service("s").operation` / `.event`, waiting for its argument.
+    ServiceItemOf(String, Kind),
+    /// `service("s").operation("o")` or `service("s").event("e")`, followed by `fields`
+    /// (`result`, `x` for `.result.x`; an event's fields).
+    ServiceItem {
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    },
     /// A standard library (`string`) or a sandboxed one (`os`).
     Library(&'static str),
 }
@@ -162,8 +191,17 @@ impl Value {
             Value::Child(x) => format!("child(\"{x}\")"),
             Value::ChildResult(x, fields) => path_text(&format!("child(\"{x}\").result"), fields),
             Value::Service(s) => format!("service(\"{s}\")"),
+            Value::ServiceItem {
+                service,
+                kind,
+                name,
+                fields,
+            } => path_text(
+                &format!("service(\"{service}\").{}(\"{name}\")", kind.word()),
+                fields,
+            ),
             Value::Function(name) | Value::Library(name) => name.to_string(),
-            Value::Unknown | Value::PortOf(_) => return None,
+            Value::Unknown | Value::PortOf(_) | Value::ServiceItemOf(..) => return None,
         })
     }
 }
@@ -257,7 +295,10 @@ impl ScriptFacts {
                 | LuaUse::PortRef { span, .. }
                 | LuaUse::ChildResult { span, .. }
                 | LuaUse::Builtin { span, .. }
-                | LuaUse::Global { span, .. } => *span = at(*span),
+                | LuaUse::Global { span, .. }
+                | LuaUse::ServiceRef { span, .. }
+                | LuaUse::ServiceItemRef { span, .. }
+                | LuaUse::ServiceItemField { span, .. } => *span = at(*span),
                 LuaUse::Local { span, decl, .. } => {
                     *span = at(*span);
                     *decl = at(*decl);
@@ -835,13 +876,50 @@ impl Walker<'_> {
                 }
                 _ => Value::Unknown,
             },
-            Value::Service(_) => {
+            Value::Service(service) => {
+                let kind = match word.as_str() {
+                    "operation" => Kind::Operation,
+                    "event" => Kind::Event,
+                    _ => return Value::Unknown,
+                };
                 if let Some(name) = crate::model::builtin(&word) {
-                    if matches!(name, "operation" | "event") {
-                        self.facts.uses.push(LuaUse::Builtin { span, name });
-                    }
+                    self.facts.uses.push(LuaUse::Builtin { span, name });
                 }
-                Value::Unknown
+                Value::ServiceItemOf(service, kind)
+            }
+            Value::ServiceItem {
+                service,
+                kind,
+                name,
+                mut fields,
+            } => {
+                if kind == Kind::Operation
+                    && fields.is_empty()
+                    && !OPERATION_FIELDS.contains(&word.as_str())
+                {
+                    let owner = format!("service(\"{service}\").operation(\"{name}\")");
+                    let diagnostic = Diagnostic::new(
+                        Code::LF3101,
+                        span,
+                        format!("`{owner}` has no field `{word}` (operations have `status`, `result`, `error` and `call`)"),
+                    );
+                    self.warn(suggest(diagnostic, &word, OPERATION_FIELDS, span));
+                    return Value::Unknown;
+                }
+                fields.push(word);
+                self.facts.uses.push(LuaUse::ServiceItemField {
+                    span,
+                    service: service.clone(),
+                    kind,
+                    name: name.clone(),
+                    fields: fields.clone(),
+                });
+                Value::ServiceItem {
+                    service,
+                    kind,
+                    name,
+                    fields,
+                }
             }
             Value::Library(library) => {
                 let member = format!("{library}.{word}");
@@ -881,6 +959,7 @@ impl Walker<'_> {
             // An array item keeps the path: field paths go through arrays.
             Value::Root(decl, fields) => Value::Root(decl, fields),
             Value::ChildResult(child, fields) => Value::ChildResult(child, fields),
+            held @ Value::ServiceItem { .. } => held,
             _ => Value::Unknown,
         }
     }
@@ -960,8 +1039,28 @@ impl Walker<'_> {
                 }
             }
             Value::Function("service") => {
-                if let Some((_, name)) = self.string_arg(args) {
+                if let Some((span, name)) = self.string_arg(args) {
+                    self.facts.uses.push(LuaUse::ServiceRef {
+                        span,
+                        name: name.clone(),
+                    });
                     return Value::Service(name);
+                }
+            }
+            Value::ServiceItemOf(service, kind) => {
+                if let Some((span, name)) = self.string_arg(args) {
+                    self.facts.uses.push(LuaUse::ServiceItemRef {
+                        span,
+                        service: service.clone(),
+                        kind,
+                        name: name.clone(),
+                    });
+                    return Value::ServiceItem {
+                        service,
+                        kind,
+                        name,
+                        fields: Vec::new(),
+                    };
                 }
             }
             Value::PortOf(child) => {
@@ -1263,6 +1362,9 @@ impl Walker<'_> {
         }
     }
 }
+
+/// What an operation handle has (spec §7.7): `status`, `result`, `error`, and `call(req)`.
+pub const OPERATION_FIELDS: &[&str] = &["status", "result", "error", "call"];
 
 /// The `%N` placeholders of a printf format (`%%` is a literal `%`).
 pub fn placeholders(format: &str) -> Vec<usize> {

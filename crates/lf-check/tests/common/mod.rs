@@ -28,7 +28,8 @@ pub fn corpus_sources() -> Vec<PathBuf> {
 }
 
 /// Asserts that every code starting with `family` (`"LF2"`) has a failing fixture (file stem
-/// `lf2001_…`) and a passing one (`lf2001_…_ok`) in `fixtures` (searched recursively).
+/// or folder `lf2001_…`) and a passing one (`lf2001_…_ok`) in `fixtures` (searched
+/// recursively).
 #[allow(dead_code)] // not every test file has a fixture folder
 pub fn assert_fixture_pairs(fixtures: &Path, family: &str) {
     let mut names = Vec::new();
@@ -37,6 +38,10 @@ pub fn assert_fixture_pairs(fixtures: &Path, family: &str) {
         for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
             let path = entry.path();
             if path.is_dir() {
+                // A case may be a folder (a workspace: `bundles/lf3112_…`).
+                if let Some(name) = path.file_name().and_then(|s| s.to_str()) {
+                    names.push(name.to_string());
+                }
                 stack.push(path);
             } else if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
                 names.push(stem.to_string());
