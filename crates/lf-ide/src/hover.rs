@@ -53,6 +53,9 @@ pub fn hover(resolver: &Resolver, source: &Source, offset: u32) -> Option<HoverT
         },
         Role::LuaGlobal { name } => lua_global_hover(name),
         Role::LuaLocal { name } => lua_local_hover(resolver, source, occurrence, name)?,
+        Role::Service { .. } | Role::ServiceItem { .. } | Role::ServiceField { .. } => {
+            crate::services::hover(resolver.snapshot, source, occurrence)?
+        }
         Role::ChildResult {
             parent,
             child,

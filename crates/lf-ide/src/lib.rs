@@ -15,6 +15,7 @@ pub mod outline;
 pub mod rename;
 pub mod resolve;
 pub mod script;
+pub mod services;
 pub mod snapshot;
 pub mod source;
 

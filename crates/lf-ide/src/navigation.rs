@@ -22,10 +22,19 @@ pub fn definition(
 ) -> Option<(Arc<Source>, Span)> {
     match resolver.symbol_at(source, offset) {
         Some(symbol) => resolver.declaration(&symbol),
-        None => Some((
-            source.clone(),
-            resolver.interface_result_field(source, offset)?,
-        )),
+        None => {
+            // An operation or event of a service: its RaceCom descriptor file.
+            let occurrence = source.model().at(offset);
+            if let Some(found) =
+                occurrence.and_then(|o| crate::services::definition(resolver.snapshot, source, o))
+            {
+                return Some(found);
+            }
+            Some((
+                source.clone(),
+                resolver.interface_result_field(source, offset)?,
+            ))
+        }
     }
 }
 

@@ -9,6 +9,7 @@ use crate::snapshot::Snapshot;
 use crate::source::Source;
 use lf_check::lua::sema::Value;
 use lf_check::lua::{stdlib, LUA_KEYWORDS};
+use lf_check::services::{Catalog, Kind};
 use lf_check::types::scope::Scope;
 use lf_syntax::ast::TypeDeclKind;
 use lf_syntax::{Span, TokenKind};
@@ -43,15 +44,17 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec
         .state_containing(offset)
         .and_then(|state| model.scope(&state.path));
     let context = Context {
+        snapshot,
         source,
         offset,
         scope,
+        services: model.services(),
     };
     Some(context.items(before))
 }
 
 /// lf-check's model of the snapshot's copy of `source` when it has one (resolved links).
-fn analysed_model<'s>(
+pub(crate) fn analysed_model<'s>(
     snapshot: &'s Snapshot,
     source: &'s Source,
 ) -> &'s lf_check::model::FileModel {
@@ -63,9 +66,12 @@ fn analysed_model<'s>(
 }
 
 struct Context<'a> {
+    snapshot: &'a Snapshot,
     source: &'a Source,
     offset: u32,
     scope: Option<&'a Scope>,
+    /// What the file's bundle knows of services.
+    services: Option<&'a Catalog>,
 }
 
 /// One step of a member chain written before the cursor.
@@ -106,7 +112,8 @@ impl Context<'_> {
         self.names()
     }
 
-    /// Inside `child("…")` or `child("x").port("…")`: the children or x's ports.
+    /// Inside `child("…")` or `child("x").port("…")`: the children or x's ports; inside
+    /// `service("…")`, `.operation("…")`, `.event("…")`: the services, operations, events.
     fn in_string(&self, before: &str) -> Option<Vec<CompletionItem>> {
         let quote = open_quote(before)?;
         let head = before[..quote].trim_end();
@@ -114,18 +121,29 @@ impl Context<'_> {
             return Some(Vec::new());
         };
         let callee = callee.trim_end();
-        if callee.ends_with("child") && !callee.ends_with(".child") {
-            let is_word = callee[..callee.len() - 5]
-                .chars()
-                .next_back()
-                .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_');
-            if !is_word {
-                return Some(self.children());
-            }
+        if is_global_call(callee, "child") {
+            return Some(self.children());
+        }
+        if is_global_call(callee, "service") {
+            return Some(crate::services::service_names(self.services));
         }
         if let Some(object) = callee.strip_suffix(".port") {
             if let Some(Value::Child(child)) = steps(object).and_then(|s| self.evaluate(&s)) {
                 return Some(self.ports(&child));
+            }
+        }
+        for kind in [Kind::Operation, Kind::Event] {
+            let Some(object) = callee.strip_suffix(&format!(".{}", kind.word())) else {
+                continue;
+            };
+            if let Some(Value::Service(service)) = steps(object).and_then(|s| self.evaluate(&s)) {
+                let snapshot = self.snapshot;
+                return Some(crate::services::item_names(
+                    snapshot,
+                    self.services,
+                    &service,
+                    kind,
+                ));
             }
         }
         Some(Vec::new())
@@ -202,6 +220,37 @@ impl Context<'_> {
                 (Value::Function("service"), Step::Call(Some(name))) => {
                     Value::Service(name.clone())
                 }
+                (Value::Service(service), Step::Name(word)) => match word.as_str() {
+                    "operation" => Value::ServiceItemOf(service, Kind::Operation),
+                    "event" => Value::ServiceItemOf(service, Kind::Event),
+                    _ => return None,
+                },
+                (Value::ServiceItemOf(service, kind), Step::Call(Some(name))) => {
+                    Value::ServiceItem {
+                        service,
+                        kind,
+                        name: name.clone(),
+                        fields: Vec::new(),
+                    }
+                }
+                (
+                    Value::ServiceItem {
+                        service,
+                        kind,
+                        name,
+                        mut fields,
+                    },
+                    Step::Name(field),
+                ) => {
+                    fields.push(field.clone());
+                    Value::ServiceItem {
+                        service,
+                        kind,
+                        name,
+                        fields,
+                    }
+                }
+                (held @ Value::ServiceItem { .. }, Step::Index) => held,
                 (Value::Library(library), Step::Name(name)) => {
                     let member = format!("{library}.{name}");
                     Value::Library(stdlib::std_name(&member)?.name)
@@ -263,6 +312,12 @@ impl Context<'_> {
                     )
                 })
                 .collect(),
+            Value::ServiceItem {
+                service,
+                kind,
+                name,
+                fields,
+            } => crate::services::members(self.services, service, *kind, name, fields),
             Value::Library(library) => stdlib::members(library)
                 .map(|member| {
                     let name = member.name.rsplit('.').next().unwrap_or(member.name);
@@ -322,6 +377,19 @@ impl Context<'_> {
         }
         items
     }
+}
+
+/// Whether `callee` ends with the global function `name` (not a member `x.name` or a longer
+/// word `mychild`).
+fn is_global_call(callee: &str, name: &str) -> bool {
+    let Some(before) = callee.strip_suffix(name) else {
+        return false;
+    };
+    !before.ends_with('.')
+        && !before
+            .chars()
+            .next_back()
+            .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// Whether a line (up to the cursor) has entered a `--` comment outside strings.

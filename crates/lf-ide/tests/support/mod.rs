@@ -82,6 +82,18 @@ impl Fixture {
             std::fs::write(&path, body).expect("write fixture");
         }
         let root = lf_check::fs::normalize(&root);
+        // Other files (RaceCom descriptors, worlds) are only on disk, for lf-check.
+        let cursor = cursor.map(|(index, offset)| {
+            let before = files[..index]
+                .iter()
+                .filter(|(n, _)| !n.ends_with(".lf"))
+                .count();
+            (index - before, offset)
+        });
+        let files: Files = files
+            .into_iter()
+            .filter(|(n, _)| n.ends_with(".lf"))
+            .collect();
         let sources = sources(&root, &files);
         let workspace = lf_check::Workspace::load(
             Arc::new(lf_check::DiskFiles),
