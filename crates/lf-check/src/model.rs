@@ -703,8 +703,13 @@ impl<'a> Builder<'a> {
         };
         let (base, scope) = (script.content.start, self.scope(frame));
         let facts = match self.cache_scripts {
-            true => sema::analyse_cached(content, base, scope),
-            false => sema::analyse(content, base, scope),
+            true => sema::analyse_cached(content, base, scope, self.machines.services()),
+            false => sema::analyse_in(
+                content,
+                base,
+                scope,
+                self.machines.services().map(|c| c.as_ref()),
+            ),
         };
         self.script_parsed = facts.parsed;
         for used in facts.uses {

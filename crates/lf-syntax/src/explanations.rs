@@ -404,17 +404,17 @@ explanations! {
         "Name one of the child's ports (the quick fix offers the closest one)."
     }
     LF3105 "lua/lf3105_missing_field" {
-        "A table literal given to `setResult` or `setVariable` lacks fields that the type declares."
+        "A table literal given to `setResult` or `setVariable` lacks fields that the type declares, or a request given to an operation's `call({…})` lacks fields of the request type its RaceCom descriptor declares."
         "A value that does not fit the declared type is a run-time error naming the state and the field."
         "Give every declared field in the table."
     }
     LF3106 "lua/lf3106_unknown_table_field" {
-        "A table literal given to `setResult` or `setVariable` has a field that the type does not declare (often a misspelling)."
+        "A table literal given to `setResult`, `setVariable` or an operation's `call({…})` has a field that the type (the declared one, or the descriptor's request type) does not declare (often a misspelling)."
         "The value does not fit the declared type: a run-time error, and the declared field stays unset."
         "Use the declared field name (the quick fix offers the closest one), or declare the field."
     }
     LF3107 "lua/lf3107_wrong_literal" {
-        "A literal in `setResult`/`setVariable` (a number, string, boolean or table) is of another kind than the declared type of its field."
+        "A literal in `setResult`/`setVariable` or in an operation's `call({…})` request (a number, string, boolean or table) is of another kind than the declared (or descriptor's) type of its field."
         "The value does not fit the declared type: a run-time error naming the state and the field."
         "Give a value of the declared type, or change the declaration."
     }

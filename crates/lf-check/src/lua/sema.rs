@@ -10,7 +10,7 @@
 
 use super::stdlib;
 use crate::names::suggest;
-use crate::services::Kind;
+use crate::services::{Catalog, Kind};
 use crate::ty::Ty;
 use crate::types::scope::Scope;
 use full_moon::ast::{
@@ -126,20 +126,15 @@ impl Missing {
             .filter(|f| !given.iter().any(|(d, g)| *d == self.decl && g == *f))
             .map(String::as_str)
             .collect();
-        missing_fields(self.decl, &[], &missing, self.span)
+        missing_fields(decl_word(self.decl), &[], &missing, self.span)
     }
 }
 
-fn missing_fields(
-    decl: TypeDeclKind,
-    path: &[String],
-    missing: &[&str],
-    span: Span,
-) -> Option<Diagnostic> {
+fn missing_fields(root: &str, path: &[String], missing: &[&str], span: Span) -> Option<Diagnostic> {
     if missing.is_empty() {
         return None;
     }
-    let owner = path_text(decl_word(decl), path);
+    let owner = path_text(root, path);
     let list = missing
         .iter()
         .map(|m| format!("`{m}`"))
@@ -154,6 +149,25 @@ fn missing_fields(
         span,
         format!("this table for `{owner}` lacks the {noun} {list}, which {verb} declared"),
     ))
+}
+
+/// Where a table literal goes: a state's own data (`setResult{…}`, `setVariable{…}`: its keys
+/// are uses of the declared fields) or an operation's request (`call{…}`: checked against the
+/// descriptor, no uses).
+#[derive(Clone, Debug)]
+enum Target {
+    Decl(TypeDeclKind),
+    /// The name messages give the request (`grasp.request`).
+    Request(String),
+}
+
+impl Target {
+    fn root(&self) -> &str {
+        match self {
+            Target::Decl(decl) => decl_word(*decl),
+            Target::Request(root) => root,
+        }
+    }
 }
 
 /// What an expression is known to hold.
@@ -238,16 +252,30 @@ struct FactsCache {
     bytes: usize,
 }
 
-/// The facts of one script text in the scope they were found in.
-type ScopedFacts = (Option<Scope>, Arc<ScriptFacts>);
+/// The facts of one script text in the scope (and with the services) they were found in.
+type ScopedFacts = (Option<Scope>, Option<Arc<Catalog>>, Arc<ScriptFacts>);
+
+/// Whether two builds see the same services (the catalog of one bundle is one `Arc`).
+fn same_services(a: Option<&Arc<Catalog>>, b: Option<&Arc<Catalog>>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => Arc::ptr_eq(a, b) || a == b,
+        _ => false,
+    }
+}
 
 const FACTS_LIMIT: usize = 32 << 20;
 
 static FACTS: Mutex<Option<FactsCache>> = Mutex::new(None);
 
-/// [`analyse`], answered from the process's cache when the same text was analysed in an equal
-/// scope before.
-pub fn analyse_cached(content: &str, base: u32, scope: Option<&Scope>) -> ScriptFacts {
+/// [`analyse_in`], answered from the process's cache when the same text was analysed in an
+/// equal scope with the same services before.
+pub fn analyse_cached(
+    content: &str,
+    base: u32,
+    scope: Option<&Scope>,
+    services: Option<&Arc<Catalog>>,
+) -> ScriptFacts {
     let lock = || FACTS.lock().unwrap_or_else(|p| p.into_inner());
     let found = lock()
         .as_ref()
@@ -255,13 +283,13 @@ pub fn analyse_cached(content: &str, base: u32, scope: Option<&Scope>) -> Script
         .and_then(|known| {
             known
                 .iter()
-                .find(|(s, _)| s.as_ref() == scope)
-                .map(|(_, facts)| facts.clone())
+                .find(|(s, c, _)| s.as_ref() == scope && same_services(c.as_ref(), services))
+                .map(|(_, _, facts)| facts.clone())
         });
     let facts = match found {
         Some(facts) => facts,
         None => {
-            let facts = Arc::new(analyse(content, 0, scope));
+            let facts = Arc::new(analyse_in(content, 0, scope, services.map(Arc::as_ref)));
             let mut guard = lock();
             let cache = guard.get_or_insert_with(|| FactsCache {
                 entries: HashMap::new(),
@@ -272,11 +300,11 @@ pub fn analyse_cached(content: &str, base: u32, scope: Option<&Scope>) -> Script
                 cache.entries.clear();
                 cache.bytes = content.len();
             }
-            cache
-                .entries
-                .entry(content.into())
-                .or_default()
-                .push((scope.cloned(), facts.clone()));
+            cache.entries.entry(content.into()).or_default().push((
+                scope.cloned(),
+                services.cloned(),
+                facts.clone(),
+            ));
             facts
         }
     };
@@ -333,11 +361,23 @@ impl ScriptFacts {
 /// Analyses the Lua text `content` that starts at byte `base` of the `.lf` file, in the scope
 /// of its state (`None`: a state whose scope is not known, e.g. while the file is half-typed).
 pub fn analyse(content: &str, base: u32, scope: Option<&Scope>) -> ScriptFacts {
+    analyse_in(content, base, scope, None)
+}
+
+/// [`analyse`] with what the bundle knows of services: `call{…}` request literals are checked
+/// against the operation's descriptor.
+pub fn analyse_in(
+    content: &str,
+    base: u32,
+    scope: Option<&Scope>,
+    services: Option<&Catalog>,
+) -> ScriptFacts {
     let parsed = full_moon::parse_fallible(content, LuaVersion::lua53());
     let mut walker = Walker {
         text: content,
         base,
         scope,
+        services,
         check: parsed.errors().is_empty(),
         facts: ScriptFacts {
             parsed: parsed.errors().is_empty(),
@@ -353,6 +393,7 @@ struct Walker<'a> {
     text: &'a str,
     base: u32,
     scope: Option<&'a Scope>,
+    services: Option<&'a Catalog>,
     check: bool,
     facts: ScriptFacts,
     /// The locals of each open block, innermost last.
@@ -1076,20 +1117,37 @@ impl Walker<'_> {
                 };
                 if let Some(table) = single_table(args) {
                     let ty = self.root_ty(decl);
-                    self.literal_table(table, ty.as_ref(), decl, &mut Vec::new());
+                    let target = Target::Decl(decl);
+                    self.literal_table(table, ty.as_ref(), &target, &mut Vec::new());
                     return Value::Unknown;
                 }
                 if let (FunctionArgs::Parentheses { arguments, .. }, Some(ty)) =
                     (args, self.root_ty(decl))
                 {
                     if let (1, Some(arg)) = (arguments.len(), arguments.iter().next()) {
-                        self.literal_value(arg, &ty, decl, &mut Vec::new());
+                        self.literal_value(arg, &ty, &Target::Decl(decl), &mut Vec::new());
                         return Value::Unknown;
                     }
                 }
             }
             Value::Function("printf") => {
                 self.printf(args);
+            }
+            Value::ServiceItem {
+                service,
+                kind: Kind::Operation,
+                name,
+                fields,
+            } if fields == ["call"] => {
+                let request = self
+                    .services
+                    .and_then(|c| c.operation(&service, &name))
+                    .map(|o| Ty::from_model(&o.request));
+                if let (Some(table), Some(ty)) = (single_table(args), request) {
+                    let target = Target::Request(format!("{name}.request"));
+                    self.literal_table(table, Some(&ty), &target, &mut Vec::new());
+                    return Value::Unknown;
+                }
             }
             _ => {}
         }
@@ -1152,7 +1210,7 @@ impl Walker<'_> {
         &mut self,
         table: &ast::TableConstructor,
         ty: Option<&Ty>,
-        decl: TypeDeclKind,
+        target: &Target,
         path: &mut Vec<String>,
     ) {
         let struct_fields = match ty {
@@ -1193,7 +1251,7 @@ impl Walker<'_> {
                 Field::NoKey(value) => {
                     positional = true;
                     match element {
-                        Some(element) => self.literal_value(value, element, decl, path),
+                        Some(element) => self.literal_value(value, element, target, path),
                         None => {
                             self.expr(value);
                         }
@@ -1207,17 +1265,17 @@ impl Walker<'_> {
             given.push(name.clone());
             let field_ty = struct_fields
                 .and_then(|fields| fields.iter().find(|(n, _)| *n == name).map(|(_, t)| t));
-            if struct_fields.is_some() || ty.is_none() {
+            if let (Target::Decl(decl), true) = (target, struct_fields.is_some() || ty.is_none()) {
                 self.facts.uses.push(LuaUse::Member {
                     span,
-                    decl,
+                    decl: *decl,
                     fields: path.clone(),
                 });
             }
             match (struct_fields, field_ty) {
                 (Some(fields), None) => {
                     let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
-                    let owner = path_text(decl_word(decl), &path[..path.len() - 1]);
+                    let owner = path_text(target.root(), &path[..path.len() - 1]);
                     let diagnostic = Diagnostic::new(
                         Code::LF3106,
                         span,
@@ -1229,7 +1287,7 @@ impl Walker<'_> {
                 }
                 (_, Some(field_ty)) => {
                     let field_ty = field_ty.clone();
-                    self.literal_value(value, &field_ty, decl, path);
+                    self.literal_value(value, &field_ty, target, path);
                 }
                 _ => {
                     self.expr(value);
@@ -1243,14 +1301,20 @@ impl Walker<'_> {
                 .map(|(n, _)| n.as_str())
                 .filter(|n| !given.iter().any(|g| g == n))
                 .collect();
-            if path.is_empty() {
+            // A state's top-level literals are judged together (it may set its result in
+            // parts); a request is one message.
+            let top = match target {
+                Target::Decl(decl) if path.is_empty() => Some(*decl),
+                _ => None,
+            };
+            if let Some(decl) = top {
                 self.facts
                     .given
                     .extend(given.iter().map(|g| (decl, g.clone())));
             }
             if let (false, Some(open)) = (missing.is_empty(), self.span(table.braces().tokens().0))
             {
-                if path.is_empty() {
+                if let Some(decl) = top {
                     if self.check {
                         self.facts.missing.push(Missing {
                             decl,
@@ -1258,7 +1322,8 @@ impl Walker<'_> {
                             fields: missing.iter().map(|m| m.to_string()).collect(),
                         });
                     }
-                } else if let Some(diagnostic) = missing_fields(decl, path, &missing, open) {
+                } else if let Some(diagnostic) = missing_fields(target.root(), path, &missing, open)
+                {
                     self.warn(diagnostic);
                 }
             }
@@ -1270,13 +1335,13 @@ impl Walker<'_> {
         &mut self,
         value: &Expression,
         ty: &Ty,
-        decl: TypeDeclKind,
+        target: &Target,
         path: &mut Vec<String>,
     ) {
         let kind = match value {
             Expression::TableConstructor(table) => {
                 if matches!(ty, Ty::Struct(_) | Ty::Array { .. } | Ty::Unknown) {
-                    self.literal_table(table, Some(ty), decl, path);
+                    self.literal_table(table, Some(ty), target, path);
                     return;
                 }
                 self.table(table);
@@ -1316,14 +1381,11 @@ impl Walker<'_> {
         let Some(span) = self.span_of_node(value) else {
             return;
         };
-        let target = match path.is_empty() {
-            true => decl_word(decl).to_string(),
-            false => path_text(decl_word(decl), path),
-        };
+        let owner = path_text(target.root(), path);
         self.warn(Diagnostic::new(
             Code::LF3107,
             span,
-            format!("`{target}` is `{}`, but this is {kind}", ty.display()),
+            format!("`{owner}` is `{}`, but this is {kind}", ty.display()),
         ));
     }
 
@@ -1475,12 +1537,42 @@ mod tests {
         let text = "local g = child(\"x\")\nprnt(g.result.f, parameter.zz)";
         for base in [0, 7, 1000] {
             let fresh = analyse(text, base, None);
-            let cached = analyse_cached(text, base, None);
+            let cached = analyse_cached(text, base, None, None);
             assert_eq!(fresh.uses, cached.uses);
             assert_eq!(fresh.locals, cached.locals);
             assert_eq!(fresh.global_reads, cached.global_reads);
             assert_eq!(fresh.diagnostics, cached.diagnostics);
         }
+    }
+
+    #[test]
+    fn requests_are_checked_only_with_the_services_they_were_analysed_with() {
+        use crate::services::{BoundService, Descriptors};
+        let operation = crate::services::descriptor::parse_operation(
+            std::path::Path::new("Grasp.op"),
+            "Grasp",
+            "{ float width; } request;\n{} result;\nstring error;\n",
+        )
+        .expect("descriptor");
+        let catalog = Arc::new(Catalog {
+            bound: vec![BoundService {
+                name: "gripper".into(),
+                descriptors: Descriptors {
+                    operations: vec![operation],
+                    events: Vec::new(),
+                },
+                world: "world.toml".into(),
+            }],
+            ..Catalog::default()
+        });
+        let text = "service(\"gripper\").operation(\"grasp\").call({ widht = 1 })";
+        let without = analyse_cached(text, 0, None, None);
+        assert!(without.diagnostics.is_empty(), "{:?}", without.diagnostics);
+        let with = analyse_cached(text, 0, None, Some(&catalog));
+        let codes: Vec<Code> = with.diagnostics.iter().map(|d| d.code).collect();
+        assert_eq!(codes, vec![Code::LF3106, Code::LF3105]);
+        let again = analyse_cached(text, 0, None, None);
+        assert!(again.diagnostics.is_empty());
     }
 
     #[test]
