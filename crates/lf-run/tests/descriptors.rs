@@ -153,6 +153,25 @@ fn an_event_value_that_does_not_fit_is_an_error_naming_the_field() {
 }
 
 #[test]
+fn descriptors_are_found_by_the_names_scripts_write() {
+    // `socket_info` is `SocketInfo.ev` and `getSocketPose` is `GetSocketPose.op` (lf-check's
+    // one rule: case, `_` and `-` ignored), as `plug_in_vision` writes them.
+    let machine = r#"m {
+  port done service("ride").event("socket_info").number_of_sockets == 2
+}"#;
+    let world = "[events.ride.socket_info]\nvalue = { number_of_sockets = 2.5 }\n";
+    let message = mismatch(&run(machine, world), "ride/SocketInfo.ev");
+    assert!(message.contains("event `socket_info`"), "{message}");
+    let world = "[events.ride.socket_info]\nvalue = { number_of_sockets = 2 }\n";
+    assert_eq!(port(&run(machine, world)), "done");
+    let machine = GET_POSE.replace("GetSocketPose", "getSocketPose");
+    let world = format!("[operations.ride.getSocketPose]\nsuccess = {}\n", pose(15));
+    mismatch(&run(&machine, &world), "ride/GetSocketPose.op");
+    let world = format!("[operations.ride.getSocketPose]\nsuccess = {}\n", pose(16));
+    assert_eq!(port(&run(&machine, &world)), "done");
+}
+
+#[test]
 fn an_operation_without_a_descriptor_is_an_error() {
     let machine = r#"m {
   port done service("ride").operation("Unplug").status == "success"
