@@ -54,7 +54,7 @@ pub const BUILTINS: &[Builtin] = &[
         name: "service",
         place: Place::Root,
         completes: true,
-        doc: "`service(\"s\")` — an external service node; `.operation(\"o\")` starts a call, `.event(\"e\")` reads its latest event. Types come from RaceCom descriptors and are not checked.",
+        doc: "`service(\"s\")` — an external service node; `.operation(\"o\")` starts a call, `.event(\"e\")` reads its latest event. Inside scripts, names and types come from the RaceCom descriptors (`.op`/`.ev`) of the workspace; a world in `tests/` that binds the service makes other names a warning (LF3112).",
     },
     Builtin {
         name: "parent",
