@@ -10,7 +10,7 @@
 use crate::analysis::LinkTarget;
 use crate::interface::{MachineInterface, Machines, Origin};
 use crate::lua::sema::{self, LocalInfo, LuaUse};
-use crate::services::{Catalog, Kind};
+use crate::services::{self, Catalog, Kind};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
@@ -765,43 +765,56 @@ impl<'a> Builder<'a> {
                 service,
                 kind,
                 name,
-            } => {
-                let catalog = self.machines.services().map(Arc::as_ref);
-                let ty =
-                    catalog.and_then(|c| crate::services::value_ty(c, &service, kind, &name, &[]));
-                let checked = catalog
-                    .filter(|_| self.script_parsed)
-                    .and_then(|c| crate::services::unknown_item(c, span, &service, kind, &name));
-                if let Some(diagnostic) = checked {
-                    self.lua.diagnostics.push(diagnostic);
-                }
-                let role = Role::ServiceItem {
-                    service,
-                    kind,
-                    name,
-                };
-                self.push(span, role, Resolved::Unresolved, ty)
-            }
+            } => self.service_item(span, service, kind, name, self.script_parsed),
             LuaUse::ServiceItemField {
                 span,
                 service,
                 kind,
                 name,
                 fields,
-            } => {
-                let ty = self
-                    .machines
-                    .services()
-                    .and_then(|c| crate::services::value_ty(c, &service, kind, &name, &fields));
-                let role = Role::ServiceField {
-                    service,
-                    kind,
-                    name,
-                    fields,
-                };
-                self.push(span, role, Resolved::Unresolved, ty)
-            }
+            } => self.service_field(span, service, kind, name, fields),
         }
+    }
+
+    /// The name inside `.operation("o")`/`.event("e")` of `service(s)`: typed by the bundle's
+    /// descriptors; LF3112 (when `check`) if the service is bound and none describes it.
+    fn service_item(&mut self, span: Span, service: String, kind: Kind, name: String, check: bool) {
+        let catalog = self.machines.services().map(Arc::as_ref);
+        let ty = catalog.and_then(|c| crate::services::value_ty(c, &service, kind, &name, &[]));
+        let checked = catalog
+            .filter(|_| check)
+            .and_then(|c| crate::services::unknown_item(c, span, &service, kind, &name));
+        if let Some(diagnostic) = checked {
+            self.lua.diagnostics.push(diagnostic);
+        }
+        let role = Role::ServiceItem {
+            service,
+            kind,
+            name,
+        };
+        self.push(span, role, Resolved::Unresolved, ty)
+    }
+
+    /// A member after an operation or event, typed by its descriptor.
+    fn service_field(
+        &mut self,
+        span: Span,
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    ) {
+        let ty = self
+            .machines
+            .services()
+            .and_then(|c| crate::services::value_ty(c, &service, kind, &name, &fields));
+        let role = Role::ServiceField {
+            service,
+            kind,
+            name,
+            fields,
+        };
+        self.push(span, role, Resolved::Unresolved, ty)
     }
 
     /// The field names of a `where` value: uses of the fields of `state`'s parameterType (its
@@ -942,6 +955,17 @@ impl<'a> Builder<'a> {
                     if let Some(arg) = args.first() {
                         self.port_ref(string_inner(arg.span), child, port, scope);
                     }
+                } else if let (Some(name), Some(arg)) = (services::service_call(expr), args.first())
+                {
+                    let role = Role::Service {
+                        name: name.to_string(),
+                    };
+                    self.push(string_inner(arg.span), role, Resolved::Unresolved, None);
+                } else if let (Some((service, kind, name)), Some(arg)) =
+                    (services::item_call(expr), args.first())
+                {
+                    let (service, name) = (service.to_string(), name.to_string());
+                    self.service_item(string_inner(arg.span), service, kind, name, true);
                 }
                 self.expr(callee, scope);
                 for arg in args {
@@ -954,6 +978,9 @@ impl<'a> Builder<'a> {
                     self.member(name.span, decl, fields, scope);
                 } else if let Some((child, fields)) = child_result_chain(expr) {
                     self.child_result(name.span, child, fields, scope);
+                } else if let Some((service, kind, item, fields)) = services::item_chain(expr) {
+                    let (service, item) = (service.to_string(), item.to_string());
+                    self.service_field(name.span, service, kind, item, fields);
                 } else if let Some(word) = builtin(&name.text) {
                     if matches!(word, "port" | "operation" | "event") {
                         self.push(name.span, Role::Builtin(word), Resolved::Unresolved, None);

@@ -223,3 +223,15 @@ fn an_unknown_operation_of_a_bound_service_has_a_quick_fix() {
     assert_eq!(fix.edits[0].1, "Grasp");
     assert_eq!(Fixture::text(&fixture.file, fix.edits[0].0), "grsp");
 }
+
+#[test]
+fn conditions_know_services_too() {
+    let text = BOUND.replace(
+        "  port Success true",
+        "  port Success service(\"gripper\").operation(\"grasp\").result.gra$0sped",
+    );
+    let fixture = Fixture::workspace(&text);
+    let text = hover(&fixture);
+    assert!(text.starts_with("```lf\nbool\n```"), "{text}");
+    assert!(text.contains("Grasp.op"), "{text}");
+}

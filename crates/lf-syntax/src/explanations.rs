@@ -439,7 +439,7 @@ explanations! {
         "Read what you need from `parameter` (given by the parent's `where`), or pass it down explicitly."
     }
     LF3112 "bundles/lf3112_unknown_operation" {
-        "A script names an operation or event of a service whose RaceCom descriptors are known (a world in the bundle's `tests/` binds `[services.S] descriptors = [...]`), and none of them has that name. Names are compared ignoring case, `_` and `-`, so `socket_info` is `SocketInfo.ev`."
+        "A script or a condition names an operation or event of a service whose RaceCom descriptors are known (a world in the bundle's `tests/` binds `[services.S] descriptors = [...]`), and none of them has that name. Names are compared ignoring case, `_` and `-`, so `socket_info` is `SocketInfo.ev`."
         "RaceCom finds no such operation or event: a call never gets a reply and an event stays `nil`, so the state waits forever; `lfc run` stops with an error."
         "Use one of the names the descriptors give (the message lists them; the quick fix takes the closest), or add the missing `.op`/`.ev` file."
     }

@@ -20,6 +20,7 @@ pub(crate) use worlds::load;
 
 use crate::names::suggest;
 use crate::ty::Ty;
+use lf_syntax::ast::{self, ExprKind};
 use lf_syntax::{Code, Diagnostic, Span};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -247,6 +248,64 @@ pub fn unknown_item(
         ),
     );
     Some(suggest(diagnostic, name, &names, span))
+}
+
+/// `service("s")` in an LF expression → `s`.
+pub fn service_call(expr: &ast::Expr) -> Option<&str> {
+    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
+        return None;
+    };
+    let ExprKind::Name(name) = &callee.unparen().kind else {
+        return None;
+    };
+    match (name.text.as_str(), args.as_slice()) {
+        ("service", [arg]) => match &arg.kind {
+            ExprKind::String(value) => Some(value),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// `service("s").operation("o")` / `.event("e")` in an LF expression → (s, kind, o).
+pub fn item_call(expr: &ast::Expr) -> Option<(&str, Kind, &str)> {
+    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
+        return None;
+    };
+    let ExprKind::Member { object, name } = &callee.unparen().kind else {
+        return None;
+    };
+    let kind = match name.text.as_str() {
+        "operation" => Kind::Operation,
+        "event" => Kind::Event,
+        _ => return None,
+    };
+    let service = service_call(object)?;
+    match args.as_slice() {
+        [arg] => match &arg.kind {
+            ExprKind::String(value) => Some((service, kind, value)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// `service("s").operation("o").status`, `….event("e").a[1].b` in an LF expression → (s, kind,
+/// o, the members after it).
+pub fn item_chain(expr: &ast::Expr) -> Option<(&str, Kind, &str, Vec<String>)> {
+    match &expr.kind {
+        ExprKind::Member { object, name } => {
+            let (service, kind, item, mut fields) = match item_call(object) {
+                Some((service, kind, item)) => (service, kind, item, Vec::new()),
+                None => item_chain(object)?,
+            };
+            fields.push(name.text.clone());
+            Some((service, kind, item, fields))
+        }
+        ExprKind::Index { object, .. } => item_chain(object),
+        ExprKind::Paren(inner) => item_chain(inner),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
