@@ -181,7 +181,8 @@ pub(crate) fn hover(
                 kind.word(),
                 fields.join(".")
             );
-            let mut text = match &occurrence.ty {
+            let ty = catalog.and_then(|c| value_ty(c, service, *kind, name, fields));
+            let mut text = match &ty {
                 Some(ty) => format!("```lf\n{}\n```\n`{path}`", ty.display()),
                 None => format!("`{path}`"),
             };
