@@ -61,8 +61,12 @@ fn a_change_of_a_descriptor_or_world_re_analyses_the_bundle() {
             ),
         ],
     );
-    let workspace =
-        Workspace::load(Arc::new(DiskFiles), &[dir.clone()], Options::default()).expect("loads");
+    let workspace = Workspace::load(
+        Arc::new(DiskFiles),
+        std::slice::from_ref(&dir),
+        Options::default(),
+    )
+    .expect("loads");
     let mut analysis = Analysis::new(workspace);
     let pick = lf_check::fs::normalize(&dir.join(BUNDLE).join("sources/pick.lf"));
     assert_eq!(codes(&mut analysis, &pick), Vec::<Code>::new());
