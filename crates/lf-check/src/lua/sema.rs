@@ -1586,6 +1586,33 @@ mod tests {
     }
 
     #[test]
+    fn operation_handles_have_status_result_error_and_call() {
+        let text = "local g = service(\"gripper\").operation(\"grasp\")\nprint(g.stauts, g.result.width, g.error)\ng.call()";
+        let facts = analyse(text, 0, None);
+        let found: Vec<(Code, &str)> = facts
+            .diagnostics
+            .iter()
+            .map(|d| (d.code, &text[d.span.range()]))
+            .collect();
+        assert_eq!(found, vec![(Code::LF3101, "stauts")]);
+        assert!(facts.diagnostics[0].fixes[0].title.contains("`status`"));
+        let fields: Vec<Vec<String>> = facts
+            .uses
+            .iter()
+            .filter_map(|u| match u {
+                LuaUse::ServiceItemField { fields, .. } => Some(fields.clone()),
+                _ => None,
+            })
+            .collect();
+        let expected: Vec<Vec<String>> =
+            [&["result"][..], &["result", "width"], &["error"], &["call"]]
+                .iter()
+                .map(|f| f.iter().map(|s| s.to_string()).collect())
+                .collect();
+        assert_eq!(fields, expected);
+    }
+
+    #[test]
     fn self_is_a_local_of_methods() {
         let facts = analyse("local t = {}\nfunction t:m() return self end", 0, None);
         assert!(facts.global_reads.is_empty(), "{:?}", facts.global_reads);
