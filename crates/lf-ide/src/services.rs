@@ -120,11 +120,22 @@ fn signature(described: &Described) -> String {
 
 /// A Markdown link to a descriptor file, labelled with its workspace-relative path.
 fn file_link(snapshot: &Snapshot, path: &Path) -> String {
-    format!(
-        "[{}](file://{})",
-        snapshot.relative_path(path),
-        path.display()
-    )
+    format!("[{}]({})", snapshot.relative_path(path), file_uri(path))
+}
+
+/// The `file:` URI of a path (bytes outside RFC 3986's unreserved set and `/` percent-encoded),
+/// for files that are not documents of the snapshot (descriptors have no key of their own).
+fn file_uri(path: &Path) -> String {
+    let mut out = String::from("file://");
+    for byte in path.to_string_lossy().bytes() {
+        match byte {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
+                out.push(byte as char)
+            }
+            _ => out.push_str(&format!("%{byte:02X}")),
+        }
+    }
+    out
 }
 
 /// The hover of a service, operation, event or field occurrence inside a script.
@@ -238,7 +249,20 @@ pub(crate) fn definition(
     let model = crate::script::analysed_model(snapshot, source);
     let described = model.services()?.described(service, kind, name)?;
     let path = described.file().to_path_buf();
-    let key = format!("file://{}", path.display());
+    let key = file_uri(&path);
     let file = Source::from_text(key, Some(path), None, String::new());
     Some((Arc::new(file), Span::empty(0)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn descriptor_uris_are_percent_encoded() {
+        assert_eq!(
+            file_uri(Path::new("/w/my app/services/msg/Grasp.op")),
+            "file:///w/my%20app/services/msg/Grasp.op"
+        );
+    }
 }
