@@ -254,6 +254,11 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Vec<Comple
             let child = child.trim_matches('"');
             return port_names(snapshot, source, offset, child);
         }
+        if let Some(items) =
+            crate::services::in_condition_string(snapshot, source, &kind_at, &text_at)
+        {
+            return items;
+        }
         if kind_at(0) == Some(TokenKind::Colon) && text_at(1) == "type" {
             return ["app", "group"]
                 .iter()
@@ -582,6 +587,11 @@ fn members(
                     && before[i - 2].kind == TokenKind::LParen
                 {
                     let callee = before[i - 3].span.text(text);
+                    if let Some(items) =
+                        crate::services::condition_members(snapshot, source, before, i, &names)
+                    {
+                        return items;
+                    }
                     if !names.is_empty() {
                         // `child("x").result.a.` — names were collected back to front.
                         names.reverse();

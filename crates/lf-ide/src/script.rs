@@ -48,7 +48,7 @@ pub fn complete(snapshot: &Snapshot, source: &Source, offset: u32) -> Option<Vec
         source,
         offset,
         scope,
-        services: model.services(),
+        services: crate::services::catalog_of(snapshot, source),
     };
     Some(context.items(before))
 }

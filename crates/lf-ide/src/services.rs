@@ -10,9 +10,18 @@ use lf_check::lua::sema::OPERATION_FIELDS;
 use lf_check::model::{Occurrence, Role};
 use lf_check::services::{value_ty, Catalog, Described, Kind};
 use lf_check::Ty;
-use lf_syntax::Span;
+use lf_syntax::{Span, Token, TokenKind};
 use std::path::Path;
 use std::sync::Arc;
+
+/// What the bundle of `source` knows of services: from its model, or (a text completion made
+/// up, not analysed) from the snapshot's file of the same key, since it depends on the bundle,
+/// not on the text.
+pub(crate) fn catalog_of<'s>(snapshot: &'s Snapshot, source: &'s Source) -> Option<&'s Catalog> {
+    crate::script::analysed_model(snapshot, source)
+        .services()
+        .or_else(|| snapshot.get(&source.key)?.model().services())
+}
 
 /// The service names inside `service("…")`: those the worlds name.
 pub(crate) fn service_names(catalog: Option<&Catalog>) -> Vec<CompletionItem> {
@@ -91,6 +100,70 @@ pub(crate) fn members(
     struct_fields(&ty, &[])
 }
 
+/// Inside a string of a condition (LF tokens before the cursor, read back by `kind_at(n)` /
+/// `text_at(n)`): `service("…")` → the services; `service("s").operation("…")` / `.event("…")`
+/// → its operations or events. `None` elsewhere.
+pub(crate) fn in_condition_string<'t>(
+    snapshot: &Snapshot,
+    source: &Source,
+    kind_at: &dyn Fn(usize) -> Option<TokenKind>,
+    text_at: &dyn Fn(usize) -> &'t str,
+) -> Option<Vec<CompletionItem>> {
+    if kind_at(0) != Some(TokenKind::LParen) {
+        return None;
+    }
+    let catalog = catalog_of(snapshot, source);
+    if text_at(1) == "service" && kind_at(2) != Some(TokenKind::Dot) {
+        return Some(service_names(catalog));
+    }
+    let kind = match text_at(1) {
+        "operation" => Kind::Operation,
+        "event" => Kind::Event,
+        _ => return None,
+    };
+    let chain = kind_at(2) == Some(TokenKind::Dot)
+        && kind_at(3) == Some(TokenKind::RParen)
+        && kind_at(4) == Some(TokenKind::String)
+        && kind_at(5) == Some(TokenKind::LParen)
+        && text_at(6) == "service";
+    if !chain {
+        return None;
+    }
+    let service = lf_syntax::lexer::string_value(text_at(4));
+    Some(item_names(snapshot, catalog, &service, kind))
+}
+
+/// After `service("s").operation("o")` (or `.event("e")`) and `fields` in a condition, `.`
+/// typed: `before[close]` is the `)` of `.operation("o")`. `None` when the chain is not one.
+pub(crate) fn condition_members(
+    snapshot: &Snapshot,
+    source: &Source,
+    before: &[&Token],
+    close: usize,
+    fields_back_to_front: &[String],
+) -> Option<Vec<CompletionItem>> {
+    let text = source.text.as_str();
+    let at = |i: usize| before.get(close.checked_sub(i)?).copied();
+    let kind = match at(3)?.span.text(text) {
+        "operation" => Kind::Operation,
+        "event" => Kind::Event,
+        _ => return None,
+    };
+    let chain = at(4)?.kind == TokenKind::Dot
+        && at(5)?.kind == TokenKind::RParen
+        && at(6)?.kind == TokenKind::String
+        && at(7)?.kind == TokenKind::LParen
+        && at(8)?.span.text(text) == "service";
+    if !chain {
+        return None;
+    }
+    let name = lf_syntax::lexer::string_value(at(1)?.span.text(text));
+    let service = lf_syntax::lexer::string_value(at(6)?.span.text(text));
+    let fields: Vec<String> = fields_back_to_front.iter().rev().cloned().collect();
+    let catalog = catalog_of(snapshot, source);
+    Some(members(catalog, &service, kind, &name, &fields))
+}
+
 /// What an operation handle's member is (spec §7.7), with its type when known.
 fn field_doc(field: &str, ty: Option<&Ty>) -> String {
     let what = match field {
@@ -144,8 +217,7 @@ pub(crate) fn hover(
     source: &Source,
     occurrence: &Occurrence,
 ) -> Option<String> {
-    let model = crate::script::analysed_model(snapshot, source);
-    let catalog = model.services();
+    let catalog = catalog_of(snapshot, source);
     Some(match &occurrence.role {
         Role::Service { name } => {
             let mut text = format!("```lua\nservice(\"{name}\")\n```\nan external service node");
@@ -246,8 +318,7 @@ pub(crate) fn definition(
         } => (service, *kind, name),
         _ => return None,
     };
-    let model = crate::script::analysed_model(snapshot, source);
-    let described = model.services()?.described(service, kind, name)?;
+    let described = catalog_of(snapshot, source)?.described(service, kind, name)?;
     let path = described.file().to_path_buf();
     let key = file_uri(&path);
     let file = Source::from_text(key, Some(path), None, String::new());

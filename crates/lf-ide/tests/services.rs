@@ -235,3 +235,28 @@ fn conditions_know_services_too() {
     assert!(text.starts_with("```lf\nbool\n```"), "{text}");
     assert!(text.contains("Grasp.op"), "{text}");
 }
+
+#[test]
+fn conditions_complete_services_operations_and_fields() {
+    let condition = |written: &str| {
+        let text = BOUND.replace("  port Success true", &format!("  port Success {written}"));
+        labels(&Fixture::workspace(&text))
+    };
+    assert_eq!(condition("service(\"$0\")"), vec!["camera", "gripper"]);
+    assert_eq!(
+        condition("service(\"gripper\").operation(\"$0\")"),
+        vec!["Grasp", "Release"]
+    );
+    assert_eq!(
+        condition("service(\"gripper\").operation(\"grasp\").$0"),
+        vec!["status", "result", "error", "call"]
+    );
+    assert_eq!(
+        condition("service(\"gripper\").operation(\"grasp\").result.$0"),
+        vec!["width", "grasped"]
+    );
+    assert_eq!(
+        condition("service(\"camera\").event(\"$0\")"),
+        vec!["frame"]
+    );
+}
