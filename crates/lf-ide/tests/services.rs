@@ -260,3 +260,22 @@ fn conditions_complete_services_operations_and_fields() {
         vec!["frame"]
     );
 }
+
+#[test]
+fn crlf_files_complete_at_the_same_places() {
+    let text = BOUND
+        .replace(
+            "SCRIPT",
+            "local g = service(\"gripper\").operation(\"grasp\")\n    print(g.result.$0)",
+        )
+        .replace('\n', "\r\n");
+    let got = labels(&Fixture::workspace(&text));
+    assert_eq!(got, vec!["width", "grasped"]);
+    let text = BOUND
+        .replace(
+            "SCRIPT",
+            "local g = service(\"gripper\").operation(\"gra$0sp\")",
+        )
+        .replace('\n', "\r\n");
+    assert!(hover(&Fixture::workspace(&text)).contains("Grasp.op"));
+}

@@ -1,8 +1,8 @@
 //! Services over real JSON-RPC against `lfc lsp` (issue 14): in Franka's layout (an app's
 //! `services/msg/` beside `statemachines/bundles/<bundle>`, a world in the bundle's `tests/`
 //! binding the service), completion inside `.operation("…")` lists the RaceCom descriptors'
-//! operations, go to definition on the name opens the `.op` file, and an unknown name is
-//! published as LF3112 (a warning).
+//! operations (an emoji before the cursor under UTF-16), go to definition on the name opens the
+//! `.op` file, and an unknown name is published as LF3112 (a warning).
 
 mod lsp_support;
 
@@ -12,7 +12,7 @@ use serde_json::Value;
 const PICK: &str = "pick {
   port Success service(\"gripper\").operation(\"grasp\").status == \"success\"
   entry @{
-    service(\"gripper\").operation(\"\").call({ width = 0.02, force = 10 })
+    print(\"🤖\") service(\"gripper\").operation(\"\").call({ width = 0.02, force = 10 })
     local g = service(\"gripper\").operation(\"grasp\")
     service(\"gripper\").operation(\"grsp\").call({ width = 0.02, force = 10 })
   }@
@@ -65,7 +65,7 @@ fn operation_names_come_from_the_descriptors_in_the_workspace() {
         position_of(PICK, "grsp", 0, 0, false)
     );
 
-    // Inside the empty `operation("")`.
+    // Inside the empty `operation("")`, after an emoji on its line (2 UTF-16 units).
     let position = position_of(PICK, "operation(\"\")", 0, 11, false);
     let result = client.call(
         "textDocument/completion",
