@@ -62,8 +62,25 @@ struct FolderEntry {
 }
 
 fn catalog(folders: &mut Folders, dir: &Path) -> Catalog {
-    let access = folders.access;
     let mut catalog = Catalog::default();
+    let bindings = read_worlds(folders.access, dir, &mut catalog);
+    let mut bound_folders = BTreeSet::new();
+    for (service, binding) in bindings {
+        bound_folders.extend(binding.folders.iter().map(|(folder, _)| folder.clone()));
+        let bound = bind(folders, service, binding, &mut catalog.problems);
+        catalog.bound.push(bound);
+    }
+    catalog.unbound = Arc::new(unbound(folders, dir, &bound_folders, &mut catalog.problems));
+    catalog
+}
+
+/// Reads the TOML files of `dir/tests` and the worlds they name (each once): the names they
+/// give go into `catalog`, the bindings are returned in the order first seen.
+fn read_worlds(
+    access: &dyn FileAccess,
+    dir: &Path,
+    catalog: &mut Catalog,
+) -> Vec<(String, Binding)> {
     let mut bindings: Vec<(String, Binding)> = Vec::new();
     let mut queue = toml_files(access, &dir.join("tests"));
     queue.reverse();
@@ -83,10 +100,10 @@ fn catalog(folders: &mut Folders, dir: &Path) -> Catalog {
             continue;
         };
         let text: Arc<str> = text.into();
-        let mut world = World {
+        let mut world = WorldFile {
             path: &path,
             text: &text,
-            catalog: &mut catalog,
+            catalog,
             bindings: &mut bindings,
             next: Vec::new(),
         };
@@ -99,52 +116,58 @@ fn catalog(folders: &mut Folders, dir: &Path) -> Catalog {
         let next = world.next;
         queue.extend(next.into_iter().rev());
     }
-    let mut bound_folders = BTreeSet::new();
-    for (service, binding) in bindings {
-        let mut descriptors = Descriptors::default();
-        for (folder, named) in &binding.folders {
-            bound_folders.insert(folder.clone());
-            let (read, problems) = folders.get(folder);
-            for problem in problems {
-                catalog
-                    .problems
-                    .push(problem_of(access, problem, Some(named)));
-            }
-            for operation in &read.operations {
-                if let Some(earlier) = descriptors.operation(&operation.name) {
-                    catalog
-                        .problems
-                        .push(twice(access, &earlier.file, &operation.file));
-                } else {
-                    descriptors.operations.push(operation.clone());
-                }
-            }
-            for event in &read.events {
-                if let Some(earlier) = descriptors.event(&event.name) {
-                    catalog
-                        .problems
-                        .push(twice(access, &earlier.file, &event.file));
-                } else {
-                    descriptors.events.push(event.clone());
-                }
+    bindings
+}
+
+/// A service's descriptors from the folders its worlds bind; one name in two of them is
+/// LF3113 at the second.
+fn bind(
+    folders: &mut Folders,
+    service: String,
+    binding: Binding,
+    problems: &mut Vec<Problem>,
+) -> BoundService {
+    let access = folders.access;
+    let mut descriptors = Descriptors::default();
+    for (folder, named) in &binding.folders {
+        let (read, found) = folders.get(folder);
+        problems.extend(found.iter().map(|p| problem_of(access, p, Some(named))));
+        for operation in &read.operations {
+            match descriptors.operation(&operation.name) {
+                Some(earlier) => problems.push(twice(access, &earlier.file, &operation.file)),
+                None => descriptors.operations.push(operation.clone()),
             }
         }
-        catalog.bound.push(BoundService {
-            name: service,
-            descriptors,
-            world: binding.world,
-        });
+        for event in &read.events {
+            match descriptors.event(&event.name) {
+                Some(earlier) => problems.push(twice(access, &earlier.file, &event.file)),
+                None => descriptors.events.push(event.clone()),
+            }
+        }
     }
+    BoundService {
+        name: service,
+        descriptors,
+        world: binding.world,
+    }
+}
+
+/// The descriptors of the app folder of `dir` that no world of the bundle binds. Two folders
+/// describing one name: the first is kept (no check relies on them).
+fn unbound(
+    folders: &mut Folders,
+    dir: &Path,
+    bound: &BTreeSet<PathBuf>,
+    problems: &mut Vec<Problem>,
+) -> Descriptors {
+    let access = folders.access;
     let mut unbound = Descriptors::default();
     for folder in app_folders(access, dir) {
-        if bound_folders.contains(&folder) {
+        if bound.contains(&folder) {
             continue;
         }
-        let (read, problems) = folders.get(&folder);
-        for problem in problems {
-            catalog.problems.push(problem_of(access, problem, None));
-        }
-        // Two apps' folders describing one name: the first is kept (no check relies on them).
+        let (read, found) = folders.get(&folder);
+        problems.extend(found.iter().map(|p| problem_of(access, p, None)));
         for operation in &read.operations {
             if unbound.operation(&operation.name).is_none() {
                 unbound.operations.push(operation.clone());
@@ -156,12 +179,11 @@ fn catalog(folders: &mut Folders, dir: &Path) -> Catalog {
             }
         }
     }
-    catalog.unbound = Arc::new(unbound);
-    catalog
+    unbound
 }
 
 /// One world (or test) file being read.
-struct World<'a> {
+struct WorldFile<'a> {
     path: &'a Path,
     text: &'a Arc<str>,
     catalog: &'a mut Catalog,
@@ -170,7 +192,7 @@ struct World<'a> {
     next: Vec<PathBuf>,
 }
 
-impl World<'_> {
+impl WorldFile<'_> {
     /// The tables of a world, or of one `[[test]]` (which holds the same tables).
     fn tables(&mut self, table: &toml::Table) {
         if let Some(name) = table.get("world").and_then(|w| w.as_str()) {
