@@ -180,3 +180,50 @@ fn descriptor_problems_are_reported_where_they_are() {
     assert!(found[1].1.contains("services/none"), "{found:?}");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+/// With the service bound, a member the descriptor's result or event type lacks is LF3101
+/// (did you mean); the app's unbound descriptors give types but no such check.
+#[test]
+fn members_of_described_results_and_events_are_checked_for_bound_services() {
+    let dir = temp_dir("members");
+    let script = "local g = service(\"gripper\").operation(\"grasp\")\n    print(g.result.widht, g.result.width, service(\"gripper\").event(\"state\").opne)";
+    let pick = format!("pick {{\n  port Success true\n  entry @{{\n    {script}\n  }}@\n}}\n");
+    write(
+        &dir,
+        &[
+            ("app/services/msg/Grasp.op", GRASP),
+            ("app/services/msg/State.ev", "{ bool open; };\n"),
+            (&format!("{BUNDLE}/manifest.json"), r#"{"version":"1.0"}"#),
+            (&format!("{BUNDLE}/sources/pick.lf"), &pick),
+            (
+                &format!("{BUNDLE}/tests/world.toml"),
+                "[services.gripper]\ndescriptors = [\"../../../../services/msg\"]\n",
+            ),
+        ],
+    );
+    let messages = |report: &lf_check::Report| -> Vec<String> {
+        report
+            .documents
+            .iter()
+            .flat_map(|d| &d.diagnostics)
+            .map(|d| {
+                let fix = d.fixes.first().map(|f| f.title.as_str()).unwrap_or("");
+                format!("{}: {} [{fix}]", d.code.as_str(), d.message)
+            })
+            .collect()
+    };
+    let report =
+        lf_check::check_paths(std::slice::from_ref(&dir), Options::default()).expect("checks");
+    assert_eq!(
+        messages(&report),
+        vec![
+            "LF3101: `service(\"gripper\").operation(\"grasp\").result` has no field `widht` [Did you mean `width`? (`widht` → `width`)]".to_string(),
+            "LF3101: `service(\"gripper\").event(\"state\")` has no field `opne` [Did you mean `open`? (`opne` → `open`)]".to_string(),
+        ]
+    );
+    std::fs::remove_file(dir.join(BUNDLE).join("tests/world.toml")).expect("remove");
+    let report =
+        lf_check::check_paths(std::slice::from_ref(&dir), Options::default()).expect("checks");
+    assert_eq!(messages(&report), Vec::<String>::new());
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

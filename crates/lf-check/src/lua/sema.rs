@@ -939,6 +939,7 @@ impl Walker<'_> {
                     return Value::Unknown;
                 }
                 fields.push(word);
+                self.check_described_field(span, &service, kind, &name, &fields);
                 self.facts.uses.push(LuaUse::ServiceItemField {
                     span,
                     service: service.clone(),
@@ -1003,6 +1004,40 @@ impl Walker<'_> {
             TypeDeclKind::Result => scope.result.clone(),
             TypeDeclKind::Variable => scope.variable.clone(),
         })
+    }
+
+    /// LF3101 for a member after `.result`/`.error` of an operation, or after an event, that
+    /// its descriptor's type lacks: only for a service a world binds (the app's unbound
+    /// descriptors may describe another service's name).
+    fn check_described_field(
+        &mut self,
+        span: Span,
+        service: &str,
+        kind: Kind,
+        name: &str,
+        fields: &[String],
+    ) {
+        let Some(catalog) = self.services.filter(|c| c.bound(service).is_some()) else {
+            return;
+        };
+        let item = format!("service(\"{service}\").{}(\"{name}\")", kind.word());
+        let (root, ty, rest) = match (kind, fields.split_first()) {
+            (Kind::Event, _) => (item, catalog.event(service, name).map(|e| &e.ty), fields),
+            (Kind::Operation, Some((first, rest))) if first == "result" || first == "error" => {
+                let operation = catalog.operation(service, name);
+                let ty = match first.as_str() {
+                    "result" => operation.map(|o| &o.result),
+                    _ => operation.map(|o| &o.error),
+                };
+                (format!("{item}.{first}"), ty, rest)
+            }
+            _ => return,
+        };
+        if rest.is_empty() {
+            return;
+        }
+        let ty = ty.map(Ty::from_model);
+        self.check_field(span, &root, ty, rest);
     }
 
     /// LF3101 when the last of `fields` is not a field of the struct the others lead to.
