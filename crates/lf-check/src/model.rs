@@ -204,6 +204,9 @@ pub struct FileModel {
     lua_diagnostics: Vec<Diagnostic>,
     /// Sorted by position. Built on first use in a deferred model.
     occurrences: OnceLock<Vec<Occurrence>>,
+    /// The occurrences the name rules check, always built: `-> x`, a barrier's targets,
+    /// `child("x")`, `.port("p")` and a link body's ports. Sorted by position.
+    references: Vec<Occurrence>,
     /// What building the occurrences on first use needs ([`FileModel::build_deferred`]).
     deferred: Option<Arc<Deferred>>,
     /// Sorted by the start of the state's name (which is source order).
@@ -281,7 +284,12 @@ impl FileModel {
         audience: Audience,
     ) -> FileModel {
         let editor = audience == Audience::Editor;
-        FileModel::walk(file, source, machines, links, editor, editor).0
+        let walk = Walk {
+            all: editor,
+            references: true,
+            cache_scripts: editor,
+        };
+        FileModel::walk(file, source, machines, links, walk).0
     }
 
     /// The model of an analysed file that an editor holds: the scopes and the scripts'
@@ -294,7 +302,12 @@ impl FileModel {
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
     ) -> FileModel {
-        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, false, true);
+        let walk = Walk {
+            all: false,
+            references: true,
+            cache_scripts: true,
+        };
+        let (mut model, linked) = FileModel::walk(&parse.file, &text, machines, links, walk);
         let interfaces = linked
             .into_iter()
             .filter_map(|name| Some((name.clone(), machines.interface(&name)?.clone())))
@@ -312,32 +325,30 @@ impl FileModel {
         model
     }
 
-    /// One walk over `file`: occurrences only if `record`. Also returns the machines its
-    /// static links name.
+    /// One walk over `file`; also returns the machines its static links name.
     fn walk(
         file: &ast::File,
         source: &str,
         machines: &dyn Machines,
         links: Vec<(String, LinkTarget)>,
-        record: bool,
-        cache_scripts: bool,
+        walk: Walk,
     ) -> (FileModel, Vec<String>) {
         let mut builder = Builder {
-            record,
-            cache_scripts,
+            walk,
             source,
             machines,
             occurrences: Vec::new(),
+            references: Vec::new(),
             states: Vec::new(),
             scripts: Vec::new(),
             lua: LuaFile::default(),
-            checks_services: machines.services().is_some_and(|c| !c.bound.is_empty()),
             linked: Vec::new(),
         };
         if let Some(root) = &file.root {
             builder.state(root, Path::from([root.name.text.clone()]), None);
         }
         let occurrences = sort_by_position(builder.occurrences);
+        let references = sort_by_position(builder.references);
         let mut lua_diagnostics = builder.lua.diagnostics;
         let mut given: HashMap<&Path, Vec<(TypeDeclKind, String)>> = HashMap::new();
         for (state, field) in &builder.lua.given {
@@ -353,6 +364,7 @@ impl FileModel {
         ));
         let model = FileModel {
             occurrences: OnceLock::from(occurrences),
+            references,
             deferred: None,
             states: builder.states,
             links,
@@ -438,8 +450,13 @@ impl FileModel {
     pub fn occurrences(&self) -> &[Occurrence] {
         self.occurrences.get_or_init(|| match &self.deferred {
             Some(d) => {
+                let walk = Walk {
+                    all: true,
+                    references: false,
+                    cache_scripts: true,
+                };
                 let (full, _) =
-                    FileModel::walk(&d.parse.file, &d.text, &d.machines, Vec::new(), true, true);
+                    FileModel::walk(&d.parse.file, &d.text, &d.machines, Vec::new(), walk);
                 full.occurrences.into_inner().unwrap_or_default()
             }
             None => Vec::new(),
@@ -466,6 +483,20 @@ impl FileModel {
 
     pub fn states(&self) -> &[StateInfo] {
         &self.states
+    }
+
+    /// What the reference written at exactly `span` resolves to (`-> x`, a barrier's target,
+    /// the name in `child("x")` or `.port("p")`, a link body's port); `None` if there is none.
+    /// The name rules ask this instead of resolving names again.
+    pub fn resolution(&self, span: Span) -> Option<&Resolved> {
+        let key = (span.start, span.end);
+        let index = self
+            .references
+            .partition_point(|o| (o.span.start, o.span.end) < key);
+        self.references
+            .get(index)
+            .filter(|o| o.span == span)
+            .map(|o| &o.resolved)
     }
 
     /// The occurrence under a cursor at `offset` (a cursor right after a name counts).
@@ -618,21 +649,27 @@ impl Frame<'_> {
     }
 }
 
-struct Builder<'a> {
-    /// Whether occurrences are recorded; the walks that only find occurrences return at once
+/// What one walk records.
+#[derive(Clone, Copy)]
+struct Walk {
+    /// Every occurrence; the walks that find only other ones than references return at once
     /// otherwise.
-    record: bool,
+    all: bool,
+    /// The references the name rules check ([`FileModel::resolution`]).
+    references: bool,
     /// Whether script facts come from (and go into) the process's cache.
     cache_scripts: bool,
+}
+
+struct Builder<'a> {
+    walk: Walk,
     source: &'a str,
     machines: &'a dyn Machines,
     occurrences: Vec<Occurrence>,
+    references: Vec<Occurrence>,
     states: Vec<StateInfo>,
     scripts: Vec<ScriptInfo>,
     lua: LuaFile,
-    /// Whether conditions are walked for LF3112 even without recording occurrences (a
-    /// one-shot check, the first pass of a deferred model): the bundle binds a service.
-    checks_services: bool,
     /// The machines static links name.
     linked: Vec<String>,
 }
@@ -651,14 +688,24 @@ struct LuaFile {
 
 impl<'a> Builder<'a> {
     fn push(&mut self, span: Span, role: Role, resolved: Resolved) {
-        if !self.record {
-            return;
-        }
-        self.occurrences.push(Occurrence {
+        let reference = matches!(
+            role,
+            Role::StateRef { .. } | Role::PortRef { .. } | Role::LinkPort { .. }
+        );
+        let occurrence = Occurrence {
             span,
             role,
             resolved,
-        });
+        };
+        match (self.walk.all, reference && self.walk.references) {
+            (true, true) => {
+                self.references.push(occurrence.clone());
+                self.occurrences.push(occurrence);
+            }
+            (true, false) => self.occurrences.push(occurrence),
+            (false, true) => self.references.push(occurrence),
+            (false, false) => {}
+        }
     }
 
     fn scope(&self, frame: &Frame) -> Option<&Scope> {
@@ -768,9 +815,6 @@ impl<'a> Builder<'a> {
         if let ast::LinkTarget::Static(name) = &link.target {
             self.linked.push(name.text.clone());
         }
-        if !self.record {
-            return;
-        }
         let machine = match &link.target {
             ast::LinkTarget::Static(name) => {
                 self.push(
@@ -826,7 +870,7 @@ impl<'a> Builder<'a> {
         let (base, scope) = (script.content.start, self.scope(frame));
         // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
         let services = self.machines.services();
-        let facts = match self.cache_scripts {
+        let facts = match self.walk.cache_scripts {
             true => sema::analyse_cached(content, scope, services),
             false => Arc::new(sema::analyse_in(
                 content,
@@ -836,7 +880,7 @@ impl<'a> Builder<'a> {
             )),
         };
         let at = |span: Span| Span::new(span.start + base, span.end + base);
-        if self.record {
+        if self.walk.all {
             for used in &facts.uses {
                 self.lua_use(used, at, frame);
             }
@@ -965,7 +1009,7 @@ impl<'a> Builder<'a> {
         path: &Path,
         prefix: &mut Vec<String>,
     ) {
-        if !self.record {
+        if !self.walk.all {
             return;
         }
         match &value.kind {
@@ -1030,9 +1074,6 @@ impl<'a> Builder<'a> {
 
     /// `-> x` (or a barrier's): a sibling, i.e. a child of `parent`.
     fn target(&mut self, target: &ast::Target, parent: Option<&Frame>, via: Via) {
-        if !self.record {
-            return;
-        }
         let name = &target.name.text;
         let resolved = match parent.and_then(|p| p.child_path(name)) {
             Some(path) => Resolved::Local(Def::State(path)),
@@ -1056,7 +1097,7 @@ impl<'a> Builder<'a> {
         decl: TypeDeclKind,
         prefix: &mut Vec<String>,
     ) {
-        if !self.record {
+        if !self.walk.all {
             return;
         }
         match &ty.kind {
@@ -1089,18 +1130,15 @@ impl<'a> Builder<'a> {
     /// The names of an expression typed in the scope of `scope` (`None`: the root's `where`,
     /// where nothing is in scope).
     fn expr(&mut self, expr: &'a ast::Expr, scope: Option<&Frame<'a>>) {
-        if !self.record && !self.checks_services {
-            return;
-        }
         match &expr.kind {
             ExprKind::Call { callee, args } => {
                 if let Some(name) = child_call(expr) {
                     if let Some(arg) = args.first() {
-                        self.child_ref(string_inner(arg.span), name, scope);
+                        self.child_ref(string_inner(arg.unparen().span), name, scope);
                     }
                 } else if let Some((child, port)) = port_call(expr) {
                     if let Some(arg) = args.first() {
-                        self.port_ref(string_inner(arg.span), child, port, scope);
+                        self.port_ref(string_inner(arg.unparen().span), child, port, scope);
                     }
                 } else if let (Some(name), Some(arg)) = (services::service_call(expr), args.first())
                 {
@@ -1223,6 +1261,9 @@ impl<'a> Builder<'a> {
     }
 
     fn member(&mut self, span: Span, decl: TypeDeclKind, fields: Fields, scope: Option<&Frame>) {
+        if !self.walk.all {
+            return;
+        }
         let declared = scope.and_then(|frame| {
             let ty = &frame.state.type_decl(decl)?.ty;
             field_in(ty, &fields)?;
@@ -1245,6 +1286,9 @@ impl<'a> Builder<'a> {
     }
 
     fn child_result(&mut self, span: Span, child: &str, fields: Fields, scope: Option<&Frame>) {
+        if !self.walk.all {
+            return;
+        }
         let resolved = match scope {
             Some(frame) => self.child_result_target(frame, child, &fields),
             None => Resolved::Unresolved,
@@ -1346,10 +1390,11 @@ pub fn child_call(expr: &ast::Expr) -> Option<&str> {
     let ExprKind::Name(name) = &callee.unparen().kind else {
         return None;
     };
-    if name.text != "child" || args.len() != 1 {
+    if name.text != "child" {
         return None;
     }
-    match &args[0].kind {
+    // Like the name rules: the first argument, which must be a string (LF1014 otherwise).
+    match &args.first()?.unparen().kind {
         ExprKind::String(value) => Some(value),
         _ => None,
     }
@@ -1363,11 +1408,11 @@ pub fn port_call(expr: &ast::Expr) -> Option<(&str, &str)> {
     let ExprKind::Member { object, name } = &callee.unparen().kind else {
         return None;
     };
-    if name.text != "port" || args.len() != 1 {
+    if name.text != "port" {
         return None;
     }
     let child = child_call(object)?;
-    match &args[0].kind {
+    match &args.first()?.unparen().kind {
         ExprKind::String(value) => Some((child, value)),
         _ => None,
     }

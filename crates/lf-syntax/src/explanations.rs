@@ -384,7 +384,7 @@ explanations! {
         "Write the script, or remove the element."
     }
     LF3101 "lua/lf3101_unknown_field" {
-        "A script reads a field that the type of `parameter`, `result`, `variable` or a child's `result` does not declare."
+        "A script reads a field that the type of `parameter`, `result`, `variable` or a child's `result` does not declare; or a member of an operation other than `status`, `result`, `error` and `call`; or, for a service a world binds to RaceCom descriptors, a field of an operation's result or error or of an event that its descriptor does not declare."
         "Lua gives `nil` for it without complaint; the robot then moves with a missing value, or the script fails later where the value is used."
         "Use a declared field (the quick fix offers the closest one), or declare the field in the type."
     }
