@@ -2,12 +2,13 @@
 //! `services/msg/` beside `statemachines/bundles/<bundle>`, a world in the bundle's `tests/`
 //! binding the service), completion inside `.operation("…")` lists the RaceCom descriptors'
 //! operations (an emoji before the cursor under UTF-16), go to definition on the name opens the
-//! `.op` file, and an unknown name is published as LF3112 (a warning).
+//! `.op` file, an unknown name is published as LF3112 (a warning), and a changed world is seen
+//! through `workspace/didChangeWatchedFiles`.
 
 mod lsp_support;
 
 use lsp_support::*;
-use serde_json::Value;
+use serde_json::{json, Value};
 
 const PICK: &str = "pick {
   port Success service(\"gripper\").operation(\"grasp\").status == \"success\"
@@ -93,6 +94,21 @@ fn operation_names_come_from_the_descriptors_in_the_workspace() {
     );
     let target = result["uri"].as_str().unwrap_or_default();
     assert!(target.ends_with("/app/services/msg/Grasp.op"), "{result}");
+
+    // The world stops binding `gripper`: its names are no longer checked, once the watcher
+    // reports the change.
+    let world = dir.join("app/statemachines/bundles/pick/tests/world.toml");
+    std::fs::write(&world, "# no services\n").expect("rewrite the world");
+    client.forget_diagnostics(&pick);
+    client.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({ "changes": [{ "uri": uri(&world), "type": 2 }] }),
+    );
+    let diagnostics = client.diagnostics(&pick, Some(1));
+    assert!(
+        diagnostics.iter().all(|d| d["code"] != "LF3112"),
+        "{diagnostics:?}"
+    );
 
     assert!(client.shutdown().success());
     std::fs::remove_dir_all(&dir).expect("clean up");
