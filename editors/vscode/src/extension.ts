@@ -83,7 +83,7 @@ async function startClient(): Promise<void> {
       { scheme: "untitled", language: "lf" },
     ],
     synchronize: {
-      fileEvents: vscode.workspace.createFileSystemWatcher("**/{*.lf,*.json,*.bundle,lfc.toml,tests/**/*.toml}"),
+      fileEvents: vscode.workspace.createFileSystemWatcher("**/{*.lf,*.json,*.bundle,lfc.toml,tests/**/*.toml,*.op,*.ev}"),
     },
     outputChannel: output,
   };
