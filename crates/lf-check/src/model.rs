@@ -10,6 +10,7 @@
 use crate::analysis::LinkTarget;
 use crate::interface::{MachineInterface, Machines, Origin};
 use crate::lua::sema::{self, LocalInfo, LuaUse};
+use crate::services::{self, Catalog, Kind};
 use crate::ty::Ty;
 use crate::types::scope::{state_scope, Scope};
 use lf_syntax::ast::{self, Element, ExprKind, LinkItem, State, StateKind, TypeDeclKind};
@@ -87,6 +88,23 @@ pub enum Role {
     /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
     /// `name` is the dotted path) or one that scripts set.
     LuaGlobal { name: String },
+    /// The name inside `service("s")` (in a script).
+    Service { name: String },
+    /// The name inside `service("s").operation("o")` / `.event("e")` (in a script); its
+    /// descriptor, when known, is [`FileModel::services`]' `described(service, kind, name)`.
+    ServiceItem {
+        service: String,
+        kind: Kind,
+        name: String,
+    },
+    /// A member after an operation (`.status`, `.result.x`, `.error`, `.call`) or an event's
+    /// value (`.x`); `fields` from the first member to this one.
+    ServiceField {
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -197,6 +215,8 @@ pub struct FileModel {
     states: Vec<StateInfo>,
     /// How each static link target resolved (§4.4), as the analysis found it.
     links: Vec<(String, LinkTarget)>,
+    /// What the file's bundle knows of services, when the model was built with it.
+    services: Option<Arc<Catalog>>,
 }
 
 /// The file and the machines its links reached, kept for the occurrences of a deferred model.
@@ -226,11 +246,16 @@ pub struct NoMachines;
 pub struct ResolvedLinks {
     interfaces: HashMap<String, MachineInterface>,
     pub links: Vec<(String, LinkTarget)>,
+    services: Option<Arc<Catalog>>,
 }
 
 impl Machines for ResolvedLinks {
     fn interface(&self, target: &str) -> Option<&MachineInterface> {
         self.interfaces.get(target)
+    }
+
+    fn services(&self) -> Option<&Arc<Catalog>> {
+        self.services.as_ref()
     }
 }
 
@@ -296,6 +321,7 @@ impl FileModel {
             machines: ResolvedLinks {
                 interfaces,
                 links: Vec::new(),
+                services: machines.services().cloned(),
             },
         }));
         model
@@ -352,8 +378,15 @@ impl FileModel {
             links,
             scripts: builder.scripts,
             lua_diagnostics,
+            services: machines.services().cloned(),
         };
         (model, builder.linked)
+    }
+
+    /// What the file's bundle knows of services (descriptors, worlds); `None` when the model
+    /// was built without a workspace.
+    pub fn services(&self) -> Option<&Catalog> {
+        self.services.as_deref()
     }
 
     /// What this analysis resolved its links to: the interfaces of the machines its static
@@ -403,6 +436,7 @@ impl FileModel {
         ResolvedLinks {
             interfaces,
             links: self.links.clone(),
+            services: self.services.clone(),
         }
     }
 
@@ -871,9 +905,15 @@ impl<'a> Builder<'a> {
         }
         // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
         let scope = self.scope(frame);
+        let services = self.machines.services();
         let facts = match self.walk.cache_scripts {
-            true => sema::analyse_cached(content, scope),
-            false => Arc::new(sema::analyse(content, 0, scope)),
+            true => sema::analyse_cached(content, scope, services),
+            false => Arc::new(sema::analyse_in(
+                content,
+                0,
+                scope,
+                services.map(Arc::as_ref),
+            )),
         };
         if self.walk.all {
             for used in &facts.uses {
@@ -941,7 +981,59 @@ impl<'a> Builder<'a> {
                 Role::LuaGlobal { name: name.clone() },
                 Resolved::Unresolved,
             ),
+            LuaUse::ServiceRef { span, name } => self.push(
+                at(*span),
+                Role::Service { name: name.clone() },
+                Resolved::Unresolved,
+            ),
+            LuaUse::ServiceItemRef {
+                span,
+                service,
+                kind,
+                name,
+            } => {
+                // LF3112 inside scripts comes with the script's facts (sema).
+                let role = Role::ServiceItem {
+                    service: service.clone(),
+                    kind: *kind,
+                    name: name.clone(),
+                };
+                self.push(at(*span), role, Resolved::Unresolved)
+            }
+            LuaUse::ServiceItemField {
+                span,
+                service,
+                kind,
+                name,
+                fields,
+            } => {
+                let role = Role::ServiceField {
+                    service: service.clone(),
+                    kind: *kind,
+                    name: name.clone(),
+                    fields: fields.clone(),
+                };
+                self.push(at(*span), role, Resolved::Unresolved)
+            }
         }
+    }
+
+    /// The name inside `.operation("o")`/`.event("e")` of `service(s)` in a condition; LF3112
+    /// if the service is bound to descriptors and none describes it (inside scripts, sema
+    /// reports it with the script's facts).
+    fn service_item(&mut self, span: Span, service: &str, kind: Kind, name: &str) {
+        let catalog = self.machines.services().map(Arc::as_ref);
+        if let Some(diagnostic) =
+            catalog.and_then(|c| services::unknown_item(c, span, service, kind, name))
+        {
+            self.lua.diagnostics.push(diagnostic);
+        }
+        let role = Role::ServiceItem {
+            service: service.to_string(),
+            kind,
+            name: name.to_string(),
+        };
+        self.push(span, role, Resolved::Unresolved)
     }
 
     /// The field names of a `where` value: uses of the fields of `state`'s parameterType (its
@@ -1084,6 +1176,16 @@ impl<'a> Builder<'a> {
                     if let Some(arg) = args.first() {
                         self.port_ref(string_inner(arg.unparen().span), child, port, scope);
                     }
+                } else if let (Some(name), Some(arg)) = (services::service_call(expr), args.first())
+                {
+                    let role = Role::Service {
+                        name: name.to_string(),
+                    };
+                    self.push(string_inner(arg.span), role, Resolved::Unresolved);
+                } else if let (Some((service, kind, name)), Some(arg)) =
+                    (services::item_call(expr), args.first())
+                {
+                    self.service_item(string_inner(arg.span), service, kind, name);
                 }
                 self.expr(callee, scope);
                 for arg in args {
@@ -1096,6 +1198,14 @@ impl<'a> Builder<'a> {
                     self.member(name.span, decl, fields.into(), scope);
                 } else if let Some((child, fields)) = child_result_chain(expr) {
                     self.child_result(name.span, child, fields.into(), scope);
+                } else if let Some((service, kind, item, fields)) = services::item_chain(expr) {
+                    let role = Role::ServiceField {
+                        service: service.to_string(),
+                        kind,
+                        name: item.to_string(),
+                        fields,
+                    };
+                    self.push(name.span, role, Resolved::Unresolved);
                 } else if let Some(word) = builtin(&name.text) {
                     if matches!(word, "port" | "operation" | "event") {
                         self.push(name.span, Role::Builtin(word), Resolved::Unresolved);

@@ -10,6 +10,7 @@
 
 use super::stdlib;
 use crate::names::suggest;
+use crate::services::{Catalog, Kind};
 use crate::ty::Ty;
 use crate::types::scope::Scope;
 use full_moon::ast::{
@@ -58,6 +59,24 @@ pub enum LuaUse {
     },
     /// A global that is neither the robot's nor a local: a standard name, or one scripts set.
     Global { span: Span, name: String },
+    /// The name inside `service("s")`.
+    ServiceRef { span: Span, name: String },
+    /// The name inside `service("s").operation("o")` or `.event("e")`.
+    ServiceItemRef {
+        span: Span,
+        service: String,
+        kind: Kind,
+        name: String,
+    },
+    /// A member after an operation (`.status`, `.result.x`, `.error`, `.call`) or after an
+    /// event's value (`.x.y`); `fields` from the first member to this one.
+    ServiceItemField {
+        span: Span,
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    },
 }
 
 /// A local of a script and where it can be seen, for completion.
@@ -107,20 +126,15 @@ impl Missing {
             .filter(|f| !given.iter().any(|(d, g)| *d == self.decl && g == *f))
             .map(String::as_str)
             .collect();
-        missing_fields(self.decl, &[], &missing, self.span)
+        missing_fields(decl_word(self.decl), &[], &missing, self.span)
     }
 }
 
-fn missing_fields(
-    decl: TypeDeclKind,
-    path: &[String],
-    missing: &[&str],
-    span: Span,
-) -> Option<Diagnostic> {
+fn missing_fields(root: &str, path: &[String], missing: &[&str], span: Span) -> Option<Diagnostic> {
     if missing.is_empty() {
         return None;
     }
-    let owner = path_text(decl_word(decl), path);
+    let owner = path_text(root, path);
     let list = missing
         .iter()
         .map(|m| format!("`{m}`"))
@@ -137,6 +151,25 @@ fn missing_fields(
     ))
 }
 
+/// Where a table literal goes: a state's own data (`setResult{…}`, `setVariable{…}`: its keys
+/// are uses of the declared fields) or an operation's request (`call{…}`: checked against the
+/// descriptor, no uses).
+#[derive(Clone, Debug)]
+enum Target {
+    Decl(TypeDeclKind),
+    /// The name messages give the request (`grasp.request`).
+    Request(String),
+}
+
+impl Target {
+    fn root(&self) -> &str {
+        match self {
+            Target::Decl(decl) => decl_word(*decl),
+            Target::Request(root) => root,
+        }
+    }
+}
+
 /// What an expression is known to hold.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum Value {
@@ -150,6 +183,16 @@ pub enum Value {
     PortOf(String),
     ChildResult(String, Vec<String>),
     Service(String),
+    /// `service("s").operation` / `.event`, waiting for its argument.
+    ServiceItemOf(String, Kind),
+    /// `service("s").operation("o")` or `service("s").event("e")`, followed by `fields`
+    /// (`result`, `x` for `.result.x`; an event's fields).
+    ServiceItem {
+        service: String,
+        kind: Kind,
+        name: String,
+        fields: Vec<String>,
+    },
     /// A standard library (`string`) or a sandboxed one (`os`).
     Library(&'static str),
 }
@@ -162,8 +205,17 @@ impl Value {
             Value::Child(x) => format!("child(\"{x}\")"),
             Value::ChildResult(x, fields) => path_text(&format!("child(\"{x}\").result"), fields),
             Value::Service(s) => format!("service(\"{s}\")"),
+            Value::ServiceItem {
+                service,
+                kind,
+                name,
+                fields,
+            } => path_text(
+                &format!("service(\"{service}\").{}(\"{name}\")", kind.word()),
+                fields,
+            ),
             Value::Function(name) | Value::Library(name) => name.to_string(),
-            Value::Unknown | Value::PortOf(_) => return None,
+            Value::Unknown | Value::PortOf(_) | Value::ServiceItemOf(..) => return None,
         })
     }
 }
@@ -200,17 +252,31 @@ struct FactsCache {
     bytes: usize,
 }
 
-/// The facts of one script text in the scope they were found in.
-type ScopedFacts = (Option<Scope>, Arc<ScriptFacts>);
+/// The facts of one script text in the scope (and with the services) they were found in.
+type ScopedFacts = (Option<Scope>, Option<Arc<Catalog>>, Arc<ScriptFacts>);
+
+/// Whether two builds see the same services (the catalog of one bundle is one `Arc`).
+fn same_services(a: Option<&Arc<Catalog>>, b: Option<&Arc<Catalog>>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => Arc::ptr_eq(a, b) || a == b,
+        _ => false,
+    }
+}
 
 const FACTS_LIMIT: usize = 32 << 20;
 
 static FACTS: Mutex<Option<FactsCache>> = Mutex::new(None);
 
-/// [`analyse`] at base 0, answered from the process's cache when the same text was analysed in
-/// an equal scope before. Shared, not copied: the caller moves what it keeps to the script's
-/// position ([`shift_diagnostic`], [`Missing::shifted`], [`LocalInfo::shifted`]).
-pub fn analyse_cached(content: &str, scope: Option<&Scope>) -> Arc<ScriptFacts> {
+/// [`analyse_in`] at base 0, answered from the process's cache when the same text was
+/// analysed in an equal scope with the same services before. Shared, not copied: the caller
+/// moves what it keeps to the script's position ([`shift_diagnostic`], [`Missing::shifted`],
+/// [`LocalInfo::shifted`]).
+pub fn analyse_cached(
+    content: &str,
+    scope: Option<&Scope>,
+    services: Option<&Arc<Catalog>>,
+) -> Arc<ScriptFacts> {
     let lock = || FACTS.lock().unwrap_or_else(|p| p.into_inner());
     let found = lock()
         .as_ref()
@@ -218,16 +284,19 @@ pub fn analyse_cached(content: &str, scope: Option<&Scope>) -> Arc<ScriptFacts> 
         .and_then(|known| {
             known
                 .iter()
-                .find(|(s, _)| match (s, scope) {
-                    (Some(known), Some(scope)) => known.same_but_positions(scope),
-                    (known, scope) => known.is_none() && scope.is_none(),
+                .find(|(s, c, _)| {
+                    let same_scope = match (s, scope) {
+                        (Some(known), Some(scope)) => known.same_but_positions(scope),
+                        (known, scope) => known.is_none() && scope.is_none(),
+                    };
+                    same_scope && same_services(c.as_ref(), services)
                 })
-                .map(|(_, facts)| facts.clone())
+                .map(|(_, _, facts)| facts.clone())
         });
     if let Some(facts) = found {
         return facts;
     }
-    let facts = Arc::new(analyse(content, 0, scope));
+    let facts = Arc::new(analyse_in(content, 0, scope, services.map(Arc::as_ref)));
     let mut guard = lock();
     let cache = guard.get_or_insert_with(|| FactsCache {
         entries: HashMap::new(),
@@ -238,11 +307,11 @@ pub fn analyse_cached(content: &str, scope: Option<&Scope>) -> Arc<ScriptFacts> 
         cache.entries.clear();
         cache.bytes = content.len();
     }
-    cache
-        .entries
-        .entry(content.into())
-        .or_default()
-        .push((scope.cloned(), facts.clone()));
+    cache.entries.entry(content.into()).or_default().push((
+        scope.cloned(),
+        services.cloned(),
+        facts.clone(),
+    ));
     facts
 }
 
@@ -289,11 +358,23 @@ impl LocalInfo {
 /// Analyses the Lua text `content` that starts at byte `base` of the `.lf` file, in the scope
 /// of its state (`None`: a state whose scope is not known, e.g. while the file is half-typed).
 pub fn analyse(content: &str, base: u32, scope: Option<&Scope>) -> ScriptFacts {
+    analyse_in(content, base, scope, None)
+}
+
+/// [`analyse`] with what the bundle knows of services: `call{…}` request literals are checked
+/// against the operation's descriptor.
+pub fn analyse_in(
+    content: &str,
+    base: u32,
+    scope: Option<&Scope>,
+    services: Option<&Catalog>,
+) -> ScriptFacts {
     let parsed = full_moon::parse_fallible(content, LuaVersion::lua53());
     let mut walker = Walker {
         text: content,
         base,
         scope,
+        services,
         check: parsed.errors().is_empty(),
         facts: ScriptFacts {
             parsed: parsed.errors().is_empty(),
@@ -309,6 +390,7 @@ struct Walker<'a> {
     text: &'a str,
     base: u32,
     scope: Option<&'a Scope>,
+    services: Option<&'a Catalog>,
     check: bool,
     facts: ScriptFacts,
     /// The locals of each open block, innermost last.
@@ -832,13 +914,51 @@ impl Walker<'_> {
                 }
                 _ => Value::Unknown,
             },
-            Value::Service(_) => {
+            Value::Service(service) => {
+                let kind = match word.as_str() {
+                    "operation" => Kind::Operation,
+                    "event" => Kind::Event,
+                    _ => return Value::Unknown,
+                };
                 if let Some(name) = crate::model::builtin(&word) {
-                    if matches!(name, "operation" | "event") {
-                        self.facts.uses.push(LuaUse::Builtin { span, name });
-                    }
+                    self.facts.uses.push(LuaUse::Builtin { span, name });
                 }
-                Value::Unknown
+                Value::ServiceItemOf(service, kind)
+            }
+            Value::ServiceItem {
+                service,
+                kind,
+                name,
+                mut fields,
+            } => {
+                if kind == Kind::Operation
+                    && fields.is_empty()
+                    && !OPERATION_FIELDS.contains(&word.as_str())
+                {
+                    let owner = format!("service(\"{service}\").operation(\"{name}\")");
+                    let diagnostic = Diagnostic::new(
+                        Code::LF3101,
+                        span,
+                        format!("`{owner}` has no field `{word}` (operations have `status`, `result`, `error` and `call`)"),
+                    );
+                    self.warn(suggest(diagnostic, &word, OPERATION_FIELDS, span));
+                    return Value::Unknown;
+                }
+                fields.push(word);
+                self.check_described_field(span, &service, kind, &name, &fields);
+                self.facts.uses.push(LuaUse::ServiceItemField {
+                    span,
+                    service: service.clone(),
+                    kind,
+                    name: name.clone(),
+                    fields: fields.clone(),
+                });
+                Value::ServiceItem {
+                    service,
+                    kind,
+                    name,
+                    fields,
+                }
             }
             Value::Library(library) => {
                 let member = format!("{library}.{word}");
@@ -878,6 +998,7 @@ impl Walker<'_> {
             // An array item keeps the path: field paths go through arrays.
             Value::Root(decl, fields) => Value::Root(decl, fields),
             Value::ChildResult(child, fields) => Value::ChildResult(child, fields),
+            held @ Value::ServiceItem { .. } => held,
             _ => Value::Unknown,
         }
     }
@@ -889,6 +1010,40 @@ impl Walker<'_> {
             TypeDeclKind::Result => scope.result.clone(),
             TypeDeclKind::Variable => scope.variable.clone(),
         })
+    }
+
+    /// LF3101 for a member after `.result`/`.error` of an operation, or after an event, that
+    /// its descriptor's type lacks: only for a service a world binds (the app's unbound
+    /// descriptors may describe another service's name).
+    fn check_described_field(
+        &mut self,
+        span: Span,
+        service: &str,
+        kind: Kind,
+        name: &str,
+        fields: &[String],
+    ) {
+        let Some(catalog) = self.services.filter(|c| c.bound(service).is_some()) else {
+            return;
+        };
+        let item = format!("service(\"{service}\").{}(\"{name}\")", kind.word());
+        let (root, ty, rest) = match (kind, fields.split_first()) {
+            (Kind::Event, _) => (item, catalog.event(service, name).map(|e| &e.ty), fields),
+            (Kind::Operation, Some((first, rest))) if first == "result" || first == "error" => {
+                let operation = catalog.operation(service, name);
+                let ty = match first.as_str() {
+                    "result" => operation.map(|o| &o.result),
+                    _ => operation.map(|o| &o.error),
+                };
+                (format!("{item}.{first}"), ty, rest)
+            }
+            _ => return,
+        };
+        if rest.is_empty() {
+            return;
+        }
+        let ty = ty.map(Ty::from_model);
+        self.check_field(span, &root, ty, rest);
     }
 
     /// LF3101 when the last of `fields` is not a field of the struct the others lead to.
@@ -957,8 +1112,34 @@ impl Walker<'_> {
                 }
             }
             Value::Function("service") => {
-                if let Some((_, name)) = self.string_arg(args) {
+                if let Some((span, name)) = self.string_arg(args) {
+                    self.facts.uses.push(LuaUse::ServiceRef {
+                        span,
+                        name: name.clone(),
+                    });
                     return Value::Service(name);
+                }
+            }
+            Value::ServiceItemOf(service, kind) => {
+                if let Some((span, name)) = self.string_arg(args) {
+                    self.facts.uses.push(LuaUse::ServiceItemRef {
+                        span,
+                        service: service.clone(),
+                        kind,
+                        name: name.clone(),
+                    });
+                    let unknown = self.services.and_then(|c| {
+                        crate::services::unknown_item(c, span, &service, kind, &name)
+                    });
+                    if let Some(diagnostic) = unknown {
+                        self.warn(diagnostic);
+                    }
+                    return Value::ServiceItem {
+                        service,
+                        kind,
+                        name,
+                        fields: Vec::new(),
+                    };
                 }
             }
             Value::PortOf(child) => {
@@ -974,20 +1155,37 @@ impl Walker<'_> {
                 };
                 if let Some(table) = single_table(args) {
                     let ty = self.root_ty(decl);
-                    self.literal_table(table, ty.as_ref(), decl, &mut Vec::new());
+                    let target = Target::Decl(decl);
+                    self.literal_table(table, ty.as_ref(), &target, &mut Vec::new());
                     return Value::Unknown;
                 }
                 if let (FunctionArgs::Parentheses { arguments, .. }, Some(ty)) =
                     (args, self.root_ty(decl))
                 {
                     if let (1, Some(arg)) = (arguments.len(), arguments.iter().next()) {
-                        self.literal_value(arg, &ty, decl, &mut Vec::new());
+                        self.literal_value(arg, &ty, &Target::Decl(decl), &mut Vec::new());
                         return Value::Unknown;
                     }
                 }
             }
             Value::Function("printf") => {
                 self.printf(args);
+            }
+            Value::ServiceItem {
+                service,
+                kind: Kind::Operation,
+                name,
+                fields,
+            } if fields == ["call"] => {
+                let request = self
+                    .services
+                    .and_then(|c| c.operation(&service, &name))
+                    .map(|o| Ty::from_model(&o.request));
+                if let (Some(table), Some(ty)) = (single_table(args), request) {
+                    let target = Target::Request(format!("{name}.request"));
+                    self.literal_table(table, Some(&ty), &target, &mut Vec::new());
+                    return Value::Unknown;
+                }
             }
             _ => {}
         }
@@ -1050,7 +1248,7 @@ impl Walker<'_> {
         &mut self,
         table: &ast::TableConstructor,
         ty: Option<&Ty>,
-        decl: TypeDeclKind,
+        target: &Target,
         path: &mut Vec<String>,
     ) {
         let struct_fields = match ty {
@@ -1091,7 +1289,7 @@ impl Walker<'_> {
                 Field::NoKey(value) => {
                     positional = true;
                     match element {
-                        Some(element) => self.literal_value(value, element, decl, path),
+                        Some(element) => self.literal_value(value, element, target, path),
                         None => {
                             self.expr(value);
                         }
@@ -1105,17 +1303,17 @@ impl Walker<'_> {
             given.push(name.clone());
             let field_ty = struct_fields
                 .and_then(|fields| fields.iter().find(|(n, _)| *n == name).map(|(_, t)| t));
-            if struct_fields.is_some() || ty.is_none() {
+            if let (Target::Decl(decl), true) = (target, struct_fields.is_some() || ty.is_none()) {
                 self.facts.uses.push(LuaUse::Member {
                     span,
-                    decl,
+                    decl: *decl,
                     fields: path.clone(),
                 });
             }
             match (struct_fields, field_ty) {
                 (Some(fields), None) => {
                     let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
-                    let owner = path_text(decl_word(decl), &path[..path.len() - 1]);
+                    let owner = path_text(target.root(), &path[..path.len() - 1]);
                     let diagnostic = Diagnostic::new(
                         Code::LF3106,
                         span,
@@ -1127,7 +1325,7 @@ impl Walker<'_> {
                 }
                 (_, Some(field_ty)) => {
                     let field_ty = field_ty.clone();
-                    self.literal_value(value, &field_ty, decl, path);
+                    self.literal_value(value, &field_ty, target, path);
                 }
                 _ => {
                     self.expr(value);
@@ -1141,14 +1339,20 @@ impl Walker<'_> {
                 .map(|(n, _)| n.as_str())
                 .filter(|n| !given.iter().any(|g| g == n))
                 .collect();
-            if path.is_empty() {
+            // A state's top-level literals are judged together (it may set its result in
+            // parts); a request is one message.
+            let top = match target {
+                Target::Decl(decl) if path.is_empty() => Some(*decl),
+                _ => None,
+            };
+            if let Some(decl) = top {
                 self.facts
                     .given
                     .extend(given.iter().map(|g| (decl, g.clone())));
             }
             if let (false, Some(open)) = (missing.is_empty(), self.span(table.braces().tokens().0))
             {
-                if path.is_empty() {
+                if let Some(decl) = top {
                     if self.check {
                         self.facts.missing.push(Missing {
                             decl,
@@ -1156,7 +1360,8 @@ impl Walker<'_> {
                             fields: missing.iter().map(|m| m.to_string()).collect(),
                         });
                     }
-                } else if let Some(diagnostic) = missing_fields(decl, path, &missing, open) {
+                } else if let Some(diagnostic) = missing_fields(target.root(), path, &missing, open)
+                {
                     self.warn(diagnostic);
                 }
             }
@@ -1168,13 +1373,13 @@ impl Walker<'_> {
         &mut self,
         value: &Expression,
         ty: &Ty,
-        decl: TypeDeclKind,
+        target: &Target,
         path: &mut Vec<String>,
     ) {
         let kind = match value {
             Expression::TableConstructor(table) => {
                 if matches!(ty, Ty::Struct(_) | Ty::Array { .. } | Ty::Unknown) {
-                    self.literal_table(table, Some(ty), decl, path);
+                    self.literal_table(table, Some(ty), target, path);
                     return;
                 }
                 self.table(table);
@@ -1214,14 +1419,11 @@ impl Walker<'_> {
         let Some(span) = self.span_of_node(value) else {
             return;
         };
-        let target = match path.is_empty() {
-            true => decl_word(decl).to_string(),
-            false => path_text(decl_word(decl), path),
-        };
+        let owner = path_text(target.root(), path);
         self.warn(Diagnostic::new(
             Code::LF3107,
             span,
-            format!("`{target}` is `{}`, but this is {kind}", ty.display()),
+            format!("`{owner}` is `{}`, but this is {kind}", ty.display()),
         ));
     }
 
@@ -1260,6 +1462,9 @@ impl Walker<'_> {
         }
     }
 }
+
+/// What an operation handle has (spec §7.7): `status`, `result`, `error`, and `call(req)`.
+pub const OPERATION_FIELDS: &[&str] = &["status", "result", "error", "call"];
 
 /// The `%N` placeholders of a printf format (`%%` is a literal `%`).
 pub fn placeholders(format: &str) -> Vec<usize> {
@@ -1368,8 +1573,8 @@ mod tests {
     #[test]
     fn cached_facts_equal_fresh_ones_at_any_base() {
         let text = "local g = child(\"x\")\nprnt(g.result.f, parameter.zz)";
-        let cached = analyse_cached(text, None);
-        assert!(Arc::ptr_eq(&cached, &analyse_cached(text, None)));
+        let cached = analyse_cached(text, None, None);
+        assert!(Arc::ptr_eq(&cached, &analyse_cached(text, None, None)));
         assert_eq!(analyse(text, 0, None).uses, cached.uses);
         for base in [0, 7, 1000] {
             let fresh = analyse(text, base, None);
@@ -1389,6 +1594,63 @@ mod tests {
             assert_eq!(fresh.global_reads, reads);
             assert!(!fresh.locals.is_empty() && !fresh.global_reads.is_empty());
         }
+    }
+
+    #[test]
+    fn requests_are_checked_only_with_the_services_they_were_analysed_with() {
+        use crate::services::{BoundService, Descriptors};
+        let operation = crate::services::descriptor::parse_operation(
+            std::path::Path::new("Grasp.op"),
+            "Grasp",
+            "{ float width; } request;\n{} result;\nstring error;\n",
+        )
+        .expect("descriptor");
+        let catalog = Arc::new(Catalog {
+            bound: vec![BoundService {
+                name: "gripper".into(),
+                descriptors: Descriptors {
+                    operations: vec![operation],
+                    events: Vec::new(),
+                },
+                world: "world.toml".into(),
+            }],
+            ..Catalog::default()
+        });
+        let text = "service(\"gripper\").operation(\"grasp\").call({ widht = 1 })";
+        let without = analyse_cached(text, None, None);
+        assert!(without.diagnostics.is_empty(), "{:?}", without.diagnostics);
+        let with = analyse_cached(text, None, Some(&catalog));
+        let codes: Vec<Code> = with.diagnostics.iter().map(|d| d.code).collect();
+        assert_eq!(codes, vec![Code::LF3106, Code::LF3105]);
+        let again = analyse_cached(text, None, None);
+        assert!(again.diagnostics.is_empty());
+    }
+
+    #[test]
+    fn operation_handles_have_status_result_error_and_call() {
+        let text = "local g = service(\"gripper\").operation(\"grasp\")\nprint(g.stauts, g.result.width, g.error)\ng.call()";
+        let facts = analyse(text, 0, None);
+        let found: Vec<(Code, &str)> = facts
+            .diagnostics
+            .iter()
+            .map(|d| (d.code, &text[d.span.range()]))
+            .collect();
+        assert_eq!(found, vec![(Code::LF3101, "stauts")]);
+        assert!(facts.diagnostics[0].fixes[0].title.contains("`status`"));
+        let fields: Vec<Vec<String>> = facts
+            .uses
+            .iter()
+            .filter_map(|u| match u {
+                LuaUse::ServiceItemField { fields, .. } => Some(fields.clone()),
+                _ => None,
+            })
+            .collect();
+        let expected: Vec<Vec<String>> =
+            [&["result"][..], &["result", "width"], &["error"], &["call"]]
+                .iter()
+                .map(|f| f.iter().map(|s| s.to_string()).collect())
+                .collect();
+        assert_eq!(fields, expected);
     }
 
     #[test]
