@@ -153,6 +153,25 @@ fn an_event_value_that_does_not_fit_is_an_error_naming_the_field() {
 }
 
 #[test]
+fn descriptors_are_found_by_the_names_scripts_write() {
+    // `socket_info` is `SocketInfo.ev` and `getSocketPose` is `GetSocketPose.op` (lf-check's
+    // one rule: case, `_` and `-` ignored), as `plug_in_vision` writes them.
+    let machine = r#"m {
+  port done service("ride").event("socket_info").number_of_sockets == 2
+}"#;
+    let world = "[events.ride.socket_info]\nvalue = { number_of_sockets = 2.5 }\n";
+    let message = mismatch(&run(machine, world), "ride/SocketInfo.ev");
+    assert!(message.contains("event `socket_info`"), "{message}");
+    let world = "[events.ride.socket_info]\nvalue = { number_of_sockets = 2 }\n";
+    assert_eq!(port(&run(machine, world)), "done");
+    let machine = GET_POSE.replace("GetSocketPose", "getSocketPose");
+    let world = format!("[operations.ride.getSocketPose]\nsuccess = {}\n", pose(15));
+    mismatch(&run(&machine, &world), "ride/GetSocketPose.op");
+    let world = format!("[operations.ride.getSocketPose]\nsuccess = {}\n", pose(16));
+    assert_eq!(port(&run(&machine, &world)), "done");
+}
+
+#[test]
 fn an_operation_without_a_descriptor_is_an_error() {
     let machine = r#"m {
   port done service("ride").operation("Unplug").status == "success"
@@ -202,16 +221,15 @@ fn every_descriptor_of_the_corpus_reads() {
         "3_FCI/ride_integration/services/msg",
         "4_Learning/services/msg",
     ];
-    let mut descriptors = lf_run::descriptor::ServiceDescriptors::default();
+    let mut descriptors = lf_run::descriptor::Descriptors::default();
     for folder in folders {
         let located = |message: String| panic!("{folder}: {message}");
-        descriptors
-            .add_folder(&platform.join(folder), &located)
+        lf_run::descriptor::add_folder(&mut descriptors, &platform.join(folder), &located)
             .unwrap_or_else(|e| panic!("{e}"));
     }
     assert_eq!(descriptors.operations.len(), 5);
     assert_eq!(descriptors.events.len(), 1);
-    let plug_in = &descriptors.operations["PlugIn"];
+    let plug_in = descriptors.operation("PlugIn").expect("PlugIn.op");
     let request = Value::from_json(&serde_json::json!({"duration": 3}));
     let misfit = lf_run::descriptor::check(&request, &plug_in.request).unwrap_err();
     assert_eq!(misfit.path, ".plug_in_params", "{misfit}");

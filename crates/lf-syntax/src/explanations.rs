@@ -384,7 +384,7 @@ explanations! {
         "Write the script, or remove the element."
     }
     LF3101 "lua/lf3101_unknown_field" {
-        "A script reads a field that the type of `parameter`, `result`, `variable` or a child's `result` does not declare."
+        "A script reads a field that the type of `parameter`, `result`, `variable` or a child's `result` does not declare; or a member of an operation other than `status`, `result`, `error` and `call`; or, for a service a world binds to RaceCom descriptors, a field of an operation's result or error or of an event that its descriptor does not declare."
         "Lua gives `nil` for it without complaint; the robot then moves with a missing value, or the script fails later where the value is used."
         "Use a declared field (the quick fix offers the closest one), or declare the field in the type."
     }
@@ -404,17 +404,17 @@ explanations! {
         "Name one of the child's ports (the quick fix offers the closest one)."
     }
     LF3105 "lua/lf3105_missing_field" {
-        "A table literal given to `setResult` or `setVariable` lacks fields that the type declares."
+        "A table literal given to `setResult` or `setVariable` lacks fields that the type declares, or a request given to an operation's `call({…})` lacks fields of the request type its RaceCom descriptor declares."
         "A value that does not fit the declared type is a run-time error naming the state and the field."
         "Give every declared field in the table."
     }
     LF3106 "lua/lf3106_unknown_table_field" {
-        "A table literal given to `setResult` or `setVariable` has a field that the type does not declare (often a misspelling)."
+        "A table literal given to `setResult`, `setVariable` or an operation's `call({…})` has a field that the type (the declared one, or the descriptor's request type) does not declare (often a misspelling)."
         "The value does not fit the declared type: a run-time error, and the declared field stays unset."
         "Use the declared field name (the quick fix offers the closest one), or declare the field."
     }
     LF3107 "lua/lf3107_wrong_literal" {
-        "A literal in `setResult`/`setVariable` (a number, string, boolean or table) is of another kind than the declared type of its field."
+        "A literal in `setResult`/`setVariable` or in an operation's `call({…})` request (a number, string, boolean or table) is of another kind than the declared (or descriptor's) type of its field."
         "The value does not fit the declared type: a run-time error naming the state and the field."
         "Give a value of the declared type, or change the declaration."
     }
@@ -437,6 +437,16 @@ explanations! {
         "A script uses `parent`, a name Franka's editor lists but whose meaning is unknown."
         "Using it is a run-time error under `lfc run`; on the robot its behaviour is undocumented."
         "Read what you need from `parameter` (given by the parent's `where`), or pass it down explicitly."
+    }
+    LF3112 "bundles/lf3112_unknown_operation" {
+        "A script or a condition names an operation or event of a service whose RaceCom descriptors are known (a world in the bundle's `tests/` binds `[services.S] descriptors = [...]`), and none of them has that name. Names are compared ignoring case, `_` and `-`, so `socket_info` is `SocketInfo.ev`."
+        "RaceCom finds no such operation or event: a call never gets a reply and an event stays `nil`, so the state waits forever; `lfc run` stops with an error."
+        "Use one of the names the descriptors give (the message lists them; the quick fix takes the closest), or add the missing `.op`/`.ev` file."
+    }
+    LF3113 "bundles/lf3113_malformed_descriptor" {
+        "A RaceCom descriptor (`<operation>.op`: `T request; T result; T error;`, `<event>.ev`: `T;`) cannot be read as Lingua Franka types, is described twice, or a world names a descriptor folder that does not exist."
+        "The checker and `lfc run` cannot know that operation's or event's types; `lfc run` refuses a world that names it."
+        "Write the descriptor in the type syntax of `parameterType` (the message points at the first problem), keep one file per name, or fix the folder in `[services.S] descriptors`."
     }
     LF4001 "desk/lf4001_port_case" {
         "A Desk app or group lacks a port `Success` or `Error` (names are case-sensitive; `success` does not count)."
