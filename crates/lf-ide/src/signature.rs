@@ -11,6 +11,7 @@ use crate::source::Source;
 use lf_check::lua::sema::{placeholders, Value};
 use lf_check::lua::stdlib::{self, StdName};
 use lf_check::lua::tokens::{classify, LuaClass};
+use lf_check::services::{Catalog, Kind};
 use lf_check::types::scope::Scope;
 use lf_check::Ty;
 use lf_syntax::Span;
@@ -284,23 +285,31 @@ fn describe(context: &Context, steps: &[Step], method: bool, arguments: &[Tok]) 
         return Some(std_method(stdlib::std_name(&format!("string.{name}"))?));
     }
     let scope = context.scope;
+    let services = context.services;
     if !object.is_empty() {
         match (context.evaluate(object), name.as_str()) {
             (Some(Value::Child(child)), "port") => return Some(port(scope, &child)),
-            (Some(Value::Service(service)), member @ ("operation" | "event")) => {
-                return Some(service_member(&service, member));
+            (Some(Value::Service(service)), "operation") => {
+                return Some(service_member(services, &service, Kind::Operation));
             }
+            (Some(Value::Service(service)), "event") => {
+                return Some(service_member(services, &service, Kind::Event));
+            }
+            // `service("s").operation("o").call(…)`, or through a local holding the operation.
+            (
+                Some(Value::ServiceItem {
+                    service,
+                    kind: Kind::Operation,
+                    name: operation,
+                    fields,
+                }),
+                "call",
+            ) if fields.is_empty() => return Some(call(services, &service, &operation)),
             _ => {}
-        }
-        if let [service @ .., Step::Name(member), Step::Call(Some(operation))] = object {
-            if let (Some(Value::Service(service)), "operation", "call") =
-                (context.evaluate(service), member.as_str(), name.as_str())
-            {
-                return Some(call(&service, operation));
-            }
         }
     }
     match context.evaluate(steps)? {
+        Value::Function("service") => Some(service(services)),
         Value::Function(function) => robot(scope, function, arguments),
         Value::Library(library) => std_function(stdlib::std_name(library)?),
         _ => None,
@@ -317,7 +326,6 @@ fn robot(scope: Option<&Scope>, function: &str, arguments: &[Tok]) -> Option<Lab
         "setResult" => setter(scope, function, "resultType", |s| &s.result),
         "setVariable" => setter(scope, function, "variableType", |s| &s.variable),
         "child" => children(scope),
-        "service" => Label::new("service", doc("service")).parameter("name: string"),
         "print" => Label::new("print", doc("print")).parameter("..."),
         "printf" => printf(arguments),
         "abs" => Label::new("abs", doc("abs")).parameter("x: number"),
@@ -461,20 +469,57 @@ fn port(scope: Option<&Scope>, child: &str) -> Label {
     Label::new(&head, documentation).parameter(&format!("name: {}", string_union(&names)))
 }
 
-/// `service("s").operation(name)` / `.event(name)`.
-fn service_member(service: &str, member: &str) -> Label {
-    let head = format!("service(\"{service}\").{member}");
-    Label::new(&head, doc(member)).parameter("name: string")
+/// `service(name: "gripper" | "robot")`: the services the bundle's worlds name.
+fn service(services: Option<&Catalog>) -> Label {
+    let mut documentation = doc("service");
+    let names = services.map(Catalog::services).unwrap_or_default();
+    if !names.is_empty() {
+        let list: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+        documentation.push_str(&format!("\n\nServices of this bundle: {}", list.join(", ")));
+    }
+    Label::new("service", documentation).parameter(&format!("name: {}", string_union(&names)))
 }
 
-/// `service("s").operation("o").call(request)`.
-fn call(service: &str, operation: &str) -> Label {
+/// `service("s").operation(name: "grasp" | "move")` / `.event(name: …)`: the names the
+/// bundle's descriptors and worlds give for `service`.
+fn service_member(services: Option<&Catalog>, service: &str, kind: Kind) -> Label {
+    let member = kind.word();
+    let head = format!("service(\"{service}\").{member}");
+    let mut documentation = doc(member);
+    let known = services
+        .map(|catalog| catalog.names(service, kind))
+        .unwrap_or_default();
+    let names: Vec<&str> = known.iter().map(|(name, _)| name.as_str()).collect();
+    if !names.is_empty() {
+        let list: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+        documentation.push_str(&format!(
+            "\n\n{member}s of `{service}`: {}",
+            list.join(", ")
+        ));
+    }
+    Label::new(&head, documentation).parameter(&format!("name: {}", string_union(&names)))
+}
+
+/// `service("s").operation("o").call(request: T)`: T from the operation's descriptor when
+/// one is known.
+fn call(services: Option<&Catalog>, service: &str, operation: &str) -> Label {
     let head = format!("service(\"{service}\").operation(\"{operation}\").call");
-    let documentation = format!(
+    let mut documentation = format!(
         "`.call(request)` (Lua) — starts operation `{operation}` of service `{service}` with \
          `request`; `.status`, `.result` and `.error` of the operation observe it."
     );
-    Label::new(&head, documentation).parameter("request")
+    let described = services.and_then(|catalog| catalog.operation(service, operation));
+    let Some(described) = described else {
+        return Label::new(&head, documentation).parameter("request");
+    };
+    let request = Ty::from_model(&described.request);
+    documentation.push_str(&format!(
+        "\n\nThe request is `{}` (`{}`)\n\nIn Lua: `.call({})`",
+        request.display_short(),
+        described.file.display(),
+        lua_example(&request, 0),
+    ));
+    Label::new(&head, documentation).parameter(&format!("request: {}", lua_type(&request, 0)))
 }
 
 /// `printf(fmt: string, ...)`, or with the format written as a literal, one parameter per

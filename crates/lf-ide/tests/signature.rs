@@ -398,3 +398,66 @@ fn every_call_in_frankas_scripts_gets_the_signature_of_its_callee() {
     assert!(robot >= 50, "robot calls answered: {robot}");
     assert!(answered >= robot, "{answered}");
 }
+
+/// Franka's layout with RaceCom descriptors: the world binds `gripper` to `services/msg` and
+/// names an event of `camera`.
+const SERVICES: &str = r#"//- app/services/msg/Grasp.op
+{ float width; float force; } request;
+{ float width; bool grasped; } result;
+string error;
+//- app/services/msg/Release.op
+{} request;
+{} result;
+string error;
+//- app/statemachines/bundles/pick/manifest.json
+{"version": "1.0"}
+//- app/statemachines/bundles/pick/tests/world.toml
+[services.gripper]
+descriptors = ["../../../../services/msg"]
+
+[events.camera.frame]
+value = 1
+//- app/statemachines/bundles/pick/sources/pick.lf
+pick {
+  port Success true
+  entry @{
+    SCRIPT
+  }@
+}
+"#;
+
+fn with_services(script: &str) -> SignatureHelp {
+    let fixture = Fixture::workspace(&SERVICES.replace("SCRIPT", script));
+    signature_help(&fixture.snapshot, &fixture.file, fixture.offset)
+        .unwrap_or_else(|| panic!("no signature help in {script:?}"))
+}
+
+#[test]
+fn services_operations_and_requests_come_from_the_descriptors() {
+    let found = with_services("local g = service($0)");
+    assert_eq!(found.label, "service(name: \"camera\" | \"gripper\")");
+    assert_eq!(
+        with_services("service(\"gripper\").operation(\"$0\")").label,
+        "service(\"gripper\").operation(name: \"Grasp\" | \"Release\")"
+    );
+    assert_eq!(
+        with_services("service(\"camera\").event($0)").label,
+        "service(\"camera\").event(name: \"frame\")"
+    );
+    let call = with_services("service(\"gripper\").operation(\"Grasp\").call($0)");
+    assert_eq!(
+        call.label,
+        "service(\"gripper\").operation(\"Grasp\").call(request: { width: float, force: float })"
+    );
+    assert!(
+        call.documentation
+            .contains(".call({ width = 0.0, force = 0.0 })"),
+        "{}",
+        call.documentation
+    );
+    // Through a local holding the operation.
+    let local = with_services(
+        "local grasp = service(\"gripper\").operation(\"Grasp\")\n    grasp.call({ $0 })",
+    );
+    assert_eq!(local.label, call.label);
+}
