@@ -208,6 +208,7 @@ impl Analysis {
             &self.index,
             self.scripts.as_ref(),
             id,
+            Cores::Two,
         ));
         self.store(id, result.clone());
         result
@@ -222,7 +223,9 @@ impl Analysis {
             .filter(|id| self.results.get(id.0 as usize).is_none_or(Option::is_none))
             .collect();
         let (workspace, index, scripts) = (&self.workspace, &self.index, self.scripts.as_ref());
-        let results = crate::parallel::map(&pending, |id| analyse(workspace, index, scripts, *id));
+        let results = crate::parallel::map(&pending, |id| {
+            analyse(workspace, index, scripts, *id, Cores::One)
+        });
         for (id, result) in pending.into_iter().zip(results) {
             self.store(id, Arc::new(result));
         }
@@ -498,12 +501,21 @@ fn resolve_links(ws: &Workspace, index: &LinkIndex, id: FileId) -> Vec<LinkInfo>
         .collect()
 }
 
+/// How many cores one file's analysis may use: two when one file is analysed (an editor
+/// waiting for an edit's diagnostics), one when the files themselves are spread over the cores.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Cores {
+    One,
+    Two,
+}
+
 /// The per-file pipeline: syntax, names and structure, links, types, Desk, Lua.
 fn analyse(
     ws: &Workspace,
     index: &LinkIndex,
     scripts: Option<&ScriptCache>,
     id: FileId,
+    cores: Cores,
 ) -> FileAnalysis {
     let Some(file) = ws.file(id) else {
         return FileAnalysis::default();
@@ -525,28 +537,55 @@ fn analyse(
         .iter()
         .map(|info| (info.link.target.clone(), info.target.clone()))
         .collect();
-    // One-shot runs keep no model: its rules need only scopes and the scripts' findings. An
-    // editor's model builds its occurrences when a request first reads them.
-    let model = match ws.options.drop_tokens {
-        true => FileModel::build_for(ast_file, source, &machines, resolved, Audience::Check),
-        false => FileModel::build_deferred(parse.clone(), file.text.clone(), &machines, resolved),
-    };
-    diagnostics.extend(crate::names::check(
-        ast_file, source, stem, &machines, &model,
-    ));
-    diagnostics.extend(links::link_diagnostics(ws, index, id));
-    if ast_file.root.is_some() {
-        diagnostics.extend(crate::types::check(ast_file, source, &machines, &model));
-        diagnostics.extend(crate::desk::check(
-            ast_file,
-            source,
-            &bundle_info(ws, file.bundle),
-        ));
+    // Desk's rules and Lua's verdicts on the scripts need no model.
+    let independent = || {
+        if ast_file.root.is_none() {
+            return (Vec::new(), Vec::new());
+        }
+        let desk = crate::desk::check(ast_file, source, &bundle_info(ws, file.bundle));
         let machine = file.root_name().unwrap_or(file.stem()).to_string();
-        diagnostics.extend(match scripts {
+        let lua = match scripts {
             Some(cache) => crate::lua::check_cached(ast_file, source, &machine, cache),
             None => crate::lua::check(ast_file, source, &machine),
-        });
+        };
+        (desk, lua)
+    };
+    // The model and the rules that read it.
+    let modelled = || {
+        // One-shot runs keep no model: its rules need only scopes, references and the
+        // scripts' findings. An editor's model builds its other occurrences when a request
+        // first reads them.
+        let model = match ws.options.drop_tokens {
+            true => FileModel::build_for(ast_file, source, &machines, resolved, Audience::Check),
+            false => {
+                FileModel::build_deferred(parse.clone(), file.text.clone(), &machines, resolved)
+            }
+        };
+        let names = crate::names::check(ast_file, source, stem, &machines, &model);
+        let types = match ast_file.root {
+            Some(_) => crate::types::check(ast_file, source, &machines, &model),
+            None => Vec::new(),
+        };
+        (model, names, types)
+    };
+    let ((model, names, types), (desk, lua)) = match cores {
+        Cores::One => (modelled(), independent()),
+        Cores::Two => std::thread::scope(|scope| {
+            let beside = scope.spawn(independent);
+            let modelled = modelled();
+            match beside.join() {
+                Ok(independent) => (modelled, independent),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }),
+    };
+    // In the order the rules always ran: equal positions keep it after sorting.
+    diagnostics.extend(names);
+    diagnostics.extend(links::link_diagnostics(ws, index, id));
+    if ast_file.root.is_some() {
+        diagnostics.extend(types);
+        diagnostics.extend(desk);
+        diagnostics.extend(lua);
         diagnostics.extend(model.lua_diagnostics().iter().cloned());
     }
     ws.severities.apply(&mut diagnostics);

@@ -1192,6 +1192,8 @@ impl<'a> Builder<'a> {
                     self.expr(arg, scope);
                 }
             }
+            // Without every occurrence, only the references in calls are wanted.
+            ExprKind::Member { object, .. } if !self.walk.all => self.expr(object, scope),
             ExprKind::Member { object, name } => {
                 if let Some((decl, mut fields)) = member_chain(object) {
                     fields.push(name.text.clone());
