@@ -772,7 +772,7 @@ impl<'a> Builder<'a> {
             }
         }
         if let Some(where_clause) = &state.where_clause {
-            self.expr(&where_clause.value, parent);
+            self.condition(&where_clause.value, parent);
             self.where_fields(&where_clause.value, state, &frame.path, &mut Vec::new());
         }
     }
@@ -793,7 +793,7 @@ impl<'a> Builder<'a> {
                     }),
                 );
                 if let Some(condition) = &port.condition {
-                    self.expr(condition, Some(frame));
+                    self.condition(condition, Some(frame));
                 }
                 if let Some(target) = &port.target {
                     self.target(target, parent, Via::Target);
@@ -801,7 +801,7 @@ impl<'a> Builder<'a> {
             }
             Element::Action(action) => {
                 if let Some(condition) = &action.condition {
-                    self.expr(condition, Some(frame));
+                    self.condition(condition, Some(frame));
                 }
                 self.script(&action.script, frame);
             }
@@ -851,7 +851,7 @@ impl<'a> Builder<'a> {
                 Some(name.text.as_str())
             }
             ast::LinkTarget::Dynamic(expr) => {
-                self.expr(expr, parent);
+                self.condition(expr, parent);
                 None
             }
         };
@@ -1160,6 +1160,16 @@ impl<'a> Builder<'a> {
             }
             ast::TypeKind::Array { element, .. } => self.fields(element, state, decl, prefix),
             _ => {}
+        }
+    }
+
+    /// A condition, `where` value or dynamic link target: [`Builder::expr`]. A walk without
+    /// every occurrence wants only the references and services in calls, so it skips the
+    /// expressions whose text names neither `child` nor `service`.
+    fn condition(&mut self, expr: &'a ast::Expr, scope: Option<&Frame<'a>>) {
+        let text = self.source.get(expr.span.range()).unwrap_or_default();
+        if self.walk.all || text.contains("child") || text.contains("service") {
+            self.expr(expr, scope);
         }
     }
 

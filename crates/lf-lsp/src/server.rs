@@ -95,6 +95,10 @@ fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 /// the full set (syntax included) follows and replaces them.
 const LARGE_FILE: usize = 128 * 1024;
 
+/// How long an edited file must stay unchanged after its diagnostics before the rest of its
+/// model is built in the background (about one keystroke apart when typing fast).
+const WARM_AFTER: std::time::Duration = std::time::Duration::from_millis(50);
+
 /// What a diagnostics run reacts to.
 enum Trigger {
     Buffer(Uri),
@@ -254,7 +258,12 @@ impl Server {
                 }
             }
             // The analysis defers the occurrences, which requests (highlighting, hover) read:
-            // build the edited file's now that its diagnostics are out, not in its next request.
+            // build the edited file's once its diagnostics are out and typing pauses, not in
+            // its next request. While edits come in a burst, building them for a text that is
+            // already stale would only slow the next edit's analysis down.
+            if edited.is_some() {
+                tokio::time::sleep(WARM_AFTER).await;
+            }
             let edited = edited.filter(|source| {
                 lock(&workspace).is_current(&crate::uri::of(source), source.version)
             });
