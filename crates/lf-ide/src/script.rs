@@ -187,15 +187,7 @@ impl<'a> Context<'a> {
         scope
             .children
             .iter()
-            .map(|child| {
-                let kind = match &child.kind {
-                    lf_check::types::ChildKind::Inline => "state".to_string(),
-                    lf_check::types::ChildKind::Link(target) => format!("link to `{target}`"),
-                    lf_check::types::ChildKind::DynamicLink => "dynamic link".to_string(),
-                    lf_check::types::ChildKind::Barrier => "barrier".to_string(),
-                };
-                item(&child.name, CompletionKind::State, Some(kind))
-            })
+            .map(|child| item(&child.name, CompletionKind::State, Some(child_kind(child))))
             .collect()
     }
 
@@ -533,6 +525,17 @@ pub(crate) fn string_literal(text: &str) -> Option<String> {
     let quote = text.chars().next().filter(|c| *c == '"' || *c == '\'')?;
     let inner = text.strip_prefix(quote)?.strip_suffix(quote)?;
     (!inner.contains(quote) && !inner.contains('\\')).then(|| inner.to_string())
+}
+
+/// What a child of a scope is, in a few words (`state`, ``link to `m` ``, …), for completion
+/// details and signature documentation.
+pub(crate) fn child_kind(child: &lf_check::types::ChildScope) -> String {
+    match &child.kind {
+        lf_check::types::ChildKind::Inline => "state".to_string(),
+        lf_check::types::ChildKind::Link(target) => format!("link to `{target}`"),
+        lf_check::types::ChildKind::DynamicLink => "dynamic link".to_string(),
+        lf_check::types::ChildKind::Barrier => "barrier".to_string(),
+    }
 }
 
 #[cfg(test)]

@@ -428,15 +428,7 @@ fn children(scope: Option<&Scope>) -> Label {
         let list: Vec<String> = scope
             .children
             .iter()
-            .map(|child| {
-                let kind = match &child.kind {
-                    lf_check::types::ChildKind::Inline => "state".to_string(),
-                    lf_check::types::ChildKind::Link(target) => format!("link to `{target}`"),
-                    lf_check::types::ChildKind::DynamicLink => "dynamic link".to_string(),
-                    lf_check::types::ChildKind::Barrier => "barrier".to_string(),
-                };
-                format!("- `{}` ({kind})", child.name)
-            })
+            .map(|child| format!("- `{}` ({})", child.name, crate::script::child_kind(child)))
             .collect();
         documentation.push_str(&format!(
             "\n\nChildren of `{}`:\n{}",

@@ -6,34 +6,9 @@ mod support;
 use lf_ide::completion;
 use support::Fixture;
 
-/// Franka's layout: an app's `services/msg/` beside `statemachines/bundles/<bundle>`; the
-/// bundle's world binds `gripper` to it and names an event of `camera`.
-const BOUND: &str = r#"//- app/services/msg/Grasp.op
-{ float width; float force; } request;
-{ float width; bool grasped; } result;
-string error;
-//- app/services/msg/Release.op
-{} request;
-{} result;
-string error;
-//- app/statemachines/bundles/pick/manifest.json
-{"version": "1.0"}
-//- app/statemachines/bundles/pick/tests/world.toml
-[services.gripper]
-descriptors = ["../../../../services/msg"]
-
-[events.camera.frame]
-value = 1
-//- app/statemachines/bundles/pick/sources/pick.lf
-pick {
-  port Success true
-  entry @{
-    SCRIPT
-  }@
-}
-"#;
-
-/// The same layout without a world: the app's descriptors give types by name to any service.
+/// Franka's layout as in `support::GRIPPER_APP` (a world binds `gripper`), without a world:
+/// the app's descriptors give types by name to any service. Its state's entry script is
+/// `SCRIPT` too.
 const UNBOUND: &str = r#"//- app/services/msg/GetSocketPose.op
 {} request;
 { [16]float socket_pose; } result;
@@ -52,7 +27,7 @@ vision {
 "#;
 
 fn bound(script: &str) -> Fixture {
-    Fixture::workspace(&BOUND.replace("SCRIPT", script))
+    Fixture::workspace(&support::GRIPPER_APP.replace("SCRIPT", script))
 }
 
 fn unbound(script: &str) -> Fixture {
@@ -142,7 +117,7 @@ fn a_local_holding_an_operation_gives_its_handle_and_result_fields() {
 
 #[test]
 fn completion_on_the_script_opening_line_after_non_ascii_text() {
-    let text = BOUND.replace(
+    let text = support::GRIPPER_APP.replace(
         "  entry @{\n    SCRIPT\n  }@",
         "  entry @{ print(\"😀 grip\") service(\"gripper\").operation(\"$0\") }@",
     );
@@ -226,7 +201,7 @@ fn an_unknown_operation_of_a_bound_service_has_a_quick_fix() {
 
 #[test]
 fn conditions_know_services_too() {
-    let text = BOUND.replace(
+    let text = support::GRIPPER_APP.replace(
         "  port Success true",
         "  port Success service(\"gripper\").operation(\"grasp\").result.gra$0sped",
     );
@@ -239,7 +214,8 @@ fn conditions_know_services_too() {
 #[test]
 fn conditions_complete_services_operations_and_fields() {
     let condition = |written: &str| {
-        let text = BOUND.replace("  port Success true", &format!("  port Success {written}"));
+        let text = support::GRIPPER_APP
+            .replace("  port Success true", &format!("  port Success {written}"));
         labels(&Fixture::workspace(&text))
     };
     assert_eq!(condition("service(\"$0\")"), vec!["camera", "gripper"]);
@@ -263,7 +239,7 @@ fn conditions_complete_services_operations_and_fields() {
 
 #[test]
 fn crlf_files_complete_at_the_same_places() {
-    let text = BOUND
+    let text = support::GRIPPER_APP
         .replace(
             "SCRIPT",
             "local g = service(\"gripper\").operation(\"grasp\")\n    print(g.result.$0)",
@@ -271,7 +247,7 @@ fn crlf_files_complete_at_the_same_places() {
         .replace('\n', "\r\n");
     let got = labels(&Fixture::workspace(&text));
     assert_eq!(got, vec!["width", "grasped"]);
-    let text = BOUND
+    let text = support::GRIPPER_APP
         .replace(
             "SCRIPT",
             "local g = service(\"gripper\").operation(\"gra$0sp\")",

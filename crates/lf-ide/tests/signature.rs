@@ -399,35 +399,10 @@ fn every_call_in_frankas_scripts_gets_the_signature_of_its_callee() {
     assert!(answered >= robot, "{answered}");
 }
 
-/// Franka's layout with RaceCom descriptors: the world binds `gripper` to `services/msg` and
-/// names an event of `camera`.
-const SERVICES: &str = r#"//- app/services/msg/Grasp.op
-{ float width; float force; } request;
-{ float width; bool grasped; } result;
-string error;
-//- app/services/msg/Release.op
-{} request;
-{} result;
-string error;
-//- app/statemachines/bundles/pick/manifest.json
-{"version": "1.0"}
-//- app/statemachines/bundles/pick/tests/world.toml
-[services.gripper]
-descriptors = ["../../../../services/msg"]
-
-[events.camera.frame]
-value = 1
-//- app/statemachines/bundles/pick/sources/pick.lf
-pick {
-  port Success true
-  entry @{
-    SCRIPT
-  }@
-}
-"#;
-
+/// Signature help at the cursor in Franka's layout with RaceCom descriptors: the world binds
+/// `gripper` to `services/msg` and names an event of `camera`.
 fn with_services(script: &str) -> SignatureHelp {
-    let fixture = Fixture::workspace(&SERVICES.replace("SCRIPT", script));
+    let fixture = Fixture::workspace(&support::GRIPPER_APP.replace("SCRIPT", script));
     signature_help(&fixture.snapshot, &fixture.file, fixture.offset)
         .unwrap_or_else(|| panic!("no signature help in {script:?}"))
 }

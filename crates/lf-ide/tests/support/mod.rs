@@ -171,3 +171,31 @@ fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
 }
+
+/// Franka's layout: an app's `services/msg/` beside `statemachines/bundles/<bundle>`, with a
+/// gripper service bound to those RaceCom descriptors by the bundle's world, a camera event the
+/// world publishes, and one state whose entry script is `SCRIPT` (replace it).
+pub const GRIPPER_APP: &str = r#"//- app/services/msg/Grasp.op
+{ float width; float force; } request;
+{ float width; bool grasped; } result;
+string error;
+//- app/services/msg/Release.op
+{} request;
+{} result;
+string error;
+//- app/statemachines/bundles/pick/manifest.json
+{"version": "1.0"}
+//- app/statemachines/bundles/pick/tests/world.toml
+[services.gripper]
+descriptors = ["../../../../services/msg"]
+
+[events.camera.frame]
+value = 1
+//- app/statemachines/bundles/pick/sources/pick.lf
+pick {
+  port Success true
+  entry @{
+    SCRIPT
+  }@
+}
+"#;
