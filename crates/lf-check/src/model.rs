@@ -180,7 +180,8 @@ pub struct StateInfo {
     /// Where its `where` keyword starts: from there on, the parent's scope applies.
     pub where_start: Option<u32>,
     /// The scope of its conditions (and of its children's `where` values); inline states only.
-    pub scope: Option<Scope>,
+    /// Shared with the Lua facts cache, which keys each script's facts by its state's scope.
+    pub scope: Option<Arc<Scope>>,
 }
 
 /// One `entry`/`exit`/`action` script block of a state, as the Lua analysis saw it.
@@ -401,7 +402,11 @@ impl FileModel {
             .map(|(name, target)| (name.as_str(), target))
             .collect();
         let mut interfaces: HashMap<String, MachineInterface> = HashMap::new();
-        for scope in self.states.iter().filter_map(|state| state.scope.as_ref()) {
+        for scope in self
+            .states
+            .iter()
+            .filter_map(|state| state.scope.as_deref())
+        {
             for child in &scope.children {
                 let crate::types::ChildKind::Link(target) = &child.kind else {
                     continue;
@@ -445,7 +450,7 @@ impl FileModel {
     pub fn linked(&self, target: &str) -> Option<&crate::types::ChildScope> {
         self.states
             .iter()
-            .filter_map(|state| state.scope.as_ref())
+            .filter_map(|state| state.scope.as_deref())
             .flat_map(|scope| &scope.children)
             .find(|child| {
                 child.ports.is_some()
@@ -560,7 +565,7 @@ impl FileModel {
 
     /// The scope of the conditions of the state at `path`.
     pub fn scope(&self, path: &[String]) -> Option<&Scope> {
-        self.state(path)?.scope.as_ref()
+        self.state(path)?.scope.as_deref()
     }
 
     /// The innermost state containing `offset` (a cursor right after a closing `}` belongs to
@@ -722,7 +727,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn scope(&self, frame: &Frame) -> Option<&Scope> {
+    fn shared_scope(&self, frame: &Frame) -> Option<&Arc<Scope>> {
         let states = self
             .prior
             .map_or(&self.states[..], |prior| &prior.states[..]);
@@ -735,7 +740,7 @@ impl<'a> Builder<'a> {
         if self.prior.is_none() {
             let scope = state
                 .body()
-                .map(|_| state_scope(state, self.source, self.machines));
+                .map(|_| Arc::new(state_scope(state, self.source, self.machines)));
             self.states.push(StateInfo {
                 path: path.clone(),
                 span: state.span,
@@ -904,14 +909,14 @@ impl<'a> Builder<'a> {
             return;
         }
         // Facts at base 0, shared with the cache: only what this file keeps is moved to `base`.
-        let scope = self.scope(frame);
+        let scope = self.shared_scope(frame);
         let services = self.machines.services();
         let facts = match self.walk.cache_scripts {
             true => sema::analyse_cached(content, scope, services),
             false => Arc::new(sema::analyse_in(
                 content,
                 0,
-                scope,
+                scope.map(Arc::as_ref),
                 services.map(Arc::as_ref),
             )),
         };

@@ -253,7 +253,7 @@ struct FactsCache {
 }
 
 /// The facts of one script text in the scope (and with the services) they were found in.
-type ScopedFacts = (Option<Scope>, Option<Arc<Catalog>>, Arc<ScriptFacts>);
+type ScopedFacts = (Option<Arc<Scope>>, Option<Arc<Catalog>>, Arc<ScriptFacts>);
 
 /// Whether two builds see the same services (the catalog of one bundle is one `Arc`).
 fn same_services(a: Option<&Arc<Catalog>>, b: Option<&Arc<Catalog>>) -> bool {
@@ -274,7 +274,7 @@ static FACTS: Mutex<Option<FactsCache>> = Mutex::new(None);
 /// [`LocalInfo::shifted`]).
 pub fn analyse_cached(
     content: &str,
-    scope: Option<&Scope>,
+    scope: Option<&Arc<Scope>>,
     services: Option<&Arc<Catalog>>,
 ) -> Arc<ScriptFacts> {
     let lock = || FACTS.lock().unwrap_or_else(|p| p.into_inner());
@@ -286,7 +286,9 @@ pub fn analyse_cached(
                 .iter()
                 .find(|(s, c, _)| {
                     let same_scope = match (s, scope) {
-                        (Some(known), Some(scope)) => known.same_but_positions(scope),
+                        (Some(known), Some(scope)) => {
+                            Arc::ptr_eq(known, scope) || known.same_but_positions(scope)
+                        }
                         (known, scope) => known.is_none() && scope.is_none(),
                     };
                     same_scope && same_services(c.as_ref(), services)
@@ -296,7 +298,12 @@ pub fn analyse_cached(
     if let Some(facts) = found {
         return facts;
     }
-    let facts = Arc::new(analyse_in(content, 0, scope, services.map(Arc::as_ref)));
+    let facts = Arc::new(analyse_in(
+        content,
+        0,
+        scope.map(Arc::as_ref),
+        services.map(Arc::as_ref),
+    ));
     let mut guard = lock();
     let cache = guard.get_or_insert_with(|| FactsCache {
         entries: HashMap::new(),

@@ -73,7 +73,7 @@ fn state(state_node: &ast::State, inferer: &mut Inferer, model: &FileModel) {
     let source = inferer.source;
     let Some(scope) = model
         .state_named_at(state_node.name.span.start)
-        .and_then(|info| info.scope.as_ref())
+        .and_then(|info| info.scope.as_deref())
     else {
         return;
     };
