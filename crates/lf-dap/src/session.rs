@@ -237,16 +237,11 @@ impl Session {
         let Some(changes) = self.changes.get(&step).filter(|c| !c.variables.is_empty()) else {
             return Ok(());
         };
-        let mut snapshot = self.runner.snapshot().clone();
-        for (node, path, value) in &changes.variables {
-            crate::view::set_at(
-                &mut snapshot.instances[node.index()].variable,
-                path,
-                value.clone(),
-            )?;
-        }
-        self.runner.restore(snapshot);
-        Ok(())
+        let changed = changes
+            .variables
+            .iter()
+            .map(|(n, p, v)| (*n, p.as_slice(), v));
+        set_variables(&mut self.runner, changed)
     }
 
     /// Re-runs the current step capturing note `k` (and, with `set`, changing a Lua local
@@ -857,13 +852,7 @@ impl Session {
         path: &[crate::view::PathStep],
         value: Value,
     ) -> Result<Value, String> {
-        let mut snapshot = self.runner.snapshot().clone();
-        crate::view::set_at(
-            &mut snapshot.instances[node.index()].variable,
-            path,
-            value.clone(),
-        )?;
-        self.runner.restore(snapshot);
+        set_variables(&mut self.runner, [(node, path, &value)])?;
         if let Some(capture) = self.stop.as_mut().and_then(|s| s.capture.as_mut()) {
             crate::view::set_at(
                 &mut capture.snapshot.instances[node.index()].variable,
@@ -910,4 +899,21 @@ impl Session {
         self.printed = None;
         self.breakpoints.reset_hits();
     }
+}
+
+/// Sets fields (or whole values) of states' `variable`s in the runner's current state.
+fn set_variables<'c>(
+    runner: &mut Runner,
+    changes: impl IntoIterator<Item = (NodeId, &'c [PathStep], &'c Value)>,
+) -> Result<(), String> {
+    let mut snapshot = runner.snapshot().clone();
+    for (node, path, value) in changes {
+        crate::view::set_at(
+            &mut snapshot.instances[node.index()].variable,
+            path,
+            value.clone(),
+        )?;
+    }
+    runner.restore(snapshot);
+    Ok(())
 }

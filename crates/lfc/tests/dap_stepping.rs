@@ -79,10 +79,7 @@ fn next_step_in_step_out() {
 fn step_back_and_reverse_continue_land_where_the_forward_run_was() {
     let mut client = Client::start();
     let file = fixture("counter.lf");
-    client.launch(json!({ "program": file }));
-    client.set_breakpoints(&file, &[12]);
-    client.request("configurationDone", json!({}));
-    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let thread = client.run_to(&file, &[12]);
     let first = picture(&mut client, thread);
     // Forward: the end of step 1, then the breakpoint in step 2.
     client.request("next", json!({ "threadId": thread }));
@@ -184,10 +181,7 @@ fn reverse_continue_reaches_a_hit_in_the_first_step() {
 fn a_changed_local_stays_changed_when_stepping_back_and_forth() {
     let mut client = Client::start();
     let file = fixture("counter.lf");
-    client.launch(json!({ "program": file }));
-    client.set_breakpoints(&file, &[12]);
-    client.request("configurationDone", json!({}));
-    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let thread = client.run_to(&file, &[12]);
     // Step 1, line 12: before = 0; make it 2, so the step ends with variable 3.
     let lua = client.stack(thread)[0]["id"].as_i64().unwrap();
     let locals = client.request("scopes", json!({ "frameId": lua }))["scopes"][0]

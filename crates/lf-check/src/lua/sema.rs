@@ -881,16 +881,7 @@ impl Walker<'_> {
             return Value::Unknown;
         };
         match value {
-            Value::Root(decl, mut fields) => {
-                fields.push(word);
-                self.check_field(span, decl_word(decl), self.root_ty(decl), &fields);
-                self.facts.uses.push(LuaUse::Member {
-                    span,
-                    decl,
-                    fields: fields.clone(),
-                });
-                Value::Root(decl, fields)
-            }
+            Value::Root(decl, fields) => self.root_member(span, decl, fields, word),
             Value::ChildResult(child, mut fields) => {
                 fields.push(word);
                 let ty = self
@@ -981,21 +972,31 @@ impl Walker<'_> {
         }
     }
 
+    /// The field `word` (at `span`) after `parameter.a…` / `result…` / `variable…`, written
+    /// `.word` or `["word"]`: checked against the declared type and recorded as a use.
+    fn root_member(
+        &mut self,
+        span: Span,
+        decl: TypeDeclKind,
+        mut fields: Vec<String>,
+        word: String,
+    ) -> Value {
+        fields.push(word);
+        self.check_field(span, decl_word(decl), self.root_ty(decl), &fields);
+        self.facts.uses.push(LuaUse::Member {
+            span,
+            decl,
+            fields: fields.clone(),
+        });
+        Value::Root(decl, fields)
+    }
+
     /// `value[key]`: a string key names a field (`parameter["end"]`); other keys index arrays.
     fn bracket(&mut self, value: Value, key: &Expression) -> Value {
         if let Expression::String(token) = key {
             if let Some((span, word)) = self.string(token) {
                 match value {
-                    Value::Root(decl, mut fields) => {
-                        fields.push(word);
-                        self.check_field(span, decl_word(decl), self.root_ty(decl), &fields);
-                        self.facts.uses.push(LuaUse::Member {
-                            span,
-                            decl,
-                            fields: fields.clone(),
-                        });
-                        return Value::Root(decl, fields);
-                    }
+                    Value::Root(decl, fields) => return self.root_member(span, decl, fields, word),
                     _ => return Value::Unknown,
                 }
             }

@@ -222,6 +222,16 @@ impl Client {
         }
     }
 
+    /// Launches `file` with breakpoints at `lines` and runs to the first: the stopped thread.
+    pub fn run_to(&mut self, file: &str, lines: &[u32]) -> i64 {
+        self.launch(json!({ "program": file }));
+        self.set_breakpoints(file, lines);
+        self.request("configurationDone", json!({}));
+        self.stopped()["threadId"]
+            .as_i64()
+            .expect("a stopped event names its thread")
+    }
+
     pub fn stopped(&mut self) -> Value {
         self.event("stopped")["body"].clone()
     }
