@@ -314,28 +314,10 @@ fn a_local_shadowing_a_robot_function_is_not_it() {
     assert_eq!(at("local say = print\n      say(1, $0)").0, "print(...)");
 }
 
-/// Every `.lf` source of Franka's corpus.
-fn corpus_sources() -> Vec<std::path::PathBuf> {
-    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
-        for entry in std::fs::read_dir(dir).expect("corpus folder").flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "lf") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(std::path::Path::new(lf_test_support::CORPUS), &mut out);
-    out.sort();
-    out
-}
-
 #[test]
 fn every_call_in_frankas_scripts_gets_the_signature_of_its_callee() {
     use lf_check::lua::tokens::{classify, LuaClass};
-    let sources = corpus_sources();
+    let sources = lf_test_support::corpus_lf_files("");
     assert!(sources.len() >= 11, "{sources:?}");
     let (mut answered, mut robot) = (0, 0);
     for path in sources {

@@ -36,7 +36,7 @@ fn bench(c: &mut Criterion) {
     });
     group.finish();
 
-    let corpus: Vec<String> = corpus_files()
+    let corpus: Vec<String> = lf_test_support::corpus_lf_files("the_reference_platform")
         .iter()
         .filter_map(|p| std::fs::read_to_string(p).ok())
         .collect();
@@ -52,22 +52,6 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
-}
-
-fn corpus_files() -> Vec<std::path::PathBuf> {
-    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
-        for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "lf") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(&lf_test_support::corpus("the_reference_platform"), &mut out);
-    out
 }
 
 criterion_group!(benches, bench);

@@ -16,6 +16,27 @@ pub fn corpus(relative: &str) -> PathBuf {
     PathBuf::from(CORPUS).join(relative)
 }
 
+/// Every `.lf` file below `relative` inside [`CORPUS`], sorted. Panics naming the folder if it
+/// cannot be read: a suite without its corpus must fail, not pass on nothing.
+pub fn corpus_lf_files(relative: &str) -> Vec<PathBuf> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<PathBuf>) {
+        let entries = std::fs::read_dir(dir)
+            .unwrap_or_else(|e| panic!("cannot read the corpus folder {}: {e}", dir.display()));
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "lf") {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&corpus(relative), &mut out);
+    out.sort();
+    out
+}
+
 /// The one snapshot form of diagnostics, for every suite: a line each,
 /// `line:col-line:col severity[CODE] message` (1-based, columns in Unicode scalars), or
 /// `(no diagnostics)`.

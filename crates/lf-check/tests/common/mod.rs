@@ -2,29 +2,15 @@
 
 use std::path::{Path, PathBuf};
 
-use lf_test_support::CORPUS;
-
 pub use lf_test_support::render_diagnostics as render;
 
 /// The 11 official `.lf` sources of the corpus (files in a `sources/` folder), sorted.
 #[allow(dead_code)] // not every test file walks the corpus
 pub fn corpus_sources() -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "lf")
-                && path.parent().is_some_and(|p| p.ends_with("sources"))
-            {
-                files.push(path);
-            }
-        }
-    }
-    files.sort();
-    files
+    lf_test_support::corpus_lf_files("the_reference_platform")
+        .into_iter()
+        .filter(|path| path.parent().is_some_and(|p| p.ends_with("sources")))
+        .collect()
 }
 
 /// Asserts that every code starting with `family` (`"LF2"`) has a failing fixture (file stem
