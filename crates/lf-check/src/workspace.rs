@@ -11,6 +11,7 @@ use crate::{
 };
 use lf_syntax::{Code, Diagnostic, LineIndex, Parse, Span};
 use std::{
+    collections::HashMap,
     path::{Path, PathBuf},
     sync::Arc,
 };
@@ -193,7 +194,7 @@ impl Workspace {
         let mut loader = Loader {
             access: access.as_ref(),
             bundles: Vec::new(),
-            pending: Vec::new(),
+            pending: Pending::default(),
         };
         for path in paths {
             loader.add(&normalize(path))?;
@@ -205,12 +206,14 @@ impl Workspace {
             pending,
             ..
         } = loader;
+        let pending = pending.files;
 
         let parsed = parse_all(access.as_ref(), &pending, &options);
         let mut files = Vec::with_capacity(parsed.len());
         for (index, (pending, file)) in pending.into_iter().zip(parsed).enumerate() {
             let Loaded {
                 text,
+                line_index,
                 parse,
                 outline,
             } = match file {
@@ -234,7 +237,7 @@ impl Workspace {
                 .files
                 .push(FileId(index as u32));
             files.push(Some(SourceFile {
-                line_index: Arc::new(LineIndex::new(&text)),
+                line_index,
                 text,
                 parse,
                 outline,
@@ -274,13 +277,13 @@ impl Workspace {
         let mut loader = Loader {
             access,
             bundles: Vec::new(),
-            pending: Vec::new(),
+            pending: Pending::default(),
         };
         for path in paths {
             // A missing or unreadable root contributes nothing; load() reports it.
             let _ = loader.add(&normalize(path));
         }
-        let mut found: Vec<PathBuf> = loader.pending.into_iter().map(|p| p.path).collect();
+        let mut found: Vec<PathBuf> = loader.pending.files.into_iter().map(|p| p.path).collect();
         found.sort();
         found.dedup();
         found
@@ -433,7 +436,7 @@ impl Workspace {
                 let revision = self.bump();
                 if let Some(file) = self.files[id.0 as usize].as_mut() {
                     file.revision = revision;
-                    file.line_index = Arc::new(LineIndex::new(&loaded.text));
+                    file.line_index = loaded.line_index;
                     file.text = loaded.text;
                     file.parse = loaded.parse;
                     file.outline = loaded.outline;
@@ -446,6 +449,7 @@ impl Workspace {
                 };
                 let Some(Loaded {
                     text,
+                    line_index,
                     parse,
                     outline,
                 }) = read_and_parse(self.access.as_ref(), &path)
@@ -460,7 +464,7 @@ impl Workspace {
                     bundle,
                     requested,
                     revision,
-                    line_index: Arc::new(LineIndex::new(&text)),
+                    line_index,
                     text,
                     parse,
                     outline,
@@ -479,12 +483,13 @@ impl Workspace {
         let mut loader = Loader {
             access: self.access.as_ref(),
             bundles: std::mem::take(&mut self.bundles),
-            pending: Vec::new(),
+            pending: Pending::default(),
         };
         let result = loader.add(&path);
         let Loader {
             bundles, pending, ..
         } = loader;
+        let pending = pending.files;
         self.bundles = bundles;
         result?;
         self.reload_services();
@@ -500,6 +505,7 @@ impl Workspace {
             }
             let Some(Loaded {
                 text,
+                line_index,
                 parse,
                 outline,
             }) = read_and_parse(self.access.as_ref(), &pending.path)
@@ -514,7 +520,7 @@ impl Workspace {
                 bundle: pending.bundle,
                 requested: pending.requested,
                 revision,
-                line_index: Arc::new(LineIndex::new(&text)),
+                line_index,
                 text,
                 parse,
                 outline,
@@ -565,10 +571,35 @@ struct PendingFile {
     requested: bool,
 }
 
+/// The files found so far, in the order found, each once. Indexed by path: a workspace of a
+/// thousand files asked `any()` over the list for each new one, a quadratic walk of path
+/// components on the loader's one thread.
+#[derive(Default)]
+struct Pending {
+    files: Vec<PendingFile>,
+    index: HashMap<PathBuf, usize>,
+}
+
+impl Pending {
+    /// Queues `path` unless it is queued already; returns its entry either way.
+    fn add(&mut self, path: PathBuf, bundle: BundleId, requested: bool) -> &mut PendingFile {
+        let next = self.files.len();
+        let at = *self.index.entry(path.clone()).or_insert(next);
+        if at == next {
+            self.files.push(PendingFile {
+                path,
+                bundle,
+                requested,
+            });
+        }
+        &mut self.files[at]
+    }
+}
+
 struct Loader<'a> {
     access: &'a dyn FileAccess,
     bundles: Vec<Bundle>,
-    pending: Vec<PendingFile>,
+    pending: Pending,
 }
 
 impl Loader<'_> {
@@ -625,14 +656,7 @@ impl Loader<'_> {
             }
             _ => self.add_bundle(&parent, BundleKind::Loose, false),
         };
-        match self.pending.iter_mut().find(|p| p.path == path) {
-            Some(pending) => pending.requested = true,
-            None => self.pending.push(PendingFile {
-                path: path.to_path_buf(),
-                bundle,
-                requested: true,
-            }),
-        }
+        self.pending.add(path.to_path_buf(), bundle, true).requested = true;
         Ok(())
     }
 
@@ -739,7 +763,7 @@ impl Loader<'_> {
             let id = BundleId(index as u32);
             if requested && !self.bundles[index].requested {
                 self.bundles[index].requested = true;
-                for pending in self.pending.iter_mut().filter(|p| p.bundle == id) {
+                for pending in self.pending.files.iter_mut().filter(|p| p.bundle == id) {
                     pending.requested = true;
                 }
             }
@@ -789,13 +813,7 @@ impl Loader<'_> {
             }
         };
         for path in sources {
-            if !self.pending.iter().any(|p| p.path == path) {
-                self.pending.push(PendingFile {
-                    path,
-                    bundle: id,
-                    requested,
-                });
-            }
+            self.pending.add(path, id, requested);
         }
         self.bundles.push(bundle);
         id
@@ -915,9 +933,10 @@ fn read_manifest(access: &dyn FileAccess, dir: &Path, name: &str) -> ManifestRea
     }
 }
 
-/// A file as read: its text, its parse (unless dropped) and its outline.
+/// A file as read: its text and lines, its parse (unless dropped) and its outline.
 struct Loaded {
     text: Arc<str>,
+    line_index: Arc<LineIndex>,
     parse: Option<Arc<Parse>>,
     outline: Arc<Outline>,
 }
@@ -951,6 +970,7 @@ fn read_and_parse_with(
     // again would give a different answer.
     let parse = (!options.drop_syntax || !valid_utf8).then_some(parse);
     Ok(Loaded {
+        line_index: Arc::new(LineIndex::new(&text)),
         text,
         parse,
         outline,

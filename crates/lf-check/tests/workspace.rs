@@ -392,3 +392,34 @@ fn a_buffer_with_its_parse_is_not_parsed_again() {
     );
     assert_eq!(&*file.text, OTHER);
 }
+
+#[test]
+fn a_file_reached_by_several_given_paths_is_loaded_once_and_requested() {
+    let dir = TempDir::new("given-twice");
+    dir.write("ws/b/manifest.json", "{\"version\": \"1\"}");
+    let wait = dir.write("ws/b/sources/wait.lf", WAIT);
+    dir.write("ws/b/sources/app.lf", APP);
+    dir.write("ws/c/manifest.json", "{\"version\": \"1\"}");
+    dir.write("ws/c/sources/other.lf", OTHER);
+    // The file alone first (its bundle and siblings become context), then its folder, its
+    // bundle and the file again.
+    let paths = [
+        wait.clone(),
+        dir.0.join("ws"),
+        dir.0.join("ws/b"),
+        wait.clone(),
+    ];
+    let files = Arc::new(Overlay::new(DiskFiles));
+    let ws = Workspace::load(files.clone(), &paths, Options::default()).expect("loads");
+    let mut loaded: Vec<(String, bool)> = ws
+        .files()
+        .map(|(_, f)| (f.stem().to_string(), f.requested))
+        .collect();
+    loaded.sort();
+    let expected = [("app", true), ("other", true), ("wait", true)];
+    let expected: Vec<(String, bool)> = expected.iter().map(|(s, r)| (s.to_string(), *r)).collect();
+    assert_eq!(loaded, expected);
+    assert_eq!(Workspace::source_paths(files.as_ref(), &paths).len(), 3);
+    let report = Analysis::new(ws).check();
+    assert_eq!(report.files, 3, "{report:#?}");
+}
