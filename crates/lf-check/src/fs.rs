@@ -1,7 +1,7 @@
 //! File access through one trait: the disk for the CLI, the disk plus open buffers for the
 //! language server (an open buffer's unsaved text wins over the file on disk).
 
-use lf_syntax::Parse;
+use lf_syntax::{LineIndex, Parse};
 use std::{
     collections::BTreeMap,
     io,
@@ -32,10 +32,10 @@ pub trait FileAccess: Send + Sync {
     fn read_dir(&self, path: &Path) -> io::Result<Vec<DirEntry>>;
     /// Whether `path` is a file or folder; `None` if it does not exist.
     fn kind(&self, path: &Path) -> Option<EntryKind>;
-    /// The text of `path` with a parse of exactly that text, if the implementation already has
-    /// one (the language server parses a buffer before analysing it); the workspace then skips
-    /// parsing it again.
-    fn parsed(&self, _path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
+    /// The text of `path` with its lines and a parse of exactly that text, if the
+    /// implementation already has them (the language server parses a buffer before analysing
+    /// it); the workspace then skips both.
+    fn parsed(&self, _path: &Path) -> Option<Parsed> {
         None
     }
 }
@@ -92,8 +92,16 @@ pub struct Overlay<F> {
 #[derive(Debug)]
 struct Buffer {
     text: Arc<str>,
-    /// A parse of `text`, when the owner of the buffer had one.
-    parse: Option<Arc<Parse>>,
+    /// The lines and a parse of `text`, when the owner of the buffer had them.
+    parsed: Option<(Arc<LineIndex>, Arc<Parse>)>,
+}
+
+/// A text with its lines and its parse, as the owner of a buffer already has them.
+#[derive(Clone, Debug)]
+pub struct Parsed {
+    pub text: Arc<str>,
+    pub line_index: Arc<LineIndex>,
+    pub parse: Arc<Parse>,
 }
 
 impl<F: FileAccess> Overlay<F> {
@@ -109,15 +117,20 @@ impl<F: FileAccess> Overlay<F> {
         self.insert(path.as_ref(), text.into(), None);
     }
 
-    /// Sets the text of `path` with its parse, which the workspace then reuses.
-    pub fn set_parsed(&self, path: impl AsRef<Path>, text: Arc<str>, parse: Arc<Parse>) {
-        self.insert(path.as_ref(), text, Some(parse));
+    /// Sets the text of `path` with its lines and parse, which the workspace then reuses.
+    pub fn set_parsed(&self, path: impl AsRef<Path>, parsed: Parsed) {
+        let Parsed {
+            text,
+            line_index,
+            parse,
+        } = parsed;
+        self.insert(path.as_ref(), text, Some((line_index, parse)));
     }
 
-    fn insert(&self, path: &Path, text: Arc<str>, parse: Option<Arc<Parse>>) {
+    fn insert(&self, path: &Path, text: Arc<str>, parsed: Option<(Arc<LineIndex>, Arc<Parse>)>) {
         let key = normalize(path);
         if let Ok(mut buffers) = self.buffers.write() {
-            buffers.insert(key, Buffer { text, parse });
+            buffers.insert(key, Buffer { text, parsed });
         }
     }
 
@@ -146,10 +159,15 @@ impl<F: FileAccess> FileAccess for Overlay<F> {
         self.base.read(path)
     }
 
-    fn parsed(&self, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
+    fn parsed(&self, path: &Path) -> Option<Parsed> {
         let buffers = self.buffers.read().ok()?;
         let buffer = buffers.get(&normalize(path))?;
-        Some((buffer.text.clone(), buffer.parse.clone()?))
+        let (line_index, parse) = buffer.parsed.clone()?;
+        Some(Parsed {
+            text: buffer.text.clone(),
+            line_index,
+            parse,
+        })
     }
 
     fn read_dir(&self, path: &Path) -> io::Result<Vec<DirEntry>> {
@@ -207,7 +225,7 @@ impl<T: FileAccess + ?Sized> FileAccess for std::sync::Arc<T> {
     fn kind(&self, path: &Path) -> Option<EntryKind> {
         (**self).kind(path)
     }
-    fn parsed(&self, path: &Path) -> Option<(Arc<str>, Arc<Parse>)> {
+    fn parsed(&self, path: &Path) -> Option<Parsed> {
         (**self).parsed(path)
     }
 }

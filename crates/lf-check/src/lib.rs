@@ -35,7 +35,7 @@ pub use lf_model::manifest;
 
 pub use analysis::{Analysis, Document, FileAnalysis, LinkInfo, LinkTarget, Report};
 pub use config::{ConfigError, Level, Severities};
-pub use fs::{DiskFiles, FileAccess, Overlay};
+pub use fs::{DiskFiles, FileAccess, Overlay, Parsed};
 pub use interface::{MachineInterface, Machines, Origin};
 pub use library::Library;
 pub use ty::Ty;

@@ -950,25 +950,28 @@ fn read_and_parse_with(
     path: &Path,
     options: &Options,
 ) -> std::io::Result<Loaded> {
-    let (text, parse, valid_utf8) = match access.parsed(path) {
-        Some((text, parse)) => (text, parse, true),
-        None => {
-            let bytes = access.read(path)?;
-            let mut parse = lf_syntax::parse_bytes(&bytes);
-            if options.drop_tokens {
-                parse.tokens = Vec::new();
-            }
-            let (text, valid_utf8): (Arc<str>, bool) = match String::from_utf8(bytes) {
-                Ok(text) => (text.into(), true),
-                Err(error) => (String::from_utf8_lossy(error.as_bytes()).into(), false),
-            };
-            (text, Arc::new(parse), valid_utf8)
-        }
+    if let Some(parsed) = access.parsed(path) {
+        let outline = Arc::new(Outline::of(&parsed.parse.file));
+        return Ok(Loaded {
+            text: parsed.text,
+            line_index: parsed.line_index,
+            parse: (!options.drop_syntax).then_some(parsed.parse),
+            outline,
+        });
+    }
+    let bytes = access.read(path)?;
+    let mut parse = lf_syntax::parse_bytes(&bytes);
+    if options.drop_tokens {
+        parse.tokens = Vec::new();
+    }
+    let (text, valid_utf8): (Arc<str>, bool) = match String::from_utf8(bytes) {
+        Ok(text) => (text.into(), true),
+        Err(error) => (String::from_utf8_lossy(error.as_bytes()).into(), false),
     };
     let outline = Arc::new(Outline::of(&parse.file));
     // Text that is not UTF-8 keeps its parse (LF0001, an empty AST): parsing the lossy text
     // again would give a different answer.
-    let parse = (!options.drop_syntax || !valid_utf8).then_some(parse);
+    let parse = (!options.drop_syntax || !valid_utf8).then(|| Arc::new(parse));
     Ok(Loaded {
         line_index: Arc::new(LineIndex::new(&text)),
         text,

@@ -364,8 +364,9 @@ fn incremental_results_equal_a_fresh_analysis_after_every_edit() {
     );
 }
 
-/// A buffer set with its parse is analysed from that very parse (the language server parses each
-/// edit once), and a buffer set as text alone is parsed by the workspace.
+/// A buffer set with its parse and lines is analysed from that very parse and indexed by those
+/// lines (the language server parses and indexes each edit once), and a buffer set as text
+/// alone is parsed and indexed by the workspace.
 #[test]
 fn a_buffer_with_its_parse_is_not_parsed_again() {
     let dir = TempDir::new("parsed");
@@ -373,13 +374,23 @@ fn a_buffer_with_its_parse_is_not_parsed_again() {
     let path = dir.0.join("b/sources/other.lf");
     let text = format!("{OTHER}-- edited\n");
     let parse = Arc::new(lf_syntax::parse(&text));
-    files.set_parsed(&path, Arc::from(text.as_str()), parse.clone());
+    let line_index = Arc::new(lf_syntax::LineIndex::new(&text));
+    let parsed = lf_check::Parsed {
+        text: Arc::from(text.as_str()),
+        line_index: line_index.clone(),
+        parse: parse.clone(),
+    };
+    files.set_parsed(&path, parsed);
     analysis.update(&path);
     let id = analysis.workspace().file_id(&path).expect("file");
     let file = analysis.workspace().file(id).expect("file");
     assert!(
         Arc::ptr_eq(&file.syntax(), &parse),
         "the buffer's parse is used"
+    );
+    assert!(
+        Arc::ptr_eq(&file.line_index, &line_index),
+        "the buffer's lines are used"
     );
     assert_eq!(&*file.text, text.as_str());
 
@@ -390,6 +401,8 @@ fn a_buffer_with_its_parse_is_not_parsed_again() {
         !Arc::ptr_eq(&file.syntax(), &parse),
         "text alone is parsed afresh"
     );
+    assert!(!Arc::ptr_eq(&file.line_index, &line_index));
+    assert_eq!(file.line_index.line_count(), OTHER.lines().count() + 1);
     assert_eq!(&*file.text, OTHER);
 }
 

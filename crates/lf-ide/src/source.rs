@@ -20,7 +20,8 @@ pub struct Source {
     pub version: Option<i32>,
     /// The text (lossy for a file that is not UTF-8, whose parse reports LF0001).
     pub text: String,
-    pub line_index: LineIndex,
+    /// Shared with lf-check's copy of an open buffer, which would otherwise index it again.
+    pub line_index: Arc<LineIndex>,
     invalid_utf8: Option<Vec<u8>>,
     parse: OnceLock<Arc<Parse>>,
     /// lf-check's semantic model of this text, once analysed (links resolved, types known).
@@ -40,7 +41,7 @@ impl Source {
         version: Option<i32>,
         text: String,
     ) -> Source {
-        let line_index = LineIndex::new(&text);
+        let line_index = Arc::new(LineIndex::new(&text));
         Source {
             key,
             path,

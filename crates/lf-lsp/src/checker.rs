@@ -8,6 +8,7 @@ use lf_check::{
     Overlay, Workspace,
 };
 use lf_ide::snapshot::LibraryMachine;
+use lf_ide::Source;
 use lf_syntax::Parse;
 use std::collections::BTreeMap;
 use std::io;
@@ -80,11 +81,17 @@ impl Checker {
 
     /// Sets an open buffer's text and its parse; returns the files to re-publish (the buffer's
     /// file first).
-    pub fn set_buffer(&mut self, path: &Path, text: &str, parse: Arc<Parse>) -> Vec<PathBuf> {
+    pub fn set_buffer(&mut self, path: &Path, source: &Source) -> Vec<PathBuf> {
+        let text = source.text.as_str();
         if self.overlay.get(path).as_deref() == Some(text) && self.file_id(path).is_some() {
             return vec![path.to_path_buf()];
         }
-        self.overlay.set_parsed(path, Arc::from(text), parse);
+        let parsed = lf_check::Parsed {
+            text: Arc::from(text),
+            line_index: source.line_index.clone(),
+            parse: source.shared_parse().clone(),
+        };
+        self.overlay.set_parsed(path, parsed);
         self.reload(path)
     }
 

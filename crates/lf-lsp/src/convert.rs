@@ -48,12 +48,27 @@ pub fn offset(source: &Source, position: Position, encoding: Encoding) -> u32 {
 
 /// Applies one `didChange` content change to `text`: a range replacement (positions clamped to
 /// the text, an inverted range read as its reverse) or, without a range, the whole new text.
-pub fn apply_change(text: &mut String, range: Option<Range>, new_text: &str, encoding: Encoding) {
+/// `lines`, when given, must index `text` as it is (the document's own index, which saves
+/// indexing a large buffer again for each keystroke).
+pub fn apply_change(
+    text: &mut String,
+    lines: Option<&LineIndex>,
+    range: Option<Range>,
+    new_text: &str,
+    encoding: Encoding,
+) {
     let Some(range) = range else {
         new_text.clone_into(text);
         return;
     };
-    let index = LineIndex::new(text);
+    let built;
+    let index = match lines {
+        Some(lines) => lines,
+        None => {
+            built = LineIndex::new(text);
+            &built
+        }
+    };
     let offset = |p: Position| {
         let at = LineCol {
             line: p.line,
@@ -285,5 +300,55 @@ pub fn folding_range(fold: lf_ide::outline::Fold) -> lsp::FoldingRange {
             lf_ide::outline::FoldKind::Comment => lsp::FoldingRangeKind::Comment,
         }),
         collapsed_text: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn range(start: (u32, u32), end: (u32, u32)) -> Option<Range> {
+        Some(Range::new(
+            Position::new(start.0, start.1),
+            Position::new(end.0, end.1),
+        ))
+    }
+
+    #[test]
+    fn a_change_reads_positions_with_the_given_index_or_its_own() {
+        let text = "a {\n  ü port p true\n}\n";
+        for encoding in [Encoding::Utf8, Encoding::Utf16, Encoding::Scalar] {
+            let index = LineIndex::new(text);
+            let (mut given, mut own) = (text.to_string(), text.to_string());
+            let at = range((1, 4), (1, 8));
+            apply_change(&mut given, Some(&index), at, "exit", encoding);
+            apply_change(&mut own, None, at, "exit", encoding);
+            assert_eq!(given, own, "{encoding:?}");
+        }
+        let mut text = text.to_string();
+        apply_change(
+            &mut text,
+            None,
+            range((1, 4), (1, 8)),
+            "exit",
+            Encoding::Utf16,
+        );
+        assert_eq!(text, "a {\n  ü exit p true\n}\n");
+        // A second change reads the text the first one left (the caller passes no index).
+        apply_change(
+            &mut text,
+            None,
+            range((0, 0), (0, 0)),
+            "--> ",
+            Encoding::Utf16,
+        );
+        apply_change(
+            &mut text,
+            None,
+            range((2, 1), (2, 1)),
+            " // end",
+            Encoding::Utf16,
+        );
+        assert_eq!(text, "--> a {\n  ü exit p true\n} // end\n");
     }
 }

@@ -434,12 +434,15 @@ impl LanguageServer for Server {
         let uri = params.text_document.uri;
         let too_large = {
             let mut workspace = lock(&self.workspace);
-            let mut text = match workspace.document(&uri) {
-                Some(source) => source.text.clone(),
-                None => String::new(),
+            let (mut text, mut lines) = match workspace.document(&uri) {
+                Some(source) => (source.text.clone(), Some(source.line_index.clone())),
+                None => (String::new(), None),
             };
             for change in params.content_changes {
-                convert::apply_change(&mut text, change.range, &change.text, self.encoding());
+                let (range, encoding) = (change.range, self.encoding());
+                convert::apply_change(&mut text, lines.as_deref(), range, &change.text, encoding);
+                // The document's index fits the text before the first change only.
+                lines = None;
             }
             // Each message is at most 256 MiB, but edits can grow a buffer past what a span
             // addresses (4 GiB); such a buffer is left at its last text rather than lexed.

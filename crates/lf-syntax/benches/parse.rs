@@ -1,4 +1,4 @@
-//! Lexing and lex+parse throughput on a deterministic generated input of 10 MiB (lf-gen), plus
+//! Lexing, lex+parse and line-index throughput on a deterministic generated input of 10 MiB (lf-gen), plus
 //! the corpus as a whole. Run with `cargo bench -p lf-syntax`.
 
 // The allocator `lfc` ships with (see crates/lfc/src/main.rs): the figures are what users get.
@@ -33,6 +33,10 @@ fn bench(c: &mut Criterion) {
                 .diagnostics
                 .len()
         })
+    });
+    // Built for every buffer version an editor sends, before anything is analysed.
+    group.bench_function("line_index", |b| {
+        b.iter(|| lf_syntax::LineIndex::new(black_box(&text)).line_count())
     });
     group.finish();
 

@@ -34,24 +34,26 @@ pub struct LineIndex {
 
 impl LineIndex {
     pub fn new(text: &str) -> LineIndex {
-        let mut line_starts = vec![0];
-        let mut wide_lines = Vec::new();
-        let mut line_is_wide = false;
-        for (offset, byte) in text.bytes().enumerate() {
-            if byte >= 0x80 {
-                line_is_wide = true;
-            }
-            if byte == b'\n' {
-                if line_is_wide {
-                    wide_lines.push(line_starts.len() as u32 - 1);
-                }
-                line_is_wide = false;
-                line_starts.push(offset as u32 + 1);
-            }
-        }
-        if line_is_wide {
-            wide_lines.push(line_starts.len() as u32 - 1);
-        }
+        // Built for every buffer version an editor sends: line ends are found with memchr, and
+        // lines are scanned for non-ASCII bytes only when the text has any, several times
+        // faster than one byte at a time (`cargo bench -p lf-syntax --bench parse`).
+        let bytes = text.as_bytes();
+        let mut line_starts = Vec::with_capacity(bytes.len() / 24 + 1);
+        line_starts.push(0);
+        line_starts.extend(memchr::memchr_iter(b'\n', bytes).map(|end| end as u32 + 1));
+        let wide_lines = match text.is_ascii() {
+            true => Vec::new(),
+            false => (0..line_starts.len())
+                .filter(|&line| {
+                    let start = line_starts[line] as usize;
+                    let end = line_starts
+                        .get(line + 1)
+                        .map_or(bytes.len(), |&e| e as usize);
+                    !bytes[start..end].is_ascii()
+                })
+                .map(|line| line as u32)
+                .collect(),
+        };
         LineIndex {
             line_starts,
             wide_lines,
@@ -259,5 +261,39 @@ mod tests {
             emoji
         );
         assert_eq!(index.line_col(TEXT, emoji + 1, Encoding::Utf8).column, 2);
+    }
+
+    /// The index as the byte-at-a-time definition gives it: every line start, and each line
+    /// (its `\n` excluded) that holds a byte ≥ 0x80.
+    fn by_bytes(text: &str) -> (Vec<u32>, Vec<u32>) {
+        let mut starts = vec![0];
+        let mut wide = Vec::new();
+        let mut line_is_wide = false;
+        for (offset, byte) in text.bytes().enumerate() {
+            line_is_wide |= byte >= 0x80;
+            if byte == b'\n' {
+                if line_is_wide {
+                    wide.push(starts.len() as u32 - 1);
+                }
+                line_is_wide = false;
+                starts.push(offset as u32 + 1);
+            }
+        }
+        if line_is_wide {
+            wide.push(starts.len() as u32 - 1);
+        }
+        (starts, wide)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn lines_and_wide_lines_match_the_byte_definition(
+            text in "([a-z ]{0,5}|\r|\n|\r\n|状|😀|é){0,40}"
+        ) {
+            let index = LineIndex::new(&text);
+            let (starts, wide) = by_bytes(&text);
+            proptest::prop_assert_eq!(&index.line_starts, &starts);
+            proptest::prop_assert_eq!(&index.wide_lines, &wide);
+        }
     }
 }
