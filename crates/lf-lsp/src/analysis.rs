@@ -37,7 +37,7 @@ pub fn changed(
 ) -> Vec<Published> {
     let paths: Vec<PathBuf> = match change {
         Change::Buffer(source) => match &source.path {
-            Some(path) => checker.set_buffer(path, &source),
+            Some(path) => checker.set_buffer(path, source),
             // Not a file (e.g. `untitled:`): syntax diagnostics only.
             None => return vec![syntax_only(source, encoding)],
         },
