@@ -375,9 +375,9 @@ impl FileModel {
             occurrences: OnceLock::from(occurrences),
             references,
             deferred: None,
-            states: builder.states,
+            states: lf_syntax::sizing::exact(builder.states),
             links,
-            scripts: builder.scripts,
+            scripts: lf_syntax::sizing::exact(builder.scripts),
             lua_diagnostics,
             services: machines.services().cloned(),
         };
@@ -1550,24 +1550,46 @@ pub fn field_in<'a>(ty: &'a ast::Type, fields: &[String]) -> Option<&'a ast::Fie
     found
 }
 
-/// Occurrences by position (a stable order), moving each (large) occurrence once: a sort of
-/// the occurrences themselves was a fifth of a 2 MB file's analysis, mostly `memmove`.
-fn sort_by_position(occurrences: Vec<Occurrence>) -> Vec<Occurrence> {
+/// Occurrences by position (a stable order), in place and at their exact size. Each (large)
+/// occurrence moves once along its cycle of the permutation: a sort of the occurrences
+/// themselves was a fifth of a 2 MB file's analysis, mostly `memmove`, and sorting into a
+/// second list held three lists of them at once (10 MB file: ~400 MB at the peak).
+fn sort_by_position(mut occurrences: Vec<Occurrence>) -> Vec<Occurrence> {
     let key = |o: &Occurrence| (o.span.start, o.span.end);
-    if occurrences.is_sorted_by_key(key) {
-        return occurrences;
+    if !occurrences.is_sorted_by_key(key) {
+        // Stable: equal keys keep their index order.
+        let mut order: Vec<(u32, u32, u32)> = occurrences
+            .iter()
+            .enumerate()
+            .map(|(index, o)| (o.span.start, o.span.end, index as u32))
+            .collect();
+        order.sort_unstable();
+        let from: Vec<u32> = order.into_iter().map(|(_, _, index)| index).collect();
+        permute(&mut occurrences, &from);
     }
-    let mut order: Vec<((u32, u32), usize)> = occurrences
-        .iter()
-        .enumerate()
-        .map(|(index, o)| (key(o), index))
-        .collect();
-    order.sort_unstable();
-    let mut slots: Vec<Option<Occurrence>> = occurrences.into_iter().map(Some).collect();
-    order
-        .into_iter()
-        .filter_map(|(_, index)| slots[index].take())
-        .collect()
+    lf_syntax::sizing::exact(occurrences)
+}
+
+/// Reorders `items` so that position `k` holds what was at `from[k]` (`from` is a permutation),
+/// following each cycle once: every item moves once, with no second list.
+fn permute<T>(items: &mut [T], from: &[u32]) {
+    let mut placed = vec![false; items.len()];
+    for start in 0..items.len() {
+        if placed[start] {
+            continue;
+        }
+        // Along the cycle start ← from[start] ← from[from[start]] … back to start.
+        let mut at = start;
+        loop {
+            placed[at] = true;
+            let next = from[at] as usize;
+            if next == start {
+                break;
+            }
+            items.swap(at, next);
+            at = next;
+        }
+    }
 }
 
 #[cfg(test)]

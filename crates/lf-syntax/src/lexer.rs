@@ -362,8 +362,10 @@ pub fn lex(text: &str) -> Lexed {
         };
         tokens.push(Token { kind, span });
     }
+    // Room for a token per 4 bytes avoids growing the list; ~7.5 bytes per token is typical,
+    // and an editor keeps the tokens of every open file.
     Lexed {
-        tokens,
+        tokens: crate::sizing::exact(tokens),
         diagnostics,
     }
 }

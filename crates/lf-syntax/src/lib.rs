@@ -11,6 +11,7 @@ pub mod lexer;
 pub mod line_index;
 mod parser;
 pub mod read;
+pub mod sizing;
 pub mod span;
 pub mod token;
 pub mod visit;

@@ -390,7 +390,11 @@ pub fn analyse_in(
         blocks: Vec::new(),
     };
     walker.block(parsed.ast().nodes(), content.len());
-    walker.facts
+    // Kept by the process's cache and every model of the file: at their exact size.
+    let mut facts = walker.facts;
+    facts.uses = lf_syntax::sizing::exact(facts.uses);
+    facts.locals = lf_syntax::sizing::exact(facts.locals);
+    facts
 }
 
 struct Walker<'a> {

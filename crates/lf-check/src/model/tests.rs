@@ -351,3 +351,57 @@ fn an_edit_above_a_state_keeps_its_scripts_cached() {
     };
     assert!(Arc::ptr_eq(&facts(text), &facts(&edited)));
 }
+
+#[test]
+fn permute_puts_each_item_where_its_source_index_says() {
+    // Every permutation of 5 items (cycles of every length, fixed points, the identity).
+    let mut from: Vec<u32> = (0..5).collect();
+    let mut seen = 0;
+    loop {
+        let mut items: Vec<String> = (0..5).map(|i| format!("item {i}")).collect();
+        let expected: Vec<String> = from.iter().map(|&i| items[i as usize].clone()).collect();
+        permute(&mut items, &from);
+        assert_eq!(items, expected, "from {from:?}");
+        seen += 1;
+        // The next permutation in lexicographic order.
+        let Some(i) = (0..4).rev().find(|&i| from[i] < from[i + 1]) else {
+            break;
+        };
+        let j = (i + 1..5)
+            .rev()
+            .find(|&j| from[j] > from[i])
+            .expect("a larger item");
+        from.swap(i, j);
+        from[i + 1..].reverse();
+    }
+    assert_eq!(seen, 120);
+}
+
+#[test]
+fn occurrences_sort_by_position_stably_and_at_their_size() {
+    let occurrence = |start: u32, name: &str| Occurrence {
+        span: Span::new(start, start + 1),
+        role: Role::LuaGlobal {
+            name: name.to_string(),
+        },
+        resolved: Resolved::Unresolved,
+    };
+    let mut list = Vec::with_capacity(64);
+    list.extend([
+        occurrence(9, "d"),
+        occurrence(2, "a"),
+        occurrence(5, "b"),
+        occurrence(2, "a again"),
+        occurrence(7, "c"),
+    ]);
+    let sorted = sort_by_position(list);
+    let names: Vec<&str> = sorted
+        .iter()
+        .map(|o| match &o.role {
+            Role::LuaGlobal { name } => name.as_str(),
+            _ => unreachable!(),
+        })
+        .collect();
+    assert_eq!(names, ["a", "a again", "b", "c", "d"]);
+    assert_eq!(sorted.capacity(), 5, "no room kept for 64");
+}
