@@ -160,13 +160,19 @@ impl Server {
             return Err(unknown_document(uri));
         };
         let encoding = self.encoding();
-        tokio::task::spawn_blocking(move || work(&snapshot, &source, encoding))
-            .await
-            .map_err(|error| {
-                let mut e = Error::internal_error();
-                e.message = format!("analysis failed: {error}").into();
-                e
-            })
+        tokio::task::spawn_blocking(move || {
+            let answer = work(&snapshot, &source, encoding);
+            // Possibly the last references to an edited file's earlier text: freed after the
+            // answer, not before it.
+            lf_check::parallel::drop_later((snapshot, source));
+            answer
+        })
+        .await
+        .map_err(|error| {
+            let mut e = Error::internal_error();
+            e.message = format!("analysis failed: {error}").into();
+            e
+        })
     }
 
     /// Like [`Server::with_document`], for requests at a position: `work` gets a resolver over
@@ -243,6 +249,9 @@ impl Server {
                     }
                 };
                 lock(&state).library = Arc::new(checker.library());
+                // The snapshot may hold the last reference to an earlier text: its parse and
+                // model are freed off the path of this publication.
+                lf_check::parallel::drop_later(snapshot);
                 published
             })
             .await
@@ -264,13 +273,16 @@ impl Server {
             if edited.is_some() {
                 tokio::time::sleep(WARM_AFTER).await;
             }
-            let edited = edited.filter(|source| {
-                lock(&workspace).is_current(&crate::uri::of(source), source.version)
-            });
-            if let Some(source) = edited {
-                let _ =
-                    tokio::task::spawn_blocking(move || source.model().occurrences().len()).await;
+            let Some(source) = edited else {
+                return;
+            };
+            if !lock(&workspace).is_current(&crate::uri::of(&source), source.version) {
+                // A newer text replaced it: this is likely the last reference, and freeing a
+                // large file's parse and model here would hold up the runtime's one thread.
+                lf_check::parallel::drop_later(source);
+                return;
             }
+            let _ = tokio::task::spawn_blocking(move || source.model().occurrences().len()).await;
         });
     }
 
