@@ -224,8 +224,9 @@ impl Server {
                     }
                 }
             }
+            // Weak: while the warm-up below waits, a newer text must be able to free this one.
             let edited = match &trigger {
-                Trigger::Buffer(uri) => snapshot.get(uri.as_str()).cloned(),
+                Trigger::Buffer(uri) => snapshot.get(uri.as_str()).map(Arc::downgrade),
                 _ => None,
             };
             let Ok(published) = tokio::task::spawn_blocking(move || {
@@ -273,12 +274,12 @@ impl Server {
             if edited.is_some() {
                 tokio::time::sleep(WARM_AFTER).await;
             }
-            let Some(source) = edited else {
+            let Some(source) = edited.as_ref().and_then(std::sync::Weak::upgrade) else {
                 return;
             };
             if !lock(&workspace).is_current(&crate::uri::of(&source), source.version) {
-                // A newer text replaced it: this is likely the last reference, and freeing a
-                // large file's parse and model here would hold up the runtime's one thread.
+                // A newer text replaced it: freeing a large file's parse and model here would
+                // hold up the runtime's one thread.
                 lf_check::parallel::drop_later(source);
                 return;
             }
