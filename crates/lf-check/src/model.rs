@@ -1550,10 +1550,11 @@ pub fn field_in<'a>(ty: &'a ast::Type, fields: &[String]) -> Option<&'a ast::Fie
     found
 }
 
-/// Occurrences by position (a stable order), in place and at their exact size. Each (large)
-/// occurrence moves once along its cycle of the permutation: a sort of the occurrences
-/// themselves was a fifth of a 2 MB file's analysis, mostly `memmove`, and sorting into a
-/// second list held three lists of them at once (10 MB file: ~400 MB at the peak).
+/// Occurrences by position (a stable order), in place and at their exact size. The positions
+/// are sorted, and each (large) occurrence is then swapped along its cycle of the permutation:
+/// a sort of the occurrences themselves was a fifth of a 2 MB file's analysis, mostly
+/// `memmove`, and sorting into a second list held three lists of them at once (10 MB file:
+/// ~400 MB at the peak).
 fn sort_by_position(mut occurrences: Vec<Occurrence>) -> Vec<Occurrence> {
     let key = |o: &Occurrence| (o.span.start, o.span.end);
     if !occurrences.is_sorted_by_key(key) {
@@ -1571,7 +1572,7 @@ fn sort_by_position(mut occurrences: Vec<Occurrence>) -> Vec<Occurrence> {
 }
 
 /// Reorders `items` so that position `k` holds what was at `from[k]` (`from` is a permutation),
-/// following each cycle once: every item moves once, with no second list.
+/// following each cycle once with swaps: no second list.
 fn permute<T>(items: &mut [T], from: &[u32]) {
     let mut placed = vec![false; items.len()];
     for start in 0..items.len() {
