@@ -36,25 +36,25 @@ pub enum Role {
     /// root, which has no siblings).
     StateRef {
         parent: Option<Path>,
-        name: String,
+        name: Box<str>,
         via: Via,
     },
     /// `port p …` in an inline state or the root.
-    PortDecl { state: Path, name: String },
+    PortDecl { state: Path, name: Box<str> },
     /// `port p` in a link body: port p of the machine the link names.
     LinkPort {
         link: Path,
-        machine: Option<String>,
-        name: String,
+        machine: Option<Box<str>>,
+        name: Box<str>,
     },
     /// `.port("p")` on `child("x")`, seen from `parent`.
     PortRef {
         parent: Option<Path>,
-        child: String,
-        name: String,
+        child: Box<str>,
+        name: Box<str>,
     },
     /// The static target of `x <- target`.
-    LinkTarget { link: Path, machine: String },
+    LinkTarget { link: Path, machine: Box<str> },
     /// `parameter.a.b` / `result.a` / `variable.a` in the scope of `scope`; `fields` runs from
     /// the first member to this one.
     Member {
@@ -66,7 +66,7 @@ pub enum Role {
     /// seen from `parent`; `fields` runs from the first member after `result` to this one.
     ChildResult {
         parent: Option<Path>,
-        child: String,
+        child: Box<str>,
         fields: Fields,
     },
     /// A field name in a type declaration of `state`; `fields` is the path through nested
@@ -84,26 +84,26 @@ pub enum Role {
     /// state's parameterType.
     WhereField { state: Path, fields: Fields },
     /// A Lua local in a script: its declaration (resolved to itself) or a use.
-    LuaLocal { name: String },
+    LuaLocal { name: Box<str> },
     /// A Lua global that is not the robot's: a standard name (`string.format` at `format`,
     /// `name` is the dotted path) or one that scripts set.
-    LuaGlobal { name: String },
+    LuaGlobal { name: Box<str> },
     /// The name inside `service("s")` (in a script).
-    Service { name: String },
+    Service { name: Box<str> },
     /// The name inside `service("s").operation("o")` / `.event("e")` (in a script); its
     /// descriptor, when known, is [`FileModel::services`]' `described(service, kind, name)`.
     ServiceItem {
-        service: String,
+        service: Box<str>,
         kind: Kind,
-        name: String,
+        name: Box<str>,
     },
     /// A member after an operation (`.status`, `.result.x`, `.error`, `.call`) or an event's
     /// value (`.x`); `fields` from the first member to this one.
     ServiceField {
-        service: String,
+        service: Box<str>,
         kind: Kind,
-        name: String,
-        fields: Vec<String>,
+        name: Box<str>,
+        fields: Box<[String]>,
     },
 }
 
@@ -120,7 +120,7 @@ pub enum Def {
     State(Path),
     Port {
         state: Path,
-        name: String,
+        name: Box<str>,
     },
     /// A field of a type declaration; with no `fields`, the declaration itself (declared at its
     /// keyword).
@@ -141,7 +141,7 @@ pub enum Resolved {
     /// A definition of this file.
     Local(Def),
     /// A part of the machine a static link names (where the machine is: [`FileModel::link`]).
-    Linked { machine: String, part: Part },
+    Linked { machine: Box<str>, part: Part },
     /// `child("x").result…` where x is a dynamic link: the `resultType` (field) inside the
     /// interface type of x's target, declared at `span` in this file. Not a definition of its
     /// own: it has a declaration but no references.
@@ -155,7 +155,7 @@ pub enum Resolved {
 pub enum Part {
     /// The machine (its root state).
     Root,
-    Port(String),
+    Port(Box<str>),
     /// Its `resultType` (`fields` empty) or a field of it.
     Result(Fields),
     /// A field of its `parameterType` (given by a `where` value).
@@ -790,11 +790,11 @@ impl<'a> Builder<'a> {
                     port.name.span,
                     Role::PortDecl {
                         state: path.clone(),
-                        name: port.name.text.clone(),
+                        name: port.name.text.clone().into(),
                     },
                     Resolved::Local(Def::Port {
                         state: path.clone(),
-                        name: port.name.text.clone(),
+                        name: port.name.text.clone().into(),
                     }),
                 );
                 if let Some(condition) = &port.condition {
@@ -846,10 +846,10 @@ impl<'a> Builder<'a> {
                     name.span,
                     Role::LinkTarget {
                         link: frame.path.clone(),
-                        machine: name.text.clone(),
+                        machine: name.text.clone().into(),
                     },
                     Resolved::Linked {
-                        machine: name.text.clone(),
+                        machine: name.text.clone().into(),
                         part: Part::Root,
                     },
                 );
@@ -870,8 +870,8 @@ impl<'a> Builder<'a> {
                     port.name.span,
                     Role::LinkPort {
                         link: frame.path.clone(),
-                        machine: machine.map(str::to_string),
-                        name: port.name.text.clone(),
+                        machine: machine.map(Box::from),
+                        name: port.name.text.clone().into(),
                     },
                     resolved,
                 );
@@ -978,17 +978,23 @@ impl<'a> Builder<'a> {
             }
             LuaUse::Local { span, name, decl } => self.push(
                 at(*span),
-                Role::LuaLocal { name: name.clone() },
+                Role::LuaLocal {
+                    name: name.clone().into(),
+                },
                 Resolved::Local(Def::LuaLocal { decl: at(*decl) }),
             ),
             LuaUse::Global { span, name } => self.push(
                 at(*span),
-                Role::LuaGlobal { name: name.clone() },
+                Role::LuaGlobal {
+                    name: name.clone().into(),
+                },
                 Resolved::Unresolved,
             ),
             LuaUse::ServiceRef { span, name } => self.push(
                 at(*span),
-                Role::Service { name: name.clone() },
+                Role::Service {
+                    name: name.clone().into(),
+                },
                 Resolved::Unresolved,
             ),
             LuaUse::ServiceItemRef {
@@ -999,9 +1005,9 @@ impl<'a> Builder<'a> {
             } => {
                 // LF3112 inside scripts comes with the script's facts (sema).
                 let role = Role::ServiceItem {
-                    service: service.clone(),
+                    service: service.clone().into(),
                     kind: *kind,
-                    name: name.clone(),
+                    name: name.clone().into(),
                 };
                 self.push(at(*span), role, Resolved::Unresolved)
             }
@@ -1013,10 +1019,10 @@ impl<'a> Builder<'a> {
                 fields,
             } => {
                 let role = Role::ServiceField {
-                    service: service.clone(),
+                    service: service.clone().into(),
                     kind: *kind,
-                    name: name.clone(),
-                    fields: fields.clone(),
+                    name: name.clone().into(),
+                    fields: fields.clone().into(),
                 };
                 self.push(at(*span), role, Resolved::Unresolved)
             }
@@ -1034,9 +1040,9 @@ impl<'a> Builder<'a> {
             self.lua.diagnostics.push(diagnostic);
         }
         let role = Role::ServiceItem {
-            service: service.to_string(),
+            service: service.into(),
             kind,
-            name: name.to_string(),
+            name: name.into(),
         };
         self.push(span, role, Resolved::Unresolved)
     }
@@ -1074,7 +1080,7 @@ impl<'a> Builder<'a> {
                             target: ast::LinkTarget::Static(target),
                             ..
                         }) => Resolved::Linked {
-                            machine: target.text.clone(),
+                            machine: target.text.clone().into(),
                             part: Part::Parameter(shared.clone()),
                         },
                         _ => Resolved::Unresolved,
@@ -1107,8 +1113,8 @@ impl<'a> Builder<'a> {
         match self.machines.interface(machine) {
             Some(interface) if !interface.ports.iter().any(|p| p == port) => Resolved::Unresolved,
             _ => Resolved::Linked {
-                machine: machine.to_string(),
-                part: Part::Port(port.to_string()),
+                machine: machine.into(),
+                part: Part::Port(port.into()),
             },
         }
     }
@@ -1124,7 +1130,7 @@ impl<'a> Builder<'a> {
             target.name.span,
             Role::StateRef {
                 parent: parent.map(|p| p.path.clone()),
-                name: name.clone(),
+                name: name.clone().into(),
                 via,
             },
             resolved,
@@ -1193,9 +1199,7 @@ impl<'a> Builder<'a> {
                     }
                 } else if let (Some(name), Some(arg)) = (services::service_call(expr), args.first())
                 {
-                    let role = Role::Service {
-                        name: name.to_string(),
-                    };
+                    let role = Role::Service { name: name.into() };
                     self.push(string_inner(arg.span), role, Resolved::Unresolved);
                 } else if let (Some((service, kind, name)), Some(arg)) =
                     (services::item_call(expr), args.first())
@@ -1217,10 +1221,10 @@ impl<'a> Builder<'a> {
                     self.child_result(name.span, child, fields.into(), scope);
                 } else if let Some((service, kind, item, fields)) = services::item_chain(expr) {
                     let role = Role::ServiceField {
-                        service: service.to_string(),
+                        service: service.into(),
                         kind,
-                        name: item.to_string(),
-                        fields,
+                        name: item.into(),
+                        fields: fields.into(),
                     };
                     self.push(name.span, role, Resolved::Unresolved);
                 } else if let Some(word) = builtin(&name.text) {
@@ -1274,7 +1278,7 @@ impl<'a> Builder<'a> {
             span,
             Role::StateRef {
                 parent: scope.map(|f| f.path.clone()),
-                name: name.to_string(),
+                name: name.into(),
                 via: Via::Child,
             },
             resolved,
@@ -1288,7 +1292,7 @@ impl<'a> Builder<'a> {
                 match body.ports().any(|p| p.name.text == port) {
                     true => Resolved::Local(Def::Port {
                         state: path.clone(),
-                        name: port.to_string(),
+                        name: port.into(),
                     }),
                     false => Resolved::Unresolved,
                 }
@@ -1306,8 +1310,8 @@ impl<'a> Builder<'a> {
             span,
             Role::PortRef {
                 parent: scope.map(|f| f.path.clone()),
-                child: child.to_string(),
-                name: port.to_string(),
+                child: child.into(),
+                name: port.into(),
             },
             resolved,
         );
@@ -1348,7 +1352,7 @@ impl<'a> Builder<'a> {
         };
         let role = Role::ChildResult {
             parent: scope.map(|f| f.path.clone()),
-            child: child.to_string(),
+            child: child.into(),
             fields,
         };
         self.push(span, role, resolved);
@@ -1382,7 +1386,7 @@ impl<'a> Builder<'a> {
                         }
                     }
                     Resolved::Linked {
-                        machine: target.text.clone(),
+                        machine: target.text.clone().into(),
                         part: Part::Result(fields.clone()),
                     }
                 }

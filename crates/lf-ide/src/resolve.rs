@@ -63,7 +63,11 @@ impl Symbol {
         let key = key.to_string();
         match def.clone() {
             Def::State(path) => Symbol::State { key, path },
-            Def::Port { state, name } => Symbol::Port { key, state, name },
+            Def::Port { state, name } => Symbol::Port {
+                key,
+                state,
+                name: name.to_string(),
+            },
             Def::Field {
                 state,
                 decl,
@@ -86,7 +90,10 @@ impl Symbol {
     fn def(&self) -> Option<Def> {
         Some(match self.clone() {
             Symbol::State { path, .. } => Def::State(path),
-            Symbol::Port { state, name, .. } => Def::Port { state, name },
+            Symbol::Port { state, name, .. } => Def::Port {
+                state,
+                name: name.into(),
+            },
             Symbol::Field {
                 state,
                 decl,
@@ -132,7 +139,7 @@ impl<'a> Resolver<'a> {
             Resolved::Linked { machine, part } => match self.linked(source, machine) {
                 Some(target) => {
                     let key = target.key.clone();
-                    let root = Path::from([machine.clone()]);
+                    let root = Path::from([machine.to_string()]);
                     Some(match part {
                         Part::Root => Symbol::State {
                             key,
@@ -141,7 +148,7 @@ impl<'a> Resolver<'a> {
                         Part::Port(name) => Symbol::Port {
                             key,
                             state: root.clone(),
-                            name: name.clone(),
+                            name: name.to_string(),
                         },
                         Part::Result(fields) => Symbol::Field {
                             key,
@@ -161,12 +168,12 @@ impl<'a> Resolver<'a> {
                 }
                 None => match part {
                     Part::Root => Some(Symbol::External {
-                        machine: machine.clone(),
+                        machine: machine.to_string(),
                         port: None,
                     }),
                     Part::Port(name) => Some(Symbol::External {
-                        machine: machine.clone(),
-                        port: Some(name.clone()),
+                        machine: machine.to_string(),
+                        port: Some(name.to_string()),
                     }),
                     Part::Result(_) | Part::Parameter(_) => None,
                 },

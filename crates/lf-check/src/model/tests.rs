@@ -381,9 +381,7 @@ fn permute_puts_each_item_where_its_source_index_says() {
 fn occurrences_sort_by_position_stably_and_at_their_size() {
     let occurrence = |start: u32, name: &str| Occurrence {
         span: Span::new(start, start + 1),
-        role: Role::LuaGlobal {
-            name: name.to_string(),
-        },
+        role: Role::LuaGlobal { name: name.into() },
         resolved: Resolved::Unresolved,
     };
     let mut list = Vec::with_capacity(64);
@@ -398,10 +396,23 @@ fn occurrences_sort_by_position_stably_and_at_their_size() {
     let names: Vec<&str> = sorted
         .iter()
         .map(|o| match &o.role {
-            Role::LuaGlobal { name } => name.as_str(),
+            Role::LuaGlobal { name } => &**name,
             _ => unreachable!(),
         })
         .collect();
     assert_eq!(names, ["a", "a again", "b", "c", "d"]);
     assert_eq!(sorted.capacity(), 5, "no room kept for 64");
+}
+
+/// An editor keeps every occurrence of every open file (600,000 in a 10 MB file): a guard on
+/// their size, which names as `String` instead of `Box<str>` had taken from 112 to 144 bytes.
+#[test]
+fn an_occurrence_stays_small() {
+    let (role, resolved) = (size_of::<Role>(), size_of::<Resolved>());
+    println!("Role {role} B, Resolved {resolved} B");
+    assert!(
+        size_of::<Occurrence>() <= 112,
+        "{} bytes",
+        size_of::<Occurrence>()
+    );
 }
