@@ -5,39 +5,7 @@
 mod support;
 use lf_ide::completion::{self, CompletionKind};
 use lf_ide::rename;
-use support::{labels, Fixture};
-
-/// A gripper with typed parameter, result and variable, two children and a parent whose
-/// `where` fills its parameter.
-const CELL: &str = "cell {
-  port done child(\"grip\").port(\"done\")
-  --> grip {
-    port done child(\"close\").port(\"done\")
-    parameterType {
-      float width;
-      { float x; float y; } offset;
-    }
-    resultType {
-      bool grasped;
-      float width;
-    }
-    variableType { int tries; }
-    entry @{
-      CURSOR
-    }@
-    --> close {
-      port done true
-      port failed false
-      resultType { bool grasped; string error; }
-    }
-    open { port done true }
-  } where { width: 0.04; offset: { x: 1; y: 2; }; }
-}
-";
-
-fn cell(script: &str) -> String {
-    CELL.replace("CURSOR", script)
-}
+use support::{cell, labels, Fixture, CELL};
 
 fn fields(text: &str) -> Vec<(String, String)> {
     let fixture = Fixture::new(text);

@@ -3,33 +3,7 @@
 
 mod support;
 use lf_ide::signature::{signature_help, SignatureHelp};
-use support::Fixture;
-
-/// A gripper with typed result and variable, two children (one with ports of its own).
-const CELL: &str = "cell {
-  port done child(\"grip\").port(\"done\")
-  --> grip {
-    port done child(\"close\").port(\"done\")
-    resultType {
-      bool grasped;
-      float width;
-    }
-    variableType { int tries; }
-    entry @{
-      CURSOR
-    }@
-    --> close {
-      port done true
-      port failed false
-    }
-    open { port done true }
-  }
-}
-";
-
-fn cell(script: &str) -> String {
-    CELL.replace("CURSOR", script)
-}
+use support::{cell, Fixture};
 
 fn help(text: &str) -> Option<SignatureHelp> {
     let fixture = Fixture::new(text);

@@ -172,6 +172,40 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// A gripper with typed parameter, result and variable, two children and a parent whose
+/// `where` fills its parameter; its entry script is `CURSOR` (see [`cell`]). The script suites
+/// (completion, hover, rename, signature help) share it.
+pub const CELL: &str = "cell {
+  port done child(\"grip\").port(\"done\")
+  --> grip {
+    port done child(\"close\").port(\"done\")
+    parameterType {
+      float width;
+      { float x; float y; } offset;
+    }
+    resultType {
+      bool grasped;
+      float width;
+    }
+    variableType { int tries; }
+    entry @{
+      CURSOR
+    }@
+    --> close {
+      port done true
+      port failed false
+      resultType { bool grasped; string error; }
+    }
+    open { port done true }
+  } where { width: 0.04; offset: { x: 1; y: 2; }; }
+}
+";
+
+/// [`CELL`] with `script` as the entry script of `grip`.
+pub fn cell(script: &str) -> String {
+    CELL.replace("CURSOR", script)
+}
+
 /// Franka's layout: an app's `services/msg/` beside `statemachines/bundles/<bundle>`, with a
 /// gripper service bound to those RaceCom descriptors by the bundle's world, a camera event the
 /// world publishes, and one state whose entry script is `SCRIPT` (replace it).
