@@ -1,6 +1,9 @@
 //! Services in a workspace (issue 14): which worlds bind RaceCom descriptors to services, the
 //! app's unbound descriptors, and what a change of a descriptor or world re-analyses.
 
+mod common;
+
+use common::codes;
 use lf_check::services::Kind;
 use lf_check::{Analysis, DiskFiles, Options, Workspace};
 use lf_syntax::Code;
@@ -26,19 +29,6 @@ fn write(dir: &Path, files: &[(&str, &str)]) {
 const GRASP: &str = "{ float width; } request;\n{ float width; } result;\nstring error;\n";
 const PICK: &str = "pick {\n  port Success true\n  entry @{ service(\"gripper\").operation(\"grasp\").call({ width = 1 }) }@\n}\n";
 const BUNDLE: &str = "app/statemachines/bundles/pick";
-
-fn codes(analysis: &mut Analysis, file: &Path) -> Vec<Code> {
-    let id = analysis
-        .workspace()
-        .file_id(file)
-        .expect("a workspace file");
-    analysis
-        .file(id)
-        .diagnostics
-        .iter()
-        .map(|d| d.code)
-        .collect()
-}
 
 /// A world named by a test file (outside `tests/`) binds the service; renaming the descriptor
 /// makes the call unknown, and taking the binding out of the world makes it unchecked again.
@@ -69,8 +59,8 @@ fn a_change_of_a_descriptor_or_world_re_analyses_the_bundle() {
     .expect("loads");
     let mut analysis = Analysis::new(workspace);
     let pick = lf_check::fs::normalize(&dir.join(BUNDLE).join("sources/pick.lf"));
-    assert_eq!(codes(&mut analysis, &pick), Vec::<Code>::new());
     let id = analysis.workspace().file_id(&pick).expect("pick");
+    assert_eq!(codes(&mut analysis, id), Vec::<Code>::new());
     let bundle = analysis.workspace().file(id).expect("file").bundle;
     let catalog = analysis.workspace().services(bundle);
     assert_eq!(catalog.services(), vec!["gripper"]);
@@ -81,7 +71,7 @@ fn a_change_of_a_descriptor_or_world_re_analyses_the_bundle() {
     write(&dir, &[("app/services/msg/Grip.op", GRASP)]);
     let stale = analysis.update(&dir.join("app/services/msg/Grip.op"));
     assert_eq!(stale, vec![id]);
-    assert_eq!(codes(&mut analysis, &pick), vec![Code::LF3112]);
+    assert_eq!(codes(&mut analysis, id), vec![Code::LF3112]);
 
     write(
         &dir,
@@ -91,7 +81,7 @@ fn a_change_of_a_descriptor_or_world_re_analyses_the_bundle() {
         analysis.update(&dir.join(BUNDLE).join("worlds/cell.toml")),
         vec![id]
     );
-    assert_eq!(codes(&mut analysis, &pick), Vec::<Code>::new());
+    assert_eq!(codes(&mut analysis, id), Vec::<Code>::new());
     // A change that changes nothing re-analyses nothing.
     assert!(analysis
         .update(&dir.join(BUNDLE).join("worlds/cell.toml"))

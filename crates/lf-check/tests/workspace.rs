@@ -1,7 +1,10 @@
 //! The workspace model as the language server uses it: overlays, incremental re-analysis, the
 //! library path (loose JSON, `.bundle` files) and link navigation.
 
-use lf_check::{Analysis, DiskFiles, FileId, LinkTarget, Options, Overlay, Workspace};
+mod common;
+
+use common::codes;
+use lf_check::{Analysis, DiskFiles, LinkTarget, Options, Overlay, Workspace};
 use lf_syntax::Code;
 use std::{
     path::{Path, PathBuf},
@@ -32,15 +35,6 @@ impl Drop for TempDir {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
     }
-}
-
-fn codes(analysis: &mut Analysis, id: FileId) -> Vec<Code> {
-    analysis
-        .file(id)
-        .diagnostics
-        .iter()
-        .map(|d| d.code)
-        .collect()
 }
 
 const WAIT: &str =

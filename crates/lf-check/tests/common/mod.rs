@@ -1,8 +1,20 @@
-//! Helpers shared by the rule test files (types, desk, lua).
+//! Helpers shared by the rule test files (types, desk, lua) and the workspace suites.
 
 use std::path::{Path, PathBuf};
 
+#[allow(unused_imports)] // not every test file renders diagnostics
 pub use lf_test_support::render_diagnostics as render;
+
+/// The codes of a file's diagnostics, in order (analysed now if it is not cached).
+#[allow(dead_code)] // not every test file analyses a workspace
+pub fn codes(analysis: &mut lf_check::Analysis, id: lf_check::FileId) -> Vec<lf_syntax::Code> {
+    analysis
+        .file(id)
+        .diagnostics
+        .iter()
+        .map(|d| d.code)
+        .collect()
+}
 
 /// The 11 official `.lf` sources of the corpus (files in a `sources/` folder), sorted.
 #[allow(dead_code)] // not every test file walks the corpus
