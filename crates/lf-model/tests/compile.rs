@@ -2,7 +2,8 @@
 //! round trips and snapshots of its output; JSON snapshots of every corpus source and example.
 
 use lf_model::model::Root;
-use std::path::{Path, PathBuf};
+use lf_test_support::lf_files;
+use std::path::PathBuf;
 
 fn corpus() -> PathBuf {
     PathBuf::from(lf_test_support::CORPUS)
@@ -33,21 +34,6 @@ fn compile(source: &str, what: &str) -> Root {
 
 fn value(json: &str) -> serde_json::Value {
     serde_json::from_str(json).unwrap()
-}
-
-fn lf_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    let mut entries: Vec<_> = entries.map(|e| e.unwrap().path()).collect();
-    entries.sort();
-    for path in entries {
-        if path.is_dir() {
-            lf_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "lf") {
-            out.push(path);
-        }
-    }
 }
 
 fn franka_json() -> Vec<PathBuf> {
@@ -107,8 +93,7 @@ fn franka_json_decompiles_and_compiles_back_to_an_equal_value() {
 
 #[test]
 fn corpus_sources_are_a_fixed_point_of_compile_decompile() {
-    let mut files = Vec::new();
-    lf_files(&corpus().join("the_reference_platform"), &mut files);
+    let files = lf_files(&corpus().join("the_reference_platform"));
     assert_eq!(files.len(), 11, "{files:?}");
     for path in files {
         let source = std::fs::read_to_string(&path).unwrap();
@@ -141,23 +126,20 @@ fn snapshot_all(files: Vec<PathBuf>, prefix: &str) {
 
 #[test]
 fn corpus_json_snapshots() {
-    let mut files = Vec::new();
-    lf_files(&corpus().join("the_reference_platform"), &mut files);
+    let files = lf_files(&corpus().join("the_reference_platform"));
     snapshot_all(files, "corpus__");
 }
 
 #[test]
 fn example_json_snapshots() {
-    let mut files = Vec::new();
-    lf_files(&examples(), &mut files);
+    let files = lf_files(&examples());
     snapshot_all(files, "example__");
 }
 
 /// The corpus sources, the examples and the worked example.
 fn all_sources() -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    lf_files(&corpus().join("the_reference_platform"), &mut files);
-    lf_files(&examples(), &mut files);
+    let mut files = lf_files(&corpus().join("the_reference_platform"));
+    files.extend(lf_files(&examples()));
     files.push(PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/fixtures/wait_closed.lf"

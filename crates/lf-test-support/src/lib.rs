@@ -19,9 +19,15 @@ pub fn corpus(relative: &str) -> PathBuf {
 /// Every `.lf` file below `relative` inside [`CORPUS`], sorted. Panics naming the folder if it
 /// cannot be read: a suite without its corpus must fail, not pass on nothing.
 pub fn corpus_lf_files(relative: &str) -> Vec<PathBuf> {
+    lf_files(&corpus(relative))
+}
+
+/// Every `.lf` file below `dir` (at any depth), sorted. Panics naming the folder if it cannot
+/// be read.
+pub fn lf_files(dir: &std::path::Path) -> Vec<PathBuf> {
     fn walk(dir: &std::path::Path, out: &mut Vec<PathBuf>) {
         let entries = std::fs::read_dir(dir)
-            .unwrap_or_else(|e| panic!("cannot read the corpus folder {}: {e}", dir.display()));
+            .unwrap_or_else(|e| panic!("cannot read the folder {}: {e}", dir.display()));
         for entry in entries.flatten() {
             let path = entry.path();
             if path.is_dir() {
@@ -32,7 +38,7 @@ pub fn corpus_lf_files(relative: &str) -> Vec<PathBuf> {
         }
     }
     let mut out = Vec::new();
-    walk(&corpus(relative), &mut out);
+    walk(dir, &mut out);
     out.sort();
     out
 }

@@ -17,10 +17,6 @@ fn fixture(name: &str) -> PathBuf {
     .join(name)
 }
 
-fn corpus() -> PathBuf {
-    PathBuf::from(lf_test_support::CORPUS)
-}
-
 /// [`cli_support::transcript`], with `dir` shown as `[DIR]`.
 fn transcript(output: std::process::Output, dir: &Path) -> String {
     cli_support::transcript(&output).replace(&dir.display().to_string(), "[DIR]")
@@ -113,27 +109,18 @@ fn warnings_block_only_with_deny_warnings() {
 
 #[test]
 fn every_corpus_source_compiles() {
-    let bundles = corpus().join("the_reference_platform");
-    let mut stack = vec![bundles];
     let mut count = 0;
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "lf") {
-                let output = lfc().arg("compile").arg(&path).output().unwrap();
-                assert_eq!(
-                    output.status.code(),
-                    Some(0),
-                    "{path:?}: {}",
-                    String::from_utf8_lossy(&output.stderr)
-                );
-                let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
-                assert!(json.get("state").is_some());
-                count += 1;
-            }
-        }
+    for path in lf_test_support::corpus_lf_files("the_reference_platform") {
+        let output = lfc().arg("compile").arg(&path).output().unwrap();
+        assert_eq!(
+            output.status.code(),
+            Some(0),
+            "{path:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        assert!(json.get("state").is_some());
+        count += 1;
     }
     assert_eq!(count, 11);
 }

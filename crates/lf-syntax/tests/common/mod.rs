@@ -6,40 +6,17 @@ use lf_syntax::ast::*;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-pub use lf_test_support::CORPUS;
 pub const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
 
 /// The 11 reference `.lf` files, sorted by path.
 pub fn corpus_files() -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    collect(
-        &Path::new(CORPUS).join("the_reference_platform"),
-        &mut files,
-    );
+    let mut files = lf_test_support::corpus_lf_files("the_reference_platform");
     files.retain(|p| p.parent().is_some_and(|d| d.ends_with("sources")));
-    files.sort();
     files
 }
 
 pub fn fixture_files(area: &str) -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    collect(&Path::new(FIXTURES).join(area), &mut files);
-    files.sort();
-    files
-}
-
-fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            collect(&path, out);
-        } else if path.extension().is_some_and(|e| e == "lf") {
-            out.push(path);
-        }
-    }
+    lf_test_support::lf_files(&Path::new(FIXTURES).join(area))
 }
 
 #[allow(unused_imports)] // not every test file renders diagnostics
