@@ -57,23 +57,20 @@ impl ClientSupport {
             .and_then(|c| c.completion_item.as_ref())
             .and_then(|i| i.snippet_support)
             .unwrap_or(false);
-        let hover_markdown = text
-            .and_then(|t| t.hover.as_ref())
-            .and_then(|h| h.content_format.as_ref())
-            .is_some_and(|formats| formats.contains(&MarkupKind::Markdown));
-        let completion_markdown = text
-            .and_then(|t| t.completion.as_ref())
-            .and_then(|c| c.completion_item.as_ref())
-            .and_then(|i| i.documentation_format.as_ref())
-            .is_some_and(|formats| formats.contains(&MarkupKind::Markdown));
+        let hover_markdown = markdown(
+            text.and_then(|t| t.hover.as_ref())
+                .and_then(|h| h.content_format.as_ref()),
+        );
+        let completion_markdown = markdown(
+            text.and_then(|t| t.completion.as_ref())
+                .and_then(|c| c.completion_item.as_ref())
+                .and_then(|i| i.documentation_format.as_ref()),
+        );
         let signature = text
             .and_then(|t| t.signature_help.as_ref())
             .and_then(|s| s.signature_information.as_ref())
             .map(|info| SignatureSupport {
-                markdown: info
-                    .documentation_format
-                    .as_ref()
-                    .is_some_and(|formats| formats.contains(&MarkupKind::Markdown)),
+                markdown: markdown(info.documentation_format.as_ref()),
                 label_offsets: info
                     .parameter_information
                     .as_ref()
@@ -95,4 +92,9 @@ impl ClientSupport {
             preferred_actions,
         }
     }
+}
+
+/// Whether a declared list of formats holds Markdown (absent: plain text only).
+fn markdown(formats: Option<&Vec<MarkupKind>>) -> bool {
+    formats.is_some_and(|formats| formats.contains(&MarkupKind::Markdown))
 }
