@@ -1439,40 +1439,16 @@ pub fn string_inner(span: Span) -> Span {
     }
 }
 
-/// `child("x")` → `x`.
+/// `child("x")` → `x`: like the name rules, the first argument, which must be a string
+/// (LF1014 otherwise).
 pub fn child_call(expr: &ast::Expr) -> Option<&str> {
-    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
-        return None;
-    };
-    let ExprKind::Name(name) = &callee.unparen().kind else {
-        return None;
-    };
-    if name.text != "child" {
-        return None;
-    }
-    // Like the name rules: the first argument, which must be a string (LF1014 otherwise).
-    match &args.first()?.unparen().kind {
-        ExprKind::String(value) => Some(value),
-        _ => None,
-    }
+    expr.string_call("child")
 }
 
 /// `child("x").port("p")` → (`x`, `p`).
 pub fn port_call(expr: &ast::Expr) -> Option<(&str, &str)> {
-    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
-        return None;
-    };
-    let ExprKind::Member { object, name } = &callee.unparen().kind else {
-        return None;
-    };
-    if name.text != "port" {
-        return None;
-    }
-    let child = child_call(object)?;
-    match &args.first()?.unparen().kind {
-        ExprKind::String(value) => Some((child, value)),
-        _ => None,
-    }
+    let (object, port) = expr.method_string_call("port")?;
+    Some((child_call(object)?, port))
 }
 
 /// `parameter.a[1].b` → (Parameter, [a, b]).

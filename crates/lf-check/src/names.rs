@@ -11,7 +11,7 @@
 //! only says so, with the names that were meant.
 
 use crate::interface::Machines;
-use crate::model::{self, Def, FileModel, Resolved};
+use crate::model::{self, string_inner, Def, FileModel, Resolved};
 use lf_syntax::{ast, Code, Diagnostic, Severity, Span};
 
 /// Runs every LF1xxx check on one file. `stem` is the file name without `.lf` (None: unnamed
@@ -725,15 +725,6 @@ impl DidYouMean for Diagnostic {
             span,
             close,
         )
-    }
-}
-
-/// The span inside a string literal's quotes.
-fn string_inner(span: Span) -> Span {
-    if span.len() >= 2 {
-        Span::new(span.start + 1, span.end - 1)
-    } else {
-        span
     }
 }
 

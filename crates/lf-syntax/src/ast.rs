@@ -580,4 +580,74 @@ impl Expr {
             _ => self,
         }
     }
+
+    /// `name("s", …)` → `s`: a call of the plain name `name` whose first argument is a string
+    /// literal (the robot's `child("x")`, `service("s")`); parentheses around either are allowed.
+    pub fn string_call(&self, name: &str) -> Option<&str> {
+        let ExprKind::Call { callee, args } = &self.unparen().kind else {
+            return None;
+        };
+        match &callee.unparen().kind {
+            ExprKind::Name(callee) if callee.text == name => first_string(args),
+            _ => None,
+        }
+    }
+
+    /// `object.method("s", …)` → (`object`, `s`), the first argument a string literal
+    /// (`child("x").port("p")`, `service("s").event("e")`).
+    pub fn method_string_call(&self, method: &str) -> Option<(&Expr, &str)> {
+        let ExprKind::Call { callee, args } = &self.unparen().kind else {
+            return None;
+        };
+        match &callee.unparen().kind {
+            ExprKind::Member { object, name } if name.text == method => {
+                Some((object, first_string(args)?))
+            }
+            _ => None,
+        }
+    }
+}
+
+fn first_string(args: &[Expr]) -> Option<&str> {
+    match &args.first()?.unparen().kind {
+        ExprKind::String(value) => Some(value),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The condition of the root's one port in `a { port p CONDITION }`.
+    fn condition(text: &str) -> super::Expr {
+        let parse = crate::parse(&format!("a {{\n  port p {text}\n}}\n"));
+        let root = parse.file.root.expect("a root");
+        let port = root.ports()[0].clone();
+        port.condition.expect("a condition")
+    }
+
+    #[test]
+    fn string_calls_take_the_first_argument_when_it_is_a_string() {
+        let call = |text: &str, name: &str| condition(text).string_call(name).map(str::to_string);
+        assert_eq!(call("child(\"x\")", "child").as_deref(), Some("x"));
+        assert_eq!(call("(child)((\"x\"), 2)", "child").as_deref(), Some("x"));
+        assert_eq!(call("child(\"x\")", "service"), None);
+        assert_eq!(call("child(x)", "child"), None);
+        assert_eq!(call("child()", "child"), None);
+        assert_eq!(call("a.child(\"x\")", "child"), None);
+    }
+
+    #[test]
+    fn method_string_calls_give_their_object_and_first_string() {
+        let expr = condition("service(\"s\").event((\"e\"))");
+        let (object, item) = expr.method_string_call("event").expect("a method call");
+        assert_eq!(item, "e");
+        assert_eq!(object.string_call("service"), Some("s"));
+        assert!(expr.method_string_call("operation").is_none());
+        assert!(condition("event(\"e\")")
+            .method_string_call("event")
+            .is_none());
+        assert!(condition("s.event(1)")
+            .method_string_call("event")
+            .is_none());
+    }
 }

@@ -433,7 +433,7 @@ impl Walker<'_> {
         if literal.contains('\\') || span.len() < 2 {
             return None;
         }
-        Some((Span::new(span.start + 1, span.end - 1), literal.to_string()))
+        Some((crate::model::string_inner(span), literal.to_string()))
     }
 
     fn offset_of(&self, node: &impl Node, end: bool) -> Option<u32> {

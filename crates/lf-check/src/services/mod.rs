@@ -252,42 +252,17 @@ pub fn unknown_item(
 
 /// `service("s")` in an LF expression → `s`.
 pub fn service_call(expr: &ast::Expr) -> Option<&str> {
-    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
-        return None;
-    };
-    let ExprKind::Name(name) = &callee.unparen().kind else {
-        return None;
-    };
-    match (name.text.as_str(), args.as_slice()) {
-        ("service", [arg]) => match &arg.kind {
-            ExprKind::String(value) => Some(value),
-            _ => None,
-        },
-        _ => None,
-    }
+    expr.string_call("service")
 }
 
 /// `service("s").operation("o")` / `.event("e")` in an LF expression → (s, kind, o).
 pub fn item_call(expr: &ast::Expr) -> Option<(&str, Kind, &str)> {
-    let ExprKind::Call { callee, args } = &expr.unparen().kind else {
-        return None;
-    };
-    let ExprKind::Member { object, name } = &callee.unparen().kind else {
-        return None;
-    };
-    let kind = match name.text.as_str() {
-        "operation" => Kind::Operation,
-        "event" => Kind::Event,
-        _ => return None,
-    };
-    let service = service_call(object)?;
-    match args.as_slice() {
-        [arg] => match &arg.kind {
-            ExprKind::String(value) => Some((service, kind, value)),
-            _ => None,
-        },
-        _ => None,
-    }
+    [("operation", Kind::Operation), ("event", Kind::Event)]
+        .into_iter()
+        .find_map(|(method, kind)| {
+            let (object, item) = expr.method_string_call(method)?;
+            Some((service_call(object)?, kind, item))
+        })
 }
 
 /// `service("s").operation("o").status`, `….event("e").a[1].b` in an LF expression → (s, kind,
