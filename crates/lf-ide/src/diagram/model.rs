@@ -10,7 +10,7 @@
 //! A link's ports are its linked machine's root ports (spec §7.2) as far as the caller can
 //! resolve the target, plus the ports its body names.
 
-use lf_syntax::ast::{self, ExprKind, StateKind};
+use lf_syntax::ast::{self, StateKind};
 use lf_syntax::visit::{self, Visitor};
 
 /// The root ports of the machines that links name, for the diagram to draw a link's ports.
@@ -301,8 +301,8 @@ fn child_ports_read(expr: &ast::Expr, out: &mut Vec<(String, String)>) {
     struct Reads<'o>(&'o mut Vec<(String, String)>);
     impl<'a> Visitor<'a> for Reads<'_> {
         fn visit_expr(&mut self, expr: &'a ast::Expr) {
-            match child_port(expr) {
-                Some(read) => self.0.push(read),
+            match lf_check::model::port_call(expr) {
+                Some((child, port)) => self.0.push((child.to_string(), port.to_string())),
                 None => visit::walk_expr(self, expr),
             }
         }
@@ -310,35 +310,4 @@ fn child_ports_read(expr: &ast::Expr, out: &mut Vec<(String, String)>) {
         fn visit_body(&mut self, _: &'a ast::StateBody) {}
     }
     Reads(out).visit_expr(expr);
-}
-
-/// (c, p) when `expr` is `child("c").port("p")`.
-fn child_port(expr: &ast::Expr) -> Option<(String, String)> {
-    let ExprKind::Call { callee, args } = &expr.kind else {
-        return None;
-    };
-    let ExprKind::Member { object, name } = &callee.kind else {
-        return None;
-    };
-    let ExprKind::Call {
-        callee: child,
-        args: child_args,
-    } = &object.kind
-    else {
-        return None;
-    };
-    let is_child = matches!(&child.kind, ExprKind::Name(n) if n.text == "child");
-    (name.text == "port" && is_child)
-        .then(|| Some((string(child_args)?, string(args)?)))
-        .flatten()
-}
-
-fn string(args: &[ast::Expr]) -> Option<String> {
-    match args {
-        [ast::Expr {
-            kind: ExprKind::String(s),
-            ..
-        }] => Some(s.clone()),
-        _ => None,
-    }
 }
