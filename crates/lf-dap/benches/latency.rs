@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 const STEPS: u64 = 100_000;
 
 fn long_lf() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../lfc/tests/fixtures/dap/long.lf")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/dap/fixtures/long.lf")
 }
 
 fn session() -> Session {

@@ -1,7 +1,7 @@
 // media/diagram.js, the script of the diagram webview, run in a VM with a minimal DOM and a
 // stand-in for mermaid: it must say ready, render posted diagrams, keep the last good one on
 // errors, ignore malformed messages, and fit, zoom and pan. (The page in a real browser:
-// render.test.ts and crates/lfc/tests/graph_html.rs.)
+// render.test.ts and tests/cli/graph_html.rs.)
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
 import { join } from "node:path";

@@ -1,0 +1,99 @@
+//! `lfc run` end to end: the real binary on the machines in `tests/cli/fixtures/run` and Franka's
+//! compiled measure_beer; exit code + stdout + stderr in one snapshot per case.
+
+mod support;
+
+use support::run;
+use std::path::{Path, PathBuf};
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("cli/fixtures/run")
+}
+
+fn lfc_run(args: &[&str]) -> String {
+    let mut full = vec!["run"];
+    full.extend_from_slice(args);
+    run(&fixtures(), &full)
+}
+
+#[test]
+fn human_trace_and_end() {
+    insta::assert_snapshot!("success", lfc_run(&["greet.lf", "--world", "greet.toml"]));
+    insta::assert_snapshot!(
+        "param_and_error_port",
+        lfc_run(&[
+            "greet.lf",
+            "--world",
+            "refuse.toml",
+            "--param",
+            r#"{"name": "Ada"}"#
+        ])
+    );
+    insta::assert_snapshot!(
+        "quiet",
+        lfc_run(&["greet.lf", "--world", "greet.toml", "--quiet"])
+    );
+    insta::assert_snapshot!(
+        "stub",
+        lfc_run(&["uses_library.lf", "--world", "wait_stub.toml"])
+    );
+}
+
+#[test]
+fn json_trace_and_end() {
+    insta::assert_snapshot!(
+        "json_success",
+        lfc_run(&["greet.lf", "--world", "greet.toml", "--format", "json"])
+    );
+    insta::assert_snapshot!("json_error", lfc_run(&["lua_error.lf", "--format", "json"]));
+    insta::assert_snapshot!(
+        "json_timeout",
+        lfc_run(&["wait_forever.lf", "--format", "json", "--max-time", "0.003"])
+    );
+}
+
+#[test]
+fn exit_codes_and_run_time_errors() {
+    insta::assert_snapshot!(
+        "timeout",
+        lfc_run(&["wait_forever.lf", "--max-time", "2", "--quiet"])
+    );
+    insta::assert_snapshot!("lua_error", lfc_run(&["lua_error.lf"]));
+    insta::assert_snapshot!("incomplete_parameter", lfc_run(&["needs_param.lf"]));
+    insta::assert_snapshot!("type_mismatch", lfc_run(&["wrong_type.lf"]));
+    insta::assert_snapshot!("endless_loop", lfc_run(&["endless.lf", "--quiet"]));
+    insta::assert_snapshot!("read_only_parameter", lfc_run(&["read_only.lf", "--quiet"]));
+    insta::assert_snapshot!("undefined_operation", lfc_run(&["greet.lf", "--quiet"]));
+    insta::assert_snapshot!("missing_machine", lfc_run(&["uses_library.lf", "--quiet"]));
+}
+
+#[test]
+fn refusals_and_usage_errors() {
+    insta::assert_snapshot!("check_errors_refuse", lfc_run(&["broken.lf"]));
+    insta::assert_snapshot!(
+        "bad_world",
+        lfc_run(&["greet.lf", "--world", "bad_world.toml"])
+    );
+    insta::assert_snapshot!("bad_param", lfc_run(&["greet.lf", "--param", "{name: 1}"]));
+    insta::assert_snapshot!("missing_file", lfc_run(&["nothing.lf"]));
+}
+
+#[test]
+fn compiled_machines_from_the_corpus() {
+    let corpus = lf_test_support::corpus("measure_beer/5.3.0/extracted");
+    let world =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/lf-run/tests/worlds/weight_success.toml");
+    let json = corpus.join("statemachines/measure_beer.json");
+    let args = [
+        "run",
+        json.to_str().unwrap_or_default(),
+        "--lib-path",
+        corpus.to_str().unwrap_or_default(),
+        "--world",
+        world.to_str().unwrap_or_default(),
+        "--param",
+        r#"{"weight": 0.5}"#,
+        "--quiet",
+    ];
+    insta::assert_snapshot!("measure_beer_success", run(&fixtures(), &args));
+}

@@ -1,0 +1,312 @@
+//! `lfc dap` stepping end to end: next / stepIn / stepOut forwards, and stepBack /
+//! reverseContinue landing exactly where the forward run was (same stack, same variables).
+
+mod support;
+
+use support::{fixture, value_of, Client};
+use serde_json::{json, Value};
+
+/// Each frame's name and line, and every scope's (name, variables).
+type Picture = Vec<(String, Value, Vec<(String, Vec<(String, String)>)>)>;
+
+/// Everything a stop shows.
+fn picture(client: &mut Client, thread: i64) -> Picture {
+    let frames = client.stack(thread);
+    frames
+        .iter()
+        .map(|f| {
+            let scopes = client.scope_variables(f["id"].as_i64().unwrap());
+            (
+                f["name"].as_str().unwrap().to_string(),
+                f["line"].clone(),
+                scopes,
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn next_step_in_step_out() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file, "stopOnEntry": true }));
+    client.request("configurationDone", json!({}));
+    let stopped = client.stopped();
+    assert_eq!(stopped["reason"], "entry");
+    let thread = stopped["threadId"].as_i64().unwrap();
+    // Step 0 ran the root's activation and its entry: variable 0.
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "State", "variable"), Some("0"));
+    // next: one step of the virtual clock.
+    client.request("next", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "step");
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "State", "variable"), Some("1"));
+    // stepIn: the action's start (line 10), then its first Lua line (11), then the next (12).
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(client.stack(thread)[0]["line"], 10);
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 11);
+    assert!(
+        frames[0]["name"].as_str().unwrap().contains("Lua line"),
+        "{frames:#?}"
+    );
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 12);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "before"), Some("1"));
+    // stepOut: until `counter` leaves (through `done`, when variable reaches 5).
+    client.request("stepOut", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames.last().unwrap()["id"].as_i64().unwrap());
+    assert_eq!(
+        value_of(&scopes, "State", "variable"),
+        Some("5"),
+        "{scopes:#?}"
+    );
+    client.disconnect();
+}
+
+#[test]
+fn step_back_and_reverse_continue_land_where_the_forward_run_was() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    let thread = client.run_to(&file, &[12]);
+    let first = picture(&mut client, thread);
+    // Forward: the end of step 1, then the breakpoint in step 2.
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let end_of_step_1 = picture(&mut client, thread);
+    client.request("continue", json!({ "threadId": thread }));
+    client.stopped();
+    let second = picture(&mut client, thread);
+    assert_ne!(first, second);
+    // stepBack from inside step 2: the end of step 1, exactly as seen going forward.
+    client.request("stepBack", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "step");
+    assert_eq!(picture(&mut client, thread), end_of_step_1);
+    // reverseContinue: the previous hit of the breakpoint, the first stop.
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "breakpoint");
+    assert_eq!(picture(&mut client, thread), first);
+    // And forwards again to the second hit.
+    client.request("continue", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), second);
+    // reverseContinue with no earlier hit ends at the start.
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "entry");
+    client.disconnect();
+}
+
+#[test]
+fn conditions_hit_counts_and_logpoints() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [
+            { "line": 13, "condition": "after == 3" },
+            { "line": 11, "logMessage": "variable is {variable}" },
+        ] }),
+    );
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "after"), Some("3"));
+    assert!(
+        client.output().contains("variable is 0\n"),
+        "{}",
+        client.output()
+    );
+    assert!(
+        client.output().contains("variable is 2\n"),
+        "{}",
+        client.output()
+    );
+    // An LF condition in the state's scope, and a hit count: the 2nd time it holds.
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [
+            { "line": 10, "condition": "variable >= 0", "hitCondition": "2" },
+        ] }),
+    );
+    client.request("continue", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(
+        value_of(&scopes, "State", "variable"),
+        Some("4"),
+        "{scopes:#?}"
+    );
+    client.disconnect();
+}
+
+#[test]
+fn reverse_continue_reaches_a_hit_in_the_first_step() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    // Line 2: the root's header, hit once, in step 0 (its activation).
+    client.set_breakpoints(&file, &[2]);
+    client.request("configurationDone", json!({}));
+    let stopped = client.stopped();
+    assert_eq!(stopped["reason"], "breakpoint");
+    let thread = stopped["threadId"].as_i64().unwrap();
+    let first = picture(&mut client, thread);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "breakpoint");
+    assert_eq!(picture(&mut client, thread), first);
+    client.disconnect();
+}
+
+#[test]
+fn a_changed_local_stays_changed_when_stepping_back_and_forth() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    let thread = client.run_to(&file, &[12]);
+    // Step 1, line 12: before = 0; make it 2, so the step ends with variable 3.
+    let lua = client.stack(thread)[0]["id"].as_i64().unwrap();
+    let locals = client.request("scopes", json!({ "frameId": lua }))["scopes"][0]
+        ["variablesReference"]
+        .as_i64()
+        .unwrap();
+    client.request(
+        "setVariable",
+        json!({ "variablesReference": locals, "name": "before", "value": "2" }),
+    );
+    client.set_breakpoints(&file, &[]);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let end_of_step_1 = picture(&mut client, thread);
+    let variable = |p: &Picture| {
+        p.last()
+            .and_then(|(_, _, scopes)| value_of(scopes, "State", "variable"))
+            .map(str::to_string)
+    };
+    assert_eq!(variable(&end_of_step_1).as_deref(), Some("3"));
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let end_of_step_2 = picture(&mut client, thread);
+    assert_eq!(variable(&end_of_step_2).as_deref(), Some("4"));
+    // Back to the end of step 0 (before the change) and forwards again: the change is part
+    // of the run now, replayed, not the original run (which would show 1 and 2).
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(
+        variable(&picture(&mut client, thread)).as_deref(),
+        Some("0")
+    );
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), end_of_step_1);
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), end_of_step_2);
+    // And the changed run ends sooner: 3, 4, 5.
+    client.request("continue", json!({ "threadId": thread }));
+    assert_eq!(client.event("exited")["body"]["exitCode"], 0);
+    let output = client.output();
+    assert_eq!(output.matches("counted to 5").count(), 1, "{output}");
+    client.disconnect();
+}
+
+#[test]
+fn a_changed_variable_is_seen_from_the_next_step_and_replayed() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file, "stopOnEntry": true }));
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    // The end of step 0: variable 0. Make it 3: step 1 counts to 4.
+    let state = client.stack(thread)[0]["id"].as_i64().unwrap();
+    let scopes = client.request("scopes", json!({ "frameId": state }))["scopes"].clone();
+    let reference = scopes
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == "State")
+        .unwrap()["variablesReference"]
+        .as_i64()
+        .unwrap();
+    let set = client.request(
+        "setVariable",
+        json!({ "variablesReference": reference, "name": "variable", "value": "3" }),
+    );
+    assert_eq!(set["value"], "3");
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    let after = picture(&mut client, thread);
+    assert_eq!(
+        value_of(&after[0].2, "State", "variable"),
+        Some("4"),
+        "{after:#?}"
+    );
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(picture(&mut client, thread), after);
+    client.disconnect();
+}
+
+#[test]
+fn reverse_continue_judges_conditions_and_keeps_logpoints_quiet() {
+    let mut client = Client::start();
+    let file = fixture("counter.lf");
+    client.launch(json!({ "program": file }));
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [{ "line": 12, "condition": "before == 3" }] }),
+    );
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let frames = client.stack(thread);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "before"), Some("3"));
+    // Back to the one earlier step where the new condition holds; the logpoint stays quiet.
+    client.request(
+        "setBreakpoints",
+        json!({ "source": { "path": file }, "breakpoints": [
+            { "line": 11, "logMessage": "passing {variable}" },
+            { "line": 12, "condition": "before == 1" },
+        ] }),
+    );
+    client.request("reverseContinue", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "breakpoint");
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 12);
+    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
+    assert_eq!(value_of(&scopes, "Locals", "before"), Some("1"));
+    assert!(!client.output().contains("passing"), "{}", client.output());
+    // Forwards again, the logpoint speaks.
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    client.request("next", json!({ "threadId": thread }));
+    client.stopped();
+    assert!(
+        client.output().contains("passing 2\n"),
+        "{}",
+        client.output()
+    );
+    client.disconnect();
+}
