@@ -506,7 +506,7 @@ fn every_captured_client_is_tested() {
         .filter(|n| n.ends_with(".json"))
         .collect();
     captured.sort();
-    let source = include_str!("lsp_client_capabilities.rs");
+    let source = include_str!("client_capabilities.rs");
     for name in captured {
         assert!(
             source.contains(&format!("check_client(\"{name}\")")),
