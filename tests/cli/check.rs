@@ -5,7 +5,7 @@ mod support;
 use std::path::{Path, PathBuf};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/cli/fixtures/check");
-use lf_test_support::CORPUS;
+use lf_test_support::corpus_root;
 
 /// The transcript of `lfc check ARGS` in `cwd`.
 fn lfc(cwd: &Path, args: &[&str], stdin: Option<&str>, env: &[(&str, &str)]) -> String {
@@ -162,7 +162,10 @@ fn severity_flags_and_lfc_toml() {
 
 #[test]
 fn library_path_from_flag_and_environment() {
-    let library = format!("{CORPUS}/measure_beer/5.3.0/extracted/statemachines");
+    let library = format!(
+        "{}/measure_beer/5.3.0/extracted/statemachines",
+        corpus_root().display()
+    );
     let source = "app {\n  port Success child(\"w\").port(\"success\")\n  --> w <- fe_lib_weight__wait {\n    port success -> w\n  } where { timeout: 1.5; desired_weight: 0.3; }\n}\n";
     let dir = std::env::temp_dir().join(format!("lfc-check-lib-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -198,7 +201,7 @@ fn default_path_is_the_current_folder() {
 #[test]
 fn the_reference_corpus_has_warnings_only() {
     let out = lfc(
-        Path::new(CORPUS),
+        &corpus_root(),
         &["the_reference_platform", "--format", "human"],
         None,
         &[],

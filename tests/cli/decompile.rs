@@ -12,7 +12,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn corpus() -> PathBuf {
-    PathBuf::from(lf_test_support::CORPUS)
+    lf_test_support::corpus_root()
 }
 
 /// Every path under `dir`, relative, sorted.

@@ -20,7 +20,7 @@ use lf_check::{Options, Report};
 use lf_syntax::{Code, LineIndex};
 use std::path::PathBuf;
 
-use lf_test_support::CORPUS;
+use lf_test_support::corpus_root;
 
 fn render(report: &Report) -> String {
     let mut out = String::new();
@@ -39,7 +39,8 @@ fn render(report: &Report) -> String {
                 at.column + 1,
                 d.severity,
                 d.code,
-                d.message.replace(CORPUS, "<corpus>")
+                d.message
+                    .replace(&corpus_root().display().to_string(), "<corpus>")
             ));
         }
     }
@@ -48,7 +49,7 @@ fn render(report: &Report) -> String {
 
 #[test]
 fn the_reference_platform_checks_clean() {
-    let root = PathBuf::from(CORPUS).join("the_reference_platform");
+    let root = corpus_root().join("the_reference_platform");
     let report = lf_check::check_paths(&[root], Options::default()).expect("corpus loads");
     assert_eq!(report.files, 11, "{report:#?}");
     assert_eq!(report.bundles, 4);
@@ -75,8 +76,7 @@ fn the_reference_platform_checks_clean() {
 fn measure_beer_scripts() {
     let mut out = String::new();
     for version in ["5.2.0", "5.3.0"] {
-        let dir =
-            PathBuf::from(CORPUS).join(format!("measure_beer/{version}/extracted/statemachines"));
+        let dir = corpus_root().join(format!("measure_beer/{version}/extracted/statemachines"));
         let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
             .expect("corpus folder")
             .filter_map(|e| e.ok().map(|e| e.path()))

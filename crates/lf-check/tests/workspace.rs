@@ -11,7 +11,7 @@ use std::{
     sync::Arc,
 };
 
-use lf_test_support::CORPUS;
+use lf_test_support::corpus_root;
 
 struct TempDir(PathBuf);
 
@@ -181,7 +181,7 @@ fn check_with_library(path: &Path, library: &Path) -> Vec<(Code, String)> {
 
 #[test]
 fn library_interfaces_type_where_values() {
-    let library = PathBuf::from(CORPUS).join("measure_beer/5.3.0/extracted/statemachines");
+    let library = corpus_root().join("measure_beer/5.3.0/extracted/statemachines");
     let dir = TempDir::new("library");
     let wrong = library_app(&dir, "{ timeout: \"5\"; desired_wieght: 0.3; }");
     let found = check_with_library(&wrong, &library);
@@ -215,7 +215,7 @@ fn library_interfaces_type_where_values() {
 
 #[test]
 fn bundle_files_on_the_library_path() {
-    let extracted = PathBuf::from(CORPUS).join("measure_beer/5.3.0/extracted");
+    let extracted = corpus_root().join("measure_beer/5.3.0/extracted");
     let read = |p: &str| std::fs::read(extracted.join(p)).expect("corpus file");
     let contents = lf_model::bundle::BundleContents {
         manifest: serde_json::from_slice(&read("manifest.json")).expect("manifest"),

@@ -6,7 +6,7 @@ use lf_model::bundle::{self, BundleContents, Limits};
 use std::path::PathBuf;
 
 fn corpus() -> PathBuf {
-    PathBuf::from(lf_test_support::CORPUS)
+    lf_test_support::corpus_root()
 }
 
 fn plug_in() -> String {

@@ -4,7 +4,7 @@ use lf_model::bundle::{self, BundleContents, BundleError, Limits};
 use std::path::{Path, PathBuf};
 
 fn corpus() -> PathBuf {
-    PathBuf::from(lf_test_support::CORPUS)
+    lf_test_support::corpus_root()
 }
 
 fn files_under(root: &Path, dir: &Path, out: &mut Vec<(String, Vec<u8>)>) {

@@ -6,7 +6,7 @@ use lf_test_support::lf_files;
 use std::path::PathBuf;
 
 fn corpus() -> PathBuf {
-    PathBuf::from(lf_test_support::CORPUS)
+    lf_test_support::corpus_root()
 }
 
 fn examples() -> PathBuf {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 fn corpus() -> PathBuf {
-    PathBuf::from(lf_test_support::CORPUS)
+    lf_test_support::corpus_root()
 }
 
 fn world(name: &str) -> World {

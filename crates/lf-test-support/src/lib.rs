@@ -8,17 +8,51 @@ use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-/// The real Franka files every suite reads (`../shared/corpus` beside the repository).
-pub const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus");
-
-/// `relative` inside [`CORPUS`].
-pub fn corpus(relative: &str) -> PathBuf {
-    PathBuf::from(CORPUS).join(relative)
+/// Where Franka's real files are: `LFC_CORPUS` if set, else `../shared/corpus` beside the
+/// repository (where CI has them). A user's clone has neither: see [`corpus`].
+pub fn corpus_root() -> PathBuf {
+    match std::env::var_os("LFC_CORPUS") {
+        Some(dir) if !dir.is_empty() => PathBuf::from(dir),
+        _ => PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/corpus"
+        )),
+    }
 }
 
-/// Every `.lf` file below `relative` inside [`CORPUS`], sorted. Panics naming the folder if it
-/// cannot be read: a suite without its corpus must fail, not pass on nothing.
+/// `relative` inside [`corpus_root`].
+pub fn corpus(relative: &str) -> PathBuf {
+    corpus_root().join(relative)
+}
+
+/// Whether a test that reads the corpus should skip: `true` when there is no corpus and `CI` is
+/// not set, after one line on stderr that says what was skipped and how to get the files. With
+/// `CI` set a missing corpus panics: CI must never pass on nothing. Every test that reads the
+/// corpus starts with `if lf_test_support::missing_corpus() { return; }`.
+pub fn missing_corpus() -> bool {
+    let root = corpus_root();
+    if root.is_dir() {
+        return false;
+    }
+    let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0");
+    assert!(
+        !ci,
+        "CI is set but Franka's corpus is missing at {} (set LFC_CORPUS)",
+        root.display()
+    );
+    eprintln!(
+        "skipped: this test reads Franka's corpus, which is not at {}; set LFC_CORPUS to the folder of Franka's files to run it",
+        root.display()
+    );
+    true
+}
+
+/// Every `.lf` file below `relative` inside the corpus, sorted; empty when [`missing_corpus`]
+/// skips. Panics naming the folder if it cannot be read.
 pub fn corpus_lf_files(relative: &str) -> Vec<PathBuf> {
+    if missing_corpus() {
+        return Vec::new();
+    }
     lf_files(&corpus(relative))
 }
 
