@@ -6,9 +6,9 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
 use std::path::Path;
+use support::*;
 
 const TEXT: &str = "m {\n  \n  --> work { port done true }\n}\n";
 
@@ -124,13 +124,18 @@ fn strings(value: &Value, pointer: &str) -> Vec<String> {
 
 /// A markup answer's kind must be one the client lists (plaintext when it lists none).
 fn check_markup(client: &str, what: &str, content: &Value, formats: &[String]) {
-    if let Some(kind) = content.get("kind").and_then(Value::as_str) {
-        let allowed = kind == "plaintext" || formats.iter().any(|f| f == kind);
-        assert!(
-            allowed,
-            "{client}: {what} is {kind}, client reads {formats:?}"
-        );
+    if content.is_null() || content.is_string() {
+        return; // absent, or a plain string: plaintext to every client
     }
+    let kind = content
+        .get("kind")
+        .and_then(Value::as_str)
+        .unwrap_or_else(|| panic!("{client}: {what} is neither a string nor markup: {content}"));
+    let allowed = kind == "plaintext" || formats.iter().any(|f| f == kind);
+    assert!(
+        allowed,
+        "{client}: {what} is {kind}, client reads {formats:?}"
+    );
 }
 
 /// Replays one captured `initialize` and checks each answer against its capabilities.
@@ -224,6 +229,10 @@ fn check_client(name: &str) {
         .cloned()
         .unwrap_or_default();
     assert!(!items.is_empty(), "{name}: no completion");
+    assert!(
+        items.iter().any(|item| item["kind"].is_i64()),
+        "{name}: no completion item has a kind, so the kind check below checks nothing"
+    );
     let kinds = value_set(text_caps, "/completion/completionItemKind/valueSet", 1..=18);
     let doc_formats = strings(text_caps, "/completion/completionItem/documentationFormat");
     let snippets = declared(text_caps, "/completion/completionItem/snippetSupport");
@@ -408,7 +417,10 @@ fn check_client(name: &str) {
             );
             continue;
         }
-        if let Some(kind) = action["kind"].as_str() {
+        let kind = action["kind"]
+            .as_str()
+            .unwrap_or_else(|| panic!("{name}: a quick fix without a kind: {action}"));
+        {
             assert!(
                 action_kinds
                     .iter()

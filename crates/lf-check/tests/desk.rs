@@ -5,13 +5,13 @@
 
 use lf_check::desk::{self, BundleInfo};
 use lf_syntax::Diagnostic;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 mod common;
-use common::render;
+use common::{read, render};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/desk");
-use lf_test_support::CORPUS;
+use lf_test_support::corpus_root;
 
 fn fixture_bundle() -> BundleInfo {
     BundleInfo {
@@ -39,7 +39,7 @@ fn check(text: &str, bundle: &BundleInfo) -> Vec<Diagnostic> {
 fn fixtures() {
     let bundle = fixture_bundle();
     insta::glob!("fixtures/desk/*.lf", |path| {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let text = read(path);
         let diagnostics = check(&text, &bundle);
         let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         if name.ends_with("_ok") {
@@ -90,7 +90,7 @@ fn a_bundle_without_resources_is_not_judged() {
 
 fn corpus_bundles() -> Vec<(String, Vec<PathBuf>)> {
     let mut bundles = Vec::new();
-    let mut stack = vec![Path::new(CORPUS).join("the_reference_platform")];
+    let mut stack = vec![corpus_root().join("the_reference_platform")];
     while let Some(dir) = stack.pop() {
         if dir.join("manifest.json").is_file() {
             let name = dir
@@ -98,18 +98,13 @@ fn corpus_bundles() -> Vec<(String, Vec<PathBuf>)> {
                 .and_then(|n| n.to_str())
                 .unwrap_or("")
                 .to_string();
-            let mut files: Vec<PathBuf> = std::fs::read_dir(dir.join("sources"))
-                .into_iter()
-                .flatten()
-                .flatten()
-                .map(|e| e.path())
-                .filter(|p| p.extension().is_some_and(|e| e == "lf"))
-                .collect();
-            files.sort();
+            let files = lf_test_support::lf_files(&dir.join("sources"));
             bundles.push((name, files));
             continue;
         }
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+        let entries = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()));
+        for entry in entries.flatten() {
             if entry.path().is_dir() {
                 stack.push(entry.path());
             }
@@ -141,7 +136,7 @@ fn corpus_has_no_desk_diagnostics() {
         };
         for path in files {
             count += 1;
-            let text = std::fs::read_to_string(path).unwrap_or_default();
+            let text = read(path);
             let diagnostics = check(&text, &info);
             assert!(
                 diagnostics.is_empty(),

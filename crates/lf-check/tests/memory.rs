@@ -28,6 +28,7 @@ fn grew(bytes: usize) {
 
 // SAFETY: every call is forwarded to `System` with the caller's arguments unchanged; the
 // counters are only bookkeeping.
+#[allow(unsafe_code)] // the counting allocator is the point of this test
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         let pointer = unsafe { System.alloc(layout) };

@@ -14,7 +14,7 @@ mod common;
 use common::{corpus_sources, render};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/types");
-use lf_test_support::CORPUS;
+use lf_test_support::corpus_root;
 
 /// Interfaces of the roots of some `.lf` files, by root name.
 struct TestMachines(BTreeMap<String, MachineInterface>);
@@ -49,26 +49,16 @@ fn interface_of(root: &ast::State, path: &Path) -> MachineInterface {
 fn machines_from(paths: &[PathBuf]) -> TestMachines {
     let mut map = BTreeMap::new();
     for path in paths {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let text = common::read(path);
         let parse = lf_syntax::parse(&text);
-        if let Some(root) = &parse.file.root {
-            map.insert(root.name.text.clone(), interface_of(root, path));
-        }
+        let root = parse
+            .file
+            .root
+            .as_ref()
+            .unwrap_or_else(|| panic!("{}: no root state", path.display()));
+        map.insert(root.name.text.clone(), interface_of(root, path));
     }
     TestMachines(map)
-}
-
-fn lf_files(dir: &Path) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "lf"))
-                .collect()
-        })
-        .unwrap_or_default();
-    files.sort();
-    files
 }
 
 fn check_text(text: &str, machines: &TestMachines) -> Vec<Diagnostic> {
@@ -84,10 +74,10 @@ fn check_text(text: &str, machines: &TestMachines) -> Vec<Diagnostic> {
 
 #[test]
 fn fixtures() {
-    let machines = machines_from(&lf_files(&Path::new(FIXTURES).join("lib")));
+    let machines = machines_from(&lf_test_support::lf_files(&Path::new(FIXTURES).join("lib")));
     assert!(!machines.0.is_empty(), "no library fixtures");
     insta::glob!("fixtures/types/*.lf", |path| {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let text = common::read(path);
         let diagnostics = check_text(&text, &machines);
         let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         if name.ends_with("_ok") {
@@ -125,7 +115,7 @@ fn corpus_has_no_type_diagnostics() {
     assert_eq!(files.len(), 11);
     let machines = machines_from(&files);
     for path in &files {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let text = common::read(path);
         let diagnostics = check_text(&text, &machines);
         assert!(
             diagnostics.is_empty(),
@@ -144,8 +134,8 @@ fn history_wrapper_differs_only_in_lua() {
     let files = corpus_sources();
     let machines = machines_from(&files);
     let path =
-        Path::new(CORPUS).join("the_reference_platform/history/plug_in_wrapper.lf.before-int-fix");
-    let text = std::fs::read_to_string(&path).unwrap_or_default();
+        corpus_root().join("the_reference_platform/history/plug_in_wrapper.lf.before-int-fix");
+    let text = common::read(&path);
     assert!(text.contains("K_x = {50*parameter"));
     assert!(check_text(&text, &machines).is_empty());
 }
@@ -154,9 +144,10 @@ fn history_wrapper_differs_only_in_lua() {
 /// gives LF2001 / LF2003, a correct one nothing.
 #[test]
 fn compiled_library_interface_types_where_values() {
-    let path = Path::new(CORPUS)
-        .join("measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json");
-    let bytes = std::fs::read(&path).unwrap_or_default();
+    let path =
+        corpus_root().join("measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json");
+    let bytes =
+        std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let Ok(root) = lf_model::read::from_json(&bytes) else {
         panic!("cannot read {}", path.display());
     };
@@ -233,7 +224,7 @@ fn truncated_corpus_files_never_panic() {
         ..Default::default()
     };
     for path in &files {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let text = common::read(path);
         let step = (text.len() / 40).max(1);
         for cut in (0..text.len()).step_by(step) {
             if !text.is_char_boundary(cut) {

@@ -8,6 +8,8 @@
 //! Runner::new(program, world, parameter, options) ──start/step──▶ TraceEvents, Snapshot, End
 //! ```
 
+// Reads Lua frames (locals, upvalues) through the Lua C API: the one module with `unsafe`.
+#[allow(unsafe_code)]
 pub mod debug;
 pub mod descriptor;
 pub mod engine;

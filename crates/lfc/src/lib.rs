@@ -50,7 +50,7 @@ enum Command {
     Demo(commands::demo::Args),
     /// Run the language server on stdin/stdout.
     Lsp(commands::lsp::Args),
-    /// Print a state-machine diagram (Mermaid or DOT).
+    /// Print a state-machine diagram (Mermaid, DOT, or a self-contained HTML page).
     Graph(commands::graph::Args),
     /// Install a bundle (a .bundle file or a bundle folder) on a core.
     Push(commands::push::Args),

@@ -33,7 +33,10 @@ pub fn assert_fixture_pairs(fixtures: &Path, family: &str) {
     let mut names = Vec::new();
     let mut stack = vec![fixtures.to_path_buf()];
     while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+        for entry in std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
+            .flatten()
+        {
             let path = entry.path();
             if path.is_dir() {
                 // A case may be a folder (a workspace: `bundles/lf3112_…`).
@@ -60,4 +63,10 @@ pub fn assert_fixture_pairs(fixtures: &Path, family: &str) {
         assert!(fixture(false), "no failing fixture for {code}");
         assert!(fixture(true), "no passing fixture for {code}");
     }
+}
+
+/// The text of `path`; panics naming the file, so a test never checks an empty text instead.
+#[allow(dead_code)] // not every test file reads files by path
+pub fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
