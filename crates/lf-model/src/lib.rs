@@ -15,7 +15,7 @@ pub mod write;
 
 pub use decompile::{decompile, DecompileError};
 pub use interface::Interface;
-pub use lower::{lower, LowerError};
+pub use lower::{lower, lower_expression, lower_type, LowerError};
 pub use model::Root;
 pub use read::{from_json, ReadError};
 pub use write::to_json;

@@ -43,12 +43,42 @@ pub fn lower(file: &ast::File, source: &str) -> Result<Root, LowerError> {
     }
 }
 
+/// Lowers one expression parsed alone ([`lf_syntax::parse_expression`]): a debugger's watch.
+pub fn lower_expression(expr: &ast::Expr, source: &str) -> Result<Expr, LowerError> {
+    let mut lowering = Lowering {
+        source,
+        diagnostics: Vec::new(),
+    };
+    let expr = lowering.expr(expr);
+    lowering.finish(expr)
+}
+
+/// Lowers one type parsed alone ([`lf_syntax::parse_type`]): a RaceCom descriptor's.
+pub fn lower_type(ty: &ast::Type, source: &str) -> Result<Type, LowerError> {
+    let mut lowering = Lowering {
+        source,
+        diagnostics: Vec::new(),
+    };
+    let ty = lowering.ty(ty);
+    lowering.finish(ty)
+}
+
 struct Lowering<'s> {
     source: &'s str,
     diagnostics: Vec<Diagnostic>,
 }
 
 impl Lowering<'_> {
+    fn finish<T>(self, lowered: T) -> Result<T, LowerError> {
+        if self.diagnostics.is_empty() {
+            Ok(lowered)
+        } else {
+            Err(LowerError {
+                diagnostics: self.diagnostics,
+            })
+        }
+    }
+
     fn unsupported(&mut self, span: Span, construct: &str) {
         self.diagnostics.push(Diagnostic::new(
             Code::LF5016,

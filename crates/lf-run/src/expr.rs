@@ -326,10 +326,10 @@ mod tests {
     }
 
     fn parse_expr(text: &str) -> Expr {
-        let source = format!("m {{ port p {text} }}");
-        let parse = lf_syntax::parse(&source);
-        let root = lf_model::lower(&parse.file, &source).expect("lowers");
-        root.state().expect("state").ports[0].condition.clone()
+        let fragment = lf_syntax::parse_expression(text);
+        assert!(!fragment.has_errors(), "{text}: {:?}", fragment.diagnostics);
+        let expr = fragment.node.expect("an expression");
+        lf_model::lower_expression(&expr, text).expect("lowers")
     }
 
     fn run(text: &str) -> Result<Value, String> {

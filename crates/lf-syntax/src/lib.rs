@@ -62,6 +62,50 @@ pub fn parse_bytes(bytes: &[u8]) -> Parse {
     }
 }
 
+/// One expression or one type parsed alone (see [`parse_expression`], [`parse_type`]).
+#[derive(Clone, Debug)]
+pub struct Fragment<T> {
+    /// `None` when nothing could be read as one (the diagnostics say why).
+    pub node: Option<T>,
+    /// The lossless token stream, trivia included.
+    pub tokens: Vec<Token>,
+    /// Lexer and parser diagnostics, sorted by position; text after the fragment is LF0010.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl<T> Fragment<T> {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// Parses `text` as one expression, by the rules an expression follows in a file (a debugger's
+/// watch, `lfc`'s evaluate). Spans are offsets into `text`.
+pub fn parse_expression(text: &str) -> Fragment<ast::Expr> {
+    let lexed = lexer::lex(text);
+    let (node, diagnostics) = parser::parse_expression(text, &lexed.tokens);
+    fragment(node, lexed, diagnostics)
+}
+
+/// Parses `text` as one type (`int`, `[3]float`, `{ string name; … }`), as a RaceCom
+/// descriptor holds one. Spans are offsets into `text`.
+pub fn parse_type(text: &str) -> Fragment<ast::Type> {
+    let lexed = lexer::lex(text);
+    let (node, diagnostics) = parser::parse_type(text, &lexed.tokens);
+    fragment(node, lexed, diagnostics)
+}
+
+fn fragment<T>(node: Option<T>, lexed: lexer::Lexed, parsed: Vec<Diagnostic>) -> Fragment<T> {
+    let mut diagnostics = lexed.diagnostics;
+    diagnostics.extend(parsed);
+    diagnostic::sort(&mut diagnostics);
+    Fragment {
+        node,
+        tokens: lexed.tokens,
+        diagnostics,
+    }
+}
+
 fn finish(text: &str, lexed: lexer::Lexed) -> Parse {
     let (file, parse_diagnostics) = parser::parse_tokens(text, &lexed.tokens);
     let mut diagnostics = lexed.diagnostics;

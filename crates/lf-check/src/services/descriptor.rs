@@ -3,13 +3,13 @@
 //! (`T request; T result; T error;`) and one `<event>.ev` per event (`T;`), written in Lingua
 //! Franka's type syntax.
 //!
-//! The text is parsed by lf-syntax's own parser and lowered by lf-model, as the `parameterType`
-//! of a wrapper state, so descriptors accept exactly the language's types; positions are mapped
-//! back to the descriptor file.
+//! The text is parsed by lf-syntax's type rule (`parse_type`, the one a `parameterType` uses)
+//! and lowered by lf-model, so descriptors accept exactly the language's types; positions are
+//! mapped back to the descriptor file.
 
 use super::same_name;
 use crate::fs::{normalize, EntryKind, FileAccess};
-use lf_model::model::{State, Type};
+use lf_model::model::Type;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -175,12 +175,9 @@ fn file_error(file: &Path, text: Arc<str>, offset: usize, message: String) -> De
     }
 }
 
-/// The wrapper's first two lines: a descriptor's line `n` is the wrapped text's line `n + 2`,
-/// its columns unchanged.
-const OP_PREFIX: &str = "descriptor {\nparameterType {\n";
-const OP_SUFFIX: &str = "\n}\n}\n";
-const EV_PREFIX: &str = "descriptor {\nparameterType\n";
-const EV_SUFFIX: &str = "\n}\n";
+/// A `.op` file is a struct's body: it is read as `{` + body + `}`, one byte ahead of the file.
+const OP_PREFIX: &str = "{";
+const OP_SUFFIX: &str = "}";
 
 /// A `.op` file: a struct body with exactly `request`, `result` and `error`.
 pub fn parse_operation(file: &Path, name: &str, text: &str) -> Result<Operation, DescriptorError> {
@@ -226,7 +223,7 @@ pub fn parse_event(file: &Path, text: &str) -> Result<Type, DescriptorError> {
             "descriptor: expected `;` after the event type".into(),
         ));
     };
-    parse_type(file, ty, EV_PREFIX, EV_SUFFIX).map_err(|problem| match problem {
+    parse_type(file, ty, "", "").map_err(|problem| match problem {
         // Offsets into `ty` are offsets into the whole text (it is a prefix of it).
         DescriptorError::File {
             file,
@@ -243,41 +240,33 @@ pub fn parse_event(file: &Path, text: &str) -> Result<Type, DescriptorError> {
     })
 }
 
-/// Parses `text` wrapped in `prefix`/`suffix` as a state and returns its `parameterType`.
+/// Parses `prefix` + `text` + `suffix` as one type (lf-syntax's type fragment, lowered by
+/// lf-model) and returns it; problems are placed in `text`.
 fn parse_type(
     file: &Path,
     text: &str,
     prefix: &str,
     suffix: &str,
 ) -> Result<Type, DescriptorError> {
-    let wrapped = format!("{prefix}{text}{suffix}");
+    let whole = format!("{prefix}{text}{suffix}");
     let error_at = |offset: u32, message: &str| {
-        // Offsets in the wrapper's own text clamp to the descriptor's start or end.
+        // Offsets in the added brackets clamp to the descriptor's start or end.
         let offset = (offset as usize)
             .saturating_sub(prefix.len())
             .min(text.len());
         file_error(file, text.into(), offset, format!("descriptor: {message}"))
     };
-    let parse = lf_syntax::parse(&wrapped);
-    if let Some(d) = parse.diagnostics.iter().find(|d| d.is_error()) {
+    let fragment = lf_syntax::parse_type(&whole);
+    if let Some(d) = fragment.diagnostics.iter().find(|d| d.is_error()) {
         return Err(error_at(d.span.start, &d.message));
     }
-    let root = lf_model::lower(&parse.file, &wrapped).map_err(|e| match e.diagnostics.first() {
+    let Some(ty) = &fragment.node else {
+        return Err(error_at(0, "cannot be read as a type"));
+    };
+    lf_model::lower_type(ty, &whole).map_err(|e| match e.diagnostics.first() {
         Some(d) => error_at(d.span.start, &d.message),
         None => error_at(0, "cannot be read as a type"),
-    })?;
-    // Text that closes the wrapper early (`} } other { …`) gives more than a bare type.
-    let bare = |state: &State| {
-        *state
-            == State {
-                parameter_type: state.parameter_type.clone(),
-                ..State::default()
-            }
-    };
-    match root.state() {
-        Some(state) if bare(state) => Ok(state.parameter_type.clone()),
-        _ => Err(error_at(0, "holds more than one type")),
-    }
+    })
 }
 
 #[cfg(test)]

@@ -99,6 +99,75 @@ fn parser_kind(kind: TokenKind) -> Option<TokenKind> {
 }
 
 pub(crate) fn parse_tokens(text: &str, tokens: &[Token]) -> (ast::File, Vec<Diagnostic>) {
+    let file_span = Span::new(0, u32::try_from(text.len()).unwrap_or(u32::MAX));
+    let mut prepared = prepare(text, tokens);
+    if prepared.cx.kinds.is_empty() {
+        let diagnostic = Diagnostic::new(Code::LF0014, Span::empty(0), "file contains no state")
+            .with_help("a file holds one root state: `name { … }`");
+        return (
+            ast::File {
+                root: None,
+                span: file_span,
+            },
+            vec![diagnostic],
+        );
+    }
+    let root = prepared.run(grammar::file);
+    (
+        ast::File {
+            root,
+            span: file_span,
+        },
+        prepared.diagnostics,
+    )
+}
+
+/// One expression alone (an empty text is an error at its start).
+pub(crate) fn parse_expression(
+    text: &str,
+    tokens: &[Token],
+) -> (Option<ast::Expr>, Vec<Diagnostic>) {
+    let mut prepared = prepare(text, tokens);
+    let expr = prepared.run(grammar::expression_fragment);
+    (expr, prepared.diagnostics)
+}
+
+/// One type alone (an empty text is an error at its start).
+pub(crate) fn parse_type(text: &str, tokens: &[Token]) -> (Option<ast::Type>, Vec<Diagnostic>) {
+    let mut prepared = prepare(text, tokens);
+    let ty = prepared.run(grammar::type_fragment);
+    (ty, prepared.diagnostics)
+}
+
+/// The tokens the grammar sees, with the nesting limit applied.
+struct Prepared<'s> {
+    cx: Cx<'s>,
+    diagnostics: Vec<Diagnostic>,
+    /// Too deep: the grammar's own diagnostics would only repeat LF0023.
+    quiet: bool,
+    depth: u32,
+}
+
+impl Prepared<'_> {
+    /// Runs `grammar` (on a big stack when the nesting is deep) and keeps its diagnostics.
+    fn run<T: Send>(&mut self, grammar: Grammar<T>) -> Option<T> {
+        let (output, errors) = if self.depth > INLINE_DEPTH {
+            run_with_big_stack(&self.cx, grammar)
+        } else {
+            run(&self.cx, grammar)
+        };
+        if !self.quiet {
+            self.diagnostics
+                .extend(error::to_diagnostics(&self.cx, errors));
+        }
+        output
+    }
+}
+
+/// A start rule of the grammar: a file, an expression or a type.
+type Grammar<T> = for<'s> fn(&'s Cx<'s>) -> grammar::Start<'s, T>;
+
+fn prepare<'s>(text: &'s str, tokens: &[Token]) -> Prepared<'s> {
     let eof = u32::try_from(text.len()).unwrap_or(u32::MAX);
     let mut kinds = Vec::with_capacity(tokens.len());
     let mut spans = Vec::with_capacity(tokens.len());
@@ -116,18 +185,6 @@ pub(crate) fn parse_tokens(text: &str, tokens: &[Token]) -> (ast::File, Vec<Diag
     let ends_in_script = tokens
         .last()
         .is_some_and(|t| t.kind == TokenKind::Error(LexError::UnclosedScript));
-    let file_span = Span::new(0, eof);
-    if kinds.is_empty() {
-        let diagnostic = Diagnostic::new(Code::LF0014, Span::empty(0), "file contains no state")
-            .with_help("a file holds one root state: `name { … }`");
-        return (
-            ast::File {
-                root: None,
-                span: file_span,
-            },
-            vec![diagnostic],
-        );
-    }
 
     let depth = depth_check(&kinds);
     let mut diagnostics = Vec::new();
@@ -144,51 +201,40 @@ pub(crate) fn parse_tokens(text: &str, tokens: &[Token]) -> (ast::File, Vec<Diag
         spans.truncate(cut);
         quiet = true;
     }
-    let cx = Cx {
-        text,
-        kinds,
-        spans,
-        eof,
-        ends_in_script,
-        after_bad_char,
-    };
-
-    let (root, errors) = if depth.max > INLINE_DEPTH {
-        run_with_big_stack(&cx)
-    } else {
-        run(&cx)
-    };
-    if !quiet {
-        diagnostics.extend(error::to_diagnostics(&cx, errors));
-    }
-    (
-        ast::File {
-            root,
-            span: file_span,
+    Prepared {
+        cx: Cx {
+            text,
+            kinds,
+            spans,
+            eof,
+            ends_in_script,
+            after_bad_char,
         },
         diagnostics,
-    )
+        quiet,
+        depth: depth.max,
+    }
 }
 
-fn run(cx: &Cx<'_>) -> (Option<ast::State>, Vec<PError>) {
-    let parser = grammar::file(cx);
+fn run<T>(cx: &Cx<'_>, grammar: Grammar<T>) -> (Option<T>, Vec<PError>) {
+    let parser = grammar(cx);
     let (output, errors) = parser.parse(&cx.kinds[..]).into_output_errors();
     (output.flatten(), errors)
 }
 
 /// Deeply nested input recurses deeply; give it room instead of risking the caller's stack.
-fn run_with_big_stack(cx: &Cx<'_>) -> (Option<ast::State>, Vec<PError>) {
+fn run_with_big_stack<T: Send>(cx: &Cx<'_>, grammar: Grammar<T>) -> (Option<T>, Vec<PError>) {
     std::thread::scope(|scope| {
         let handle = std::thread::Builder::new()
             .name("lf-parser".into())
             .stack_size(256 << 20)
-            .spawn_scoped(scope, || run(cx));
+            .spawn_scoped(scope, || run(cx, grammar));
         match handle {
             Ok(handle) => match handle.join() {
                 Ok(result) => result,
                 Err(panic) => std::panic::resume_unwind(panic),
             },
-            Err(_) => run(cx),
+            Err(_) => run(cx, grammar),
         }
     })
 }

@@ -82,6 +82,8 @@ pub(super) struct Rules<'s> {
     /// `{ … }` or `<- target { … }` (barriers are children only).
     pub state_kind: B<'s, StateKind>,
     pub where_clause: B<'s, Where>,
+    /// An expression (for fragments: the debugger's evaluate).
+    pub expression: B<'s, Expr>,
     /// The element rule itself: the rules above reach it through weak references, so whoever
     /// parses with them must keep it (the file parser does).
     pub element: ElementRule<'s>,
@@ -101,6 +103,7 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
     let element: ElementRule<'s> = recursive(|element| {
         let body = state_body(cx, element.clone());
         let expr = expression(cx, body.clone());
+        let exported_expr = expr.clone();
         let where_clause = where_clause(cx, expr.clone());
         let target = target(cx);
         let client_data = client_data(cx, expr.clone());
@@ -129,7 +132,7 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
             client_data.map(Element::ClientData),
         ))
         .boxed();
-        exported = Some((state_kind.clone(), where_clause.clone()));
+        exported = Some((state_kind.clone(), where_clause.clone(), exported_expr));
         choice((
             first_marked(cx, element_core.clone()),
             element_core.map(Some),
@@ -138,13 +141,14 @@ pub(super) fn rules<'s>(cx: &'s Cx<'s>) -> Rules<'s> {
         .recover_with(via_parser(skip_element(cx, None)))
     });
     // `recursive` calls the closure before it returns, so `exported` is always set.
-    let (state_kind, where_clause) = match exported {
+    let (state_kind, where_clause, expression) = match exported {
         Some(rules) => rules,
         None => unreachable!("recursive() runs its closure at once"),
     };
     Rules {
         state_kind,
         where_clause,
+        expression,
         element,
     }
 }

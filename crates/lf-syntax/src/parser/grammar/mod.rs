@@ -20,11 +20,14 @@ use chumsky::{input::InputRef, prelude::*};
 type In<'s> = &'s [K];
 type Ex = extra::Err<PError>;
 type B<'s, O> = Boxed<'s, 's, In<'s>, O, Ex>;
+/// What a start rule (file, expression, type) gives the parser's driver.
+pub(crate) type Start<'s, T> = B<'s, Option<T>>;
 type Inp<'s, 'p> = InputRef<'s, 'p, In<'s>, Ex>;
 
 mod elements;
 mod expressions;
 mod file;
+mod fragment;
 mod names;
 mod support;
 mod types;
@@ -32,6 +35,7 @@ mod types;
 use elements::*;
 use expressions::*;
 pub(crate) use file::file;
+pub(crate) use fragment::{expression_fragment, type_fragment};
 use names::*;
 use support::*;
 use types::*;
