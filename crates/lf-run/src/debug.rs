@@ -333,7 +333,8 @@ const EVAL_GLOBAL: &str = "__lfc_dap_value";
 impl Runner {
     /// Turns the debug log on (notes for every step, Lua line hooks) or off.
     pub fn set_debug(&mut self, on: bool) -> Result<(), String> {
-        self.host.set_line_hook(on).map_err(|e| e.to_string())?;
+        let lines = on || self.state.coverage.is_some();
+        self.host.set_line_hook(lines).map_err(|e| e.to_string())?;
         self.state.debug = on.then(Box::default);
         Ok(())
     }

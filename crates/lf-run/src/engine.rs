@@ -11,6 +11,7 @@
 //! Lua scripts reach the run through natives (`setResult`, `service(…)`, …): for the call the
 //! mutable [`RunState`] is moved into the Lua state's app data and taken back after.
 
+use crate::coverage;
 use crate::debug::{DebugLog, Note};
 mod memo;
 
@@ -115,6 +116,8 @@ pub(crate) struct RunState {
     tape: Option<Tape>,
     /// The debugger's log (issue 12), `None` unless debugging.
     pub(crate) debug: Option<Box<DebugLog>>,
+    /// The coverage recorder (issue 22), `None` unless coverage is on.
+    pub(crate) coverage: Option<Box<coverage::Recorder>>,
 }
 
 impl RunState {
@@ -244,6 +247,10 @@ impl Runner {
         &self.shared.program
     }
 
+    pub(crate) fn program_arc(&self) -> Arc<Program> {
+        self.shared.program.clone()
+    }
+
     pub fn snapshot(&self) -> &Snapshot {
         &self.state.snapshot
     }
@@ -318,6 +325,7 @@ impl Runner {
     }
 
     fn emit(&mut self, id: NodeId, kind: EventKind) {
+        coverage::event(&mut self.state, id, &kind);
         let step = self.state.snapshot.step;
         let time_ms = step * self.shared.step_ms;
         let state = self.shared.program.node(id).path.clone();
@@ -730,7 +738,12 @@ impl Runner {
         expr: &lf_model::model::Expr,
     ) -> Result<bool, Fail> {
         match self.eval_in(id, expr) {
-            Ok(value) => Ok(value.truthy()),
+            Ok(value) => Ok(coverage::condition(
+                &mut self.state,
+                id,
+                part,
+                value.truthy(),
+            )),
             Err(message) => Err(self.located(id, part, message)),
         }
     }
@@ -793,15 +806,10 @@ impl Runner {
     fn run_script(&mut self, id: NodeId, part: Part, code: &str) -> Result<(), Fail> {
         let program = self.shared.program.clone();
         let node = program.node(id);
-        let machine = &self.shared.program.machines[node.machine].name;
         let compiled = match self.scripts.get(&(id, part)) {
             Some((script, random)) => Ok((script.clone(), *random, false)),
             None => {
-                let chunk = format!(
-                    "={}.{}",
-                    dotted_local(machine, &node.local_path),
-                    part.label()
-                );
+                let chunk = chunk_name(&program, id, part);
                 self.host
                     .compile(&chunk, code)
                     .map(|script| (script, lua::may_be_random(code), true))
@@ -825,18 +833,15 @@ impl Runner {
                 }));
             }
         };
+        coverage::script(&mut self.state, id, part);
         if let Some(log) = self.state.debug.as_deref_mut() {
-            let chunk = format!(
-                "={}.{}",
-                dotted_local(machine, &node.local_path),
-                part.label()
-            );
-            log.chunk = Some(chunk);
+            log.chunk = Some(chunk_name(&program, id, part));
             let note = Note::Script { node: id, part };
             log.note(note, &self.state.events, &self.state.snapshot);
         }
         let memoise = self.memoise && !random && self.state.debug.is_none();
         if memoise && self.replay_memo(id, part) {
+            coverage::memo_replayed(&mut self.state, id, part);
             return Ok(());
         }
         let instance = &self.state.snapshot.instances[id.index()];
@@ -879,6 +884,7 @@ impl Runner {
                             globals_after: globals.clone(),
                         };
                         self.memos.insert((id, part), memo);
+                        coverage::memo_stored(&mut self.state, id, part);
                     }
                 }
                 self.instance(id).globals = globals;
@@ -978,8 +984,19 @@ fn classify(message: &str) -> ErrorKind {
     }
 }
 
+/// The chunk name of node `id`'s script `part` (`=machine.path.entry`), as errors show it.
+pub(crate) fn chunk_name(program: &Program, id: NodeId, part: Part) -> String {
+    let node = program.node(id);
+    let machine = &program.machines[node.machine].name;
+    format!(
+        "={}.{}",
+        dotted_local(machine, &node.local_path),
+        part.label()
+    )
+}
+
 /// `machine` + the node's path inside it, without repeating the machine name.
-fn dotted_local(machine: &str, local_path: &str) -> String {
+pub(crate) fn dotted_local(machine: &str, local_path: &str) -> String {
     if local_path == machine || local_path.starts_with(&format!("{machine}.")) {
         local_path.to_string()
     } else {

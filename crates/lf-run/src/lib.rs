@@ -8,6 +8,7 @@
 //! Runner::new(program, world, parameter, options) ──start/step──▶ TraceEvents, Snapshot, End
 //! ```
 
+pub mod coverage;
 pub mod debug;
 pub mod descriptor;
 pub mod engine;

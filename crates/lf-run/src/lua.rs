@@ -405,6 +405,7 @@ fn install_hook(lua: &Lua, budget: Rc<Cell<i64>>, lines: bool) -> mlua::Result<(
                 if chunk != PRELUDE_CHUNK {
                     let chunk = chunk.to_string();
                     drop(source);
+                    crate::coverage::on_line(lua, &chunk, line as u32);
                     crate::debug::on_line(lua, &chunk, line as u32)?;
                 }
             }

@@ -73,8 +73,12 @@ struct ScriptStart {
 
 #[derive(Clone, Default, Debug)]
 struct StatePositions {
+    /// The state's name (a barrier's `barrier` keyword).
+    header: u32,
     where_clause: Option<u32>,
     ports: Vec<u32>,
+    /// The `port` keyword of each port.
+    port_headers: Vec<u32>,
     action_conditions: Vec<u32>,
     actions: Vec<ScriptStart>,
     entry: Option<ScriptStart>,
@@ -82,7 +86,7 @@ struct StatePositions {
 }
 
 /// Which part of a state an error is about.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 pub enum Part {
     Where,
     /// The condition of the port with this index (source order = priority order).
@@ -132,18 +136,26 @@ impl SourceMap {
     }
 
     fn walk(&mut self, state: &ast::State, path: &mut Vec<String>) {
+        let header = match &state.kind {
+            StateKind::Barrier(barrier) => barrier.keyword.start,
+            _ => state.name.span.start,
+        };
         let mut positions = StatePositions {
+            header,
             where_clause: state.where_clause.as_ref().map(|w| w.value.span.start),
             ..StatePositions::default()
         };
         if let StateKind::Inline(body) = &state.kind {
             for element in &body.elements {
                 match element {
-                    Element::Port(port) => positions.ports.push(
-                        port.condition
-                            .as_ref()
-                            .map_or(port.span.start, |c| c.span.start),
-                    ),
+                    Element::Port(port) => {
+                        positions.ports.push(
+                            port.condition
+                                .as_ref()
+                                .map_or(port.span.start, |c| c.span.start),
+                        );
+                        positions.port_headers.push(port.span.start);
+                    }
                     Element::Entry(script) if positions.entry.is_none() => {
                         positions.entry = Some(self.script_start(&script.script))
                     }
@@ -197,6 +209,34 @@ impl SourceMap {
             line: at.line + 1,
             column: at.column + 1,
         }
+    }
+
+    /// The file the positions are in.
+    pub fn file(&self) -> &std::path::Path {
+        &self.file
+    }
+
+    /// Where the state at `state_path` is declared (its name; a barrier's keyword).
+    pub fn state_location(&self, state_path: &str) -> Option<Location> {
+        self.states.get(state_path).map(|s| self.location(s.header))
+    }
+
+    /// Where port `index` (source order) of the state at `state_path` is declared (`port`).
+    pub fn port_location(&self, state_path: &str, index: usize) -> Option<Location> {
+        let state = self.states.get(state_path)?;
+        state.port_headers.get(index).map(|o| self.location(*o))
+    }
+
+    /// Where a script of the state at `state_path` starts (its `@{`).
+    pub fn script_location(&self, state_path: &str, part: Part) -> Option<Location> {
+        let state = self.states.get(state_path)?;
+        let script = match part {
+            Part::Action(i) => state.actions.get(i).copied()?,
+            Part::Entry => state.entry?,
+            Part::Exit => state.exit?,
+            _ => return None,
+        };
+        Some(self.location(script.offset))
     }
 
     /// The position of a part of the state at `state_path`; for scripts, of Lua line

@@ -196,6 +196,8 @@ pub struct TestResult {
     pub time_ms: u64,
     pub steps: u64,
     pub trace: Vec<TraceEvent>,
+    /// The run's coverage, when asked for (issue 22).
+    pub coverage: Option<crate::coverage::Coverage>,
 }
 
 impl TestResult {
@@ -204,8 +206,9 @@ impl TestResult {
     }
 }
 
-/// Runs `case` with `program` (built for its machine and world) and checks its expectations.
-pub fn run(case: &TestCase, program: Program) -> TestResult {
+/// Runs `case` with `program` (built for its machine and world) and checks its expectations;
+/// with `coverage`, records the run's coverage.
+pub fn run(case: &TestCase, program: Program, coverage: bool) -> TestResult {
     let root = program.root().path.clone();
     let program = Arc::new(program);
     let options = Options {
@@ -226,9 +229,28 @@ pub fn run(case: &TestCase, program: Program) -> TestResult {
                 time_ms: 0,
                 steps: 0,
                 trace: Vec::new(),
+                coverage: None,
             }
         }
     };
+    if coverage {
+        if let Err(message) = runner.set_coverage(true) {
+            let error = crate::trace::RunError {
+                message: format!("cannot record coverage: {message}"),
+                state: root,
+                place: None,
+                kind: crate::trace::ErrorKind::Lua,
+            };
+            return TestResult {
+                failures: vec![error.message.clone()],
+                end: End::Error(error),
+                time_ms: 0,
+                steps: 0,
+                trace: Vec::new(),
+                coverage: None,
+            };
+        }
+    }
     let mut trace = Vec::new();
     let end = runner.run(&mut |event| trace.push(event.clone()));
     let mut failures = Vec::new();
@@ -349,6 +371,7 @@ pub fn run(case: &TestCase, program: Program) -> TestResult {
         time_ms: runner.time_ms(),
         steps: runner.snapshot().step,
         trace,
+        coverage: runner.coverage(),
     }
 }
 
