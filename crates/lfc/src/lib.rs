@@ -6,6 +6,7 @@
 //! of the test's own package. `src/main.rs` is the `lfc` users install.
 
 mod commands;
+mod coverage;
 mod render;
 mod source;
 

@@ -1,9 +1,14 @@
-//! `lfc test [PATH…] [--format human|json|junit] [--filter TEXT]`: runs the test files in the
-//! `tests/` folders of the given bundles (format: lf-run's README), in parallel, each on its
-//! own deterministic runner. One line per test, failures with expected vs actual and the end of
-//! the trace, then `N passed, M failed`. Exit 0 when all pass, 1 otherwise, 2 for usage errors.
+//! `lfc test [PATH…] [--format human|json|junit] [--filter TEXT] [--skip TEXT] [--jobs N]
+//! [--coverage [lcov|cobertura|json]] [--coverage-out PATH] [--fail-under PERCENT]`: runs the
+//! test files in the `tests/` folders of the given bundles (format: lf-run's README), in
+//! parallel, each on its own deterministic runner. One line per test, failures with expected
+//! vs actual and the end of the trace, then `N passed, M failed`; with `--coverage`, the
+//! coverage file (`crate::coverage`), and in the human format a table and what was never
+//! reached. Exit 0 when all pass (and coverage is at least `--fail-under`), 1 otherwise, 2 for
+//! usage errors.
 
 use crate::commands::{compile, run};
+use crate::coverage;
 use crate::render::ColorChoice;
 use crate::Outcome;
 use lf_run::load::WorkspaceMachines;
@@ -31,8 +36,41 @@ pub struct Args {
     /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
     #[arg(long = "lib-path", value_name = "DIR")]
     lib_path: Vec<PathBuf>,
+    /// Leave out tests whose `file: name` contains this text.
+    #[arg(long, value_name = "TEXT")]
+    skip: Option<String>,
+    /// Tests run at once (default: the number of cores).
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Record model coverage and write it: `lcov` (default, `lcov.info`), `cobertura`
+    /// (`coverage.xml`) or `json` (`coverage.json`).
+    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "lcov", value_name = "FORMAT")]
+    coverage: Option<CoverageFormat>,
+    /// Where to write the coverage file (default: by format, in the working folder).
+    #[arg(long, value_name = "PATH", requires = "coverage")]
+    coverage_out: Option<PathBuf>,
+    /// Exit 1 when less than this percentage of all coverage items was reached.
+    #[arg(long, value_name = "PERCENT", requires = "coverage")]
+    fail_under: Option<f64>,
     #[arg(long, value_enum, default_value = "auto")]
     color: ColorChoice,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
+pub enum CoverageFormat {
+    Lcov,
+    Cobertura,
+    Json,
+}
+
+impl CoverageFormat {
+    fn default_path(self) -> &'static str {
+        match self {
+            CoverageFormat::Lcov => "lcov.info",
+            CoverageFormat::Cobertura => "coverage.xml",
+            CoverageFormat::Json => "coverage.json",
+        }
+    }
 }
 
 /// One entry of the report: a test that ran, or a test file that could not be read.
@@ -83,11 +121,15 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             };
             for case in cases {
                 let label = format!("{}: {}", display(&case.file), case.name);
-                if args
+                let filtered = args
                     .filter
                     .as_ref()
-                    .is_some_and(|f| !label.contains(f.as_str()))
-                {
+                    .is_some_and(|f| !label.contains(f.as_str()));
+                let skipped = args
+                    .skip
+                    .as_ref()
+                    .is_some_and(|s| label.contains(s.as_str()));
+                if filtered || skipped {
                     continue;
                 }
                 let machines = WorkspaceMachines {
@@ -106,7 +148,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         }
     }
     // Each test has its own runner (and Lua state): they run in parallel and stay deterministic.
-    let results = run_parallel(jobs);
+    let threads = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, |n| n.get()));
+    let results = run_parallel(jobs, threads.max(1), args.coverage.is_some());
     entries.extend(
         results
             .into_iter()
@@ -124,8 +169,17 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         TestFormat::Json => write_json(&mut out, &entries, passed, failed)?,
         TestFormat::Junit => write_junit(&mut out, &entries, failed)?,
     }
+    let mut below = false;
+    if let Some(format) = args.coverage {
+        let bundles: Vec<(PathBuf, String)> = analysis
+            .workspace()
+            .bundles()
+            .map(|(_, b)| (b.dir.clone(), b.name.clone()))
+            .collect();
+        below = write_coverage(&mut out, &args, format, &entries, &bundles)?;
+    }
     out.flush()?;
-    Ok(if failed == 0 {
+    Ok(if failed == 0 && !below {
         Outcome::Clean
     } else {
         Outcome::Errors
@@ -157,10 +211,62 @@ fn test_files(dir: &Path) -> Vec<PathBuf> {
     found
 }
 
-fn run_parallel(jobs: Vec<(TestCase, lf_run::Program)>) -> Vec<(TestCase, TestResult)> {
-    let threads = std::thread::available_parallelism()
-        .map_or(2, |n| n.get())
-        .min(jobs.len().max(1));
+/// Writes the merged coverage of the tests that ran; true when it is below `--fail-under`.
+fn write_coverage(
+    out: &mut dyn Write,
+    args: &Args,
+    format: CoverageFormat,
+    entries: &[Entry],
+    bundles: &[(PathBuf, String)],
+) -> anyhow::Result<bool> {
+    let mut total = lf_run::coverage::Coverage::default();
+    for entry in entries {
+        if let Entry::Ran(_, result) = entry {
+            if let Some(coverage) = &result.coverage {
+                total.merge(coverage.clone());
+            }
+        }
+    }
+    let files = coverage::report(total, bundles);
+    let text = match format {
+        CoverageFormat::Lcov => coverage::lcov::render(&files),
+        CoverageFormat::Cobertura => coverage::cobertura::render(&files, env!("CARGO_PKG_VERSION")),
+        CoverageFormat::Json => coverage::json::render(&files),
+    };
+    let path = args
+        .coverage_out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format.default_path()));
+    compile::write_atomic(&path, text.as_bytes())?;
+    if args.format == TestFormat::Human {
+        write!(out, "{}", coverage::table::render(&files))?;
+        writeln!(out, "coverage written to {}", path.display())?;
+    }
+    let all = files
+        .iter()
+        .fold(coverage::Summary::default(), |s, f| s.plus(&f.summary()))
+        .all();
+    let Some(minimum) = args.fail_under else {
+        return Ok(false);
+    };
+    let below = all.percent() < minimum;
+    if below {
+        eprintln!(
+            "coverage {:.2}% ({} of {} items) is below --fail-under {minimum}",
+            all.percent(),
+            all.covered,
+            all.total
+        );
+    }
+    Ok(below)
+}
+
+fn run_parallel(
+    jobs: Vec<(TestCase, lf_run::Program)>,
+    threads: usize,
+    coverage: bool,
+) -> Vec<(TestCase, TestResult)> {
+    let threads = threads.min(jobs.len().max(1));
     let next = std::sync::atomic::AtomicUsize::new(0);
     let slots: Vec<std::sync::Mutex<Option<TestResult>>> =
         jobs.iter().map(|_| std::sync::Mutex::new(None)).collect();
@@ -171,7 +277,7 @@ fn run_parallel(jobs: Vec<(TestCase, lf_run::Program)>) -> Vec<(TestCase, TestRe
                 let Some((case, program)) = jobs.get(i) else {
                     break;
                 };
-                let result = testing::run(case, program.clone());
+                let result = testing::run(case, program.clone(), coverage);
                 if let Ok(mut slot) = slots[i].lock() {
                     *slot = Some(result);
                 }
