@@ -8,6 +8,7 @@
 //! Runner::new(program, world, parameter, options) ──start/step──▶ TraceEvents, Snapshot, End
 //! ```
 
+pub mod coverage;
 // Reads Lua frames (locals, upvalues) through the Lua C API: the one module with `unsafe`.
 #[allow(unsafe_code)]
 pub mod debug;
