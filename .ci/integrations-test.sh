@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Tests of the CI integrations with the real tools (run by .ci/run, which installs them):
+#   - .github/workflows/*.yml: actionlint;
 #   - action.yml: actionlint on a workflow using it, then its run steps with the environment
 #     GitHub gives them (GITHUB_ACTION_PATH, INPUT_*, GITHUB_PATH), against a stand-in cargo;
 #   - .pre-commit-hooks.yaml: `pre-commit try-repo` on a temporary repository with a good and a
@@ -33,6 +34,9 @@ sed 's|deny-warnings: "true"|deny-warning: "true"|' "$lint/.github/workflows/lfc
 if out="$(cd "$lint" && actionlint -no-color .github/workflows/typo.yml 2>&1)"; then bad "actionlint refuses an unknown input" "$out"
 elif has "$out" "deny-warning"; then ok "actionlint refuses an unknown input"
 else bad "actionlint refuses an unknown input" "$out"; fi
+# The repository's own workflows (.github/workflows/).
+if out="$(cd "$repo" && actionlint -no-color .github/workflows/*.yml 2>&1)"; then ok "actionlint: .github/workflows"
+else bad "actionlint: .github/workflows" "$out"; fi
 # A stand-in for cargo records its arguments and "installs" the lfc under test.
 fake="$work/fakebin"
 mkdir -p "$fake"

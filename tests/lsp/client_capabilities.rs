@@ -6,9 +6,9 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
 use std::path::Path;
+use support::*;
 
 const TEXT: &str = "m {\n  \n  --> work { port done true }\n}\n";
 
@@ -195,6 +195,16 @@ fn check_client(name: &str) {
                 d.get(field).is_none() || declared(&caps, pointer),
                 "{name}: {field} in {d}"
             );
+        }
+        // A client that takes code links gets the code's page of the book.
+        if declared(
+            &caps,
+            "/textDocument/publishDiagnostics/codeDescriptionSupport",
+        ) {
+            let code = d["code"].as_str().unwrap_or_default();
+            let href = d["codeDescription"]["href"].as_str().unwrap_or_default();
+            let page = lf_syntax::Code::parse(code).map(|c| c.book_url());
+            assert_eq!(Some(href.to_string()), page, "{name}: {d}");
         }
         if let Some(tags) = d.get("tags").and_then(Value::as_array) {
             // No fallback: a client that declares no tag set accepts no tags.

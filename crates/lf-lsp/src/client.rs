@@ -1,7 +1,7 @@
 //! What the client declared at `initialize` that changes the answers: the position encoding,
 //! whether completion may insert snippets, where Markdown may be sent (hovers, completion and
 //! signature documentation), how signature parameters may be given, and whether code actions
-//! may say which one is preferred.
+//! may say which one is preferred, and whether a diagnostic's code may link to its page.
 
 use lf_syntax::Encoding;
 use tower_lsp_server::ls_types::{ClientCapabilities, MarkupKind};
@@ -29,6 +29,9 @@ pub struct ClientSupport {
     pub signature: SignatureSupport,
     /// `textDocument.codeAction.isPreferredSupport` (Neovim 0.7 does not declare it).
     pub preferred_actions: bool,
+    /// `textDocument.publishDiagnostics.codeDescriptionSupport`: a diagnostic's code may link
+    /// to its page of the book.
+    pub code_links: bool,
 }
 
 impl Default for ClientSupport {
@@ -41,6 +44,7 @@ impl Default for ClientSupport {
             completion_markdown: false,
             signature: SignatureSupport::default(),
             preferred_actions: false,
+            code_links: false,
         }
     }
 }
@@ -83,8 +87,13 @@ impl ClientSupport {
             .and_then(|t| t.code_action.as_ref())
             .and_then(|c| c.is_preferred_support)
             .unwrap_or(false);
+        let code_links = text
+            .and_then(|t| t.publish_diagnostics.as_ref())
+            .and_then(|p| p.code_description_support)
+            .unwrap_or(false);
         ClientSupport {
             encoding: crate::convert::negotiate(offered),
+            code_links,
             snippets,
             hover_markdown,
             completion_markdown,

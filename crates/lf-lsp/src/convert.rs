@@ -129,13 +129,30 @@ pub fn diagnostic(
         range: range(source, diagnostic.span, encoding),
         severity: Some(severity(diagnostic.severity)),
         code: Some(NumberOrString::String(diagnostic.code.as_str().to_string())),
-        code_description: None,
+        code_description: book_page(diagnostic.code),
         source: Some("lfc".to_string()),
         message,
         related_information: (!related_information.is_empty()).then_some(related_information),
         tags: None,
         data: None,
     }
+}
+
+/// The book's page of a code, for the editor's link on the code.
+fn book_page(code: lf_syntax::Code) -> Option<lsp::CodeDescription> {
+    let href = code.book_url().parse().ok()?;
+    Some(lsp::CodeDescription { href })
+}
+
+/// `diagnostics` as a client takes them: without code links unless it declared
+/// `codeDescriptionSupport` (LSP 3.16; Neovim does not).
+pub fn code_links(mut diagnostics: Vec<lsp::Diagnostic>, supported: bool) -> Vec<lsp::Diagnostic> {
+    if !supported {
+        for diagnostic in &mut diagnostics {
+            diagnostic.code_description = None;
+        }
+    }
+    diagnostics
 }
 
 /// A completion in LSP terms. Snippets are sent only to clients that declared

@@ -198,6 +198,7 @@ impl Server {
         let epoch = lock(&self.epochs).start();
         let client = self.client.clone();
         let encoding = self.encoding();
+        let code_links = self.support().code_links;
         tokio::spawn(async move {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
@@ -218,7 +219,11 @@ impl Server {
                             && lock(&epochs).claim(&item.uri, epoch)
                         {
                             client
-                                .publish_diagnostics(item.uri, item.diagnostics, item.version)
+                                .publish_diagnostics(
+                                    item.uri,
+                                    convert::code_links(item.diagnostics, code_links),
+                                    item.version,
+                                )
                                 .await;
                         }
                     }
@@ -263,7 +268,11 @@ impl Server {
                 let current = lock(&workspace).is_current(&item.uri, item.version);
                 if current && lock(&epochs).claim(&item.uri, epoch) {
                     client
-                        .publish_diagnostics(item.uri, item.diagnostics, item.version)
+                        .publish_diagnostics(
+                            item.uri,
+                            convert::code_links(item.diagnostics, code_links),
+                            item.version,
+                        )
                         .await;
                 }
             }
@@ -405,6 +414,7 @@ impl LanguageServer for Server {
         let epoch = lock(&self.epochs).start();
         let client = self.client.clone();
         let encoding = self.encoding();
+        let code_links = self.support().code_links;
         tokio::spawn(async move {
             Self::refresh(&workspace).await;
             let snapshot = lock(&workspace).snapshot();
@@ -424,7 +434,11 @@ impl LanguageServer for Server {
                     && lock(&epochs).claim(&item.uri, epoch)
                 {
                     client
-                        .publish_diagnostics(item.uri, item.diagnostics, None)
+                        .publish_diagnostics(
+                            item.uri,
+                            convert::code_links(item.diagnostics, code_links),
+                            None,
+                        )
                         .await;
                 }
             }

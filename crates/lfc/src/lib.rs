@@ -9,7 +9,7 @@ mod commands;
 mod render;
 mod source;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 // See Cargo.toml: the allocator is a measured hot spot of the language server and the checker.
@@ -64,6 +64,14 @@ enum Command {
     Test(commands::test::Args),
     /// Run the Debug Adapter Protocol server on stdin/stdout (debug machines on the virtual clock).
     Dap(commands::dap::Args),
+    /// Write the book's generated reference pages (CLI, diagnostics) under a folder.
+    #[command(hide = true)]
+    Reference(commands::reference::Args),
+}
+
+/// The clap command tree, for generated documentation.
+fn command() -> clap::Command {
+    Cli::command()
 }
 
 /// What a command reports back: success, diagnostics with errors, or a usage / I/O failure.
@@ -95,6 +103,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(args),
         Command::Test(args) => commands::test::run(args),
         Command::Dap(args) => commands::dap::run(args),
+        Command::Reference(args) => commands::reference::run(args),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,

@@ -14,5 +14,6 @@ pub mod graph;
 pub mod lsp;
 pub mod parse;
 pub mod push;
+pub mod reference;
 pub mod run;
 pub mod test;
