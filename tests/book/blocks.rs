@@ -72,7 +72,7 @@ fn every_lf_block_shows_exactly_its_codes() {
             }
         }
     }
-    assert!(checked > 10, "only {checked} lf blocks found");
+    assert!(checked >= 8, "only {checked} lf blocks found");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

@@ -129,7 +129,7 @@ fn docs_codes_md_is_generated_from_the_table() {
     );
     for &code in Code::ALL {
         assert!(
-            generated.contains(&format!("\n### {code}\n")),
+            generated.contains(&format!("\n### {code}: {}\n", code.title())),
             "{code} missing"
         );
     }
