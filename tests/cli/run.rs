@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::run;
 use std::path::{Path, PathBuf};
+use support::run;
 
 fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("cli/fixtures/run")
@@ -81,8 +81,8 @@ fn refusals_and_usage_errors() {
 #[test]
 fn compiled_machines_from_the_corpus() {
     let corpus = lf_test_support::corpus("measure_beer/5.3.0/extracted");
-    let world =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/lf-run/tests/worlds/weight_success.toml");
+    let world = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../crates/lf-run/tests/worlds/weight_success.toml");
     let json = corpus.join("statemachines/measure_beer.json");
     let args = [
         "run",

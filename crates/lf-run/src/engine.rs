@@ -115,6 +115,31 @@ pub(crate) struct RunState {
     tape: Option<Tape>,
     /// The debugger's log (issue 12), `None` unless debugging.
     pub(crate) debug: Option<Box<DebugLog>>,
+    /// The choice points met in this step, `None` unless `lfc explore` records them.
+    choices: Option<Vec<ChoicePoint>>,
+}
+
+/// Where a run could have gone otherwise (`lfc explore`): recorded when the engine takes the
+/// world's nominal behaviour. The alternative is applied to the snapshot after the step, which
+/// is exact because neither a reply nor a stub's end is visible in the step that made it.
+#[derive(Clone, PartialEq, Debug)]
+pub enum ChoicePoint {
+    /// Call `call` (1-based, per operation) of `service.operation` by `node`, in step `step`.
+    Operation {
+        node: NodeId,
+        service: String,
+        operation: String,
+        call: u64,
+        step: u64,
+        reply: Reply,
+    },
+    /// Stub `node` (replacing `machine`) activated in step `step`, ending as `end`.
+    Stub {
+        node: NodeId,
+        machine: String,
+        step: u64,
+        end: StubEnd,
+    },
 }
 
 impl RunState {
@@ -244,6 +269,23 @@ impl Runner {
         &self.shared.program
     }
 
+    pub fn world(&self) -> &World {
+        &self.shared.world
+    }
+
+    /// Records the choice points of each step (for `lfc explore`); off by default.
+    pub fn record_choices(&mut self, enabled: bool) {
+        self.state.choices = enabled.then(Vec::new);
+    }
+
+    /// The choice points met since the last call (empty unless recording).
+    pub fn take_choice_points(&mut self) -> Vec<ChoicePoint> {
+        match &mut self.state.choices {
+            Some(points) => std::mem::take(points),
+            None => Vec::new(),
+        }
+    }
+
     pub fn snapshot(&self) -> &Snapshot {
         &self.state.snapshot
     }
@@ -251,6 +293,11 @@ impl Runner {
     /// Puts the run back to `snapshot` (from this runner's program and world).
     pub fn restore(&mut self, snapshot: Snapshot) {
         self.state.snapshot = snapshot;
+    }
+
+    /// Δ, the virtual milliseconds of one step.
+    pub fn step_ms(&self) -> u64 {
+        self.shared.step_ms
     }
 
     pub fn time_ms(&self) -> u64 {
@@ -484,7 +531,15 @@ impl Runner {
             }
             NodeKind::Stub { machine } => {
                 let end = self.stub_end(id, machine, &parameter)?;
-                let at = step + end.after_ms.div_ceil(self.shared.step_ms).max(1);
+                let at = arrival_step(step, end.after_ms, self.shared.step_ms);
+                if let Some(points) = &mut self.state.choices {
+                    points.push(ChoicePoint::Stub {
+                        node: id,
+                        machine: machine.clone(),
+                        step,
+                        end: end.clone(),
+                    });
+                }
                 self.instance(id).stub = Some((at, end));
                 Ok(())
             }
@@ -913,6 +968,12 @@ impl Runner {
     }
 }
 
+/// The first step at or after `step` + `delay_ms` and after `step`: when a reply made or a stub
+/// activated in `step` is seen.
+pub(crate) fn arrival_step(step: u64, delay_ms: u64, step_ms: u64) -> u64 {
+    step + delay_ms.div_ceil(step_ms.max(1)).max(1)
+}
+
 /// Runs the world's Lua handler `chunk` (outside scripts: events read by conditions).
 fn world_handler(
     host: &LuaHost,
@@ -988,7 +1049,12 @@ fn dotted_local(machine: &str, local_path: &str) -> String {
 }
 
 /// Where part `part` of node `id` is written.
-fn place(program: &Program, id: NodeId, part: Part, lua_line: Option<u32>) -> Option<Place> {
+pub(crate) fn place(
+    program: &Program,
+    id: NodeId,
+    part: Part,
+    lua_line: Option<u32>,
+) -> Option<Place> {
     let node = program.node(id);
     let machine = program.machines.get(node.machine)?;
     if part == Part::Where {
@@ -1603,7 +1669,17 @@ fn native_call(
             .map_err(|m| (ErrorKind::TypeMismatch, m))?;
         state.snapshot.calls.insert(key, count);
         let step = state.snapshot.step;
-        let reply_step = step + reply.delay_ms.div_ceil(shared.step_ms).max(1);
+        let reply_step = arrival_step(step, reply.delay_ms, shared.step_ms);
+        if let Some(points) = &mut state.choices {
+            points.push(ChoicePoint::Operation {
+                node,
+                service: service.clone(),
+                operation: operation.clone(),
+                call: count,
+                step,
+                reply: reply.clone(),
+            });
+        }
         let instance = &mut state.snapshot.instances[node.index()];
         instance
             .operations

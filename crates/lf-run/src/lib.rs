@@ -11,6 +11,7 @@
 pub mod debug;
 pub mod descriptor;
 pub mod engine;
+pub mod explore;
 pub mod expr;
 pub mod load;
 pub mod lua;

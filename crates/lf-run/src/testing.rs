@@ -41,6 +41,9 @@ pub struct Expect {
     pub error: Option<String>,
     /// The run must pass `max_time` without a root port.
     pub timeout: bool,
+    /// The run must show none of `lfc explore`'s violations (`explore::checks`): written into
+    /// the counterexamples of `lfc explore --write-tests`.
+    pub no_violation: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -92,6 +95,8 @@ struct ExpectDef {
     error: Option<String>,
     #[serde(default)]
     timeout: bool,
+    #[serde(default)]
+    no_violation: bool,
 }
 
 #[derive(Deserialize)]
@@ -126,15 +131,20 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
             operations: def.operations,
             stubs: def.stubs,
             services: Default::default(),
+            explore: None,
         };
         world.add(&toml_text, inline)?;
         let expect_offset = def.expect.span().start;
         let expect = def.expect.into_inner();
-        if expect.port.is_none() && expect.error.is_none() && !expect.timeout {
+        if expect.port.is_none()
+            && expect.error.is_none()
+            && !expect.timeout
+            && !expect.no_violation
+        {
             return Err(toml_text.error(
                 expect_offset,
                 format!(
-                    "test `{}`: `expect` needs `port`, `error` or `timeout = true`",
+                    "test `{}`: `expect` needs `port`, `error`, `timeout = true` or `no_violation = true`",
                     def.name
                 ),
             ));
@@ -181,6 +191,7 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
                 not_activated: expect.not_activated,
                 error: expect.error,
                 timeout: expect.timeout,
+                no_violation: expect.no_violation,
             },
             max_time_ms: (max_time * 1000.0).round() as u64,
         });
@@ -251,6 +262,8 @@ pub fn run(case: &TestCase, program: Program) -> TestResult {
                 }
             }
         }
+        (End::Error(_) | End::TimedOut, _)
+            if expect.no_violation && expect.error.is_none() && !expect.timeout => {}
         (End::Error(error), _) => match &expect.error {
             Some(text) if error.message.contains(text.as_str()) => {}
             Some(text) => failures.push(format!(
@@ -327,6 +340,17 @@ pub fn run(case: &TestCase, program: Program) -> TestResult {
         }
     };
     let snapshot = runner.snapshot();
+    if expect.no_violation {
+        let found =
+            crate::explore::checks::of_end(&program, &case.world, snapshot, &end, runner.time_ms());
+        if let Some(finding) = found {
+            failures.push(format!(
+                "lfc explore's {} check: {}",
+                finding.kind.name(),
+                finding.message
+            ));
+        }
+    }
     for path in &expect.activated {
         match program.find(&full(path)) {
             Some(id) if snapshot.ever_active.contains(&id) => {}

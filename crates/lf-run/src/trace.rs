@@ -211,23 +211,32 @@ impl RunError {
             "state": self.state,
         });
         if let (Some(place), Some(object)) = (&self.place, object.as_object_mut()) {
-            match place {
-                crate::source::Place::Source(l) | crate::source::Place::World(l) => {
-                    object.insert("file".into(), json!(l.file.display().to_string()));
-                    object.insert("line".into(), json!(l.line));
-                    object.insert("column".into(), json!(l.column));
-                }
-                crate::source::Place::Compiled {
-                    machine,
-                    part,
-                    line,
-                } => {
-                    object.insert("machine".into(), json!(machine));
-                    object.insert("part".into(), json!(part));
-                    object.insert("lua_line".into(), json!(line));
-                }
-            }
+            place_fields(place, object);
         }
         object
+    }
+}
+
+/// A place as JSON fields: `file`, `line`, `column`, or for a compiled machine `machine`,
+/// `part`, `lua_line` (the `--format json` schemas of `lfc run` and `lfc explore`).
+pub fn place_fields(
+    place: &crate::source::Place,
+    object: &mut serde_json::Map<String, serde_json::Value>,
+) {
+    match place {
+        crate::source::Place::Source(l) | crate::source::Place::World(l) => {
+            object.insert("file".into(), json!(l.file.display().to_string()));
+            object.insert("line".into(), json!(l.line));
+            object.insert("column".into(), json!(l.column));
+        }
+        crate::source::Place::Compiled {
+            machine,
+            part,
+            line,
+        } => {
+            object.insert("machine".into(), json!(machine));
+            object.insert("part".into(), json!(part));
+            object.insert("lua_line".into(), json!(line));
+        }
     }
 }

@@ -33,6 +33,52 @@ pub struct World {
     pub stubs: BTreeMap<String, StubSource>,
     /// RaceCom descriptors by service (`[services.<name>] descriptors = [...]`).
     pub descriptors: BTreeMap<String, Descriptors>,
+    /// `[explore]`: how `lfc explore` may vary this world.
+    pub explore: ExploreSpec,
+}
+
+/// The world's `[explore]` section (README, "The `[explore]` section").
+#[derive(Clone, Debug, Default)]
+pub struct ExploreSpec {
+    /// `fail`: whether operations not listed may fail (default: true).
+    pub fail: Option<bool>,
+    /// `delays`: the delays tried besides each reply's own (ms); `None`: the default set.
+    pub delays_ms: Option<Vec<u64>>,
+    /// `error_cause`: report ports named like errors left with an empty `error_cause`
+    /// (default: true).
+    pub error_cause: Option<bool>,
+    pub operations: BTreeMap<(String, String), OperationChoices>,
+    pub stubs: BTreeMap<String, StubChoices>,
+}
+
+impl ExploreSpec {
+    pub fn may_fail(&self, key: &(String, String)) -> bool {
+        let own = self.operations.get(key).and_then(|o| o.fail);
+        own.or(self.fail).unwrap_or(true)
+    }
+
+    pub fn checks_error_cause(&self) -> bool {
+        self.error_cause.unwrap_or(true)
+    }
+}
+
+/// `[explore.operations.S.O]`.
+#[derive(Clone, Debug, Default)]
+pub struct OperationChoices {
+    pub fail: Option<bool>,
+    /// Error values to try (default: the world's, the descriptor's type, or a text).
+    pub errors: Vec<Value>,
+    /// Delays (ms) instead of the section's.
+    pub delays_ms: Option<Vec<u64>>,
+}
+
+/// `[explore.stubs.M]`.
+#[derive(Clone, Debug, Default)]
+pub struct StubChoices {
+    /// Ports the stub may end through (besides the linked machine's own).
+    pub ports: Vec<String>,
+    /// Whether it may end earlier than its `after` (at once); default true.
+    pub earlier: Option<bool>,
 }
 
 #[derive(Clone, Debug)]
@@ -126,6 +172,37 @@ pub struct WorldTables {
     pub stubs: BTreeMap<String, Spanned<StubDef>>,
     #[serde(default)]
     pub services: BTreeMap<String, Spanned<ServiceDef>>,
+    #[serde(default)]
+    pub explore: Option<Spanned<ExploreDef>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct ExploreDef {
+    fail: Option<bool>,
+    delays: Option<Vec<f64>>,
+    error_cause: Option<bool>,
+    #[serde(default)]
+    operations: BTreeMap<String, BTreeMap<String, Spanned<OperationChoiceDef>>>,
+    #[serde(default)]
+    stubs: BTreeMap<String, Spanned<StubChoiceDef>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct OperationChoiceDef {
+    fail: Option<bool>,
+    #[serde(default)]
+    errors: Vec<toml::Value>,
+    delays: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct StubChoiceDef {
+    #[serde(default)]
+    ports: Vec<String>,
+    earlier: Option<bool>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -261,6 +338,84 @@ impl World {
                 crate::descriptor::add_folder(&mut descriptors, &folder, &located)?;
             }
             self.descriptors.insert(service, descriptors);
+        }
+        if let Some(def) = tables.explore {
+            self.add_explore(text, def)?;
+        }
+        Ok(())
+    }
+
+    /// `[explore]`, validated against the world's operations and stubs.
+    fn add_explore(&mut self, text: &TomlText, def: Spanned<ExploreDef>) -> Result<(), WorldError> {
+        let offset = def.span().start;
+        let def = def.into_inner();
+        let delays = |offset: usize, key: &str, list: Option<Vec<f64>>| {
+            list.map(|list| {
+                list.into_iter()
+                    .map(|seconds| millis(text, offset, key, seconds))
+                    .collect::<Result<Vec<u64>, WorldError>>()
+            })
+            .transpose()
+        };
+        let spec = &mut self.explore;
+        spec.fail = def.fail.or(spec.fail);
+        spec.error_cause = def.error_cause.or(spec.error_cause);
+        if let Some(list) = delays(offset, "explore.delays", def.delays)? {
+            spec.delays_ms = Some(list);
+        }
+        for (service, operations) in def.operations {
+            for (operation, choice) in operations {
+                let at = choice.span().start;
+                let key = format!("explore.operations.{service}.{operation}");
+                let pair = (service.clone(), operation);
+                if !self.operations.contains_key(&pair) {
+                    return Err(text.error(
+                        at,
+                        format!(
+                            "`{key}`: the world does not define operation `{}` of service `{service}`",
+                            pair.1
+                        ),
+                    ));
+                }
+                let choice = choice.into_inner();
+                let errors = choice
+                    .errors
+                    .iter()
+                    .map(|v| toml_value(v).map_err(|m| text.error(at, m)))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let delays_ms = delays(at, &format!("{key}.delays"), choice.delays)?;
+                self.explore.operations.insert(
+                    pair,
+                    OperationChoices {
+                        fail: choice.fail,
+                        errors,
+                        delays_ms,
+                    },
+                );
+            }
+        }
+        for (machine, choice) in def.stubs {
+            let at = choice.span().start;
+            if !self.stubs.contains_key(&machine) {
+                return Err(text.error(
+                    at,
+                    format!("`explore.stubs.{machine}`: the world has no stub `{machine}`"),
+                ));
+            }
+            let choice = choice.into_inner();
+            if let Some(empty) = choice.ports.iter().find(|p| p.trim().is_empty()) {
+                return Err(text.error(
+                    at,
+                    format!("`explore.stubs.{machine}.ports` holds an empty name {empty:?}"),
+                ));
+            }
+            self.explore.stubs.insert(
+                machine,
+                StubChoices {
+                    ports: choice.ports,
+                    earlier: choice.earlier,
+                },
+            );
         }
         Ok(())
     }

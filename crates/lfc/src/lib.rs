@@ -62,6 +62,9 @@ enum Command {
     Run(commands::run::Args),
     /// Run the tests in bundles' `tests/` folders (offline, on a virtual clock).
     Test(commands::test::Args),
+    /// Search every world a world allows (failing operations, early and late replies, stubs'
+    /// ports) for hangs, run-time errors and error ports without a cause.
+    Explore(commands::explore::Args),
     /// Run the Debug Adapter Protocol server on stdin/stdout (debug machines on the virtual clock).
     Dap(commands::dap::Args),
 }
@@ -94,6 +97,7 @@ pub fn main() -> ExitCode {
         Command::Core(args) => commands::core::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Test(args) => commands::test::run(args),
+        Command::Explore(args) => commands::explore::run(args),
         Command::Dap(args) => commands::dap::run(args),
     };
     match result {

@@ -9,6 +9,7 @@ pub mod dap;
 pub mod decompile;
 pub mod demo;
 pub mod explain;
+pub mod explore;
 pub mod fmt;
 pub mod graph;
 pub mod lsp;

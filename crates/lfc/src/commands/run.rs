@@ -61,44 +61,16 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let parameter = parse_parameter(args.param.as_deref())?;
     let max_time_ms = seconds_to_ms(args.max_time, "--max-time")?;
     let lib_path = lib_path(&args.lib_path);
-    let stubs: BTreeSet<String> = world.stubs.keys().cloned().collect();
-    let program = if is_compiled(&args.path) {
-        let mut machines =
-            CompiledMachines::open(&args.path, &lib_path).map_err(anyhow::Error::msg)?;
-        machines.stubs = stubs;
-        let name = match &args.machine {
-            Some(name) => name.clone(),
-            None => match machines.own.as_slice() {
-                [(name, _, _)] => name.clone(),
-                own => bail!(
-                    "`{}` holds several machines ({}); choose one with --machine",
-                    args.path.display(),
-                    own.iter()
-                        .map(|(n, _, _)| n.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            },
-        };
-        build(&name, &machines)?
-    } else {
-        let Some(checked) = compile::check(
-            std::slice::from_ref(&args.path),
-            &lib_path,
-            false,
-            color_err,
-        )?
-        else {
-            return Ok(Outcome::Errors);
-        };
-        let (bundle, name) =
-            choose_machine(&checked.analysis, &args.path, args.machine.as_deref())?;
-        let machines = WorkspaceMachines {
-            analysis: &checked.analysis,
-            bundle,
-            stubs,
-        };
-        build(&name, &machines)?
+    let Some(program) = with_machines(
+        &args.path,
+        args.machine.as_deref(),
+        &world,
+        &lib_path,
+        color_err,
+        &mut |name, machines| build(name, machines),
+    )?
+    else {
+        return Ok(Outcome::Errors);
     };
     let options = Options {
         max_time_ms,
@@ -144,6 +116,49 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     })
 }
 
+/// Finds the machine to run in `path` (a compiled file, a `.lf` file or a bundle, checked as
+/// `lfc check` does) and hands its name and the machines its links resolve to to `use_them`;
+/// `None` when the checks refuse it (they printed why).
+pub(crate) fn with_machines<T>(
+    path: &Path,
+    machine: Option<&str>,
+    world: &World,
+    lib_path: &[PathBuf],
+    color_err: bool,
+    use_them: &mut dyn FnMut(&str, &dyn Machines) -> anyhow::Result<T>,
+) -> anyhow::Result<Option<T>> {
+    let stubs: BTreeSet<String> = world.stubs.keys().cloned().collect();
+    if is_compiled(path) {
+        let mut machines = CompiledMachines::open(path, lib_path).map_err(anyhow::Error::msg)?;
+        machines.stubs = stubs;
+        let name = match machine {
+            Some(name) => name.to_string(),
+            None => match machines.own.as_slice() {
+                [(name, _, _)] => name.clone(),
+                own => bail!(
+                    "`{}` holds several machines ({}); choose one with --machine",
+                    path.display(),
+                    own.iter()
+                        .map(|(n, _, _)| n.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            },
+        };
+        return use_them(&name, &machines).map(Some);
+    }
+    let Some(checked) = compile::check(&[path.to_path_buf()], lib_path, false, color_err)? else {
+        return Ok(None);
+    };
+    let (bundle, name) = choose_machine(&checked.analysis, path, machine)?;
+    let machines = WorkspaceMachines {
+        analysis: &checked.analysis,
+        bundle,
+        stubs,
+    };
+    use_them(&name, &machines).map(Some)
+}
+
 pub(crate) fn load_world(path: &Path) -> anyhow::Result<World> {
     World::load(path).map_err(|e| anyhow::anyhow!("{e}"))
 }
@@ -165,7 +180,7 @@ pub(crate) fn is_compiled(path: &Path) -> bool {
         .is_some_and(|e| e == "json" || e == "bundle")
 }
 
-fn parse_parameter(param: Option<&str>) -> anyhow::Result<Value> {
+pub(crate) fn parse_parameter(param: Option<&str>) -> anyhow::Result<Value> {
     let Some(param) = param else {
         return Ok(Value::Nil);
     };
