@@ -179,15 +179,10 @@ fn a_barrier_that_never_joins_is_a_hang() {
     let world = "[operations.arm.move]\ndelay = 0.2\nsuccess = {}\n";
     let report = explore_with(&setup(&[machine], world, 5_000), 1);
     assert_eq!(kinds(&report), vec![Kind::Hang], "{}", summary(&report));
-    assert!(
-        report.violations[0]
-            .finding
-            .message
-            .contains("waiting: nothing")
-            || report.violations[0].finding.waits.is_empty(),
-        "{}",
-        summary(&report)
-    );
+    // Nothing runs below the root: the join waits for `left`, which left through `failed`.
+    let waits = &report.violations[0].finding.waits;
+    assert_eq!(waits.len(), 1, "{}", summary(&report));
+    assert_eq!(waits[0].state, "m");
 }
 
 #[test]
