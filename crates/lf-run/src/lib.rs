@@ -14,6 +14,7 @@ pub mod coverage;
 pub mod debug;
 pub mod descriptor;
 pub mod engine;
+pub mod explore;
 pub mod expr;
 pub mod load;
 pub mod lua;
