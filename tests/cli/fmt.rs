@@ -2,8 +2,8 @@
 
 mod support;
 
-use support::run;
 use std::path::{Path, PathBuf};
+use support::run;
 
 const MESSY: &str = "m{port done result~=nil -- why\n}\n";
 const TIDY: &str = "t {\n  port done true\n}\n";

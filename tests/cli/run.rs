@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::run;
 use std::path::{Path, PathBuf};
+use support::run;
 
 fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("cli/fixtures/run")
@@ -62,9 +62,40 @@ fn exit_codes_and_run_time_errors() {
     insta::assert_snapshot!("incomplete_parameter", lfc_run(&["needs_param.lf"]));
     insta::assert_snapshot!("type_mismatch", lfc_run(&["wrong_type.lf"]));
     insta::assert_snapshot!("endless_loop", lfc_run(&["endless.lf", "--quiet"]));
+    insta::assert_snapshot!(
+        "hostile_pattern",
+        lfc_run(&["hostile_pattern.lf", "--quiet"])
+    );
+    insta::assert_snapshot!(
+        "hostile_world",
+        lfc_run(&["reads_arm.lf", "--world", "hostile_world.toml", "--quiet"])
+    );
+
     insta::assert_snapshot!("read_only_parameter", lfc_run(&["read_only.lf", "--quiet"]));
     insta::assert_snapshot!("undefined_operation", lfc_run(&["greet.lf", "--quiet"]));
     insta::assert_snapshot!("missing_machine", lfc_run(&["uses_library.lf", "--quiet"]));
+}
+
+/// A run that would step for days of virtual time ends at `--max-wall-time` (how far it got
+/// varies, so this is no snapshot).
+#[test]
+fn the_wall_clock_bounds_a_run() {
+    let started = std::time::Instant::now();
+    let out = lfc_run(&[
+        "wait_forever.lf",
+        "--quiet",
+        "--max-time",
+        "1000000",
+        "--max-wall-time",
+        "0.3",
+    ]);
+    assert!(started.elapsed().as_secs_f64() < 10.0, "{out}");
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert!(out.contains("error[run/wall-clock-limit]"), "{out}");
+    assert!(out.contains("wall-clock limit of 0.3 s"), "{out}");
+    assert!(out.contains("state: wait_forever"), "{out}");
+    let usage = lfc_run(&["wait_forever.lf", "--max-wall-time", "-1"]);
+    assert!(usage.starts_with("exit: 2"), "{usage}");
 }
 
 #[test]
@@ -81,8 +112,8 @@ fn refusals_and_usage_errors() {
 #[test]
 fn compiled_machines_from_the_corpus() {
     let corpus = lf_test_support::corpus("measure_beer/5.3.0/extracted");
-    let world =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/lf-run/tests/worlds/weight_success.toml");
+    let world = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../crates/lf-run/tests/worlds/weight_success.toml");
     let json = corpus.join("statemachines/measure_beer.json");
     let args = [
         "run",

@@ -6,9 +6,9 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
 use std::path::Path;
+use support::*;
 
 const TEXT: &str = "m {\n  \n  --> work { port done true }\n}\n";
 

@@ -4,8 +4,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const MACHINE: &str = "tool {\n  --> a { port done \"yes\" }\n}\n";
 

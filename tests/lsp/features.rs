@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 fn start(name: &str) -> (Client, String, String) {
     let (dir, app, motion) = app_workspace(name);

@@ -4,8 +4,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const CELL: &str = r#"cell {
   port done "ロボット🤖" ~= "" and child("plan").result.pose.x > 0.5 and child("grab").result.width < 2.0

@@ -4,8 +4,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const DOCUMENTS: &[&str] = &[
     "app {\n  port done child(\"日本\").port(\"🤖\")\n  --> 日本 { port 🤖 true -> }\n  entry @{ x = \"👩‍🔧\" }@\n}\n",

@@ -7,8 +7,8 @@
 mod support;
 
 use lf_gen::Rng;
-use support::*;
 use serde_json::json;
+use support::*;
 
 /// The text inside the script stays opaque to the `.lf` grammar (it never holds `@` or `}`),
 /// so every intermediate text parses and formatting never refuses.

@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::json;
+use support::*;
 
 const MACHINE: &str = "tool {\n  --> a { port done true }\n}\n";
 

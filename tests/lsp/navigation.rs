@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 fn start() -> (Client, String, String) {
     let (dir, app, motion) = app_workspace(&format!("nav-{}", rand_suffix()));

@@ -4,8 +4,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 #[test]
 fn negotiates_utf8_or_falls_back_to_utf16_and_exits_cleanly() {

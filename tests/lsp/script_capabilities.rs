@@ -8,9 +8,9 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
 use std::path::Path;
+use support::*;
 
 const GRIP: &str = "grip {
   port done true

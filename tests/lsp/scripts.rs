@@ -6,8 +6,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const GRIP: &str = "grip {
   port done true

@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const TEXT: &str = r#"-- 日本語のコメント 🤖
 sem {

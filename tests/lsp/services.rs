@@ -7,8 +7,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const PICK: &str = "pick {
   port Success service(\"gripper\").operation(\"grasp\").status == \"success\"

@@ -7,8 +7,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const CELL: &str = "cell {
   port done child(\"grip\").port(\"done\")

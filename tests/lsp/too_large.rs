@@ -9,8 +9,8 @@
 
 mod support;
 
-use support::*;
 use serde_json::{json, Value};
+use support::*;
 
 const WAIT: &str = "wait {\n  port done true\n  port error false\n}\n";
 // `donee` is not a port of `wait`: LF1016 needs the other file of the workspace.

@@ -2,11 +2,11 @@
 
 mod support;
 
-use support::*;
 use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::path::Path;
 use std::time::Duration;
+use support::*;
 
 fn files_under(dir: &Path) -> Vec<String> {
     let mut found: Vec<String> = std::fs::read_dir(dir)

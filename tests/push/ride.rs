@@ -4,8 +4,8 @@
 
 mod support;
 
-use support::*;
 use std::path::{Path, PathBuf};
+use support::*;
 
 const STAND_IN: &str = r#"#!/bin/sh
 # Stands in for Franka's closed `ride` binary in lfc's tests.

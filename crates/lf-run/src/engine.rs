@@ -12,6 +12,7 @@
 //! mutable [`RunState`] is moved into the Lua state's app data and taken back after.
 
 use crate::debug::{DebugLog, Note};
+mod idle;
 mod memo;
 
 use crate::expr::{self, Scope};
@@ -28,6 +29,10 @@ use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::rc::Rc;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The wall-clock bound of a run when nothing else is said (`Options::wall_limit`).
+pub const DEFAULT_WALL_LIMIT: Duration = Duration::from_secs(60);
 
 /// The switches of spec §7.9 and the run's limits.
 #[derive(Clone, Debug)]
@@ -40,6 +45,10 @@ pub struct Options {
     /// §7.9 "whether `where` is re-evaluated": `false` evaluates a child's parameter once, at
     /// activation (§7.2); `true` re-evaluates it before each step the child is evaluated in.
     pub reevaluate_where: bool,
+    /// Real time one call of `start`, `step` or `run` may take (a whole `run` counts as one;
+    /// see [`Runner::set_wall_clock`]); past it the run ends with a `wall-clock-limit` error.
+    /// `None`: unbounded.
+    pub wall_limit: Option<Duration>,
 }
 
 impl Default for Options {
@@ -49,6 +58,7 @@ impl Default for Options {
             max_time_ms: 600_000,
             limits: Limits::default(),
             reevaluate_where: false,
+            wall_limit: Some(DEFAULT_WALL_LIMIT),
         }
     }
 }
@@ -115,6 +125,8 @@ pub(crate) struct RunState {
     tape: Option<Tape>,
     /// The debugger's log (issue 12), `None` unless debugging.
     pub(crate) debug: Option<Box<DebugLog>>,
+    /// What the step read of time, for idle-step skipping ([`idle`]).
+    reads: idle::Reads,
 }
 
 impl RunState {
@@ -151,6 +163,12 @@ pub struct Runner {
     memos: HashMap<(NodeId, Part), Memo>,
     /// Script calls replayed from a memo so far.
     memo_hits: u64,
+    /// Where the wall-clock bound counts from (`None`: from each call's entry).
+    wall_from: Option<Instant>,
+    /// Whether `advance`/`run` skip idle steps ([`idle`]).
+    skip: bool,
+    /// Whether the last `advance` emitted nothing (only then is the next one a candidate).
+    quiet: bool,
 }
 
 type Fail = Box<RunError>;
@@ -199,6 +217,7 @@ impl Runner {
                 .or_default()
                 .insert(key.1.clone(), (key.clone(), source.clone()));
         }
+        let skip = idle::allowed(&program, &world);
         let shared = Rc::new(Shared {
             program: program.clone(),
             world,
@@ -224,6 +243,9 @@ impl Runner {
             memoise,
             memos: HashMap::new(),
             memo_hits: 0,
+            wall_from: None,
+            skip,
+            quiet: false,
         })
     }
 
@@ -233,6 +255,13 @@ impl Runner {
     pub fn set_memo(&mut self, enabled: bool) {
         self.memoise = enabled && memo_allowed(&self.shared.program, &self.shared.world);
         self.memos.clear();
+    }
+
+    /// Idle-step skipping ([`idle`]) in `advance` and `run` is on by default (where the run's
+    /// scripts allow it); `false` steps every Δ (for tests that compare both: the traces are
+    /// the same).
+    pub fn set_skip(&mut self, enabled: bool) {
+        self.skip = enabled && idle::allowed(&self.shared.program, &self.shared.world);
     }
 
     /// How many script calls were replayed from a memo (for tests and benches).
@@ -261,8 +290,22 @@ impl Runner {
         self.state.snapshot.end.as_ref()
     }
 
+    /// Where `Options::wall_limit` counts from: `Some(instant)` for every later call (an
+    /// explorer bounding each explored run, or its whole search), `None` (the default) from the
+    /// entry of each `start`, `step` and `run` call (a debugger's steps are bounded one by one,
+    /// never by the time a user spends between them).
+    pub fn set_wall_clock(&mut self, from: Option<Instant>) {
+        self.wall_from = from;
+    }
+
+    fn arm_wall_clock(&self) {
+        let from = self.wall_from.unwrap_or_else(Instant::now);
+        self.host.set_deadline(from, self.options.wall_limit);
+    }
+
     /// Activates the root (step 0). Returns the step's events.
     pub fn start(&mut self) -> Vec<TraceEvent> {
+        self.arm_wall_clock();
         let root = Program::ROOT;
         let result = self.activate_root(root);
         self.finish_step(result)
@@ -270,6 +313,36 @@ impl Runner {
 
     /// Runs one step; nothing happens once the run has ended.
     pub fn step(&mut self) -> Vec<TraceEvent> {
+        self.arm_wall_clock();
+        self.step_armed()
+    }
+
+    /// One step like [`Runner::step`]; when it changed nothing, the clock then jumps past the
+    /// steps that would change nothing either ([`idle`]), so the next call runs the next step
+    /// that can. Returns the step's events (skipped steps have none). For `run`, searches and
+    /// tests; the debugger uses `step`.
+    pub fn advance(&mut self) -> Vec<TraceEvent> {
+        self.arm_wall_clock();
+        self.advance_armed()
+    }
+
+    fn advance_armed(&mut self) -> Vec<TraceEvent> {
+        let candidate = self.skip && self.quiet && self.state.debug.is_none();
+        let before = candidate.then(|| self.state.snapshot.clone());
+        self.state.reads = idle::Reads::default();
+        let events = self.step_armed();
+        self.quiet = events.is_empty();
+        if let Some(mut before) = before {
+            let after = &self.state.snapshot;
+            before.step = after.step;
+            if events.is_empty() && after.end.is_none() && before == *after {
+                self.skip_idle();
+            }
+        }
+        events
+    }
+
+    fn step_armed(&mut self) -> Vec<TraceEvent> {
         if self.state.snapshot.end.is_some() {
             return Vec::new();
         }
@@ -291,12 +364,36 @@ impl Runner {
                 sink(&event);
             }
         }
+        self.arm_wall_clock();
         while self.state.snapshot.end.is_none() {
-            for event in self.step() {
+            for event in self.advance_armed() {
                 sink(&event);
             }
+            self.check_wall_clock();
         }
         self.state.snapshot.end.clone().unwrap_or(End::TimedOut)
+    }
+
+    /// Ends the run when the wall-clock bound passed between scripts (scripts and handlers
+    /// check it themselves, with their position); the error names the innermost active state.
+    fn check_wall_clock(&mut self) {
+        if self.state.snapshot.end.is_some() {
+            return;
+        }
+        let Some(text) = self.host.past_deadline() else {
+            return;
+        };
+        let innermost = (0..self.shared.program.nodes.len())
+            .rev()
+            .find(|&i| self.state.snapshot.instances[i].active)
+            .map_or(Program::ROOT, |i| NodeId(i as u32));
+        let error = RunError {
+            message: format!("{text}, at {} s", crate::trace::seconds(self.time_ms())),
+            state: self.node(innermost).path.clone(),
+            place: None,
+            kind: ErrorKind::WallClockLimit,
+        };
+        self.state.snapshot.end = Some(End::Error(error));
     }
 
     fn finish_step(&mut self, result: Result<(), Fail>) -> Vec<TraceEvent> {
@@ -528,7 +625,10 @@ impl Runner {
                     &handler.chunk,
                     &[("parameter", parameter.clone()), ("t", t)],
                 );
-                let value = value.map_err(|m| self.error(id, None, ErrorKind::Lua, m))?;
+                let value = value.map_err(|m| {
+                    let kind = limit_kind(&m).unwrap_or(ErrorKind::Lua);
+                    self.error(id, None, kind, m)
+                })?;
                 let port = match value.field("port") {
                     Some(Value::String(p)) => p.clone(),
                     _ => {
@@ -785,6 +885,13 @@ impl Runner {
         if !memo::unchanged(memo, shared, &self.state, id, &mut same_event) {
             return false;
         }
+        for access in &memo.accesses {
+            match access {
+                Access::Event { key, value } => self.state.reads.event(shared, key, value),
+                Access::Time { .. } => self.state.reads.clock = true,
+                _ => {}
+            }
+        }
         memo::replay(memo, shared, &mut self.state, id);
         self.memo_hits += 1;
         true
@@ -892,10 +999,13 @@ impl Runner {
                     || matches!(&e, mlua::Error::CallbackError { cause, .. } if matches!(**cause, mlua::Error::MemoryError(_)));
                 let message = lua::root_message(&e);
                 let (line, text) = lua::split_position(&message);
+                // Lua's own allocation failures inside the C library (`luaL_Buffer`) are
+                // plain messages.
+                let memory = memory || text.contains("not enough memory");
                 let kind = if memory {
                     ErrorKind::MemoryLimit
-                } else if text.contains(lua::INSTRUCTION_LIMIT) {
-                    ErrorKind::InstructionLimit
+                } else if let Some(kind) = limit_kind(text) {
+                    kind
                 } else {
                     match classify(text) {
                         ErrorKind::Expression => ErrorKind::Lua,
@@ -954,7 +1064,9 @@ fn memo_allowed(program: &Program, world: &World) -> bool {
 /// The kind of an error the world gave a script's native (an event read, an operation call or
 /// field): an undefined entry, a value that does not fit its descriptor, or else a Lua error.
 fn world_error_kind(message: &str) -> ErrorKind {
-    if message.contains("does not define") {
+    if let Some(kind) = limit_kind(message) {
+        kind
+    } else if message.contains("does not define") {
         ErrorKind::Undefined
     } else if message.contains("its descriptor") || message.contains("has descriptors") {
         ErrorKind::TypeMismatch
@@ -963,8 +1075,21 @@ fn world_error_kind(message: &str) -> ErrorKind {
     }
 }
 
+/// The limit a message reports (a script's or a world handler's), if any.
+fn limit_kind(message: &str) -> Option<ErrorKind> {
+    if message.contains(lua::INSTRUCTION_LIMIT) {
+        Some(ErrorKind::InstructionLimit)
+    } else if message.contains(lua::WALL_CLOCK_LIMIT) {
+        Some(ErrorKind::WallClockLimit)
+    } else {
+        None
+    }
+}
+
 fn classify(message: &str) -> ErrorKind {
-    if message.contains("read-only")
+    if let Some(kind) = limit_kind(message) {
+        kind
+    } else if message.contains("read-only")
         || message.contains("reserved")
         || message.contains("cannot be assigned")
     {
@@ -1155,6 +1280,7 @@ fn read_event(
     handler: HandlerFn<'_>,
 ) -> Result<Value, String> {
     let (key, value) = event_value(shared, state.snapshot.step, service, event, handler)?;
+    state.reads.event(shared, key, &value);
     emit_event_read(shared, state, node, key, &value);
     if let Some(tape) = &mut state.tape {
         tape.push(Access::Event {
@@ -1376,6 +1502,7 @@ fn now_ms(lua: &Lua) -> mlua::Result<u64> {
 fn clock_ms(lua: &Lua) -> mlua::Result<u64> {
     let ms = now_ms(lua)?;
     if let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() {
+        state.reads.clock = true;
         if let Some(tape) = &mut state.tape {
             tape.push(Access::Time { ms });
         }

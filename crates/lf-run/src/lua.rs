@@ -2,23 +2,26 @@
 //! in a fresh environment (the state's globals, `parameter` read-only, `result`, `variable`,
 //! `setResult`, `setVariable`, `child`, `service`, `print`, `printf`, `abs`, virtual-clock
 //! `os.time`/`os.clock`). No `io`, `os`, `debug`, `package`, `require`, `load*`, `dofile`.
-//! An instruction budget per call turns an endless loop into an error; a memory limit caps
-//! allocations.
+//! An instruction budget per call ([`budget`], also charged by the pattern functions of
+//! [`patterns`], which replace the C ones) and the run's wall-clock deadline turn an endless loop
+//! into an error; a memory limit caps allocations. `string.dump` is removed; `pcall`, `xpcall`
+//! and `coroutine.resume` raise a limit's error again, so that no script can catch it and go on.
 //!
 //! The natives (`setResult`, `service(…)`, …) reach the run through the Lua state's app data
 //! ([`crate::engine`] moves its mutable state in for the call and takes it back after).
 
+mod budget;
+mod patterns;
+
 use crate::value::Value;
+pub(crate) use budget::{Budget, INSTRUCTION_LIMIT, WALL_CLOCK_LIMIT};
 use mlua::{Function, HookTriggers, Lua, LuaOptions, MultiValue, StdLib, Table, VmState};
-use std::cell::Cell;
 use std::collections::HashMap;
 use std::rc::Rc;
+use std::time::{Duration, Instant};
 
 /// Name of the prelude chunk, never shown as a script position.
 const PRELUDE_CHUNK: &str = "=[lf-run]";
-
-/// Marks an instruction-limit error in Lua's message.
-pub(crate) const INSTRUCTION_LIMIT: &str = "instruction limit";
 
 const PRELUDE: &str = r#"
 local natives = ...
@@ -44,13 +47,51 @@ local function plain_all(...)
   return table.unpack(values, 1, values.n)
 end
 
+-- Pattern functions that count their steps (`patterns.rs`): they return `true, …` or
+-- `false, message`, raised at the caller's position as the C library raises its errors.
+local function unwrap(ok, ...)
+  if ok then return ... end
+  error((...), 2)
+end
+local find, match, gmatch, gsub = natives.find, natives.match, natives.gmatch, natives.gsub
+string.find = function(...) return unwrap(find(...)) end
+string.match = function(...) return unwrap(match(...)) end
+string.gsub = function(...) return unwrap(gsub(...)) end
+string.gmatch = function(...)
+  local next_match = unwrap(gmatch(...))
+  return function() return unwrap(next_match()) end
+end
+-- Bytecode of closures (and a way to load it) stays out of the sandbox.
+string.dump = nil
+-- `string.rep("", 1 << 62)` loops in C without producing anything.
+local rep = string.rep
+string.rep = function(s, n, sep)
+  if s == "" and (sep == nil or sep == "") and math.tointeger(tonumber(n)) then return "" end
+  return rep(s, n, sep)
+end
+
+-- A limit's error caught by the script is raised again: the call is over.
+local stopped = natives.stopped
+local function rethrow(ok, ...)
+  if not ok then
+    local message = stopped()
+    if message then error(message, 0) end
+  end
+  return ok, ...
+end
+
 local base = {}
 for _, name in ipairs({ "assert", "error", "ipairs", "next", "pairs", "pcall", "rawequal",
     "rawget", "rawlen", "rawset", "select", "setmetatable", "getmetatable", "tonumber",
     "tostring", "type", "xpcall", "_VERSION" }) do
   base[name] = _G[name]
 end
-base.string, base.table, base.math, base.utf8, base.coroutine = string, table, math, utf8, coroutine
+base.string, base.table, base.math, base.utf8 = string, table, math, utf8
+base.pcall = function(...) return rethrow(pcall(...)) end
+base.xpcall = function(...) return rethrow(xpcall(...)) end
+base.coroutine = {}
+for name, f in pairs(coroutine) do base.coroutine[name] = f end
+base.coroutine.resume = function(...) return rethrow(coroutine.resume(...)) end
 base.os = { time = natives.time, clock = natives.clock }
 base.print = function(...) return natives.print(plain_all(...)) end
 base.printf = function(...) return natives.printf(plain_all(...)) end
@@ -182,7 +223,7 @@ pub struct LuaHost {
     run_script: Function,
     run_handler: Function,
     scripts: HashMap<String, Script>,
-    budget: Rc<Cell<i64>>,
+    budget: Rc<Budget>,
     limits: Limits,
 }
 
@@ -194,16 +235,25 @@ impl LuaHost {
     ) -> mlua::Result<LuaHost> {
         let libs = StdLib::TABLE | StdLib::STRING | StdLib::MATH | StdLib::UTF8 | StdLib::COROUTINE;
         let lua = Lua::new_with(libs, LuaOptions::default())?;
+        let budget = Rc::new(Budget::default());
+        budget.reset(limits.instructions);
         let table = lua.create_table()?;
         for (name, function) in natives(&lua)? {
             table.set(name, function)?;
         }
+        for (name, function) in patterns::functions(&lua, budget.clone())? {
+            table.set(name, function)?;
+        }
+        let stopped = budget.clone();
+        table.set(
+            "stopped",
+            lua.create_function(move |_, ()| Ok(stopped.stopped()))?,
+        )?;
         let (run_script, run_handler): (Function, Function) =
             lua.load(PRELUDE).set_name(PRELUDE_CHUNK).call(table)?;
         // For handlers called from inside natives (they only have the Lua state).
         lua.set_named_registry_value("lf_run_handler", run_handler.clone())?;
         lua.set_memory_limit(limits.memory)?;
-        let budget = Rc::new(Cell::new(limits.instructions as i64));
         install_hook(&lua, budget.clone(), false)?;
         Ok(LuaHost {
             lua,
@@ -240,7 +290,19 @@ impl LuaHost {
     }
 
     fn reset_budget(&self) {
-        self.budget.set(self.limits.instructions as i64);
+        self.budget.reset(self.limits.instructions);
+    }
+
+    /// Every script and handler call from now on ends with an error once `limit` has passed
+    /// after `from` (`None`: no wall-clock bound).
+    pub(crate) fn set_deadline(&self, from: Instant, limit: Option<Duration>) {
+        self.budget
+            .set_deadline(limit.map(|limit| (from + limit, limit)));
+    }
+
+    /// Whether the run's deadline has passed (checked between steps, too).
+    pub(crate) fn past_deadline(&self) -> Option<String> {
+        self.budget.check_clock().err().map(|stop| stop.text())
     }
 
     /// A state's data and globals as the Lua values a script call takes (made before the call,
@@ -392,13 +454,15 @@ fn words(code: &str) -> impl Iterator<Item = (usize, &str)> {
 
 /// The instruction budget's hook; with `lines`, also the debugger's line events for scripts
 /// (world handlers and the prelude are not the user's scripts).
-fn install_hook(lua: &Lua, budget: Rc<Cell<i64>>, lines: bool) -> mlua::Result<()> {
+fn install_hook(lua: &Lua, budget: Rc<Budget>, lines: bool) -> mlua::Result<()> {
     const EVERY: u32 = 1000;
     let triggers = HookTriggers {
         every_line: lines,
         ..HookTriggers::new().every_nth_instruction(EVERY)
     };
-    lua.set_hook(triggers, move |lua, debug| {
+    // A global hook: coroutines the script creates inherit it (a thread hook would be dropped
+    // in them, and an endless loop in a coroutine would escape the budget).
+    lua.set_global_hook(triggers, move |lua, debug| {
         if debug.event() == mlua::debug::DebugEvent::Line {
             let source = debug.source();
             if let (Some(chunk), Some(line)) = (source.source.as_deref(), debug.current_line()) {
@@ -410,9 +474,7 @@ fn install_hook(lua: &Lua, budget: Rc<Cell<i64>>, lines: bool) -> mlua::Result<(
             }
             return Ok(VmState::Continue);
         }
-        let left = budget.get() - i64::from(EVERY);
-        budget.set(left);
-        if left < 0 {
+        if let Err(stop) = budget.charge(i64::from(EVERY)) {
             let source = debug.source();
             let chunk = source
                 .source
@@ -420,9 +482,9 @@ fn install_hook(lua: &Lua, budget: Rc<Cell<i64>>, lines: bool) -> mlua::Result<(
                 .unwrap_or("?")
                 .trim_start_matches('=');
             let line = debug.current_line().unwrap_or(0);
-            return Err(mlua::Error::RuntimeError(format!(
-                "{chunk}:{line}: the script ran past the {INSTRUCTION_LIMIT} (an endless loop?)"
-            )));
+            let message = format!("{chunk}:{line}: {}", stop.text());
+            budget.record(&message);
+            return Err(mlua::Error::RuntimeError(message));
         }
         Ok(VmState::Continue)
     })

@@ -12,6 +12,7 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::time::Duration;
 use toml::Spanned;
 
 /// A test, ready to run.
@@ -26,6 +27,9 @@ pub struct TestCase {
     pub world: World,
     pub expect: Expect,
     pub max_time_ms: u64,
+    /// The test's `max_wall_time` (`None`: not given; `lfc test --max-wall-time` or
+    /// [`crate::engine::DEFAULT_WALL_LIMIT`] then bounds it); zero is unbounded.
+    pub wall_limit: Option<Duration>,
 }
 
 /// What must hold after the run.
@@ -69,6 +73,8 @@ struct TestDef {
     world: Option<String>,
     /// Virtual seconds the run may take (default 600).
     max_time: Option<f64>,
+    /// Real seconds the run may take (default 60; 0: unbounded).
+    max_wall_time: Option<f64>,
     #[serde(default)]
     events: BTreeMap<String, BTreeMap<String, Spanned<EventDef>>>,
     #[serde(default)]
@@ -162,7 +168,14 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
         if !max_time.is_finite() || max_time < 0.0 {
             return Err(toml_text.error(offset, "`max_time` must be a number of seconds ≥ 0"));
         }
+        let wall_limit = match def.max_wall_time {
+            None => None,
+            Some(seconds) => Some(wall_seconds(seconds).ok_or_else(|| {
+                toml_text.error(offset, "`max_wall_time` must be a number of seconds ≥ 0")
+            })?),
+        };
         cases.push(TestCase {
+            wall_limit,
             name: def.name,
             file: path.to_path_buf(),
             line,
@@ -188,6 +201,17 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
     Ok(cases)
 }
 
+/// A wall-clock bound from seconds (the test key and the `--max-wall-time` flags), `None`
+/// when it is not a number ≥ 0.
+pub fn wall_seconds(seconds: f64) -> Option<Duration> {
+    Duration::try_from_secs_f64(seconds).ok()
+}
+
+/// `Options::wall_limit` for a bound where zero means unbounded.
+pub fn wall_limit(bound: Duration) -> Option<Duration> {
+    (!bound.is_zero()).then_some(bound)
+}
+
 /// The result of one test.
 #[derive(Clone, Debug)]
 pub struct TestResult {
@@ -210,6 +234,7 @@ pub fn run(case: &TestCase, program: Program) -> TestResult {
     let program = Arc::new(program);
     let options = Options {
         max_time_ms: case.max_time_ms,
+        wall_limit: wall_limit(case.wall_limit.unwrap_or(crate::engine::DEFAULT_WALL_LIMIT)),
         ..Options::default()
     };
     let mut runner = match Runner::new(

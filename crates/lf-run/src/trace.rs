@@ -184,6 +184,8 @@ pub enum ErrorKind {
     InstructionLimit,
     /// A script used more memory than allowed.
     MemoryLimit,
+    /// The run took longer than its wall-clock bound (`Options::wall_limit`).
+    WallClockLimit,
     /// An expression that cannot be evaluated (`nil.x`, `1 + "a"`).
     Expression,
 }
@@ -198,6 +200,7 @@ impl ErrorKind {
             ErrorKind::Forbidden => "forbidden",
             ErrorKind::InstructionLimit => "instruction-limit",
             ErrorKind::MemoryLimit => "memory-limit",
+            ErrorKind::WallClockLimit => "wall-clock-limit",
             ErrorKind::Expression => "expression",
         }
     }

@@ -1,5 +1,6 @@
 //! Property test: random clean machines from lf-gen with a random world never panic the
-//! runner, and two runs with the same inputs give identical traces.
+//! runner, two runs with the same inputs give identical traces, and so do runs with and
+//! without the memo and with and without idle-step skipping.
 
 mod support;
 
@@ -22,10 +23,17 @@ fn random_world(seed: u64) -> String {
                 2 => format!("{{ x = {}, ok = false }}", rng.below(10)),
                 _ => format!("\"{}\"", rng.pick(&["idle", "busy", "error"])),
             };
-            text.push_str(&format!(
-                "[events.{service}.{event}]\nat = [{{ t = {}, value = {value} }}]\n",
-                rng.below(50) as f64 / 1000.0
-            ));
+            let t = rng.below(50) as f64 / 1000.0;
+            // The values are Lua as well as TOML; a handler of `t` gives `nil`, then the value.
+            if rng.chance(25) {
+                text.push_str(&format!(
+                    "[events.{service}.{event}]\nlua = 'if t >= {t} then return {value} end'\n"
+                ));
+            } else {
+                text.push_str(&format!(
+                    "[events.{service}.{event}]\nat = [{{ t = {t}, value = {value} }}]\n"
+                ));
+            }
         }
         for operation in OPERATIONS {
             let outcome = if rng.chance(70) { "success" } else { "error" };
@@ -53,6 +61,15 @@ fn options() -> Options {
 fn run_once(source: &str, world: &str) -> (End, Vec<String>) {
     let run = support::run_with(&[source], world, serde_json::json!({}), options());
     (run.end, run.lines)
+}
+
+/// A run that evaluates every step (no idle-step skipping).
+fn run_every_step(source: &str, world: &str) -> (End, Vec<String>, u64) {
+    let mut runner = support::runner(&[source], world, serde_json::json!({}), options());
+    runner.set_skip(false);
+    let mut lines = Vec::new();
+    let end = runner.run(&mut |e| lines.push(e.to_string().trim().to_string()));
+    (end, lines, runner.snapshot().step)
 }
 
 /// A run that evaluates every condition and runs every script call (no memo).
@@ -86,5 +103,18 @@ proptest! {
         let unmemoised = run_unmemoised(&source, &world);
         prop_assert_eq!(&memoised.0, &unmemoised.0);
         prop_assert_eq!(&memoised.1, &unmemoised.1);
+    }
+
+    #[test]
+    fn skipping_runs_trace_as_stepping_ones(seed in any::<u64>(), size in 2_000usize..6_000) {
+        let source = lf_gen::clean_state_machine("generated", size, seed);
+        let world = random_world(seed ^ 0x5EED);
+        let mut runner = support::runner(&[&source], &world, serde_json::json!({}), options());
+        let mut lines = Vec::new();
+        let end = runner.run(&mut |e| lines.push(e.to_string().trim().to_string()));
+        let stepped = run_every_step(&source, &world);
+        prop_assert_eq!(&end, &stepped.0);
+        prop_assert_eq!(&lines, &stepped.1);
+        prop_assert_eq!(runner.snapshot().step, stepped.2);
     }
 }

@@ -1,5 +1,5 @@
 //! `lfc run FILE.lf|FILE.json|BUNDLE [--machine NAME] [--param JSON|@FILE] [--world FILE]
-//! [--lib-path DIR] [--max-time SECONDS] [--format human|json] [--quiet]`: runs a machine on
+//! [--lib-path DIR] [--max-time SECONDS] [--max-wall-time SECONDS] [--format human|json] [--quiet]`: runs a machine on
 //! lf-run's virtual clock and prints its trace. Exit 0 through a root port, 1 on a run-time
 //! error (or when checks refuse the run), 3 when `--max-time` passes, 2 for usage and I/O.
 
@@ -42,6 +42,10 @@ pub struct Args {
     /// Virtual seconds after which a run without a root port stops (exit 3).
     #[arg(long, value_name = "SECONDS", default_value_t = 600.0)]
     max_time: f64,
+    /// Real seconds the run may take before it ends with a `wall-clock-limit` error (exit 1);
+    /// 0: unbounded.
+    #[arg(long, value_name = "SECONDS", default_value_t = lf_run::engine::DEFAULT_WALL_LIMIT.as_secs_f64())]
+    max_wall_time: f64,
     #[arg(long, value_enum, default_value = "human")]
     format: RunFormat,
     /// Print only the end of the run.
@@ -60,6 +64,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let parameter = parse_parameter(args.param.as_deref())?;
     let max_time_ms = seconds_to_ms(args.max_time, "--max-time")?;
+    let wall_limit = wall_limit(args.max_wall_time)?;
     let lib_path = lib_path(&args.lib_path);
     let stubs: BTreeSet<String> = world.stubs.keys().cloned().collect();
     let program = if is_compiled(&args.path) {
@@ -102,6 +107,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let options = Options {
         max_time_ms,
+        wall_limit,
         ..Options::default()
     };
     let mut runner = Runner::new(Arc::new(program), Arc::new(world), parameter, options)
@@ -158,6 +164,14 @@ pub(crate) fn seconds_to_ms(seconds: f64, what: &str) -> anyhow::Result<u64> {
         bail!("{what} must be a number of seconds ≥ 0, not {seconds}");
     }
     Ok((seconds * 1000.0).round() as u64)
+}
+
+/// `--max-wall-time SECONDS` as `Options::wall_limit` (0: unbounded).
+pub(crate) fn wall_limit(seconds: f64) -> anyhow::Result<Option<std::time::Duration>> {
+    match lf_run::testing::wall_seconds(seconds) {
+        Some(bound) => Ok(lf_run::testing::wall_limit(bound)),
+        None => bail!("--max-wall-time must be a number of seconds ≥ 0, not {seconds}"),
+    }
 }
 
 pub(crate) fn is_compiled(path: &Path) -> bool {

@@ -31,6 +31,9 @@ pub struct Args {
     /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
     #[arg(long = "lib-path", value_name = "DIR")]
     lib_path: Vec<PathBuf>,
+    /// Real seconds each test may take, unless its file says `max_wall_time` (0: unbounded).
+    #[arg(long, value_name = "SECONDS", default_value_t = lf_run::engine::DEFAULT_WALL_LIMIT.as_secs_f64())]
+    max_wall_time: f64,
     #[arg(long, value_enum, default_value = "auto")]
     color: ColorChoice,
 }
@@ -50,6 +53,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color = args.color.for_stdout();
     let color_err = args.color.enabled(std::io::stderr().is_terminal());
     let lib_path = run::lib_path(&args.lib_path);
+    let wall_limit = run::wall_limit(args.max_wall_time)?.unwrap_or_default();
     let Some(checked) = compile::check(&paths, &lib_path, false, color_err)? else {
         return Ok(Outcome::Errors);
     };
@@ -81,7 +85,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
                     continue;
                 }
             };
-            for case in cases {
+            for mut case in cases {
+                case.wall_limit.get_or_insert(wall_limit);
                 let label = format!("{}: {}", display(&case.file), case.name);
                 if args
                     .filter
