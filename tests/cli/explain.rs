@@ -11,10 +11,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const FIXTURES: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../crates/lf-check/tests/fixtures"
-);
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../crates/lf-check/tests/fixtures");
 const REPO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn lf_files(dir: &Path) -> Vec<PathBuf> {

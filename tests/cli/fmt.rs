@@ -2,8 +2,8 @@
 
 mod support;
 
-use std::path::{Path, PathBuf};
 use support::run;
+use std::path::{Path, PathBuf};
 
 const MESSY: &str = "m{port done result~=nil -- why\n}\n";
 const TIDY: &str = "t {\n  port done true\n}\n";

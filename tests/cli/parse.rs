@@ -2,9 +2,9 @@
 
 mod support;
 
+use support::run;
 use std::path::PathBuf;
 use std::process::Command;
-use support::run;
 
 fn workdir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lfc-parse-cli-{}-{name}", std::process::id()));

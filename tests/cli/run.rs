@@ -3,8 +3,8 @@
 
 mod support;
 
-use std::path::{Path, PathBuf};
 use support::run;
+use std::path::{Path, PathBuf};
 
 fn fixtures() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("cli/fixtures/run")

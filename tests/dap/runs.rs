@@ -3,8 +3,8 @@
 
 mod support;
 
-use serde_json::json;
 use support::{fixture, value_of, Client};
+use serde_json::json;
 
 #[test]
 fn barrier_branches_are_threads() {

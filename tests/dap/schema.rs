@@ -6,8 +6,8 @@
 
 mod support;
 
-use serde_json::{json, Value};
 use support::{fixture, schema, Client};
+use serde_json::{json, Value};
 
 /// One session through every request the server answers.
 fn full_session() -> Client {

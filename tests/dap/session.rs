@@ -4,8 +4,8 @@
 
 mod support;
 
-use serde_json::json;
 use support::{fixture, value_of, Client};
+use serde_json::json;
 
 #[test]
 fn header_breakpoint_stack_variables_continue_to_the_end() {

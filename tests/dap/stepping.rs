@@ -3,8 +3,8 @@
 
 mod support;
 
-use serde_json::{json, Value};
 use support::{fixture, value_of, Client};
+use serde_json::{json, Value};
 
 /// Each frame's name and line, and every scope's (name, variables).
 type Picture = Vec<(String, Value, Vec<(String, Vec<(String, String)>)>)>;

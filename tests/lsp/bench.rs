@@ -8,9 +8,9 @@
 
 mod support;
 
+use support::*;
 use serde_json::{json, Value};
 use std::time::{Duration, Instant};
-use support::*;
 
 fn percentile(samples: &mut [Duration], p: f64) -> Duration {
     samples.sort();
