@@ -62,18 +62,26 @@ fn exit_codes_and_run_time_errors() {
     insta::assert_snapshot!("incomplete_parameter", lfc_run(&["needs_param.lf"]));
     insta::assert_snapshot!("type_mismatch", lfc_run(&["wrong_type.lf"]));
     insta::assert_snapshot!("endless_loop", lfc_run(&["endless.lf", "--quiet"]));
-    insta::assert_snapshot!(
-        "hostile_pattern",
-        lfc_run(&["hostile_pattern.lf", "--quiet"])
-    );
-    insta::assert_snapshot!(
-        "hostile_world",
-        lfc_run(&["reads_arm.lf", "--world", "hostile_world.toml", "--quiet"])
-    );
 
     insta::assert_snapshot!("read_only_parameter", lfc_run(&["read_only.lf", "--quiet"]));
     insta::assert_snapshot!("undefined_operation", lfc_run(&["greet.lf", "--quiet"]));
     insta::assert_snapshot!("missing_machine", lfc_run(&["uses_library.lf", "--quiet"]));
+}
+
+/// The pattern of issue 26 (exponential backtracking inside `string.find`), in a state's
+/// `entry` and in a world's event handler, ends like an endless loop instead of hanging.
+#[test]
+fn a_hostile_pattern_is_an_instruction_limit_error() {
+    let out = lfc_run(&["hostile_pattern.lf", "--quiet"]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert!(
+        out.contains("hostile_pattern.lf:5:5: error[run/instruction-limit]"),
+        "{out}"
+    );
+    let out = lfc_run(&["reads_arm.lf", "--world", "hostile_world.toml", "--quiet"]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert!(out.contains("instruction limit"), "{out}");
+    assert!(out.contains("world handler"), "{out}");
 }
 
 /// A run that would step for days of virtual time ends at `--max-wall-time` (how far it got
