@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::{fixture, value_of, Client};
 use serde_json::{json, Value};
+use support::{fixture, value_of, Client};
 
 /// Each frame's name and line, and every scope's (name, variables).
 type Picture = Vec<(String, Value, Vec<(String, Vec<(String, String)>)>)>;
@@ -308,5 +308,115 @@ fn reverse_continue_judges_conditions_and_keeps_logpoints_quiet() {
         "{}",
         client.output()
     );
+    client.disconnect();
+}
+
+/// Where a stop is: each frame's name and line.
+fn place(client: &mut Client, thread: i64) -> Vec<(String, Value)> {
+    client
+        .stack(thread)
+        .iter()
+        .map(|f| (f["name"].as_str().unwrap().to_string(), f["line"].clone()))
+        .collect()
+}
+
+/// From the entry, `stepIn` `count` times (or to the end), recording every stop of every
+/// thread; then `stepBack` as many times: the same stops in reverse order, the same stacks and
+/// variables.
+fn step_in_then_back(mut launch: Value, count: usize) {
+    let mut client = Client::start();
+    launch["stopOnEntry"] = json!(true);
+    client.launch(launch);
+    client.request("configurationDone", json!({}));
+    let mut thread = client.stopped()["threadId"].as_i64().unwrap();
+    let mut forward = vec![(thread, picture(&mut client, thread))];
+    for _ in 0..count {
+        client.request("stepIn", json!({ "threadId": thread }));
+        let Some(stopped) = client.stopped_or_exited() else {
+            break;
+        };
+        thread = stopped["threadId"].as_i64().unwrap();
+        forward.push((thread, picture(&mut client, thread)));
+    }
+    assert!(forward.len() > 10, "too few stops: {}", forward.len());
+    let mut lines: Vec<&Value> = forward.iter().map(|(_, p)| &p[0].1).collect();
+    lines.dedup();
+    assert!(lines.len() > 5, "the stops are not positions: {lines:?}");
+    for (i, (thread, expected)) in forward.iter().enumerate().rev().skip(1) {
+        client.request("stepBack", json!({ "threadId": thread }));
+        let stopped = client.stopped();
+        let at = stopped["threadId"].as_i64().unwrap();
+        assert_eq!(at, *thread, "stop {i}: thread");
+        let seen = picture(&mut client, at);
+        assert_eq!(
+            &seen,
+            expected,
+            "stop {i} going back differs (now at {:?})",
+            place(&mut client, at)
+        );
+    }
+    // Before the first position there is none: stepBack stays at the entry.
+    let first = forward[0].clone();
+    client.request("stepBack", json!({ "threadId": first.0 }));
+    assert_eq!(client.stopped()["reason"], "entry");
+    assert_eq!(picture(&mut client, first.0), first.1);
+    client.disconnect();
+}
+
+fn grip_file() -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/motion_lib/sources/grip.lf");
+    std::fs::canonicalize(path).unwrap().display().to_string()
+}
+
+#[test]
+fn step_back_undoes_step_in_on_grip() {
+    step_in_then_back(
+        json!({ "program": grip_file(), "world": fixture("grasp_later.toml") }),
+        40,
+    );
+}
+
+#[test]
+fn step_back_undoes_step_in_on_a_barrier_with_two_branches() {
+    step_in_then_back(json!({ "program": fixture("par.lf") }), 40);
+}
+
+#[test]
+fn step_back_undoes_step_in_on_a_linked_machine() {
+    let library = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    step_in_then_back(
+        json!({
+            "program": fixture("linked.lf"),
+            "world": fixture("grasp_later.toml"),
+            "libPath": std::fs::canonicalize(library).unwrap().display().to_string(),
+        }),
+        40,
+    );
+}
+
+#[test]
+fn next_from_a_lua_line_goes_to_the_states_ports_and_step_back_to_the_line_before() {
+    let mut client = Client::start();
+    let file = grip_file();
+    client.launch(json!({ "program": file, "world": fixture("grasp_later.toml") }));
+    client.set_breakpoints(&file, &[36]);
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    // From `setResult` (line 36), the script returns: `close`'s port `held` (line 16).
+    client.request("next", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "step");
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["name"], "grip.close", "{frames:#?}");
+    assert_eq!(frames[0]["line"], 16, "{frames:#?}");
+    // Back to the setResult line, and back again: the Lua line before it (35, the `if`).
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    assert_eq!(client.stack(thread)[0]["line"], 36);
+    client.request("stepBack", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 35, "{frames:#?}");
+    assert!(frames[0]["name"].as_str().unwrap().contains("Lua line"));
     client.disconnect();
 }

@@ -81,6 +81,19 @@ fn fixtures() {
 }
 
 #[test]
+fn undefined_globals_may_be_misspelt_lua_words() {
+    // `tru` and `nill` are globals to Lua: LF3108 offers the literal they were meant to be.
+    let path = std::path::Path::new(FIXTURES).join("lf3108_misspelt_literal.lf");
+    let text = std::fs::read_to_string(&path).expect("fixture");
+    let helps: Vec<String> = check_all(&text)
+        .into_iter()
+        .filter(|d| d.code.as_str() == "LF3108")
+        .filter_map(|d| d.help)
+        .collect();
+    assert_eq!(helps, ["did you mean `true`?", "did you mean `nil`?"]);
+}
+
+#[test]
 fn every_lua_code_has_a_failing_and_a_passing_fixture() {
     // Service checks need a workspace (descriptors, worlds): their cases are folders in
     // `fixtures/bundles/`, run by `checks.rs`.

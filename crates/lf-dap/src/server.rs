@@ -7,6 +7,7 @@ use crate::protocol::{read_frame, FrameError, Request, Writer};
 use crate::session::{Outcome, Session};
 use crate::types;
 use crate::view::{self, Refs, Settable};
+use lf_run::debug::{Evaluated, Key};
 use lf_run::End;
 use serde::de::DeserializeOwned;
 use serde_json::{json, Value as Json};
@@ -525,16 +526,13 @@ impl Server<'_> {
             .container_of(a.variables_reference)
             .cloned()
             .ok_or_else(|| format!("no variables reference {}", a.variables_reference))?;
-        let step = match a.name.strip_prefix('[').and_then(|n| n.strip_suffix(']')) {
-            Some(n) => view::PathStep::Index(
-                n.parse::<usize>()
-                    .map_err(|_| format!("`{}` is not an item", a.name))?
-                    .saturating_sub(1),
-            ),
-            None => view::PathStep::Field(a.name.clone()),
-        };
+        let child = container
+            .children
+            .iter()
+            .find(|c| c.name == a.name)
+            .ok_or_else(|| format!("no variable `{}` here", a.name))?;
         let mut path = container.path.clone();
-        path.push(step);
+        path.push(child.key.clone());
         let node = match &container.settable {
             Settable::Variable(node) => *node,
             _ => session
@@ -542,7 +540,16 @@ impl Server<'_> {
                 .as_ref()
                 .map_or(lf_run::Program::ROOT, |s| s.node),
         };
-        let value = session.evaluate(node, false, &a.value)?;
+        let value = session
+            .evaluate(node, false, &a.value)
+            .map_err(|e| format!("`{}`: {e}", a.value))?
+            .value()
+            .ok_or_else(|| {
+                format!(
+                    "`{}` is not data (a function, or a table holding one)",
+                    a.value
+                )
+            })?;
         let value = match &container.settable {
             Settable::No => {
                 return Err(format!(
@@ -551,22 +558,24 @@ impl Server<'_> {
                 ))
             }
             Settable::Variable(node) => match path.split_first() {
-                Some((view::PathStep::Field(root), rest)) if root == "variable" => {
+                Some((Key::Name(root), rest)) if root == "variable" => {
                     session.set_state_variable(*node, rest, value)?
                 }
                 _ => return Err(format!("only `variable` can be set here, not `{}`", a.name)),
             },
-            Settable::LuaLocal => match path.as_slice() {
-                [view::PathStep::Field(name)] => session.set_lua_local(name, value)?,
-                _ => return Err("only whole Lua locals can be set".into()),
+            Settable::LuaLocal => match path.split_first() {
+                Some((Key::Name(name), rest)) => session.set_lua_local(name, rest, value)?,
+                _ => return Err(format!("`{}` cannot be set", a.name)),
             },
         };
         // The values shown changed; the frames (the same stop) did not.
         self.refs.clear_variables();
-        let reference = view::expandable(&mut self.refs, &value, &Settable::No, Vec::new());
-        Ok(Some(
-            json!({ "value": view::short(&value), "type": value.kind(), "variablesReference": reference }),
-        ))
+        let answer = view::evaluated(&mut self.refs, &Evaluated::of_value(&value), &a.name, false);
+        Ok(Some(json!({
+            "value": answer["result"],
+            "type": answer["type"],
+            "variablesReference": answer["variablesReference"],
+        })))
     }
 
     fn evaluate(&mut self, request: &Request) -> Handled {
@@ -579,13 +588,18 @@ impl Server<'_> {
             return Err("the run has not started".into());
         }
         let (node, lua) = session.frame_node(&self.refs, a.frame_id)?;
-        let value = session.evaluate(node, lua, a.expression.trim())?;
-        let reference = view::expandable(&mut self.refs, &value, &Settable::No, Vec::new());
-        Ok(Some(json!({
-            "result": view::short(&value),
-            "type": value.kind(),
-            "variablesReference": reference,
-        })))
+        let expression = a.expression.trim();
+        let value = session
+            .evaluate(node, lua, expression)
+            .map_err(|e| format!("`{expression}`: {e}"))?;
+        // Copying a value, or asking for it in the console, wants all of it.
+        let full = matches!(a.context.as_deref(), Some("clipboard" | "repl"));
+        Ok(Some(view::evaluated(
+            &mut self.refs,
+            &value,
+            expression,
+            full,
+        )))
     }
 
     /// Runs a motion and reports how it ended.

@@ -12,8 +12,7 @@
 use crate::breakpoints::{self, Breakpoints};
 use crate::eval;
 use crate::lines::SourceLines;
-use crate::view::PathStep;
-use lf_run::debug::{Capture, LocalChange, Note};
+use lf_run::debug::{Capture, Evaluated, Key, LocalChange, Note};
 use lf_run::{End, EventKind, NodeId, Options, Program, Runner, Snapshot, TraceEvent, Value};
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
@@ -91,7 +90,7 @@ struct StepChanges {
     /// Lua locals, set when the step reaches their note.
     locals: Vec<LocalChange>,
     /// A state's `variable` (a path below it), set after the step.
-    variables: Vec<(NodeId, Vec<PathStep>, Value)>,
+    variables: Vec<(NodeId, Vec<Key>, Value)>,
 }
 
 pub struct Session {
@@ -123,9 +122,15 @@ pub struct Session {
 /// Predicates for forward motions.
 enum Until {
     Breakpoint,
-    StepEnd(u64),
-    /// Into the next script line, script or activation.
+    /// The next position (`stepIn`).
     Any,
+    /// The next position of `node` (`next`); once it (or an ancestor) has left, the next
+    /// position anywhere. With `besides`, not a Lua line of that script (`stepOut` from Lua).
+    Within {
+        node: NodeId,
+        besides: Option<lf_run::source::Part>,
+        left: bool,
+    },
     /// The node, or an ancestor, leaves.
     Leaves(NodeId),
 }
@@ -194,7 +199,7 @@ impl Session {
         let start = !self.started;
         let step = if start { 0 } else { self.before.step + 1 };
         let locals = self.changes.get(&step).map_or(&[][..], |c| &c.locals[..]);
-        let result = self.runner.debug_step(start, None, locals)?;
+        let result = self.runner.debug_step(start, None, locals, &[])?;
         self.apply_variable_changes(step)?;
         self.started = true;
         self.events = result.events;
@@ -244,9 +249,14 @@ impl Session {
         set_variables(&mut self.runner, changed)
     }
 
-    /// Re-runs the current step capturing note `k` (and, with `set`, changing a Lua local
-    /// there from now on).
-    fn capture(&mut self, k: usize, set: Option<(String, Value)>) -> Result<Capture, String> {
+    /// Re-runs the current step capturing note `k` and evaluating the Lua texts `evaluate`
+    /// there (and, with `set`, changing a Lua local, or a field below it, there from now on).
+    fn capture(
+        &mut self,
+        k: usize,
+        set: Option<LocalChange>,
+        evaluate: &[String],
+    ) -> Result<Capture, String> {
         let after = self.runner.snapshot().clone();
         let step = self.position.step;
         let start = step == 0;
@@ -256,14 +266,14 @@ impl Session {
             .get(&step)
             .map(|c| c.locals.clone())
             .unwrap_or_default();
-        if let Some((name, value)) = set {
-            locals.retain(|c| !(c.at == k && c.name == name));
-            locals.push(LocalChange { at: k, name, value });
+        if let Some(change) = set {
+            locals.retain(|c| !(c.at == k && c.name == change.name && c.path == change.path));
+            locals.push(change);
         }
         self.runner.restore(self.before.clone());
         let result = self
             .runner
-            .debug_step(start, Some(k), &locals)
+            .debug_step(start, Some(k), &locals, evaluate)
             .and_then(|result| self.apply_variable_changes(step).map(|()| result));
         if result.is_err() || !changed {
             // The same step again: the same state after it (deterministic).
@@ -326,53 +336,99 @@ impl Session {
     // -----------------------------------------------------------------------------------------
     // Motions.
 
+    /// The run's first position: the root's activation in step 0.
     pub fn entry(&mut self) -> Result<Outcome, String> {
-        if !self.started {
-            self.run_step()?;
+        self.goto_step(0)?;
+        match (0..self.notes.len()).find(|k| self.position_at(*k)) {
+            Some(k) => {
+                let stop = self.position_stop(k, Reason::Entry)?;
+                Ok(self.stopped_at(k, stop))
+            }
+            None => Ok(self.stop_at_end(Reason::Entry)),
         }
-        Ok(self.stop_at_end(Reason::Entry))
     }
 
     pub fn continue_(&mut self) -> Result<Outcome, String> {
         self.forward(Until::Breakpoint)
     }
 
+    /// The next position of the stopped state (see [`Until::Within`]); at the end of a step,
+    /// the next position.
     #[allow(clippy::should_implement_trait)] // DAP's name for one step, not an iterator
     pub fn next(&mut self) -> Result<Outcome, String> {
-        let target = if self.started && self.position.note.is_some() {
-            self.position.step
-        } else if self.started {
-            self.position.step + 1
-        } else {
-            0
-        };
-        self.forward(Until::StepEnd(target))
+        match self.stopped_position() {
+            Some((node, _)) => self.forward(Until::Within {
+                node,
+                besides: None,
+                left: false,
+            }),
+            None => self.forward(Until::Any),
+        }
     }
 
     pub fn step_in(&mut self) -> Result<Outcome, String> {
         self.forward(Until::Any)
     }
 
+    /// From a Lua line: the stopped state's next position outside that script; from a state:
+    /// until it (or an ancestor) leaves.
     pub fn step_out(&mut self) -> Result<Outcome, String> {
-        match self.stop.as_ref().map(|s| s.node) {
-            Some(node) => self.forward(Until::Leaves(node)),
-            None => self.forward(Until::Breakpoint),
+        match self.stopped_position() {
+            Some((node, crate::lines::Target::Lua { part, .. })) => self.forward(Until::Within {
+                node,
+                besides: Some(part),
+                left: false,
+            }),
+            Some((node, _)) => self.forward(Until::Leaves(node)),
+            None => match self.stop.as_ref().map(|s| s.node) {
+                Some(node) => self.forward(Until::Leaves(node)),
+                None => self.forward(Until::Breakpoint),
+            },
         }
     }
 
-    /// The end of the previous step (the state before the current one).
+    /// The state and target of the stop's position (`None`: not stopped at a position).
+    fn stopped_position(&self) -> Option<(NodeId, crate::lines::Target)> {
+        let k = self.position.note?;
+        let note = self.notes.get(k)?;
+        breakpoints::note_target(&self.program, &self.paths, note, &self.events)
+    }
+
+    /// Whether note `k` of the current step is a position (a place a breakpoint can take).
+    fn position_at(&self, k: usize) -> bool {
+        breakpoints::note_target(&self.program, &self.paths, &self.notes[k], &self.events).is_some()
+    }
+
+    /// [`Session::position_at`] as a backward search's predicate.
+    fn is_position(&mut self, k: usize) -> Result<bool, String> {
+        Ok(self.position_at(k))
+    }
+
+    /// A stop at position `k` of the current step, the run captured there.
+    fn position_stop(&mut self, k: usize, reason: Reason) -> Result<Stop, String> {
+        let (node, target) =
+            breakpoints::note_target(&self.program, &self.paths, &self.notes[k], &self.events)
+                .ok_or_else(|| format!("internal: note {k} is not a position"))?;
+        let capture = self.capture(k, None, &[])?;
+        Ok(Stop {
+            reason,
+            node,
+            description: None,
+            text: None,
+            breakpoints: Vec::new(),
+            capture: Some(capture),
+            target: Some(target),
+        })
+    }
+
+    /// The previous position: the exact inverse of `stepIn`. Before the first one, the first.
     pub fn step_back(&mut self) -> Result<Outcome, String> {
-        let step = self.position.step;
-        let target = step.checked_sub(1);
-        match target {
-            Some(target) => {
-                self.goto_step(target)?;
-                Ok(self.stop_at_end(Reason::Step))
+        match self.latest_before(Self::is_position)? {
+            Some(k) => {
+                let stop = self.position_stop(k, Reason::Step)?;
+                Ok(self.stopped_at(k, stop))
             }
-            None => {
-                self.goto_step(0)?;
-                Ok(self.stop_at_end(Reason::Entry))
-            }
+            None => self.entry(),
         }
     }
 
@@ -385,16 +441,34 @@ impl Session {
     /// breakpoints are plain is a sure hit; one with a condition is judged on the way (hit
     /// counts are not: they count forward runs).
     pub fn reverse_continue(&mut self) -> Result<Outcome, String> {
+        match self.latest_before(Self::hit_going_back)? {
+            Some(k) => {
+                let step = self.position.step;
+                let stop = self.judge(k, false)?.ok_or_else(|| {
+                    format!("internal: the hit at note {k} of step {step} did not recur")
+                })?;
+                Ok(self.stopped_at(k, stop))
+            }
+            None => self.entry(),
+        }
+    }
+
+    /// The latest note before the current position for which `holds` (judged on the notes of
+    /// its step, the run at the end of that step); the run is left at that note's step
+    /// (`None`: there is none, the run is where it was or at an earlier step).
+    fn latest_before(
+        &mut self,
+        holds: fn(&mut Session, usize) -> Result<bool, String>,
+    ) -> Result<Option<usize>, String> {
         let here = self.position;
         let notes_before_here = here.note.unwrap_or(self.notes.len()).min(self.notes.len());
         for k in (0..notes_before_here).rev() {
-            if let Some(stop) = self.judge(k, false)? {
-                return Ok(self.stopped_at(k, stop));
+            if holds(self, k)? {
+                return Ok(Some(k));
             }
         }
         let Some(mut segment_end) = here.step.checked_sub(1) else {
-            self.goto_step(0)?;
-            return Ok(self.stop_at_end(Reason::Entry));
+            return Ok(None);
         };
         loop {
             // The segment: steps (checkpoint, segment_end], or [0, segment_end] when no
@@ -411,7 +485,7 @@ impl Session {
             loop {
                 let step = self.position.step;
                 for k in 0..self.notes.len() {
-                    if self.hit_going_back(k)? {
+                    if holds(self, k)? {
                         match &mut latest {
                             Some((s, note, _)) if *s == step => *note = k,
                             _ => latest = Some((step, k, self.before.clone())),
@@ -428,17 +502,11 @@ impl Session {
                 self.runner.restore(before);
                 self.started = step > 0;
                 self.run_step()?;
-                let stop = self.judge(k, false)?.ok_or_else(|| {
-                    format!("internal: the hit at note {k} of step {step} did not recur")
-                })?;
-                return Ok(self.stopped_at(k, stop));
+                return Ok(Some(k));
             }
             match checkpoint {
                 Some(start) => segment_end = start,
-                None => {
-                    self.goto_step(0)?;
-                    return Ok(self.stop_at_end(Reason::Entry));
-                }
+                None => return Ok(None),
             }
         }
     }
@@ -470,7 +538,7 @@ impl Session {
     }
 
     /// Moves forwards until `until` holds at a note (or the step ends, for StepEnd).
-    fn forward(&mut self, until: Until) -> Result<Outcome, String> {
+    fn forward(&mut self, mut until: Until) -> Result<Outcome, String> {
         if self.runner.end().is_some() && self.started && self.position.note.is_none() {
             return Ok(self.finish());
         }
@@ -490,15 +558,10 @@ impl Session {
                 if let Note::Event(i) = self.notes[k] {
                     self.print_events(i + 1);
                 }
-                if let Some(stop) = self.check(k, &until)? {
+                if let Some(stop) = self.check(k, &mut until)? {
                     self.position.note = Some(k);
                     self.stop = Some(stop.clone());
                     return Ok(Outcome::Stopped(stop));
-                }
-            }
-            if let Until::StepEnd(target) = until {
-                if self.position.step >= target {
-                    return Ok(self.stop_at_end(Reason::Step));
                 }
             }
             if let Some(outcome) = self.at_end_of_run() {
@@ -578,41 +641,60 @@ impl Session {
     }
 
     /// Whether note `k` of the current step stops a motion.
-    fn check(&mut self, k: usize, until: &Until) -> Result<Option<Stop>, String> {
+    fn check(&mut self, k: usize, until: &mut Until) -> Result<Option<Stop>, String> {
         let note = &self.notes[k];
         match until {
-            Until::Breakpoint | Until::StepEnd(_) => {
+            Until::Breakpoint => {
                 if let Some(stop) = self.error_port(k)? {
                     return Ok(Some(stop));
                 }
                 self.judge(k, true)
             }
-            Until::Any => {
-                let interesting = match note {
-                    Note::Line { .. } | Note::Script { .. } => true,
-                    Note::Event(i) => matches!(
-                        self.events.get(*i).map(|e| &e.kind),
-                        Some(EventKind::Activate { .. })
-                    ),
-                };
-                if !interesting {
-                    return Ok(None);
+            Until::Any => match self.position_at(k) {
+                true => self.position_stop(k, Reason::Step).map(Some),
+                false => Ok(None),
+            },
+            Until::Within {
+                node,
+                besides,
+                left,
+            } => {
+                let (node, besides) = (*node, *besides);
+                let note = &self.notes[k].clone();
+                // A breakpoint on the way stops first (as `continue` would).
+                if let Some(stop) = self.error_port(k)? {
+                    return Ok(Some(stop));
+                }
+                if let Some(stop) = self.judge(k, true)? {
+                    return Ok(Some(stop));
                 }
                 let target =
                     breakpoints::note_target(&self.program, &self.paths, note, &self.events);
-                let Some((node, target)) = target else {
-                    return Ok(None);
+                let leaving = match note {
+                    Note::Event(i) => self.events.get(*i).is_some_and(|e| {
+                        matches!(e.kind, EventKind::Exit { .. })
+                            && self
+                                .paths
+                                .get(&e.state)
+                                .is_some_and(|left| self.is_ancestor_or_self(*left, node))
+                    }),
+                    _ => false,
                 };
-                let capture = self.capture(k, None)?;
-                Ok(Some(Stop {
-                    reason: Reason::Step,
-                    node,
-                    description: None,
-                    text: None,
-                    breakpoints: Vec::new(),
-                    capture: Some(capture),
-                    target: Some(target),
-                }))
+                let here = match target {
+                    None => false,
+                    Some(_) if *left => true,
+                    Some((n, crate::lines::Target::Lua { part, .. })) => {
+                        n == node && Some(part) != besides
+                    }
+                    Some((n, _)) => n == node,
+                };
+                // After its own last position (the port it leaves through), the next
+                // position anywhere.
+                *left |= leaving;
+                match here {
+                    true => self.position_stop(k, Reason::Step).map(Some),
+                    false => Ok(None),
+                }
             }
             Until::Leaves(node) => {
                 let Note::Event(i) = note else {
@@ -631,7 +713,7 @@ impl Session {
                     return Ok(None);
                 }
                 let parent = self.program.node(left).parent.unwrap_or(left);
-                let capture = self.capture(k, None)?;
+                let capture = self.capture(k, None, &[])?;
                 Ok(Some(Stop {
                     reason: Reason::Step,
                     node: parent,
@@ -679,7 +761,7 @@ impl Session {
         else {
             return Ok(None);
         };
-        let capture = self.capture(k, None)?;
+        let capture = self.capture(k, None, &[])?;
         Ok(Some(Stop {
             reason: Reason::Exception,
             node,
@@ -707,7 +789,28 @@ impl Session {
         else {
             return Ok(None);
         };
-        let capture = self.capture(k, None)?;
+        // At a Lua line, conditions and logpoint expressions are evaluated in the frame,
+        // during the same re-run as the capture.
+        let texts: Vec<String> = match note {
+            Note::Line { .. } => ids
+                .iter()
+                .filter_map(|id| self.breakpoints.get_mut(*id).map(|bp| bp.options.clone()))
+                .flat_map(|options| {
+                    let mut texts: Vec<String> = options.condition.iter().cloned().collect();
+                    if let Some(message) = options.log_message {
+                        texts.extend(eval::log_pieces(&message).into_iter().filter_map(|piece| {
+                            match piece {
+                                eval::Piece::Expression(e) => Some(e.to_string()),
+                                eval::Piece::Text(_) => None,
+                            }
+                        }));
+                    }
+                    texts
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        let capture = self.capture(k, None, &texts)?;
         let mut breaking = Vec::new();
         let mut function = false;
         for id in ids {
@@ -717,7 +820,7 @@ impl Session {
             let options = bp.options.clone();
             if let Some(condition) = &options.condition {
                 match self.evaluate_at(&capture, node, condition) {
-                    Ok(value) if !value.truthy() => continue,
+                    Ok(value) if !value.item.truthy() => continue,
                     Ok(_) => {}
                     Err(message) => self.output.push((
                         "stderr".into(),
@@ -771,7 +874,7 @@ impl Session {
             match piece {
                 eval::Piece::Text(t) => text.push_str(t),
                 eval::Piece::Expression(e) => match self.evaluate_at(capture, node, e) {
-                    Ok(value) => text.push_str(&value.to_string()),
+                    Ok(value) => text.push_str(&value.summary()),
                     Err(message) => text.push_str(&format!("<{message}>")),
                 },
             }
@@ -782,66 +885,82 @@ impl Session {
     // -----------------------------------------------------------------------------------------
     // Evaluation and changes.
 
-    /// Evaluates `text` in `node`'s scope with the run as `capture` shows it: as an LF
-    /// expression, else as Lua with the frame's locals and upvalues.
+    /// Evaluates `text` in `node`'s scope with the run as `capture` shows it. In a Lua frame
+    /// (a capture with a frame), the capture's own evaluation of `text` in the frame comes
+    /// first (a name is a local first), then `text` as an LF expression; at a state, an LF
+    /// expression first, then Lua in the state's script environment.
     pub fn evaluate_at(
         &mut self,
         capture: &Capture,
         node: NodeId,
         text: &str,
-    ) -> Result<Value, String> {
+    ) -> Result<Evaluated, String> {
+        let in_frame = capture
+            .frame
+            .as_ref()
+            .and(capture.evaluation(text))
+            .cloned();
         let after = self.runner.snapshot().clone();
         self.runner.restore(capture.snapshot.clone());
-        let result = self.evaluate_here(capture.frame.as_ref(), node, text);
+        let result = match in_frame {
+            Some(Ok(value)) => Ok(value),
+            Some(Err(lua_error)) => self.evaluate_lf(node, text).map_err(|_| lua_error),
+            None => self.evaluate_lf(node, text).or_else(|lf_error| {
+                self.runner
+                    .debug_eval_lua(node, text)
+                    .map(|v| Evaluated::of_value(&v))
+                    .map_err(|lua_error| {
+                        // The text's own language's error: Lua's unless it reads as LF.
+                        match self.parsed.get(text) {
+                            Some(Ok(_)) => lf_error,
+                            _ => lua_error,
+                        }
+                    })
+            }),
+        };
         self.runner.restore(after);
         result
     }
 
-    /// Evaluates in the runner's current state.
-    fn evaluate_here(
-        &mut self,
-        frame: Option<&lf_run::debug::LuaFrame>,
-        node: NodeId,
-        text: &str,
-    ) -> Result<Value, String> {
-        let mut locals: Vec<(String, Value)> = Vec::new();
-        if let Some(frame) = frame {
-            locals.extend(frame.upvalues.iter().cloned());
-            locals.extend(frame.locals.iter().cloned());
-        }
-        // In a Lua frame a name means the Lua local first.
-        let lua_first = frame.is_some();
+    /// `text` as an LF expression in `node`'s scope, in the runner's current state.
+    fn evaluate_lf(&mut self, node: NodeId, text: &str) -> Result<Evaluated, String> {
         // A condition is judged at every hit: parse each text once.
         let lf = self
             .parsed
             .entry(text.to_string())
             .or_insert_with(|| eval::parse_lf(text));
-        match (&*lf, lua_first) {
-            (Ok(expr), false) => self.runner.debug_eval(node, expr),
-            (Ok(expr), true) => self
+        match &*lf {
+            Ok(expr) => self
                 .runner
-                .debug_eval_lua(node, text, &locals)
-                .or_else(|lua_error| self.runner.debug_eval(node, expr).map_err(|_| lua_error)),
-            (Err(_), _) => self.runner.debug_eval_lua(node, text, &locals),
+                .debug_eval(node, expr)
+                .map(|v| Evaluated::of_value(&v)),
+            Err(e) => Err(e.clone()),
         }
     }
 
-    /// Evaluates in the current stop's view.
-    pub fn evaluate(&mut self, node: NodeId, lua: bool, text: &str) -> Result<Value, String> {
-        match self.stop.as_ref().and_then(|s| s.capture.clone()) {
-            Some(capture) => {
-                let capture = if lua {
-                    capture
-                } else {
-                    Capture {
-                        frame: None,
-                        ..capture
-                    }
-                };
-                self.evaluate_at(&capture, node, text)
+    /// Evaluates in the current stop's view: in the Lua frame (`lua`), the step is run again
+    /// to the stop's line and `text` evaluated there; at a state frame, at the state.
+    pub fn evaluate(&mut self, node: NodeId, lua: bool, text: &str) -> Result<Evaluated, String> {
+        let Some(capture) = self.stop.as_ref().and_then(|s| s.capture.clone()) else {
+            let after = self.runner.snapshot().clone();
+            let stand_in = Capture {
+                snapshot: after,
+                frame: None,
+                evaluated: Vec::new(),
+            };
+            return self.evaluate_at(&stand_in, node, text);
+        };
+        let capture = match (lua, self.position.note) {
+            (true, Some(k)) if capture.frame.is_some() && capture.evaluation(text).is_none() => {
+                self.capture(k, None, &[text.to_string()])?
             }
-            None => self.evaluate_here(None, node, text),
-        }
+            (true, _) => capture,
+            (false, _) => Capture {
+                frame: None,
+                ..capture
+            },
+        };
+        self.evaluate_at(&capture, node, text)
     }
 
     /// `setVariable` on a state's `variable` (a field path below it, or the whole value): set
@@ -849,7 +968,7 @@ impl Session {
     pub fn set_state_variable(
         &mut self,
         node: NodeId,
-        path: &[crate::view::PathStep],
+        path: &[Key],
         value: Value,
     ) -> Result<Value, String> {
         set_variables(&mut self.runner, [(node, path, &value)])?;
@@ -870,13 +989,25 @@ impl Session {
         Ok(value)
     }
 
-    /// `setVariable` on a Lua local: the step is run again with the change made at the stop's
-    /// note, so the rest of the script (and the run) sees it.
-    pub fn set_lua_local(&mut self, name: &str, value: Value) -> Result<Value, String> {
+    /// `setVariable` on a Lua local (or a field at `path` below it): the step is run again
+    /// with the change made at the stop's note, so the rest of the script (and the run) sees
+    /// it.
+    pub fn set_lua_local(
+        &mut self,
+        name: &str,
+        path: &[Key],
+        value: Value,
+    ) -> Result<Value, String> {
         let Some(k) = self.position.note else {
             return Err("not stopped in a script".into());
         };
-        let capture = self.capture(k, Some((name.to_string(), value.clone())))?;
+        let change = LocalChange {
+            at: k,
+            name: name.to_string(),
+            path: path.to_vec(),
+            value: value.clone(),
+        };
+        let capture = self.capture(k, Some(change), &[])?;
         if let Some(stop) = self.stop.as_mut() {
             stop.capture = Some(capture);
         }
@@ -904,7 +1035,7 @@ impl Session {
 /// Sets fields (or whole values) of states' `variable`s in the runner's current state.
 fn set_variables<'c>(
     runner: &mut Runner,
-    changes: impl IntoIterator<Item = (NodeId, &'c [PathStep], &'c Value)>,
+    changes: impl IntoIterator<Item = (NodeId, &'c [Key], &'c Value)>,
 ) -> Result<(), String> {
     let mut snapshot = runner.snapshot().clone();
     for (node, path, value) in changes {

@@ -97,6 +97,7 @@ pub fn capabilities() -> Json {
         "supportsHitConditionalBreakpoints": true,
         "supportsLogPoints": true,
         "supportsEvaluateForHovers": true,
+        "supportsClipboardContext": true,
         "supportsStepBack": true,
         "supportsSetVariable": true,
         "supportsRestartRequest": true,

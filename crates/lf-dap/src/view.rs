@@ -4,18 +4,17 @@
 
 use crate::lines::Target;
 use crate::session::Session;
+use lf_run::debug::{Evaluated, Item, Key, Shown};
 use lf_run::engine::Instance;
 use lf_run::source::{Part, Place};
 use lf_run::{End, NodeId, Program, Value};
 use serde_json::{json, Value as Json};
 use std::collections::HashMap;
+use std::rc::Rc;
 
-/// One step of a path into a value.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PathStep {
-    Field(String),
-    Index(usize),
-}
+/// Strings longer than this are cut in a value's summary (the full text: expand the string,
+/// or evaluate it in the `clipboard` or `repl` context).
+pub const SHORT: usize = 200;
 
 /// What a frame is.
 #[derive(Clone, Debug)]
@@ -32,12 +31,63 @@ pub enum Settable {
     LuaLocal,
 }
 
+/// One variable of a container.
+#[derive(Clone, Debug)]
+pub struct Child {
+    pub key: Key,
+    /// As shown (a key's text, or a scope's own name for its roots).
+    pub name: String,
+    pub item: Item,
+    /// An expression giving this value in the frame (`None`: there is none).
+    pub evaluate_name: Option<String>,
+}
+
 #[derive(Clone, Debug)]
 pub struct Container {
-    pub children: Vec<(String, Value)>,
+    pub children: Vec<Child>,
+    /// The tables the children's items refer to.
+    pub shown: Rc<Shown>,
     pub settable: Settable,
     /// The path below the settable root (empty: the children are the roots themselves).
-    pub path: Vec<PathStep>,
+    pub path: Vec<Key>,
+}
+
+impl Container {
+    /// A scope: `roots` as (name, item, evaluate name), their keys being their names.
+    fn scope(
+        shown: Rc<Shown>,
+        roots: Vec<(String, Item, Option<String>)>,
+        settable: Settable,
+    ) -> Self {
+        let children = roots
+            .into_iter()
+            .map(|(name, item, evaluate_name)| Child {
+                key: Key::Name(name.clone()),
+                name,
+                item,
+                evaluate_name,
+            })
+            .collect();
+        Container {
+            children,
+            shown,
+            settable,
+            path: Vec::new(),
+        }
+    }
+
+    /// A scope of run-time values, each root evaluated by its name (`None`: not an expression).
+    fn of_values(values: Vec<(String, Value, Option<String>)>, settable: Settable) -> Self {
+        let mut shown = Shown::default();
+        let roots = values
+            .into_iter()
+            .map(|(name, value, evaluate_name)| {
+                let item = shown.add_value(&value);
+                (name, item, evaluate_name)
+            })
+            .collect();
+        Container::scope(Rc::new(shown), roots, settable)
+    }
 }
 
 /// Ids handed out for the current stop. Frame and variables ids are never reused in a session
@@ -283,59 +333,63 @@ impl Session {
                 .and_then(|s| s.capture.as_ref())
                 .and_then(|c| c.frame.as_ref())
             {
-                let locals = refs.container(Container {
-                    children: lua.locals.clone(),
-                    settable: Settable::LuaLocal,
-                    path: Vec::new(),
-                });
-                let upvalues = refs.container(Container {
-                    children: lua.upvalues.clone(),
-                    settable: Settable::No,
-                    path: Vec::new(),
-                });
+                let shown = Rc::new(lua.shown.clone());
+                let named = |list: &[(String, Item)]| -> Vec<(String, Item, Option<String>)> {
+                    list.iter()
+                        .map(|(n, i)| (n.clone(), i.clone(), Some(n.clone())))
+                        .collect()
+                };
+                let locals = refs.container(Container::scope(
+                    shown.clone(),
+                    named(&lua.locals),
+                    Settable::LuaLocal,
+                ));
+                let upvalues =
+                    refs.container(Container::scope(shown, named(&lua.upvalues), Settable::No));
                 scopes.push(scope("Locals", "locals", locals, false));
                 scopes.push(scope("Upvalues", "upvalues", upvalues, false));
             }
         }
         let instance = &shown.instances[frame.node.index()];
-        let state = refs.container(Container {
-            children: vec![
-                ("parameter".into(), instance.parameter.clone()),
-                ("result".into(), instance.result.clone()),
-                ("variable".into(), instance.variable.clone()),
+        let own =
+            |name: &str, value: &Value| (name.to_string(), value.clone(), Some(name.to_string()));
+        let state = refs.container(Container::of_values(
+            vec![
+                own("parameter", &instance.parameter),
+                own("result", &instance.result),
+                own("variable", &instance.variable),
             ],
-            settable: Settable::Variable(frame.node),
-            path: Vec::new(),
-        });
+            Settable::Variable(frame.node),
+        ));
         scopes.push(scope("State", "arguments", state, false));
         if !instance.globals.is_empty() {
-            let globals = refs.container(Container {
-                children: instance.globals.clone(),
-                settable: Settable::No,
-                path: Vec::new(),
-            });
+            let globals = refs.container(Container::of_values(
+                instance
+                    .globals
+                    .iter()
+                    .map(|(n, v)| (n.clone(), v.clone(), None))
+                    .collect(),
+                Settable::No,
+            ));
             scopes.push(scope("Lua globals", "registers", globals, true));
         }
         let children = self.children_values(&shown.instances, frame.node);
         if !children.is_empty() {
-            let reference = refs.container(Container {
-                children,
-                settable: Settable::No,
-                path: Vec::new(),
-            });
+            let reference = refs.container(Container::of_values(children, Settable::No));
             scopes.push(scope("Children", "registers", reference, false));
         }
         let services = self.services_values(instance, shown.step);
-        let reference = refs.container(Container {
-            children: services,
-            settable: Settable::No,
-            path: Vec::new(),
-        });
+        let reference = refs.container(Container::of_values(services, Settable::No));
         scopes.push(scope("Services", "registers", reference, true));
         Ok(json!({ "scopes": scopes }))
     }
 
-    fn children_values(&self, instances: &[Instance], node: NodeId) -> Vec<(String, Value)> {
+    /// The children (active, port, result), each evaluated as `child("name")`.
+    fn children_values(
+        &self,
+        instances: &[Instance],
+        node: NodeId,
+    ) -> Vec<(String, Value, Option<String>)> {
         let Some(state) = self.program.node(node).state() else {
             return Vec::new();
         };
@@ -351,13 +405,19 @@ impl Session {
                 if !i.result.is_nil() {
                     fields.push(("result".into(), i.result.clone()));
                 }
-                (self.program.node(*c).name.clone(), Value::Struct(fields))
+                let name = self.program.node(*c).name.clone();
+                let expression = format!("child({})", lua_string(&name));
+                (name, Value::Struct(fields), Some(expression))
             })
             .collect()
     }
 
     /// The node's operations (request, status, reply) and the events the run has read.
-    fn services_values(&self, instance: &Instance, step: u64) -> Vec<(String, Value)> {
+    fn services_values(
+        &self,
+        instance: &Instance,
+        step: u64,
+    ) -> Vec<(String, Value, Option<String>)> {
         let mut out = Vec::new();
         for op in &instance.operations {
             let arrived = step >= op.reply_step;
@@ -378,11 +438,24 @@ impl Session {
             out.push((
                 format!("{}.operation(\"{}\")", op.service, op.operation),
                 Value::Struct(fields),
+                Some(format!(
+                    "service({}).operation({})",
+                    lua_string(&op.service),
+                    lua_string(&op.operation)
+                )),
             ));
         }
         for (service, event) in &self.runner.snapshot().seen_events {
             let value = self.last_event_value(service, event);
-            out.push((format!("{service}.event(\"{event}\")"), value));
+            out.push((
+                format!("{service}.event(\"{event}\")"),
+                value,
+                Some(format!(
+                    "service({}).event({})",
+                    lua_string(service),
+                    lua_string(event)
+                )),
+            ));
         }
         out
     }
@@ -407,16 +480,15 @@ impl Session {
             .container_of(reference)
             .cloned()
             .ok_or_else(|| format!("no variables reference {reference} (the run moved on?)"))?;
-        let mut out = Vec::new();
-        for (i, (name, value)) in container.children.iter().enumerate() {
-            let step = match name.strip_prefix('[').and_then(|n| n.strip_suffix(']')) {
-                Some(_) => PathStep::Index(i),
-                None => PathStep::Field(name.clone()),
-            };
-            let mut path = container.path.clone();
-            path.push(step);
-            out.push(variable(refs, name, value, &container.settable, path));
-        }
+        let out: Vec<Json> = container
+            .children
+            .iter()
+            .map(|child| {
+                let mut path = container.path.clone();
+                path.push(child.key.clone());
+                variable(refs, child, &container.shown, &container.settable, path)
+            })
+            .collect();
         Ok(json!({ "variables": out }))
     }
 
@@ -455,60 +527,176 @@ fn scope(name: &str, hint: &str, reference: i64, expensive: bool) -> Json {
     })
 }
 
-/// One variable; structured values get a reference to their fields or items.
-pub fn variable(
+/// One variable; tables (and long strings) get a reference to their fields (the full text).
+fn variable(
     refs: &mut Refs,
-    name: &str,
-    value: &Value,
+    child: &Child,
+    shown: &Rc<Shown>,
     settable: &Settable,
-    path: Vec<PathStep>,
+    path: Vec<Key>,
 ) -> Json {
-    let reference = expandable(refs, value, settable, path);
-    json!({
-        "name": name,
-        "value": short(value),
-        "type": value.kind(),
+    let reference = expandable(
+        refs,
+        &child.item,
+        shown,
+        child.evaluate_name.as_deref(),
+        settable,
+        path,
+    );
+    let mut out = json!({
+        "name": child.name,
+        "value": summary(shown, &child.item),
+        "type": child.item.type_name(),
         "variablesReference": reference,
-    })
+    });
+    if let Some(expression) = &child.evaluate_name {
+        out["evaluateName"] = json!(expression);
+    }
+    out
 }
 
-/// A reference for a struct's fields or an array's items (0 for a plain value).
-pub fn expandable(refs: &mut Refs, value: &Value, settable: &Settable, path: Vec<PathStep>) -> i64 {
-    let children: Vec<(String, Value)> = match value {
-        Value::Struct(fields) if !fields.is_empty() => fields.clone(),
-        Value::Array(items) if !items.is_empty() => items
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (format!("[{}]", i + 1), v.clone()))
-            .collect(),
+/// A reference for a table's fields, or for a long string's full text (0 for anything else).
+pub fn expandable(
+    refs: &mut Refs,
+    item: &Item,
+    shown: &Rc<Shown>,
+    expression: Option<&str>,
+    settable: &Settable,
+    path: Vec<Key>,
+) -> i64 {
+    let children: Vec<Child> = match item {
+        Item::Table(index) => match shown.tables.get(*index) {
+            Some(table) if !table.fields.is_empty() => table
+                .fields
+                .iter()
+                .map(|(key, item)| Child {
+                    key: key.clone(),
+                    name: key_name(key),
+                    item: item.clone(),
+                    evaluate_name: expression
+                        .zip(accessor(key))
+                        .map(|(e, a)| format!("{e}{a}")),
+                })
+                .collect(),
+            _ => return 0,
+        },
+        Item::Data(Value::String(text)) if text.chars().count() > SHORT => vec![Child {
+            key: Key::Other("(full text)".into()),
+            name: "(full text)".into(),
+            item: item.clone(),
+            evaluate_name: expression.map(str::to_string),
+        }],
         _ => return 0,
+    };
+    // A long string's full text is not a part of it that can be set.
+    let settable = if matches!(item, Item::Table(_)) {
+        settable.clone()
+    } else {
+        Settable::No
     };
     refs.container(Container {
         children,
-        settable: settable.clone(),
+        shown: shown.clone(),
+        settable,
         path,
     })
 }
 
-/// A value as `lfc run` prints it, cut at 200 characters.
-pub fn short(value: &Value) -> String {
-    let text = value.to_string();
-    if text.chars().count() > 200 {
-        let cut: String = text.chars().take(199).collect();
+/// An evaluation's answer: its summary (the full text in `full` contexts), type and reference.
+pub fn evaluated(refs: &mut Refs, value: &Evaluated, expression: &str, full: bool) -> Json {
+    let shown = Rc::new(value.shown.clone());
+    let reference = expandable(
+        refs,
+        &value.item,
+        &shown,
+        Some(expression),
+        &Settable::No,
+        Vec::new(),
+    );
+    let text = match &value.item {
+        Item::Data(data) if full => data.to_string(),
+        item => summary(&shown, item),
+    };
+    json!({
+        "result": text,
+        "type": value.item.type_name(),
+        "variablesReference": reference,
+    })
+}
+
+/// The item's one-line summary: a table by its kind and size, a value as `lfc run` prints it,
+/// cut at [`SHORT`] characters; never empty (an empty string shows as `""`).
+pub fn summary(shown: &Shown, item: &Item) -> String {
+    let text = shown.summary(item);
+    if text.is_empty() {
+        return "\"\"".into();
+    }
+    if text.chars().count() > SHORT {
+        let cut: String = text.chars().take(SHORT - 1).collect();
         format!("{cut}…")
     } else {
         text
     }
 }
 
+/// A value's summary (for `setVariable`'s answer).
+pub fn short(value: &Value) -> String {
+    summary(&Shown::default(), &Item::Data(value.clone()))
+}
+
+fn key_name(key: &Key) -> String {
+    match key {
+        Key::Index(i) => format!("[{i}]"),
+        Key::Name(n) => n.clone(),
+        Key::Other(text) => format!("[{text}]"),
+    }
+}
+
+/// How a key is written after an expression (`.name`, `["a b"]`, `[3]`); `None` for a key
+/// no expression can write.
+fn accessor(key: &Key) -> Option<String> {
+    match key {
+        Key::Index(i) => Some(format!("[{i}]")),
+        Key::Name(n) => {
+            let identifier = n
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                && !lf_check::lua::is_lua_keyword(n);
+            Some(if identifier {
+                format!(".{n}")
+            } else {
+                format!("[{}]", lua_string(n))
+            })
+        }
+        Key::Other(_) => None,
+    }
+}
+
+/// `text` as a Lua (and LF) string literal.
+fn lua_string(text: &str) -> String {
+    let mut out = String::from("\"");
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
 /// Replaces the part of `root` at `path` by `value`.
-pub fn set_at(root: &mut Value, path: &[PathStep], value: Value) -> Result<(), String> {
+pub fn set_at(root: &mut Value, path: &[Key], value: Value) -> Result<(), String> {
     let Some((step, rest)) = path.split_first() else {
         *root = value;
         return Ok(());
     };
     match (root, step) {
-        (Value::Struct(fields), PathStep::Field(name)) => {
+        (Value::Struct(fields), Key::Name(name)) => {
             match fields.iter_mut().find(|(n, _)| n == name) {
                 Some((_, v)) => set_at(v, rest, value),
                 None if rest.is_empty() => {
@@ -518,10 +706,12 @@ pub fn set_at(root: &mut Value, path: &[PathStep], value: Value) -> Result<(), S
                 None => Err(format!("no field `{name}`")),
             }
         }
-        (Value::Array(items), PathStep::Index(i)) => match items.get_mut(*i) {
-            Some(v) => set_at(v, rest, value),
-            None => Err(format!("no item {}", i + 1)),
-        },
+        (Value::Array(items), Key::Index(i)) => {
+            match usize::try_from(*i - 1).ok().and_then(|i| items.get_mut(i)) {
+                Some(v) => set_at(v, rest, value),
+                None => Err(format!("no item {i}")),
+            }
+        }
         _ => Err("that part of the value cannot be set".into()),
     }
 }

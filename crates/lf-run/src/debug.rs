@@ -8,6 +8,10 @@
 //! restoring the snapshot before s and running s again with `capture_at(k)`: the run is
 //! deterministic, so the re-run passes the same notes and the capture is exact.
 
+mod shown;
+
+pub use shown::{Item, Key, Shown, ShownTable, TableKind, MAX_FIELDS};
+
 use crate::engine::{RunState, Runner, Snapshot};
 use crate::lua::{self};
 use crate::program::NodeId;
@@ -34,21 +38,63 @@ pub struct Capture {
     pub snapshot: Snapshot,
     /// At a [`Note::Line`]: the innermost script frame.
     pub frame: Option<LuaFrame>,
+    /// At a [`Note::Line`]: the requested Lua texts evaluated there, in the frame (its locals,
+    /// upvalues and environment, as the next line would see them), with their texts.
+    pub evaluated: Vec<(String, Result<Evaluated, String>)>,
 }
 
-/// A Lua frame's visible variables (temporaries and `_ENV` left out), in declaration order.
+/// A Lua frame's visible variables (temporaries and `_ENV` left out), in declaration order;
+/// their tables in `shown`.
 #[derive(Clone, PartialEq, Debug, Default)]
 pub struct LuaFrame {
-    pub locals: Vec<(String, Value)>,
-    pub upvalues: Vec<(String, Value)>,
+    pub locals: Vec<(String, Item)>,
+    pub upvalues: Vec<(String, Item)>,
+    pub shown: Shown,
 }
 
-/// A change of a Lua local, made when the step reaches note `at` (a [`Note::Line`]): the
-/// debugger's `setVariable`, made again each time the step is run.
+/// A value with its tables.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Evaluated {
+    pub item: Item,
+    pub shown: Shown,
+}
+
+impl Capture {
+    /// What the capture's evaluation of `text` gave (`None`: it was not asked for).
+    pub fn evaluation(&self, text: &str) -> Option<&Result<Evaluated, String>> {
+        self.evaluated
+            .iter()
+            .find(|(t, _)| t == text)
+            .map(|(_, result)| result)
+    }
+}
+
+impl Evaluated {
+    pub fn of_value(value: &Value) -> Evaluated {
+        let mut shown = Shown::default();
+        let item = shown.add_value(value);
+        Evaluated { item, shown }
+    }
+
+    /// The run-time value, when it is data (see [`Shown::plain`]).
+    pub fn value(&self) -> Option<Value> {
+        self.shown.plain(&self.item)
+    }
+
+    /// As the debugger prints it (see [`Shown::summary`]).
+    pub fn summary(&self) -> String {
+        self.shown.summary(&self.item)
+    }
+}
+
+/// A change of a Lua local (or of a field below it, by `path`), made when the step reaches
+/// note `at` (a [`Note::Line`]): the debugger's `setVariable`, made again each time the step
+/// is run.
 #[derive(Clone, PartialEq, Debug)]
 pub struct LocalChange {
     pub at: usize,
     pub name: String,
+    pub path: Vec<Key>,
     pub value: Value,
 }
 
@@ -60,6 +106,7 @@ pub(crate) struct DebugLog {
     pub(crate) chunk: Option<String>,
     capture_at: Option<usize>,
     changes: Vec<LocalChange>,
+    evaluate: Vec<String>,
     capture: Option<Capture>,
     /// Why a requested change of a local could not be made.
     set_error: Option<String>,
@@ -90,19 +137,15 @@ impl DebugLog {
             self.capture = Some(Capture {
                 snapshot: snapshot.clone(),
                 frame: None,
+                evaluated: Vec::new(),
             });
         }
     }
 }
 
-/// A Lua value as the debugger shows it: data as [`Value`], anything else by its type.
-fn shown(value: &mlua::Value) -> Value {
-    lua::from_lua(value).unwrap_or_else(|_| Value::String(format!("<{}>", value.type_name())))
-}
-
 /// Called by the Lua hook on every line event while debugging.
 pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
-    let (capture, changes) = {
+    let (capture, changes, evaluate) = {
         let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() else {
             return Ok(());
         };
@@ -129,34 +172,122 @@ pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
         if !capture && changes.is_empty() {
             return Ok(());
         }
-        (capture, changes)
+        let evaluate = if capture {
+            log.evaluate.clone()
+        } else {
+            Vec::new()
+        };
+        (capture, changes, evaluate)
     };
     // Changes first, then the capture (so it shows them): outside the state's borrow
     // (setting and reading locals converts Lua values).
     let mut set_error = None;
     for change in &changes {
-        if let Err(e) = set_frame_local(lua, chunk, &change.name, &change.value) {
+        if let Err(e) = set_frame_local(lua, chunk, change) {
             set_error.get_or_insert(e.to_string());
         }
     }
-    let frame = if capture {
-        Some(frame_values(lua, chunk)?)
-    } else {
-        None
-    };
+    let mut frame_and_evaluated = None;
+    if capture {
+        let raw = frame_tables(lua, chunk)?;
+        let frame = frame_values(lua, &raw)?;
+        // The frame is read before anything is evaluated (an evaluation may change tables).
+        let evaluated = evaluate
+            .iter()
+            .map(|code| (code.clone(), evaluate_in_frame(lua, &raw, code)))
+            .collect();
+        frame_and_evaluated = Some((frame, evaluated));
+    }
     if let Ok(Some(mut state)) = lua.try_app_data_mut::<RunState>() {
-        let snapshot = frame.is_some().then(|| state.snapshot.clone());
+        let snapshot = frame_and_evaluated
+            .is_some()
+            .then(|| state.snapshot.clone());
         if let Some(log) = state.debug.as_deref_mut() {
             if set_error.is_some() {
                 log.set_error = set_error;
             }
-            if let Some(snapshot) = snapshot {
-                log.capture = Some(Capture { snapshot, frame });
+            if let (Some(snapshot), Some((frame, evaluated))) = (snapshot, frame_and_evaluated) {
+                log.capture = Some(Capture {
+                    snapshot,
+                    frame: Some(frame),
+                    evaluated,
+                });
             }
         }
     }
     Ok(())
 }
+
+/// Evaluates Lua `code` (an expression, else statements) where the frame stands: a name is
+/// the frame's local, else its upvalue, else what the script's `_ENV` gives (its globals,
+/// `parameter`, `service`, …). A native's error is taken back from the run (it is the
+/// evaluation's, not the script's).
+fn evaluate_in_frame(lua: &Lua, raw: &FrameTables, code: &str) -> Result<Evaluated, String> {
+    let outcome = (|| -> mlua::Result<mlua::Value> {
+        let names = lua.create_table()?;
+        for pair in raw
+            .upvalues
+            .sequence_values::<Table>()
+            .chain(raw.locals.sequence_values::<Table>())
+        {
+            let pair = pair?;
+            names.raw_set(
+                pair.get::<mlua::Value>("name")?,
+                pair.get::<mlua::Value>("value")?,
+            )?;
+        }
+        let script_env: mlua::Value = names.raw_get("_ENV")?;
+        let scope: Table = lua
+            .load(SCOPE)
+            .set_name("=[lf-run debugger]")
+            .call((names, script_env))?;
+        match lua
+            .load(format!("return ({code})"))
+            .set_name("=eval")
+            .set_environment(scope.clone())
+            .into_function()
+        {
+            Ok(function) => function.call(()),
+            Err(_) => lua
+                .load(code)
+                .set_name("=eval")
+                .set_environment(scope)
+                .exec()
+                .map(|()| mlua::Value::Nil),
+        }
+    })();
+    let native_error = match lua.try_app_data_mut::<RunState>() {
+        Ok(Some(mut state)) => state.take_error(),
+        _ => None,
+    };
+    match outcome {
+        Ok(value) => {
+            let mut shown = Shown::default();
+            let mut reader = shown::Reader::new(lua, &mut shown);
+            let item = reader.item(&value);
+            reader.finish();
+            Ok(Evaluated { item, shown })
+        }
+        Err(e) => Err(native_error
+            .map(|e| e.message)
+            .unwrap_or_else(|| lua::split_position(&lua::root_message(&e)).1.to_string())),
+    }
+}
+
+/// The environment of an evaluation: `names` (the frame's locals and upvalues) over `env`.
+const SCOPE: &str = r#"
+local names, env = ...
+return setmetatable({}, {
+  __index = function(_, key)
+    local value = names[key]
+    if value ~= nil then return value end
+    if env ~= nil then return env[key] end
+  end,
+  __newindex = function(_, key, value)
+    if names[key] ~= nil or env == nil then names[key] = value else env[key] = value end
+  end,
+})
+"#;
 
 const SOURCE: &CStr = c"S";
 
@@ -188,8 +319,15 @@ unsafe fn next_frame_of(
 }
 const FUNCTION: &CStr = c"f";
 
-/// Locals and upvalues of the innermost running function of chunk `chunk`.
-fn frame_values(lua: &Lua, chunk: &str) -> mlua::Result<LuaFrame> {
+/// A frame's locals and upvalues as Lua sees them: two sequences of `{name = …, value = …}`
+/// (temporaries left out, `_ENV` kept).
+struct FrameTables {
+    locals: Table,
+    upvalues: Table,
+}
+
+/// The locals and upvalues of the innermost running function of chunk `chunk`.
+fn frame_tables(lua: &Lua, chunk: &str) -> mlua::Result<FrameTables> {
     let chunk = CString::new(chunk).map_err(mlua::Error::external)?;
     // SAFETY: the closure only uses the Lua C API on the stack it is given: it walks the call
     // stack with lua_getstack/lua_getinfo, pushes copies of locals and upvalues into two new
@@ -230,14 +368,36 @@ fn frame_values(lua: &Lua, chunk: &str) -> mlua::Result<LuaFrame> {
             }
         })
     }?;
+    Ok(FrameTables { locals, upvalues })
+}
+
+/// The frame as the debugger shows it (`_ENV` left out), its tables read into one graph.
+fn frame_values(lua: &Lua, raw: &FrameTables) -> mlua::Result<LuaFrame> {
+    let mut shown = Shown::default();
+    let mut reader = shown::Reader::new(lua, &mut shown);
+    let mut read = |table: &Table| -> mlua::Result<Vec<(String, Item)>> {
+        let mut out = Vec::new();
+        for pair in table.sequence_values::<Table>() {
+            let pair = pair?;
+            let name: String = pair.get("name")?;
+            if name != "_ENV" {
+                out.push((name, reader.item(&pair.get::<mlua::Value>("value")?)));
+            }
+        }
+        Ok(out)
+    };
+    let locals = read(&raw.locals)?;
+    let upvalues = read(&raw.upvalues)?;
+    reader.finish();
     Ok(LuaFrame {
-        locals: pairs(&locals)?,
-        upvalues: pairs(&upvalues)?,
+        locals,
+        upvalues,
+        shown,
     })
 }
 
 /// Pops the value on top of the stack into `{name = …, value = …}` appended to the table at
-/// `into`, unless `name` is a temporary (`(…)`) or `_ENV`.
+/// `into`, unless `name` is a temporary (`(…)`).
 ///
 /// # Safety
 /// `state` must be a valid Lua state with the value on top and a table at `into`.
@@ -249,7 +409,7 @@ unsafe fn push_pair(
 ) {
     use mlua::ffi;
     let text = CStr::from_ptr(name).to_bytes();
-    if text.starts_with(b"(") || text == b"_ENV" {
+    if text.starts_with(b"(") {
         ffi::lua_pop(state, 1);
         return;
     }
@@ -262,23 +422,41 @@ unsafe fn push_pair(
     *out += 1;
 }
 
-fn pairs(table: &Table) -> mlua::Result<Vec<(String, Value)>> {
-    let mut out = Vec::new();
-    for pair in table.sequence_values::<Table>() {
-        let pair = pair?;
-        let name: String = pair.get("name")?;
-        let value: mlua::Value = pair.get("value")?;
-        out.push((name, shown(&value)));
+/// Sets local `change.name` of the innermost running function of `chunk` (the last local of
+/// that name, as Lua resolves it at the current line), or the field at `change.path` below it.
+fn set_frame_local(lua: &Lua, chunk: &str, change: &LocalChange) -> mlua::Result<()> {
+    let name = &change.name;
+    let value = lua::to_lua(lua, &change.value)?;
+    if let Some((last, within)) = change.path.split_last() {
+        let raw = frame_tables(lua, chunk)?;
+        let mut at: Option<mlua::Value> = None;
+        for pair in raw.locals.sequence_values::<Table>() {
+            let pair = pair?;
+            if pair.get::<String>("name")? == *name {
+                at = Some(pair.get("value")?);
+            }
+        }
+        let mut at =
+            at.ok_or_else(|| mlua::Error::RuntimeError(format!("no local `{name}` at this line")))?;
+        for key in within {
+            at = match at {
+                mlua::Value::Table(table) => table.raw_get(lua_key(lua, key)?)?,
+                _ => {
+                    return Err(mlua::Error::RuntimeError(format!(
+                        "that part of `{name}` is not a table"
+                    )))
+                }
+            };
+        }
+        let mlua::Value::Table(table) = at else {
+            return Err(mlua::Error::RuntimeError(format!(
+                "that part of `{name}` is not a table"
+            )));
+        };
+        return table.raw_set(lua_key(lua, last)?, value);
     }
-    Ok(out)
-}
-
-/// Sets local `name` of the innermost running function of `chunk` (the last local of that
-/// name, as Lua resolves it at the current line).
-fn set_frame_local(lua: &Lua, chunk: &str, name: &str, value: &Value) -> mlua::Result<()> {
     let chunk = CString::new(chunk).map_err(mlua::Error::external)?;
-    let wanted = CString::new(name).map_err(mlua::Error::external)?;
-    let value = lua::to_lua(lua, value)?;
+    let wanted = CString::new(name.as_str()).map_err(mlua::Error::external)?;
     // SAFETY: as in `frame_values`; the value to set is the closure's one argument (index 1),
     // copied on top before lua_setlocal pops it; nothing is left on the stack but the result.
     let found: bool = unsafe {
@@ -320,6 +498,16 @@ fn set_frame_local(lua: &Lua, chunk: &str, name: &str, value: &Value) -> mlua::R
     }
 }
 
+fn lua_key(lua: &Lua, key: &Key) -> mlua::Result<mlua::Value> {
+    match key {
+        Key::Index(i) => Ok(mlua::Value::Integer(*i)),
+        Key::Name(n) => Ok(mlua::Value::String(lua.create_string(n)?)),
+        Key::Other(text) => Err(mlua::Error::RuntimeError(format!(
+            "the key {text} cannot be set from the debugger"
+        ))),
+    }
+}
+
 /// What one debugged step gave.
 pub struct DebugStep {
     pub events: Vec<crate::trace::TraceEvent>,
@@ -340,17 +528,20 @@ impl Runner {
 
     /// Runs the root's activation (`start`) or one step, logging notes; makes `changes` to Lua
     /// locals at their notes and captures the run at note `capture_at` (after the changes made
-    /// there). Debugging must be on ([`Runner::set_debug`]).
+    /// there), evaluating the Lua texts `evaluate` there if it is a Lua line. Debugging must be
+    /// on ([`Runner::set_debug`]).
     pub fn debug_step(
         &mut self,
         start: bool,
         capture_at: Option<usize>,
         changes: &[LocalChange],
+        evaluate: &[String],
     ) -> Result<DebugStep, String> {
         if let Some(log) = self.state.debug.as_deref_mut() {
             *log = DebugLog {
                 capture_at,
                 changes: changes.to_vec(),
+                evaluate: evaluate.to_vec(),
                 ..DebugLog::default()
             };
         }
@@ -388,13 +579,8 @@ impl Runner {
     }
 
     /// Evaluates Lua `code` (an expression, else statements) in `node`'s script environment
-    /// with `locals` visible, without changing the run.
-    pub fn debug_eval_lua(
-        &mut self,
-        node: NodeId,
-        code: &str,
-        locals: &[(String, Value)],
-    ) -> Result<Value, String> {
+    /// (outside any script: a state frame), without changing the run.
+    pub fn debug_eval_lua(&mut self, node: NodeId, code: &str) -> Result<Value, String> {
         let script = self
             .host
             .compile_uncached("=eval", &format!("{EVAL_GLOBAL} = ({code})"))
@@ -404,11 +590,7 @@ impl Runner {
         let events = self.state.events.len();
         let debug = self.state.debug.take();
         let instance = &self.state.snapshot.instances[node.index()];
-        let mut globals = instance.globals.clone();
-        for (name, value) in locals {
-            globals.retain(|(n, _)| n != name);
-            globals.push((name.clone(), value.clone()));
-        }
+        let globals = instance.globals.clone();
         let args = self.host.script_args(
             &instance.parameter,
             &instance.result,

@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 /// Name of the prelude chunk, never shown as a script position.
-const PRELUDE_CHUNK: &str = "=[lf-run]";
+pub(crate) const PRELUDE_CHUNK: &str = "=[lf-run]";
 
 /// Marks an instruction-limit error in Lua's message.
 pub(crate) const INSTRUCTION_LIMIT: &str = "instruction limit";

@@ -1536,6 +1536,8 @@ pub fn undefined_globals(reads: &[(Span, String)], writes: &[String]) -> Vec<Dia
             .map(|s| s.name),
     );
     known.extend(written.iter().copied());
+    // A misspelt `true`, `nil` or `return` reads as a global too.
+    known.extend(crate::lua::LUA_KEYWORDS.iter().copied());
     reads
         .iter()
         .filter(|(_, name)| !written.contains(name.as_str()))
