@@ -34,35 +34,36 @@ fn next_step_in_step_out() {
     let stopped = client.stopped();
     assert_eq!(stopped["reason"], "entry");
     let thread = stopped["threadId"].as_i64().unwrap();
-    // Step 0 ran the root's activation and its entry: variable 0.
+    // The entry is the first position: the root's activation (line 2), before its `entry`.
     let frames = client.stack(thread);
+    assert_eq!(frames[0]["line"], 2);
     let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
-    assert_eq!(value_of(&scopes, "State", "variable"), Some("0"));
-    // next: one step of the virtual clock.
-    client.request("next", json!({ "threadId": thread }));
-    assert_eq!(client.stopped()["reason"], "step");
-    let frames = client.stack(thread);
-    let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
-    assert_eq!(value_of(&scopes, "State", "variable"), Some("1"));
-    // stepIn: the action's start (line 10), then its first Lua line (11), then the next (12).
+    assert_eq!(value_of(&scopes, "State", "variable"), Some("nil"));
+    // stepIn: the entry's start (line 6), then its first Lua line (7).
     client.request("stepIn", json!({ "threadId": thread }));
     client.stopped();
-    assert_eq!(client.stack(thread)[0]["line"], 10);
+    assert_eq!(client.stack(thread)[0]["line"], 6);
     client.request("stepIn", json!({ "threadId": thread }));
     client.stopped();
     let frames = client.stack(thread);
-    assert_eq!(frames[0]["line"], 11);
+    assert_eq!(frames[0]["line"], 7);
     assert!(
         frames[0]["name"].as_str().unwrap().contains("Lua line"),
         "{frames:#?}"
     );
-    client.request("stepIn", json!({ "threadId": thread }));
+    // next: the next line of the same script (8).
+    client.request("next", json!({ "threadId": thread }));
     client.stopped();
     let frames = client.stack(thread);
-    assert_eq!(frames[0]["line"], 12);
+    assert_eq!(frames[0]["line"], 8);
     let scopes = client.scope_variables(frames[0]["id"].as_i64().unwrap());
-    assert_eq!(value_of(&scopes, "Locals", "before"), Some("1"));
-    // stepOut: until `counter` leaves (through `done`, when variable reaches 5).
+    assert_eq!(value_of(&scopes, "Locals", "start"), Some("0"));
+    // stepOut from Lua: the state's next position outside that script (not a Lua frame).
+    client.request("stepOut", json!({ "threadId": thread }));
+    client.stopped();
+    let frames = client.stack(thread);
+    assert_eq!(frames[0]["name"], "counter", "{frames:#?}");
+    // stepOut from the state: until `counter` leaves (through `done`, variable 5).
     client.request("stepOut", json!({ "threadId": thread }));
     client.stopped();
     let frames = client.stack(thread);
@@ -81,18 +82,17 @@ fn step_back_and_reverse_continue_land_where_the_forward_run_was() {
     let file = fixture("counter.lf");
     let thread = client.run_to(&file, &[12]);
     let first = picture(&mut client, thread);
-    // Forward: the end of step 1, then the breakpoint in step 2.
-    client.request("next", json!({ "threadId": thread }));
-    client.stopped();
-    let end_of_step_1 = picture(&mut client, thread);
+    // Forward: the breakpoint in step 2, and one position further.
     client.request("continue", json!({ "threadId": thread }));
     client.stopped();
     let second = picture(&mut client, thread);
     assert_ne!(first, second);
-    // stepBack from inside step 2: the end of step 1, exactly as seen going forward.
+    client.request("stepIn", json!({ "threadId": thread }));
+    client.stopped();
+    // stepBack: the hit in step 2, exactly as seen going forward.
     client.request("stepBack", json!({ "threadId": thread }));
     assert_eq!(client.stopped()["reason"], "step");
-    assert_eq!(picture(&mut client, thread), end_of_step_1);
+    assert_eq!(picture(&mut client, thread), second);
     // reverseContinue: the previous hit of the breakpoint, the first stop.
     client.request("reverseContinue", json!({ "threadId": thread }));
     assert_eq!(client.stopped()["reason"], "breakpoint");
@@ -192,36 +192,30 @@ fn a_changed_local_stays_changed_when_stepping_back_and_forth() {
         "setVariable",
         json!({ "variablesReference": locals, "name": "before", "value": "2" }),
     );
-    client.set_breakpoints(&file, &[]);
-    client.request("next", json!({ "threadId": thread }));
+    // Line 13 of steps 1 and 2: after = 3, then 4.
+    client.set_breakpoints(&file, &[13]);
+    client.request("continue", json!({ "threadId": thread }));
     client.stopped();
-    let end_of_step_1 = picture(&mut client, thread);
-    let variable = |p: &Picture| {
-        p.last()
-            .and_then(|(_, _, scopes)| value_of(scopes, "State", "variable"))
-            .map(str::to_string)
+    let after = |client: &mut Client| {
+        let frame = client.stack(thread)[0]["id"].as_i64().unwrap();
+        let scopes = client.scope_variables(frame);
+        value_of(&scopes, "Locals", "after").map(str::to_string)
     };
-    assert_eq!(variable(&end_of_step_1).as_deref(), Some("3"));
-    client.request("next", json!({ "threadId": thread }));
+    assert_eq!(after(&mut client).as_deref(), Some("3"));
+    let step_1 = picture(&mut client, thread);
+    client.request("continue", json!({ "threadId": thread }));
     client.stopped();
-    let end_of_step_2 = picture(&mut client, thread);
-    assert_eq!(variable(&end_of_step_2).as_deref(), Some("4"));
-    // Back to the end of step 0 (before the change) and forwards again: the change is part
-    // of the run now, replayed, not the original run (which would show 1 and 2).
-    client.request("stepBack", json!({ "threadId": thread }));
+    assert_eq!(after(&mut client).as_deref(), Some("4"));
+    let step_2 = picture(&mut client, thread);
+    // Back and forwards again: the change is part of the run now, replayed, not the
+    // original run (which would show 1 and 2).
+    client.request("reverseContinue", json!({ "threadId": thread }));
     client.stopped();
-    client.request("stepBack", json!({ "threadId": thread }));
+    assert_eq!(picture(&mut client, thread), step_1);
+    client.request("continue", json!({ "threadId": thread }));
     client.stopped();
-    assert_eq!(
-        variable(&picture(&mut client, thread)).as_deref(),
-        Some("0")
-    );
-    client.request("next", json!({ "threadId": thread }));
-    client.stopped();
-    assert_eq!(picture(&mut client, thread), end_of_step_1);
-    client.request("next", json!({ "threadId": thread }));
-    client.stopped();
-    assert_eq!(picture(&mut client, thread), end_of_step_2);
+    assert_eq!(picture(&mut client, thread), step_2);
+    client.set_breakpoints(&file, &[]);
     // And the changed run ends sooner: 3, 4, 5.
     client.request("continue", json!({ "threadId": thread }));
     assert_eq!(client.event("exited")["body"]["exitCode"], 0);
@@ -237,7 +231,7 @@ fn a_changed_variable_is_seen_from_the_next_step_and_replayed() {
     client.launch(json!({ "program": file, "stopOnEntry": true }));
     client.request("configurationDone", json!({}));
     let thread = client.stopped()["threadId"].as_i64().unwrap();
-    // The end of step 0: variable 0. Make it 3: step 1 counts to 4.
+    // The root's activation in step 0. Make `variable` 3 after step 0: step 1 counts to 4.
     let state = client.stack(thread)[0]["id"].as_i64().unwrap();
     let scopes = client.request("scopes", json!({ "frameId": state }))["scopes"].clone();
     let reference = scopes
@@ -253,17 +247,19 @@ fn a_changed_variable_is_seen_from_the_next_step_and_replayed() {
         json!({ "variablesReference": reference, "name": "variable", "value": "3" }),
     );
     assert_eq!(set["value"], "3");
-    client.request("next", json!({ "threadId": thread }));
+    // Seen from the next step: step 1's action counts to 4.
+    client.set_breakpoints(&file, &[13]);
+    client.request("continue", json!({ "threadId": thread }));
     client.stopped();
     let after = picture(&mut client, thread);
     assert_eq!(
-        value_of(&after[0].2, "State", "variable"),
+        value_of(&after[0].2, "Locals", "after"),
         Some("4"),
         "{after:#?}"
     );
     client.request("stepBack", json!({ "threadId": thread }));
     client.stopped();
-    client.request("next", json!({ "threadId": thread }));
+    client.request("stepIn", json!({ "threadId": thread }));
     client.stopped();
     assert_eq!(picture(&mut client, thread), after);
     client.disconnect();

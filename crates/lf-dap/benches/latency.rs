@@ -3,6 +3,8 @@
 //! what the editor asks next (stack, scopes, variables), `stepBack` (checkpoint restore +
 //! replay), `reverseContinue` to the latest hit; timed once, for scale: the whole run under the
 //! debugger without stopping, and a `reverseContinue` to a conditional hit 50,000 steps back.
+//! On a small machine: a `variables` request opening a Lua table of 1,000 fields, and an
+//! `evaluate` of a Lua local (the step run again to the stop's line, evaluated there).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lf_check::{Analysis, DiskFiles, Options, Workspace};
@@ -17,12 +19,19 @@ use std::time::{Duration, Instant};
 
 const STEPS: u64 = 100_000;
 
-fn long_lf() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/dap/fixtures/long.lf")
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/dap/fixtures")
+        .join(name)
 }
 
-fn session() -> Session {
-    let path = std::fs::canonicalize(long_lf()).expect("long.lf");
+fn long_lf() -> PathBuf {
+    fixture("long.lf")
+}
+
+/// A session of machine `name` in fixture `name.lf`.
+fn session(name: &str) -> Session {
+    let path = std::fs::canonicalize(fixture(&format!("{name}.lf"))).expect("fixture");
     let workspace = Workspace::load(
         Arc::new(DiskFiles),
         std::slice::from_ref(&path),
@@ -42,7 +51,7 @@ fn session() -> Session {
         bundle,
         stubs: Default::default(),
     };
-    let program = Program::build("long", &machines).expect("program");
+    let program = Program::build(name, &machines).expect("program");
     Session::new(
         program,
         Default::default(),
@@ -55,13 +64,18 @@ fn session() -> Session {
 /// A breakpoint on the `.lf` line of `setVariable(n)` (Lua line 3 of the action), hit every
 /// step, with an optional condition.
 fn breakpoint(session: &mut Session, condition: Option<&str>) {
-    let file = long_lf();
-    let text = std::fs::read_to_string(&file).expect("long.lf");
-    let line = text
+    breakpoint_at(session, &long_lf(), "setVariable(n)", condition);
+}
+
+/// A breakpoint on the Lua line of `file` that contains `text`.
+fn breakpoint_at(session: &mut Session, file: &Path, text: &str, condition: Option<&str>) {
+    let file = file.to_path_buf();
+    let source = std::fs::read_to_string(&file).expect("the fixture");
+    let line = source
         .lines()
-        .position(|l| l.contains("setVariable(n)"))
+        .position(|l| l.contains(text))
         .map(|i| i as u32 + 1)
-        .expect("the line of setVariable(n)");
+        .expect("the line");
     let target = session.lines.resolve(&file, line).expect("a target");
     assert!(
         target.line == line && matches!(target.target, Target::Lua { .. }),
@@ -87,7 +101,7 @@ fn stopped(outcome: Outcome) {
 }
 
 fn latency(c: &mut Criterion) {
-    let mut session = session();
+    let mut session = session("long");
     // Forward once to the end of step 99,999 (checkpoints on the way), timed for the record.
     let started = Instant::now();
     session.goto_step(STEPS - 1).expect("run");
@@ -150,13 +164,18 @@ fn latency(c: &mut Criterion) {
             total
         })
     });
-    // From the end of step 99,999 to the end of 99,998: the checkpoint at 99,000 restored and
-    // 998 steps replayed (the most a stepBack replays is 1,000).
+    // From the first position of step 99,999 to the last of 99,998: the checkpoint at 99,000
+    // restored and 998 steps replayed (the most a stepBack replays is 1,000).
     group.bench_function("step_back", |b| {
         b.iter_custom(|iterations| {
             let mut total = Duration::ZERO;
             for _ in 0..iterations {
-                session.goto_step(STEPS - 1).expect("forward");
+                session.goto_step(STEPS - 2).expect("back");
+                stopped(
+                    session
+                        .step_in()
+                        .expect("the first position of the last step"),
+                );
                 let started = Instant::now();
                 stopped(session.step_back().expect("stepBack"));
                 total += started.elapsed();
@@ -182,5 +201,45 @@ fn latency(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, latency);
+/// Stopped on `print(n)` of wide.lf, beside a local table of 1,000 fields: the `variables`
+/// request that opens it, and an `evaluate` of the Lua local `n`.
+fn values(c: &mut Criterion) {
+    let mut session = session("wide");
+    breakpoint_at(&mut session, &fixture("wide.lf"), "print(n)", None);
+    stopped(session.continue_().expect("to print(n)"));
+    let mut refs = Refs::default();
+    let thread = session.stopped_thread(&mut refs);
+    let stack = session.stack_trace(&mut refs, thread);
+    let lua = stack["stackFrames"][0]["id"]
+        .as_i64()
+        .expect("the Lua frame");
+    let locals = session.scopes(&mut refs, lua).expect("scopes")["scopes"][0]["variablesReference"]
+        .as_i64()
+        .expect("Locals");
+    let wide = session.variables(&mut refs, locals).expect("locals")["variables"]
+        .as_array()
+        .and_then(|v| v.iter().find(|v| v["name"] == "wide"))
+        .and_then(|v| v["variablesReference"].as_i64())
+        .expect("the table `wide`");
+    let mut group = c.benchmark_group("dap_values");
+    group
+        .sample_size(50)
+        .measurement_time(Duration::from_secs(5));
+    group.bench_function("variables_of_a_1000_field_table", |b| {
+        b.iter(|| {
+            let fields = session.variables(&mut refs, wide).expect("variables");
+            assert_eq!(fields["variables"].as_array().map(Vec::len), Some(1000));
+        })
+    });
+    let (node, in_lua) = session.frame_node(&refs, Some(lua)).expect("frame");
+    group.bench_function("evaluate_a_lua_local", |b| {
+        b.iter(|| {
+            let value = session.evaluate(node, in_lua, "n").expect("n");
+            assert_eq!(value.value(), Some(lf_run::Value::Number(1.0)));
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, values, latency);
 criterion_main!(benches);

@@ -396,7 +396,17 @@ impl Session {
 
     /// Whether note `k` of the current step is a position (a place a breakpoint can take).
     fn position_at(&self, k: usize) -> bool {
-        breakpoints::note_target(&self.program, &self.paths, &self.notes[k], &self.events).is_some()
+        match breakpoints::note_target(&self.program, &self.paths, &self.notes[k], &self.events) {
+            // Lua reports lines a breakpoint cannot take (the `}@` of the implicit return).
+            Some((node, target @ crate::lines::Target::Lua { .. })) => {
+                let n = self.program.node(node);
+                self.lines
+                    .line_of(n.machine, &n.local_path, target)
+                    .is_some()
+            }
+            Some(_) => true,
+            None => false,
+        }
     }
 
     /// [`Session::position_at`] as a backward search's predicate.
@@ -681,6 +691,7 @@ impl Session {
                     _ => false,
                 };
                 let here = match target {
+                    _ if !self.position_at(k) => false,
                     None => false,
                     Some(_) if *left => true,
                     Some((n, crate::lines::Target::Lua { part, .. })) => {

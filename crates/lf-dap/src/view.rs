@@ -40,6 +40,8 @@ pub struct Child {
     pub item: Item,
     /// An expression giving this value in the frame (`None`: there is none).
     pub evaluate_name: Option<String>,
+    /// Shown uncut (a long string's full text).
+    pub whole: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -66,6 +68,7 @@ impl Container {
                 name,
                 item,
                 evaluate_name,
+                whole: false,
             })
             .collect();
         Container {
@@ -545,7 +548,10 @@ fn variable(
     );
     let mut out = json!({
         "name": child.name,
-        "value": summary(shown, &child.item),
+        "value": match &child.item {
+            Item::Data(data) if child.whole => data.to_string(),
+            item => summary(shown, item),
+        },
         "type": child.item.type_name(),
         "variablesReference": reference,
     });
@@ -576,6 +582,7 @@ pub fn expandable(
                     evaluate_name: expression
                         .zip(accessor(key))
                         .map(|(e, a)| format!("{e}{a}")),
+                    whole: false,
                 })
                 .collect(),
             _ => return 0,
@@ -585,6 +592,7 @@ pub fn expandable(
             name: "(full text)".into(),
             item: item.clone(),
             evaluate_name: expression.map(str::to_string),
+            whole: true,
         }],
         _ => return 0,
     };

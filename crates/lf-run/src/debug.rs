@@ -236,7 +236,20 @@ fn evaluate_in_frame(lua: &Lua, raw: &FrameTables, code: &str) -> Result<Evaluat
                 pair.get::<mlua::Value>("value")?,
             )?;
         }
-        let script_env: mlua::Value = names.raw_get("_ENV")?;
+        // The script's environment: its `local _ENV` once that ran, before it (line 1) the
+        // chunk's argument; in a nested function, its `_ENV` upvalue.
+        let local_env = raw
+            .locals
+            .sequence_values::<Table>()
+            .filter_map(Result::ok)
+            .filter(|pair| pair.get::<String>("name").ok().as_deref() == Some("_ENV"))
+            .filter_map(|pair| pair.get::<mlua::Value>("value").ok())
+            .last();
+        let script_env = match (local_env, &raw.vararg) {
+            (Some(env), _) => env,
+            (None, mlua::Value::Table(arg)) => mlua::Value::Table(arg.clone()),
+            (None, _) => names.raw_get("_ENV")?,
+        };
         let scope: Table = lua
             .load(SCOPE)
             .set_name("=[lf-run debugger]")
@@ -324,6 +337,9 @@ const FUNCTION: &CStr = c"f";
 struct FrameTables {
     locals: Table,
     upvalues: Table,
+    /// The frame's first vararg: a main chunk's `...`, the script's environment before its
+    /// `local _ENV = ...` has run (on Lua line 1).
+    vararg: mlua::Value,
 }
 
 /// The locals and upvalues of the innermost running function of chunk `chunk`.
@@ -331,8 +347,9 @@ fn frame_tables(lua: &Lua, chunk: &str) -> mlua::Result<FrameTables> {
     let chunk = CString::new(chunk).map_err(mlua::Error::external)?;
     // SAFETY: the closure only uses the Lua C API on the stack it is given: it walks the call
     // stack with lua_getstack/lua_getinfo, pushes copies of locals and upvalues into two new
-    // tables and leaves exactly those two tables as its results (exec_raw counts them).
-    let (locals, upvalues): (Table, Table) = unsafe {
+    // tables, pushes the first vararg (or nil), and leaves exactly those three values as its
+    // results (exec_raw counts them).
+    let (locals, upvalues, vararg): (Table, Table, mlua::Value) = unsafe {
         lua.exec_raw((), |state| {
             use mlua::ffi;
             ffi::lua_createtable(state, 0, 0);
@@ -352,6 +369,9 @@ fn frame_tables(lua: &Lua, chunk: &str) -> mlua::Result<FrameTables> {
                     n += 1;
                     push_pair(state, name, locals, &mut out);
                 }
+                if ffi::lua_getlocal(state, &ar, -1).is_null() {
+                    ffi::lua_pushnil(state);
+                }
                 ffi::lua_getinfo(state, FUNCTION.as_ptr(), &mut ar);
                 let function = ffi::lua_gettop(state);
                 let mut n = 1;
@@ -365,10 +385,16 @@ fn frame_tables(lua: &Lua, chunk: &str) -> mlua::Result<FrameTables> {
                     push_pair(state, name, upvalues, &mut out);
                 }
                 ffi::lua_pop(state, 1);
+            } else {
+                ffi::lua_pushnil(state);
             }
         })
     }?;
-    Ok(FrameTables { locals, upvalues })
+    Ok(FrameTables {
+        locals,
+        upvalues,
+        vararg,
+    })
 }
 
 /// The frame as the debugger shows it (`_ENV` left out), its tables read into one graph.

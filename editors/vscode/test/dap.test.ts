@@ -1,8 +1,8 @@
 // The real `lfc dap`, started as the extension's descriptor factory starts it (launch.ts's
 // adapterProcess), driven by Microsoft's DebugClient (@vscode/debugadapter-testsupport) through
 // the sequence VS Code uses: a breakpoint inside a Lua script of examples/ (motion_lib's grip,
-// reached from pick_and_place), the stack and the variables there, a stepBack to the step
-// before, and the breakpoint hit again on the replayed run with the same stack and values.
+// reached from pick_and_place), the stack, a table local opened, the REPL (a Lua local, an LF
+// expression), step over, step back to the same stop, continue to the end and its exit code.
 // Needs an lfc with `dap` ($LFC_BIN or PATH); skipped, saying so, without one.
 import assert from "node:assert/strict";
 import { spawnSync } from "node:child_process";
@@ -102,7 +102,7 @@ describe("lfc dap through Microsoft's DebugClient", { skip }, () => {
     await client.stop();
   });
 
-  it("stops in grip's Lua, shows the stack and variables, steps back and replays to the same place", async () => {
+  it("stops in grip's Lua, opens a table, evaluates, steps over and back, and runs to the end", async () => {
     // The sequence VS Code runs: initialize, launch, breakpoints once `initialized` came,
     // configurationDone; then the run goes until the breakpoint.
     const initializedEvent = client.waitForEvent("initialized");
@@ -130,21 +130,38 @@ describe("lfc dap through Microsoft's DebugClient", { skip }, () => {
     assert.deepEqual(first.parameter, { "parameter.width": "0.02", "parameter.force": "30" });
     assert.match(first.status, /success/);
 
-    // One step back: the step before the reply arrived, when the grasp was still under way.
-    const stepped = stopped(client, "step"); // listening before the request: the event may follow its response at once
+    // The table local opens: the operation's status and result, by field.
+    const [lua, close] = frames;
+    const luaScopes = (await client.scopesRequest({ frameId: lua.id })).body.scopes;
+    const locals = luaScopes.find((scope) => scope.name === "Locals")?.variablesReference ?? 0;
+    const status = await lookUp(client, locals, ["grasp", "status"]);
+    assert.equal(status?.value, '"success"');
+    const width = await lookUp(client, locals, ["grasp", "result", "width"]);
+    assert.equal(width?.type, "number");
+    assert.equal(width?.evaluateName, "grasp.result.width");
+    // The REPL: a Lua local of the Lua frame, an LF expression at the state's frame.
+    const repl = await client.evaluateRequest({ expression: "grasp.result.width", frameId: lua.id, context: "repl" });
+    assert.equal(repl.body.result, width?.value);
+    const lf = await client.evaluateRequest({ expression: "parameter.width", frameId: close.id, context: "repl" });
+    assert.equal(lf.body.result, "0.02");
+
+    // Step over: the script returns, so `close`'s next position, its port `held` (line 16).
+    const over = stopped(client, "step"); // listening before the request: the event may follow its response at once
+    await client.nextRequest({ threadId });
+    const overStop = await over;
+    assert.equal(overStop.frames[0].name, "pick_and_place.pick.close");
+    assert.equal(overStop.frames[0].line, 16);
+
+    // Step back: exactly the stop before, the same stack and values.
+    const stepped = stopped(client, "step");
     await client.stepBackRequest({ threadId });
     const back = await stepped;
-    const before = await client.evaluateRequest({
-      expression: 'service("gripper").operation("grasp").status',
-      frameId: back.frames.find((frame) => frame.name === "pick_and_place.pick.close")?.id ?? back.frames[0].id,
-      context: "watch",
-    });
-    assert.doesNotMatch(before.body.result, /success/, "stepped back to before the reply");
+    assert.deepEqual(await snapshot(client, back), first);
 
-    // Forward again: the replayed run reaches the breakpoint with the same stack and values.
-    const rehit = stopped(client, "breakpoint");
+    // Continue to the end: the run leaves through a root port, exit code 0.
+    const exited = client.waitForEvent("exited");
+    await client.setBreakpointsRequest({ source: { path: grip }, breakpoints: [] });
     await client.continueRequest({ threadId: back.threadId });
-    const again = await rehit;
-    assert.deepEqual(await snapshot(client, again), first);
+    assert.equal(((await exited) as DebugProtocol.ExitedEvent).body.exitCode, 0);
   });
 });
