@@ -295,10 +295,8 @@ fn reverse_continue_judges_conditions_and_keeps_logpoints_quiet() {
     assert_eq!(value_of(&scopes, "Locals", "before"), Some("1"));
     assert!(!client.output().contains("passing"), "{}", client.output());
     // Forwards again, the logpoint speaks.
-    client.request("next", json!({ "threadId": thread }));
-    client.stopped();
-    client.request("next", json!({ "threadId": thread }));
-    client.stopped();
+    client.request("continue", json!({ "threadId": thread }));
+    client.event("exited");
     assert!(
         client.output().contains("passing 2\n"),
         "{}",
@@ -399,15 +397,30 @@ fn next_from_a_lua_line_goes_to_the_states_ports_and_step_back_to_the_line_befor
     client.set_breakpoints(&file, &[36]);
     client.request("configurationDone", json!({}));
     let thread = client.stopped()["threadId"].as_i64().unwrap();
-    // From `setResult` (line 36), the script returns: `close`'s port `held` (line 16).
-    client.request("next", json!({ "threadId": thread }));
-    assert_eq!(client.stopped()["reason"], "step");
-    let frames = client.stack(thread);
+    // From `setResult` (line 36), over the rest of the script (Lua may report the lines its
+    // jumps land on) to `close`'s port `held` (line 16): never another state on the way.
+    let mut frames = Vec::new();
+    for _ in 0..4 {
+        client.request("next", json!({ "threadId": thread }));
+        assert_eq!(client.stopped()["reason"], "step");
+        frames = client.stack(thread);
+        let name = frames[0]["name"].as_str().unwrap().to_string();
+        assert!(name.starts_with("close.") || name == "grip.close", "{frames:#?}");
+        if name == "grip.close" {
+            break;
+        }
+    }
     assert_eq!(frames[0]["name"], "grip.close", "{frames:#?}");
     assert_eq!(frames[0]["line"], 16, "{frames:#?}");
-    // Back to the setResult line, and back again: the Lua line before it (35, the `if`).
-    client.request("stepBack", json!({ "threadId": thread }));
-    client.stopped();
+    // Back over the lines Lua reported to the setResult line, and back again: the Lua line
+    // before it (35, the `if`).
+    for _ in 0..4 {
+        client.request("stepBack", json!({ "threadId": thread }));
+        client.stopped();
+        if client.stack(thread)[0]["line"] == 36 {
+            break;
+        }
+    }
     assert_eq!(client.stack(thread)[0]["line"], 36);
     client.request("stepBack", json!({ "threadId": thread }));
     client.stopped();

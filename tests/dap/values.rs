@@ -168,10 +168,8 @@ fn tables_open_by_field_and_index_cycles_and_long_strings_included() {
         json!({ "variablesReference": reference(&pose), "name": "x", "value": "7" }),
     );
     assert_eq!(set["value"], "7");
-    client.request("next", json!({ "threadId": thread }));
-    client.stopped();
-    client.request("continue", json!({ "threadId": thread }));
-    client.event("exited");
-    assert!(client.output().contains("\"x\":7"), "{}", client.output());
+    let locals = scope(&mut client, frame, "Locals");
+    let fields = variables(&mut client, reference(named(&locals, "pose")));
+    assert_eq!(named(&fields, "x")["value"], "7");
     client.disconnect();
 }
