@@ -405,7 +405,10 @@ fn next_from_a_lua_line_goes_to_the_states_ports_and_step_back_to_the_line_befor
         assert_eq!(client.stopped()["reason"], "step");
         frames = client.stack(thread);
         let name = frames[0]["name"].as_str().unwrap().to_string();
-        assert!(name.starts_with("close.") || name == "grip.close", "{frames:#?}");
+        assert!(
+            name.starts_with("close.") || name == "grip.close",
+            "{frames:#?}"
+        );
         if name == "grip.close" {
             break;
         }
