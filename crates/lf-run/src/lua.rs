@@ -21,7 +21,7 @@ use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 /// Name of the prelude chunk, never shown as a script position.
-const PRELUDE_CHUNK: &str = "=[lf-run]";
+pub(crate) const PRELUDE_CHUNK: &str = "=[lf-run]";
 
 const PRELUDE: &str = r#"
 local natives = ...
