@@ -85,12 +85,13 @@ fn a_hostile_pattern_is_an_instruction_limit_error() {
 }
 
 /// A run that would step for days of virtual time ends at `--max-wall-time` (how far it got
-/// varies, so this is no snapshot).
+/// varies, so this is no snapshot). Its action reads the clock, so idle-step skipping cannot
+/// jump over the days.
 #[test]
 fn the_wall_clock_bounds_a_run() {
     let started = std::time::Instant::now();
     let out = lfc_run(&[
-        "wait_forever.lf",
+        "busy_forever.lf",
         "--quiet",
         "--max-time",
         "1000000",
@@ -101,7 +102,7 @@ fn the_wall_clock_bounds_a_run() {
     assert!(out.starts_with("exit: 1"), "{out}");
     assert!(out.contains("error[run/wall-clock-limit]"), "{out}");
     assert!(out.contains("wall-clock limit of 0.3 s"), "{out}");
-    assert!(out.contains("state: wait_forever"), "{out}");
+    assert!(out.contains("state: busy_forever"), "{out}");
     let usage = lfc_run(&["wait_forever.lf", "--max-wall-time", "-1"]);
     assert!(usage.starts_with("exit: 2"), "{usage}");
 }

@@ -314,7 +314,7 @@ fn a_written_counterexample_fails_under_lfc_test_and_passes_once_fixed() {
         let sources = Sources::new(&[machine], &case.world);
         Program::build("m", &sources).unwrap()
     };
-    let result = lf_run::testing::run(case, program(UNHANDLED_ERROR));
+    let result = lf_run::testing::run(case, program(UNHANDLED_ERROR), false);
     assert!(!result.passed(), "{text}");
     assert!(result.failures[0].contains("hang"), "{:?}", result.failures);
     let fixed = r#"m {
@@ -328,7 +328,7 @@ fn a_written_counterexample_fails_under_lfc_test_and_passes_once_fixed() {
   }
   action child("grip").port("failed") @{ setResult({ error_cause = "no grip" }) }@
 }"#;
-    let result = lf_run::testing::run(case, program(fixed));
+    let result = lf_run::testing::run(case, program(fixed), false);
     assert!(result.passed(), "{:?}", result.failures);
 }
 
