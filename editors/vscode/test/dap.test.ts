@@ -145,17 +145,28 @@ describe("lfc dap through Microsoft's DebugClient", { skip }, () => {
     const lf = await client.evaluateRequest({ expression: "parameter.width", frameId: close.id, context: "repl" });
     assert.equal(lf.body.result, "0.02");
 
-    // Step over: the script returns, so `close`'s next position, its port `held` (line 16).
-    const over = stopped(client, "step"); // listening before the request: the event may follow its response at once
-    await client.nextRequest({ threadId });
-    const overStop = await over;
-    assert.equal(overStop.frames[0].name, "pick_and_place.pick.close");
-    assert.equal(overStop.frames[0].line, 16);
+    // Step over: to the script's next line, then (the script returns) `close`'s next position,
+    // its port `held` (line 16). Lua may report the line of a jump's target (an `end`) on the
+    // way: each is a stop of its own, as it is for a breakpoint.
+    let overStop: Stop | undefined;
+    let overs = 0;
+    while (overs < 5 && (overStop === undefined || / \(Lua line \d+\)$/.test(overStop.frames[0].name))) {
+      const over = stopped(client, "step"); // listening before the request: the event may follow its response at once
+      await client.nextRequest({ threadId });
+      overStop = await over;
+      overs += 1;
+    }
+    assert.equal(overStop?.frames[0].name, "pick_and_place.pick.close", JSON.stringify(overStop?.frames[0]));
+    assert.equal(overStop?.frames[0].line, 16);
 
-    // Step back: exactly the stop before, the same stack and values.
-    const stepped = stopped(client, "step");
-    await client.stepBackRequest({ threadId });
-    const back = await stepped;
+    // Step back as many times: exactly the first stop again, the same stack and values.
+    let back: Stop | undefined;
+    for (let i = 0; i < overs; i += 1) {
+      const stepped = stopped(client, "step");
+      await client.stepBackRequest({ threadId });
+      back = await stepped;
+    }
+    assert.ok(back !== undefined);
     assert.deepEqual(await snapshot(client, back), first);
 
     // Continue to the end: the run leaves through a root port, exit code 0.

@@ -84,7 +84,7 @@ describe("Test Explorer", () => {
     assert.ok(controller.items.all().every((file) => !file.id.includes("\0") && file.children.all().every((t) => !t.id.includes("\0"))));
     assert.equal(test.uri?.fsPath, join(workspace, "pick_and_place", "tests", "pick_and_place.toml"));
     const count = controller.items.all().reduce((sum, file) => sum + file.children.size, 0);
-    assert.equal(count, 11);
+    assert.equal(count, 12);
     assert.deepEqual(controller.profiles.map((profile) => [profile.label, profile.kind, profile.isDefault]), [["Run", 1, true]]);
     assert.deepEqual(state.recorded.watchers.map((watcher) => watcher.glob), ["**/tests/**/*.toml"]);
   });
@@ -106,7 +106,7 @@ describe("Test Explorer", () => {
     const testRun = await run(controller);
     assert.ok(testRun.ended);
     const verdicts = testRun.verdicts();
-    assert.equal(verdicts.size, 11);
+    assert.equal(verdicts.size, 12);
     assert.deepEqual([...new Set([...verdicts.values()].map((verdict) => verdict.kind))], ["passed"], testRun.output);
     // One lfc test per bundle, in the workspace folder.
     const commands = testRun.output.split("\r\n").filter((line) => line.startsWith("$ lfc"));
@@ -204,7 +204,7 @@ describe("Test Explorer", () => {
     const workspace = join(repoRoot, "examples");
     let controller = await explorer(workspace, null);
     let testRun = await run(controller);
-    assert.equal(testRun.verdicts().size, 11);
+    assert.equal(testRun.verdicts().size, 12);
     assert.ok([...testRun.verdicts().values()].every((verdict) => verdict.kind === "errored" && /lfc was not found/.test(verdict.messages?.[0].message ?? "")));
 
     reset();
