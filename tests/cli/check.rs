@@ -162,6 +162,9 @@ fn severity_flags_and_lfc_toml() {
 
 #[test]
 fn library_path_from_flag_and_environment() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let library = format!(
         "{}/measure_beer/5.3.0/extracted/statemachines",
         corpus_root().display()
@@ -200,6 +203,9 @@ fn default_path_is_the_current_folder() {
 
 #[test]
 fn the_reference_corpus_has_warnings_only() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let out = lfc(
         &corpus_root(),
         &["the_reference_platform", "--format", "human"],

@@ -109,6 +109,9 @@ fn warnings_block_only_with_deny_warnings() {
 
 #[test]
 fn every_corpus_source_compiles() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let mut count = 0;
     for path in lf_test_support::corpus_lf_files("the_reference_platform") {
         let output = lfc().arg("compile").arg(&path).output().unwrap();

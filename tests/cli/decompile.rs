@@ -54,6 +54,9 @@ fn measure_beer_bundle() -> Vec<u8> {
 
 #[test]
 fn json_decompiles_to_source_that_compiles_back() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let dir = scratch("json");
     for version in ["5.2.0", "5.3.0"] {
         let statemachines = corpus()
@@ -86,6 +89,9 @@ fn json_decompiles_to_source_that_compiles_back() {
 
 #[test]
 fn a_bundle_decompiles_to_a_source_bundle_and_rebuilds_to_the_same_bytes() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let dir = scratch("bundle");
     let franka = dir.join("franka.bundle");
     std::fs::write(&franka, measure_beer_bundle()).unwrap();

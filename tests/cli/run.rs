@@ -120,6 +120,9 @@ fn refusals_and_usage_errors() {
 
 #[test]
 fn compiled_machines_from_the_corpus() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let corpus = lf_test_support::corpus("measure_beer/5.3.0/extracted");
     let world = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../crates/lf-run/tests/worlds/weight_success.toml");

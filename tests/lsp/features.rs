@@ -494,6 +494,9 @@ fn lf_syntax_format(text: &str) -> String {
 
 #[test]
 fn hover_on_a_library_machine_says_where_it_comes_from() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let dir = temp_dir("library");
     let text = "lib_user {\n  --> w <- fe_lib_weight__wait { port success }\n}\n";
     write_files(&dir, &[("lib_user.lf", text)]);

@@ -322,6 +322,9 @@ fn references_of_a_result_field_include_child_result_uses_in_other_files() {
 /// path (Franka's `fe_lib_weight__wait`, `resultType { string error_cause; }`).
 #[test]
 fn result_fields_of_a_library_machine_complete_and_hover_from_its_compiled_json() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let dir = temp_dir("fields-library");
     let text = "weigh {\n  port failed child(\"w\").result.error_cause ~= \"\"\n  --> w <- fe_lib_weight__wait {\n    port success\n  } where { timeout: 5.0; desired_weight: 0.3; }\n}\n";
     write_files(&dir, &[("weigh.lf", text)]);

@@ -246,6 +246,9 @@ mod tests {
 
     #[test]
     fn from_model_reads_a_compiled_library_interface() {
+        if lf_test_support::missing_corpus() {
+            return;
+        }
         let path = lf_test_support::corpus(
             "measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json",
         );

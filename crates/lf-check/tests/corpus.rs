@@ -49,6 +49,9 @@ fn render(report: &Report) -> String {
 
 #[test]
 fn the_reference_platform_checks_clean() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let root = corpus_root().join("the_reference_platform");
     let report = lf_check::check_paths(&[root], Options::default()).expect("corpus loads");
     assert_eq!(report.files, 11, "{report:#?}");
@@ -74,6 +77,9 @@ fn the_reference_platform_checks_clean() {
 ///   nothing inside scripts (spec §4.5.4).
 #[test]
 fn measure_beer_scripts() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let mut out = String::new();
     for version in ["5.2.0", "5.3.0"] {
         let dir = corpus_root().join(format!("measure_beer/{version}/extracted/statemachines"));

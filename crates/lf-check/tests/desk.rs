@@ -119,6 +119,9 @@ fn corpus_bundles() -> Vec<(String, Vec<PathBuf>)> {
 /// bundle's icons and Desk's built-in `base` bundle.
 #[test]
 fn corpus_has_no_desk_diagnostics() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let bundles = corpus_bundles();
     assert_eq!(bundles.len(), 4);
     let names: Vec<String> = bundles.iter().map(|(n, _)| n.clone()).collect();

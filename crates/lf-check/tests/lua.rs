@@ -188,6 +188,9 @@ fn checks_run_on_many_threads() {
 
 #[test]
 fn corpus_scripts_compile() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let files = corpus_sources();
     assert_eq!(files.len(), 11);
     for path in files {

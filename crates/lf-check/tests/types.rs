@@ -111,6 +111,9 @@ fn every_type_code_has_a_failing_and_a_passing_fixture() {
 /// corpus as one workspace), give no LF2xxx at all.
 #[test]
 fn corpus_has_no_type_diagnostics() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let files = corpus_sources();
     assert_eq!(files.len(), 11);
     let machines = machines_from(&files);
@@ -131,6 +134,9 @@ fn corpus_has_no_type_diagnostics() {
 /// check has nothing to report there (the fault is only visible when the script runs).
 #[test]
 fn history_wrapper_differs_only_in_lua() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let files = corpus_sources();
     let machines = machines_from(&files);
     let path =
@@ -144,6 +150,9 @@ fn history_wrapper_differs_only_in_lua() {
 /// gives LF2001 / LF2003, a correct one nothing.
 #[test]
 fn compiled_library_interface_types_where_values() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let path =
         corpus_root().join("measure_beer/5.3.0/extracted/statemachines/fe_lib_weight__wait.json");
     let bytes =

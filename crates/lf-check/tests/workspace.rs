@@ -181,6 +181,9 @@ fn check_with_library(path: &Path, library: &Path) -> Vec<(Code, String)> {
 
 #[test]
 fn library_interfaces_type_where_values() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let library = corpus_root().join("measure_beer/5.3.0/extracted/statemachines");
     let dir = TempDir::new("library");
     let wrong = library_app(&dir, "{ timeout: \"5\"; desired_wieght: 0.3; }");
@@ -215,6 +218,9 @@ fn library_interfaces_type_where_values() {
 
 #[test]
 fn bundle_files_on_the_library_path() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let extracted = corpus_root().join("measure_beer/5.3.0/extracted");
     let read = |p: &str| std::fs::read(extracted.join(p)).expect("corpus file");
     let contents = lf_model::bundle::BundleContents {

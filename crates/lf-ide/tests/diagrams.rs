@@ -66,6 +66,9 @@ fn pick_and_place_shows_every_state_and_port() {
 
 #[test]
 fn franka_files_draw_the_ports_their_parents_read() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     // The library machines (fe_lib_*) are not in the corpus: links show the ports their bodies
     // connect and the ports their parent reads.
     let links = Folders::new(&[&lf_test_support::corpus(RIDE)]);

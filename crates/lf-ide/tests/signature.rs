@@ -290,6 +290,9 @@ fn a_local_shadowing_a_robot_function_is_not_it() {
 
 #[test]
 fn every_call_in_frankas_scripts_gets_the_signature_of_its_callee() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     use lf_check::lua::tokens::{classify, LuaClass};
     let sources = lf_test_support::corpus_lf_files("");
     assert!(sources.len() >= 11, "{sources:?}");

@@ -83,6 +83,9 @@ const REBUILT_5_3_0_SHA256: &str =
 
 #[test]
 fn rebuilds_measure_beer_5_3_0_like_zlib() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let (manifest_bytes, contents) = extracted("5.3.0");
     assert_eq!(
         serde_json::to_vec(&contents.manifest).unwrap(),
@@ -100,6 +103,9 @@ fn rebuilds_measure_beer_5_3_0_like_zlib() {
 
 #[test]
 fn read_gives_back_what_write_packed() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for version in ["5.2.0", "5.3.0"] {
         let (_, mut contents) = extracted(version);
         let bytes = bundle::write(&contents).unwrap();

@@ -64,6 +64,9 @@ fn worked_example_compiles_to_the_spec_bytes() {
 
 #[test]
 fn franka_json_reads_and_writes_back_byte_for_byte() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for path in franka_json() {
         let bytes = std::fs::read(&path).unwrap();
         let root = lf_model::from_json(&bytes).unwrap();
@@ -77,6 +80,9 @@ fn franka_json_reads_and_writes_back_byte_for_byte() {
 
 #[test]
 fn franka_json_decompiles_and_compiles_back_to_an_equal_value() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for path in franka_json() {
         let bytes = std::fs::read(&path).unwrap();
         let root = lf_model::from_json(&bytes).unwrap();
@@ -93,6 +99,9 @@ fn franka_json_decompiles_and_compiles_back_to_an_equal_value() {
 
 #[test]
 fn corpus_sources_are_a_fixed_point_of_compile_decompile() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let files = lf_files(&corpus().join("the_reference_platform"));
     assert_eq!(files.len(), 11, "{files:?}");
     for path in files {
@@ -126,6 +135,9 @@ fn snapshot_all(files: Vec<PathBuf>, prefix: &str) {
 
 #[test]
 fn corpus_json_snapshots() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let files = lf_files(&corpus().join("the_reference_platform"));
     snapshot_all(files, "corpus__");
 }
@@ -149,6 +161,9 @@ fn all_sources() -> Vec<PathBuf> {
 
 #[test]
 fn lfc_output_decompiles_and_compiles_back_to_the_same_bytes() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for path in all_sources() {
         let source = std::fs::read_to_string(&path).unwrap();
         let name = path.file_stem().unwrap().to_str().unwrap();
@@ -292,6 +307,9 @@ fn decompile_snapshot(name: &str, suffix: &str, source: String) {
 /// Decompile's layout, one snapshot per machine: Franka's JSON.
 #[test]
 fn franka_json_decompile_snapshots() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for path in franka_json() {
         let version = path.ancestors().nth(3).unwrap().file_name().unwrap();
         let name = path.file_stem().unwrap().to_str().unwrap();
@@ -308,6 +326,9 @@ fn franka_json_decompile_snapshots() {
 /// Decompile's layout: lfc's JSON of the corpus sources, the examples and the worked example.
 #[test]
 fn lfc_json_decompile_snapshots() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for path in all_sources() {
         let source = std::fs::read_to_string(&path).unwrap();
         let name = path.file_stem().unwrap().to_str().unwrap();

@@ -68,6 +68,9 @@ fn error_cause(end: &End) -> (String, String) {
 
 #[test]
 fn weight_wait_succeeds_when_the_load_arrives() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for version in ["5.2.0", "5.3.0"] {
         let machines = compiled(version, "fe_lib_weight__wait", "weight_success.toml");
         let (end, runner) = run(
@@ -88,6 +91,9 @@ fn weight_wait_succeeds_when_the_load_arrives() {
 
 #[test]
 fn weight_wait_fails_with_its_error_cause() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for version in ["5.2.0", "5.3.0"] {
         let machines = compiled(version, "fe_lib_weight__wait", "weight_timeout.toml");
         let (end, runner) = run(
@@ -128,6 +134,9 @@ fn weight_wait_fails_with_its_error_cause() {
 
 #[test]
 fn measure_beer_ends_in_success_and_in_error() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     for version in ["5.2.0", "5.3.0"] {
         let machines = compiled(version, "measure_beer", "weight_success.toml");
         let (end, _) = run(
@@ -163,6 +172,9 @@ fn measure_beer_ends_in_success_and_in_error() {
 
 #[test]
 fn measure_beer_refuses_to_run_without_its_weight() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let machines = compiled("5.3.0", "measure_beer", "weight_success.toml");
     let (end, _) = run(
         &machines,
@@ -182,6 +194,9 @@ fn measure_beer_refuses_to_run_without_its_weight() {
 
 #[test]
 fn plug_in_runs_with_a_world_for_its_services() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let bundle = corpus().join("the_reference_platform/2_RIDE/statemachines/bundles/ride_tutorial");
     let workspace = lf_check::Workspace::load(
         Arc::new(lf_check::DiskFiles),

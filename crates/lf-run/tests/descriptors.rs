@@ -215,6 +215,9 @@ fn a_missing_descriptor_folder_is_an_error_at_the_world_entry() {
 
 #[test]
 fn every_descriptor_of_the_corpus_reads() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let platform = lf_test_support::corpus("the_reference_platform");
     let folders = [
         "2_RIDE/services/msg",

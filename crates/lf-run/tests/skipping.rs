@@ -80,6 +80,9 @@ fn measure_beer(version: &str, world_file: &str) -> (Program, World) {
 
 #[test]
 fn franka_machines_trace_the_same_and_skip_their_waits() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let parameter = Value::from_json(&serde_json::json!({ "weight": 0.5 }));
     for version in ["5.2.0", "5.3.0"] {
         for world in [

@@ -21,6 +21,9 @@ fn assert_lossless(text: &str, tokens: &[lf_syntax::Token]) {
 
 #[test]
 fn corpus_files_parse_cleanly() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let files = common::corpus_files();
     assert_eq!(files.len(), 11, "the reference platform has 11 sources");
     for path in files {

@@ -225,6 +225,9 @@ impl<'a> Visitor<'a> for Literals {
 /// In files without errors every literal token is in the AST, so the walk must meet each once.
 #[test]
 fn the_walk_reaches_every_literal_of_the_corpus_and_valid_fixtures() {
+    if lf_test_support::missing_corpus() {
+        return;
+    }
     let mut files = common::corpus_files();
     files.extend(common::fixture_files("valid"));
     assert!(files.len() >= 13, "corpus and valid fixtures found");
