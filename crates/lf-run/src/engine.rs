@@ -1107,6 +1107,16 @@ fn world_handler(
 
 /// Whether the run's scripts and world handlers allow memoised script calls ([`memo`]).
 fn memo_allowed(program: &Program, world: &World) -> bool {
+    memo::allowed(lua_sources(program, world))
+}
+
+/// The text of every Lua chunk a run may execute: the states' entry, exit and action scripts,
+/// then the world's event, operation and stub handlers (read by the memo's and idle skipping's
+/// word scans).
+pub(crate) fn lua_sources<'a>(
+    program: &'a Program,
+    world: &'a World,
+) -> impl Iterator<Item = &'a str> + 'a {
     let scripts = program.nodes.iter().filter_map(Node::state).flat_map(|s| {
         let state = &s.state;
         (state.entry.iter().chain(state.exit.iter()))
@@ -1125,7 +1135,7 @@ fn memo_allowed(program: &Program, world: &World) -> bool {
         StubSource::Lua(h) => Some(h.code.as_str()),
         _ => None,
     });
-    memo::allowed(scripts.chain(events).chain(operations).chain(stubs))
+    scripts.chain(events).chain(operations).chain(stubs)
 }
 
 /// The kind of an error the world gave a script's native (an event read, an operation call or

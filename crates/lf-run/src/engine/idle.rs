@@ -12,9 +12,8 @@
 
 use super::{EventKey, Runner, Shared};
 use crate::lua;
-use crate::program::Node;
 use crate::value::Value;
-use crate::world::{EventSource, OperationSource, StubSource, World};
+use crate::world::{EventSource, World};
 
 /// The time-dependent inputs a step read.
 #[derive(Clone, Debug, Default)]
@@ -41,28 +40,7 @@ impl Reads {
 /// Whether a run's steps may be skipped at all: no script or world handler keeps state outside
 /// the snapshot (a shared library table, the random generator's state).
 pub(crate) fn allowed(program: &crate::program::Program, world: &World) -> bool {
-    let scripts = program.nodes.iter().filter_map(Node::state).flat_map(|s| {
-        let state = &s.state;
-        (state.entry.iter().chain(state.exit.iter()))
-            .map(String::as_str)
-            .chain(state.actions.iter().map(|a| a.function.as_str()))
-    });
-    let events = world.events.values().filter_map(|e| match e {
-        EventSource::Lua(h) => Some(h.code.as_str()),
-        _ => None,
-    });
-    let operations = world.operations.values().filter_map(|o| match o {
-        OperationSource::Lua(h) => Some(h.code.as_str()),
-        _ => None,
-    });
-    let stubs = world.stubs.values().filter_map(|s| match s {
-        StubSource::Lua(h) => Some(h.code.as_str()),
-        _ => None,
-    });
-    !scripts
-        .chain(events)
-        .chain(operations)
-        .chain(stubs)
+    !super::lua_sources(program, world)
         .any(|code| lua::may_share_state(code) || lua::may_be_random(code))
 }
 
