@@ -18,24 +18,12 @@ use std::time::Duration;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A `.lf` file, a bundle folder, a compiled `.json` or a `.bundle`.
-    path: PathBuf,
-    /// The machine to explore (default: the file's root, or the bundle's only app or machine).
-    #[arg(long, value_name = "NAME")]
-    machine: Option<String>,
-    /// The root's parameter as JSON, or `@FILE`; merged over the root's `where`.
-    #[arg(long, value_name = "JSON|@FILE")]
-    param: Option<String>,
-    /// The world the search starts from (TOML; its `[explore]` section narrows the choices).
-    #[arg(long, value_name = "FILE")]
-    world: Option<PathBuf>,
+    #[command(flatten)]
+    target: run::MachineArgs,
     /// Start from a test's machine, parameter and world instead (NAME: needed when the file
     /// holds several tests).
     #[arg(long, value_name = "FILE[:NAME]", conflicts_with_all = ["machine", "param", "world"])]
     test: Option<String>,
-    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
     /// Virtual seconds without a root port after which a run is a hang.
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
     max_time: f64,
@@ -65,15 +53,15 @@ struct Start {
 
 fn start(args: &Args) -> anyhow::Result<Start> {
     let Some(spec) = &args.test else {
-        let world = match &args.world {
+        let world = match &args.target.world {
             Some(path) => run::load_world(path)?,
             None => World::default(),
         };
         return Ok(Start {
-            machine: args.machine.clone(),
-            parameter: run::parse_parameter(args.param.as_deref())?,
+            machine: args.target.machine.clone(),
+            parameter: run::parse_parameter(args.target.param.as_deref())?,
             world,
-            world_file: args.world.clone(),
+            world_file: args.target.world.clone(),
         });
     };
     let (file, name) = match spec.rsplit_once(':') {
@@ -116,10 +104,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     }
     let max_time_ms = run::seconds_to_ms(args.max_time, "--max-time")?;
     let start = start(&args)?;
-    let lib_path = run::lib_path(&args.lib_path);
+    let lib_path = run::lib_path(&args.target.lib_path);
     let world = start.world;
     let built = run::with_machines(
-        &args.path,
+        &args.target.path,
         start.machine.as_deref(),
         &world,
         &lib_path,

@@ -22,23 +22,31 @@ pub enum RunFormat {
     Json,
 }
 
+/// What to run and in which world: shared by `lfc run` and `lfc explore`.
 #[derive(clap::Args)]
-pub struct Args {
+pub(crate) struct MachineArgs {
     /// A `.lf` file, a bundle folder, a compiled `.json` or a `.bundle`.
-    path: PathBuf,
-    /// The machine to run (default: the file's root, or the bundle's only app or machine).
+    pub path: PathBuf,
+    /// The machine (default: the file's root, or the bundle's only app or machine).
     #[arg(long, value_name = "NAME")]
-    machine: Option<String>,
+    pub machine: Option<String>,
     /// The root's parameter as JSON, or `@FILE` to read it from a file; merged over the root's
     /// `where`.
     #[arg(long, value_name = "JSON|@FILE")]
-    param: Option<String>,
-    /// The world file: services, operations and stubs (TOML; see lf-run's README).
+    pub param: Option<String>,
+    /// The world file: services, operations and stubs (TOML; `lfc explore` also reads its
+    /// `[explore]` section).
     #[arg(long, value_name = "FILE")]
-    world: Option<PathBuf>,
+    pub world: Option<PathBuf>,
     /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
     #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
+    pub lib_path: Vec<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    target: MachineArgs,
     /// Virtual seconds after which a run without a root port stops (exit 3).
     #[arg(long, value_name = "SECONDS", default_value_t = 600.0)]
     max_time: f64,
@@ -58,17 +66,17 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color_out = args.color.for_stdout();
     let color_err = args.color.enabled(std::io::stderr().is_terminal());
-    let world = match &args.world {
+    let world = match &args.target.world {
         Some(path) => load_world(path)?,
         None => World::default(),
     };
-    let parameter = parse_parameter(args.param.as_deref())?;
+    let parameter = parse_parameter(args.target.param.as_deref())?;
     let max_time_ms = seconds_to_ms(args.max_time, "--max-time")?;
     let wall_limit = wall_limit(args.max_wall_time)?;
-    let lib_path = lib_path(&args.lib_path);
+    let lib_path = lib_path(&args.target.lib_path);
     let Some(program) = with_machines(
-        &args.path,
-        args.machine.as_deref(),
+        &args.target.path,
+        args.target.machine.as_deref(),
         &world,
         &lib_path,
         color_err,
