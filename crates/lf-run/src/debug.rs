@@ -613,6 +613,33 @@ impl Runner {
             .compile_uncached("=eval", &format!("{EVAL_GLOBAL} = ({code})"))
             .or_else(|_| self.host.compile_uncached("=eval", code))
             .map_err(|e| lua::root_message(&e))?;
+        self.eval_script(node, &script)
+    }
+
+    /// Like [`Runner::debug_eval_lua`], compiled once per `chunk` (a property's condition,
+    /// evaluated after every step).
+    /// `expression`: `code` is an expression, else a chunk that returns the value.
+    pub(crate) fn eval_lua_cached(
+        &mut self,
+        node: NodeId,
+        chunk: &str,
+        code: &str,
+        expression: bool,
+    ) -> Result<Value, String> {
+        let text = if expression {
+            format!("{EVAL_GLOBAL} = ({code})")
+        } else {
+            format!("{EVAL_GLOBAL} = (function() {code}\nend)()")
+        };
+        let script = self
+            .host
+            .compile(chunk, &text)
+            .map_err(|e| lua::root_message(&e))?;
+        self.eval_script(node, &script)
+    }
+
+    /// Runs a compiled evaluation in `node`'s script environment without changing the run.
+    fn eval_script(&mut self, node: NodeId, script: &lua::Script) -> Result<Value, String> {
         let saved = self.state.snapshot.clone();
         let events = self.state.events.len();
         let debug = self.state.debug.take();
@@ -626,7 +653,7 @@ impl Runner {
         );
         self.state.current = Some((node, Part::Entry));
         self.host.lua.set_app_data(std::mem::take(&mut self.state));
-        let outcome = args.and_then(|args| self.host.run_script(&script, args));
+        let outcome = args.and_then(|args| self.host.run_script(script, args));
         if let Some(state) = self.host.lua.remove_app_data::<RunState>() {
             self.state = state;
         }

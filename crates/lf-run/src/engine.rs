@@ -15,6 +15,7 @@ use crate::coverage;
 use crate::debug::{DebugLog, Note};
 mod idle;
 mod memo;
+mod properties;
 
 use crate::expr::{self, Scope};
 use crate::lua::{self, Limits, LuaHost, Script};
@@ -112,6 +113,8 @@ pub struct Snapshot {
     pub end: Option<End>,
     /// Nodes activated so far, for tests (`activated` / `not_activated`).
     pub ever_active: BTreeSet<NodeId>,
+    /// Per world property: whether its `eventually` target was reached ([`properties`]).
+    pub properties_met: Vec<bool>,
 }
 
 /// The mutable part of a run during a step.
@@ -245,7 +248,7 @@ impl Runner {
                 .or_default()
                 .insert(key.1.clone(), (key.clone(), source.clone()));
         }
-        let skip = idle::allowed(&program, &world);
+        let skip = idle::allowed(&program, &world) && properties::allow_skipping(&world);
         let shared = Rc::new(Shared {
             program: program.clone(),
             world,
@@ -254,13 +257,14 @@ impl Runner {
             step_ms: options.step_ms.max(1),
         });
         host.lua.set_app_data(shared.clone());
-        let state = RunState {
+        let mut state = RunState {
             snapshot: Snapshot {
                 instances: vec![Instance::default(); program.nodes.len()],
                 ..Snapshot::default()
             },
             ..RunState::default()
         };
+        properties::initial(&mut state.snapshot, &shared.world);
         Ok(Runner {
             host,
             shared,
@@ -329,6 +333,7 @@ impl Runner {
     /// Puts the run back to `snapshot` (from this runner's program and world).
     pub fn restore(&mut self, snapshot: Snapshot) {
         self.state.snapshot = snapshot;
+        self.quiet = false;
     }
 
     /// Δ, the virtual milliseconds of one step.
@@ -454,6 +459,7 @@ impl Runner {
         if let Err(error) = result {
             self.state.snapshot.end = Some(End::Error(*error));
         }
+        self.check_properties();
         std::mem::take(&mut self.state.events)
     }
 

@@ -19,6 +19,7 @@ pub mod expr;
 pub mod load;
 pub mod lua;
 pub mod program;
+pub mod properties;
 pub mod source;
 pub mod testing;
 pub mod trace;

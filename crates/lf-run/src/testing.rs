@@ -3,6 +3,7 @@
 
 use crate::engine::{Options, Runner};
 use crate::program::Program;
+use crate::properties::PropertyDef;
 use crate::trace::{End, EventKind, TraceEvent};
 use crate::value::Value;
 use crate::world::{
@@ -84,6 +85,9 @@ struct TestDef {
     operations: BTreeMap<String, BTreeMap<String, Spanned<OperationDef>>>,
     #[serde(default)]
     stubs: BTreeMap<String, Spanned<StubDef>>,
+    /// `[[test.property]]`: properties of this test, besides its world's.
+    #[serde(default)]
+    property: Vec<Spanned<PropertyDef>>,
     expect: Spanned<ExpectDef>,
 }
 
@@ -138,6 +142,7 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
             stubs: def.stubs,
             services: Default::default(),
             explore: None,
+            property: def.property,
         };
         world.add(&toml_text, inline)?;
         let expect_offset = def.expect.span().start;

@@ -188,6 +188,8 @@ pub enum ErrorKind {
     WallClockLimit,
     /// An expression that cannot be evaluated (`nil.x`, `1 + "a"`).
     Expression,
+    /// A world's or test's `[[property]]` does not hold ([`crate::properties`]).
+    Property,
 }
 
 impl ErrorKind {
@@ -202,6 +204,7 @@ impl ErrorKind {
             ErrorKind::MemoryLimit => "memory-limit",
             ErrorKind::WallClockLimit => "wall-clock-limit",
             ErrorKind::Expression => "expression",
+            ErrorKind::Property => "property",
         }
     }
 }

@@ -18,6 +18,7 @@
 //! ```
 
 use crate::descriptor::Descriptors;
+use crate::properties::{Property, PropertyDef};
 use crate::source::Location;
 use crate::value::Value;
 use serde::Deserialize;
@@ -35,6 +36,8 @@ pub struct World {
     pub descriptors: BTreeMap<String, Descriptors>,
     /// `[explore]`: how `lfc explore` may vary this world.
     pub explore: ExploreSpec,
+    /// `[[property]]`: what every run must keep ([`crate::properties`]).
+    pub properties: Vec<Property>,
 }
 
 /// The world's `[explore]` section (README, "The `[explore]` section").
@@ -174,6 +177,8 @@ pub struct WorldTables {
     pub services: BTreeMap<String, Spanned<ServiceDef>>,
     #[serde(default)]
     pub explore: Option<Spanned<ExploreDef>>,
+    #[serde(default)]
+    pub property: Vec<Spanned<PropertyDef>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -341,6 +346,10 @@ impl World {
         }
         if let Some(def) = tables.explore {
             self.add_explore(text, def)?;
+        }
+        for def in tables.property {
+            self.properties
+                .push(crate::properties::property(text, def)?);
         }
         Ok(())
     }

@@ -2,7 +2,7 @@
 //! equal but for the step number), every later step is the same function of the same snapshot
 //! until one of its time-dependent inputs changes, so the clock can jump to the first step at
 //! which one may: a pending reply, a stub's end, a timeline's next point, the run's timeout,
-//! or the first millisecond at which a world Lua handler of `t` the step read gives another
+//! an unmet `eventually` property's deadline, or the first millisecond at which a world Lua handler of `t` the step read gives another
 //! value (the handlers are called for each skipped step; they are cheap next to a step).
 //!
 //! What a step reads of time is recorded in [`Reads`] (natives and event reads). A step that
@@ -74,9 +74,24 @@ impl Runner {
                     .map(|t| t.div_ceil(step_ms)),
                 _ => None,
             });
+        // The first step past an unmet `eventually`'s deadline, where it breaks.
+        let deadlines = self
+            .shared
+            .world
+            .properties
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !snapshot.properties_met.get(*i).copied().unwrap_or(false))
+            .filter_map(|(_, p)| match p.rule {
+                crate::properties::Rule::Eventually { within_ms, .. } => {
+                    Some(within_ms / step_ms + 1)
+                }
+                _ => None,
+            });
         replies
             .chain(stubs)
             .chain(timelines)
+            .chain(deadlines)
             .filter(|at| *at > step)
             .min()
     }

@@ -1,11 +1,12 @@
 //! What every explored run is checked for when it ends: a hang (no root port within the
-//! virtual time), a run-time error, and the result rule (a port named like an error left with
-//! an empty `error_cause`).
+//! virtual time), a run-time error, the result rule (a port named like an error left with
+//! an empty `error_cause`), and the user's properties (the engine ends a run that breaks one
+//! with an error of kind `property`).
 
 use crate::engine::{place, Snapshot};
 use crate::program::{NodeKind, Program};
 use crate::source::{Part, Place};
-use crate::trace::{seconds, End};
+use crate::trace::{seconds, End, ErrorKind};
 use crate::value::Value;
 use crate::world::World;
 
@@ -14,6 +15,8 @@ pub enum Kind {
     Hang,
     Error,
     Result,
+    /// A `[[property]]` of the world or the test does not hold.
+    Property,
 }
 
 impl Kind {
@@ -22,6 +25,7 @@ impl Kind {
             Kind::Hang => "hang",
             Kind::Error => "error",
             Kind::Result => "result",
+            Kind::Property => "property",
         }
     }
 }
@@ -65,6 +69,22 @@ pub fn of_end(
     time_ms: u64,
 ) -> Option<Finding> {
     match end {
+        End::Error(error) if error.kind == ErrorKind::Property => Some(Finding {
+            kind: Kind::Property,
+            message: error.message.clone(),
+            state: error.state.clone(),
+            place: error.place.clone(),
+            waits: Vec::new(),
+            // One report per property, whenever and however it broke.
+            identity: format!(
+                "property {}",
+                error
+                    .place
+                    .as_ref()
+                    .map(|p| p.to_string())
+                    .unwrap_or_default()
+            ),
+        }),
         End::Error(error) => Some(Finding {
             kind: Kind::Error,
             message: error.message.clone(),

@@ -18,6 +18,7 @@ pub fn of(snapshot: &Snapshot) -> u64 {
     for instance in &snapshot.instances {
         instance_hash(instance, &mut hasher);
     }
+    snapshot.properties_met.hash(&mut hasher);
     hasher.finish()
 }
 

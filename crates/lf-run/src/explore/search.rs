@@ -143,8 +143,9 @@ fn advance(runner: &mut Runner, tally: &mut Tally, bounds: &Bounds) -> Advance {
         if runner.end().is_some() {
             break Advance::Ended;
         }
+        // `advance` skips idle steps exactly (`engine::idle`): a search runs as `lfc run` does.
         let events = if started(runner.snapshot()) {
-            runner.step()
+            runner.advance()
         } else {
             runner.start()
         };

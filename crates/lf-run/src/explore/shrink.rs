@@ -43,7 +43,11 @@ pub fn replay(setup: &Setup, pins: &[Decision]) -> Result<Replay, RunError> {
     };
     let mut first = true;
     while runner.end().is_none() {
-        let events = if first { runner.start() } else { runner.step() };
+        let events = if first {
+            runner.start()
+        } else {
+            runner.advance()
+        };
         first = false;
         let step_start = trace.len();
         trace.extend(events);
