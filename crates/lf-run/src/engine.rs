@@ -1807,6 +1807,7 @@ fn native_call(
             .unwrap_or(Reply {
                 delay_ms: 0,
                 outcome: Outcome::Success(Value::Nil),
+                latest_ms: None,
             })),
         Some(OperationSource::Lua(h)) => {
             let t = Value::Number(now_ms(lua)? as f64 / 1000.0);
@@ -1943,6 +1944,7 @@ fn reply_from(value: &Value, service: &str, operation: &str) -> Result<Reply, St
     Ok(Reply {
         delay_ms: (delay * 1000.0).round() as u64,
         outcome,
+        latest_ms: None,
     })
 }
 

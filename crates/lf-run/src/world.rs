@@ -103,8 +103,12 @@ pub enum OperationSource {
 
 #[derive(Clone, PartialEq, Debug)]
 pub struct Reply {
+    /// The delay runs use (a range's `min`).
     pub delay_ms: u64,
     pub outcome: Outcome,
+    /// `delay = { min, max }`: the latest the reply may come (`lfc explore` tries both ends);
+    /// `None`: exactly `delay_ms`.
+    pub latest_ms: Option<u64>,
 }
 
 #[derive(Clone, PartialEq, Debug)]
@@ -235,7 +239,7 @@ pub struct TimedValue {
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct OperationDef {
-    delay: Option<f64>,
+    delay: Option<DelayDef>,
     success: Option<toml::Value>,
     error: Option<toml::Value>,
     replies: Option<Vec<Spanned<ReplyDef>>>,
@@ -245,9 +249,17 @@ pub struct OperationDef {
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct ReplyDef {
-    delay: Option<f64>,
+    delay: Option<DelayDef>,
     success: Option<toml::Value>,
     error: Option<toml::Value>,
+}
+
+/// `delay = 0.5`, or `delay = { min = 0.2, max = 2 }`.
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(untagged)]
+pub enum DelayDef {
+    Seconds(f64),
+    Range { min: f64, max: f64 },
 }
 
 #[derive(Deserialize, Debug)]
@@ -532,7 +544,7 @@ fn reply(
     text: &TomlText,
     offset: usize,
     key: &str,
-    delay: Option<f64>,
+    delay: Option<DelayDef>,
     success: Option<toml::Value>,
     error: Option<toml::Value>,
 ) -> Result<Reply, WorldError> {
@@ -541,9 +553,26 @@ fn reply(
         0 => Outcome::Success(value(text, offset, success)?),
         _ => Outcome::Error(value(text, offset, error)?),
     };
+    let (delay_ms, latest_ms) = match delay.unwrap_or(DelayDef::Seconds(0.0)) {
+        DelayDef::Seconds(seconds) => (millis(text, offset, "delay", seconds)?, None),
+        DelayDef::Range { min, max } => {
+            let (min, max) = (
+                millis(text, offset, "delay.min", min)?,
+                millis(text, offset, "delay.max", max)?,
+            );
+            if min > max {
+                return Err(text.error(
+                    offset,
+                    format!("`{key}.delay`: `min` is greater than `max`"),
+                ));
+            }
+            (min, Some(max))
+        }
+    };
     Ok(Reply {
-        delay_ms: millis(text, offset, "delay", delay.unwrap_or(0.0))?,
+        delay_ms,
         outcome,
+        latest_ms,
     })
 }
 

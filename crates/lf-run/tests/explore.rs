@@ -122,6 +122,83 @@ fn a_race_between_a_timeout_and_a_late_reply_is_found_through_the_delays() {
     assert!(clean.violations.is_empty(), "{}", summary(&clean));
 }
 
+#[test]
+fn a_reply_in_the_same_step_as_a_competing_timer_is_tried() {
+    // Only a reply seen in the very step the timer fires leaves through `done` with the
+    // timer's result already set (actions run before ports): a tie none of the fixed delays
+    // (0.5 s, at once, 6 s) gives, found because the 6 s reply lost to the timer.
+    let world = r#"
+[operations.arm.move]
+delay = 0.5
+success = {}
+[explore]
+fail = false
+error_cause = false
+[[property]]
+never = 'child("wait").port("done") and child("wait").result ~= nil and child("wait").result.expired'
+"#;
+    let report = explore_with(&setup(&[RACE], world, 30_000), 1);
+    assert_eq!(kinds(&report), vec![Kind::Property], "{}", summary(&report));
+    let [decision] = report.violations[0].decisions() else {
+        panic!("{}", summary(&report));
+    };
+    let Alternative::Reply(reply) = &decision.chosen else {
+        panic!("{decision:?}");
+    };
+    // The timer fires in the first step past 2 s: 2.001 s after the call in step 0.
+    assert_eq!(reply.delay_ms, 2_001, "{}", summary(&report));
+    // The reply one step earlier is tried as well, and is fine.
+    let pinned = |delay_ms| {
+        let mut d = decision.clone();
+        d.chosen = Alternative::Reply(Reply {
+            delay_ms,
+            outcome: reply.outcome.clone(),
+            latest_ms: None,
+        });
+        d
+    };
+    let setup = setup(&[RACE], world, 30_000);
+    let before = shrink::replay(&setup, &[pinned(2_000)]).expect("replays");
+    assert!(before.finding.is_none(), "{:?}", before.finding);
+    let tie = shrink::replay(&setup, &[pinned(2_001)]).expect("replays");
+    assert_eq!(tie.finding.map(|f| f.kind), Some(Kind::Property));
+}
+
+#[test]
+fn a_delay_range_runs_at_its_min_and_is_explored_at_both_ends() {
+    let world = |max: &str| {
+        format!("[operations.arm.move]\ndelay = {{ min = 0.5, max = {max} }}\nsuccess = {{}}\n[explore]\nfail = false\n")
+    };
+    // Past the 2 s timer: the timeout path (its empty error cause) is found.
+    let report = explore_with(&setup(&[RACE], &world("3"), 30_000), 1);
+    assert_eq!(kinds(&report), vec![Kind::Result], "{}", summary(&report));
+    // A range that ends before the timer: nothing to find (no 0 s or 6 s reply either).
+    let clean = explore_with(&setup(&[RACE], &world("1.5"), 30_000), 1);
+    assert!(clean.violations.is_empty(), "{}", summary(&clean));
+    assert_eq!(clean.runs, 2, "min and max: {}", summary(&clean));
+    // A run takes the min.
+    let w = lf_run::World::parse(Path::new("w.toml"), &world("3")).expect("parses");
+    let Some(lf_run::world::OperationSource::Replies(replies)) =
+        w.operations.get(&("arm".to_string(), "move".to_string()))
+    else {
+        panic!()
+    };
+    assert_eq!(
+        (replies[0].delay_ms, replies[0].latest_ms),
+        (500, Some(3_000))
+    );
+    let error = lf_run::World::parse(
+        Path::new("w.toml"),
+        "[operations.arm.move]\ndelay = { min = 2, max = 1 }\nsuccess = {}\n",
+    )
+    .expect_err("min > max")
+    .to_string();
+    assert!(
+        error.starts_with("w.toml:1:1:") && error.contains("`min` is greater than `max`"),
+        "{error}"
+    );
+}
+
 /// The error path reads a result the failed child never set.
 const ERROR_PATH: &str = r#"m {
   port Success child("grip").port("ok")
@@ -231,7 +308,13 @@ const MOVE_THEN_GRASP: &str = r#"m {
 fn shrinking_drops_choices_that_do_not_matter_and_simplifies_the_rest() {
     let world = format!("{GRASP_WORLD}\n[operations.arm.move]\ndelay = 1\nsuccess = {{}}\n");
     let setup = setup(&[MOVE_THEN_GRASP], &world, 5_000);
-    let reply = |delay_ms, outcome| Alternative::Reply(Reply { delay_ms, outcome });
+    let reply = |delay_ms, outcome| {
+        Alternative::Reply(Reply {
+            delay_ms,
+            outcome,
+            latest_ms: None,
+        })
+    };
     let empty = Value::Struct(Vec::new());
     let failed = Value::String("no".into());
     let decisions = vec![

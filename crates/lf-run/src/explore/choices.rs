@@ -2,7 +2,10 @@
 //! into a snapshot.
 //!
 //! ```text
-//! operation call (reply r, delay d)  → {r, error e…} × {d, 0, 10·d + 1 s}   (nominal first)
+//! operation call (reply r, delay d)  → {r, error e…} × {d, 0, 10·d + 1 s}   (nominal first;
+//!                                       a timer that beats the late reply adds the steps
+//!                                       just before it and at it)
+//! delay = {min, max}                   → {r, error e…} × {min, max}  (and the timers' steps)
 //! stub (port p, after a)             → {p, the linked machine's ports…} × {a, 0}
 //! ```
 //!
@@ -104,8 +107,10 @@ pub struct Choices {
 }
 
 /// The default extra delays: at once, and late (ten times the world's, plus a second, but
-/// within nine tenths of the time left before `max_time_ms`), so that a reply can come before
-/// or after timers that compete with it.
+/// within nine tenths of the time left before `max_time_ms`). When a timer beats the late
+/// reply, the search adds the reply just before the timer's step and in it
+/// (`search::Watch`). (Later replies by default cost too much: timers polled with `os.clock`
+/// keep idle steps from being skipped; `[explore] delays` reaches them.)
 pub fn default_delays(nominal_ms: u64, left_ms: u64) -> Vec<u64> {
     let late = nominal_ms
         .saturating_mul(10)
@@ -149,8 +154,10 @@ impl Choices {
         let extra = own
             .and_then(|o| o.delays_ms.clone())
             .or_else(|| spec.delays_ms.clone())
-            .unwrap_or_else(|| {
-                default_delays(nominal.delay_ms, self.max_time_ms.saturating_sub(step))
+            .unwrap_or_else(|| match nominal.latest_ms {
+                // A range: its two ends (and, found on the way, the competing timers' steps).
+                Some(latest) => vec![latest],
+                None => default_delays(nominal.delay_ms, self.max_time_ms.saturating_sub(step)),
             });
         let delays = unique(std::iter::once(nominal.delay_ms).chain(extra));
         let mut outcomes = vec![nominal.outcome.clone()];
@@ -163,6 +170,7 @@ impl Choices {
                 let reply = Reply {
                     delay_ms: *delay_ms,
                     outcome: outcome.clone(),
+                    latest_ms: None,
                 };
                 if !replies.contains(&reply) {
                     replies.push(reply);

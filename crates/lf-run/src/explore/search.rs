@@ -47,6 +47,24 @@ pub(crate) struct Frame {
     snapshot: Snapshot,
     decisions: Vec<Decision>,
     depth: usize,
+    /// Late replies of this frame's last step, watched for a timer that beats them.
+    watches: Vec<Watch>,
+}
+
+/// A reply delayed past the world's (`late`, a range's `max`): when its call is dropped before
+/// it arrives (a timer fired and the state was left), the replies just before that step and in
+/// it (a tie the ports' order decides) are the points that matter, and become frames too.
+#[derive(Clone)]
+struct Watch {
+    node: NodeId,
+    service: String,
+    operation: String,
+    /// The step of the call and the step the late reply would be seen in.
+    call_step: u64,
+    reply_step: u64,
+    /// The frame's snapshot before it ran, and which of its decisions is this reply's.
+    start: Snapshot,
+    decision: usize,
 }
 
 /// What a (part of a) search saw.
@@ -136,8 +154,15 @@ fn started(snapshot: &Snapshot) -> bool {
         || snapshot.end.is_some()
 }
 
-/// Steps until the run ends or meets choice points.
-fn advance(runner: &mut Runner, tally: &mut Tally, bounds: &Bounds) -> Advance {
+/// Steps until the run ends or meets choice points; a watched call dropped on the way gives
+/// its timer's step.
+fn advance(
+    runner: &mut Runner,
+    tally: &mut Tally,
+    bounds: &Bounds,
+    watches: &mut Vec<Watch>,
+    timers: &mut Vec<(Watch, u64)>,
+) -> Advance {
     let mut since_clock = 0;
     let outcome = loop {
         if runner.end().is_some() {
@@ -151,6 +176,9 @@ fn advance(runner: &mut Runner, tally: &mut Tally, bounds: &Bounds) -> Advance {
         };
         tally.steps += 1;
         tally.observe(&events);
+        if !watches.is_empty() {
+            watch(runner.snapshot(), watches, timers);
+        }
         let points = choices::effective(runner.take_choice_points());
         if runner.end().is_some() {
             break Advance::Ended;
@@ -170,6 +198,73 @@ fn advance(runner: &mut Runner, tally: &mut Tally, bounds: &Bounds) -> Advance {
         .reached_states
         .extend(runner.snapshot().ever_active.iter().copied());
     outcome
+}
+
+/// Moves each watch whose call was dropped before its reply into `timers`, with that step;
+/// drops the watches whose reply came.
+fn watch(snapshot: &Snapshot, watches: &mut Vec<Watch>, timers: &mut Vec<(Watch, u64)>) {
+    let step = snapshot.step;
+    watches.retain(|w| {
+        if step >= w.reply_step {
+            return false;
+        }
+        let instance = &snapshot.instances[w.node.index()];
+        let waiting = instance.active
+            && instance.operations.iter().any(|o| {
+                o.service == w.service && o.operation == w.operation && o.reply_step == w.reply_step
+            });
+        if !waiting {
+            timers.push((w.clone(), step));
+        }
+        waiting
+    });
+}
+
+/// The frames a timer found by `watch` adds: the late reply seen one step before the timer's
+/// step, and in it.
+fn timer_frames(
+    frame_decisions: &[Decision],
+    depth: usize,
+    found: Vec<(Watch, u64)>,
+    step_ms: u64,
+    visited: &mut HashSet<u64>,
+    tally: &mut Tally,
+) -> Vec<Frame> {
+    let mut frames = Vec::new();
+    for (watch, timer_step) in found {
+        for seen in [timer_step.saturating_sub(1), timer_step] {
+            if seen <= watch.call_step || seen >= watch.reply_step {
+                continue;
+            }
+            let mut snapshot = watch.start.clone();
+            let instance = &mut snapshot.instances[watch.node.index()];
+            let Some(call) = instance
+                .operations
+                .iter_mut()
+                .find(|o| o.service == watch.service && o.operation == watch.operation)
+            else {
+                continue;
+            };
+            call.reply_step = seen;
+            call.reply.delay_ms = (seen - watch.call_step) * step_ms;
+            let reply = call.reply.clone();
+            let mut decisions = frame_decisions.to_vec();
+            if let Some(decision) = decisions.get_mut(watch.decision) {
+                decision.chosen = Alternative::Reply(reply);
+            }
+            if !visited.insert(super::hash::of(&snapshot)) {
+                continue;
+            }
+            tally.states += 1;
+            frames.push(Frame {
+                snapshot,
+                decisions,
+                depth,
+                watches: Vec::new(),
+            });
+        }
+    }
+    frames
 }
 
 /// The children of `frame` at `points`, in search order (the world's nominal way first).
@@ -206,6 +301,7 @@ fn branch(
         let mut snapshot = base.clone();
         let mut decisions = frame.decisions.clone();
         let mut applies = true;
+        let mut late = Vec::new();
         for (i, choice) in combination.iter().enumerate() {
             if *choice == 0 {
                 continue;
@@ -214,6 +310,29 @@ fn branch(
             if !choices::apply(&mut snapshot, &points[i], alternative, step_ms) {
                 applies = false;
                 break;
+            }
+            if let (
+                ChoicePoint::Operation {
+                    node,
+                    service,
+                    operation,
+                    step,
+                    ..
+                },
+                Alternative::Reply(reply),
+                Alternative::Reply(world),
+            ) = (&points[i], alternative, &nominal[i])
+            {
+                if reply.delay_ms > world.delay_ms {
+                    late.push((
+                        *node,
+                        service.clone(),
+                        operation.clone(),
+                        *step,
+                        crate::engine::arrival_step(*step, reply.delay_ms, step_ms),
+                        decisions.len(),
+                    ));
+                }
             }
             let (key, state, step) = choices::key(program, &points[i]);
             decisions.push(Decision {
@@ -228,10 +347,25 @@ fn branch(
             continue;
         }
         tally.states += 1;
+        let watches = late
+            .into_iter()
+            .map(
+                |(node, service, operation, call_step, reply_step, decision)| Watch {
+                    node,
+                    service,
+                    operation,
+                    call_step,
+                    reply_step,
+                    start: snapshot.clone(),
+                    decision,
+                },
+            )
+            .collect();
         children.push(Frame {
             snapshot,
             decisions,
             depth: frame.depth + 1,
+            watches,
         });
     }
     children
@@ -291,9 +425,13 @@ fn visit(
         snapshot,
         decisions,
         depth,
+        mut watches,
     } = frame;
     runner.restore(snapshot);
-    match advance(runner, tally, bounds) {
+    let mut timers = Vec::new();
+    let outcome = advance(runner, tally, bounds, &mut watches, &mut timers);
+    let mut extra = timer_frames(&decisions, depth, timers, runner.step_ms(), visited, tally);
+    match outcome {
         Advance::Ended => {
             tally.runs += 1;
             tally.longest_ms = tally.longest_ms.max(runner.time_ms());
@@ -309,17 +447,18 @@ fn visit(
                     tally.add(finding, &decisions, 1);
                 }
             }
-            Some(Vec::new())
+            Some(extra)
         }
         Advance::Branch(points) => {
             let frame = Frame {
                 snapshot: Snapshot::default(),
                 decisions,
                 depth,
+                watches: Vec::new(),
             };
-            Some(branch(
-                setup, runner, &points, &frame, visited, tally, bounds,
-            ))
+            let mut children = branch(setup, runner, &points, &frame, visited, tally, bounds);
+            children.append(&mut extra);
+            Some(children)
         }
         Advance::Stopped => None,
     }
@@ -370,6 +509,7 @@ pub fn search(setup: &Setup, bounds: &Bounds) -> Result<Tally, RunError> {
         snapshot: runner.snapshot().clone(),
         decisions: Vec::new(),
         depth: 0,
+        watches: Vec::new(),
     }]);
     // The prelude, breadth-first, until there are enough subtrees.
     while queue.len() < SPLIT {

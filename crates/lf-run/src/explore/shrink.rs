@@ -137,6 +137,7 @@ fn simpler(decision: &Decision) -> Option<Alternative> {
             Some(Alternative::Reply(Reply {
                 delay_ms: nominal.delay_ms,
                 outcome: chosen.outcome.clone(),
+                latest_ms: None,
             }))
         }
         (Alternative::Stub(nominal), Alternative::Stub(chosen))
