@@ -1,6 +1,7 @@
 //! Property test: random clean machines from lf-gen with a random world never panic the
 //! runner, two runs with the same inputs give identical traces, and so do runs with and
-//! without the memo and with and without idle-step skipping.
+//! without the memo and with and without idle-step skipping; every counterexample that
+//! `lfc explore --write-tests` writes for them fails under `lfc test` as it was found.
 
 mod support;
 
@@ -117,4 +118,88 @@ proptest! {
         prop_assert_eq!(&lines, &stepped.1);
         prop_assert_eq!(runner.snapshot().step, stepped.2);
     }
+}
+
+/// Explores a generated machine in a random world (kept small), writes each violation as a
+/// test next to the world and runs it as `lfc test` does: it must fail the same way.
+fn written_tests_reproduce(seed: u64, size: usize) -> Result<usize, TestCaseError> {
+    use lf_run::explore::{self, Config, Setup};
+    use std::sync::Arc;
+    let source = lf_gen::clean_state_machine("generated", size, seed);
+    let name = source
+        .trim_start()
+        .split([' ', '{'])
+        .next()
+        .unwrap_or("")
+        .to_string();
+    let world_text = random_world(seed ^ 0x5EED);
+    let dir = std::env::temp_dir().join(format!("lfc-explore-prop-{}-{seed}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let world_path = dir.join("world.toml");
+    std::fs::write(&world_path, &world_text).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let world = support::world(&world_text);
+    let sources = support::Sources::new(&[&source], &world);
+    let program = lf_run::Program::build(&name, &sources).expect("program builds");
+    // The default limits, as the written test runs with them.
+    let setup = Setup::new(
+        Arc::new(program),
+        Arc::new(world),
+        lf_run::Value::Nil,
+        explore::stub_interfaces(&sources, &support::world(&world_text)),
+        options().max_time_ms,
+    );
+    let config = Config {
+        depth: 4,
+        budget: std::time::Duration::from_secs(5),
+        jobs: 1,
+        max_states: 400,
+    };
+    let report = explore::explore(&setup, &config).expect("the search runs");
+    let origin = explore::tests::Origin {
+        machine: &name,
+        parameter: &lf_run::Value::Nil,
+        world: Some(&world_path),
+        max_time_ms: options().max_time_ms,
+    };
+    for (i, violation) in report.violations.iter().enumerate() {
+        let text = explore::tests::test_file(violation, i + 1, &origin, &dir);
+        let path = dir.join(format!("written-{}.toml", i + 1));
+        let cases = lf_run::testing::parse_file(&path, &text)
+            .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(cases.len(), 1);
+        let case = &cases[0];
+        let program =
+            lf_run::Program::build(&name, &support::Sources::new(&[&source], &case.world))
+                .expect("program builds");
+        let result = lf_run::testing::run(case, program, false);
+        let kind = violation.finding.kind.name();
+        prop_assert!(
+            result
+                .failures
+                .iter()
+                .any(|f| f.contains(&format!("lfc explore's {kind} check"))),
+            "the written test does not fail as `{kind}`: {:?}\n{text}",
+            result.failures
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(report.violations.len())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn every_written_counterexample_fails_under_lfc_test(seed in any::<u64>(), size in 1_500usize..4_000) {
+        written_tests_reproduce(seed, size)?;
+    }
+}
+
+/// The property above is not vacuous: generated machines in random worlds do break.
+#[test]
+fn generated_machines_give_counterexamples_to_reproduce() {
+    let found: usize = (0..12u64)
+        .map(|seed| written_tests_reproduce(seed * 7919, 2_500).expect("reproduces"))
+        .sum();
+    assert!(found >= 3, "only {found} counterexamples in 12 machines");
 }
