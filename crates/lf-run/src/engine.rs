@@ -115,6 +115,9 @@ pub struct Snapshot {
     pub ever_active: BTreeSet<NodeId>,
     /// Per world property: whether its `eventually` target was reached ([`properties`]).
     pub properties_met: Vec<bool>,
+    /// Events whose source is one of `[explore.events]`'s alternatives (an index into them)
+    /// instead of the world's own: chosen by `lfc explore` before the run starts.
+    pub event_variants: BTreeMap<(String, String), usize>,
 }
 
 /// The mutable part of a run during a step.
@@ -950,18 +953,22 @@ impl Runner {
             return false;
         };
         let (host, shared) = (&self.host, &*self.shared);
-        let step = self.state.snapshot.step;
+        let snapshot = &self.state.snapshot;
         let handler =
             |chunk: &str, inputs: &[(&str, Value)]| world_handler(host, shared, chunk, inputs);
         let mut same_event = |key: &EventKey, value: &Value| {
-            event_value(shared, step, &key.0, &key.1, &handler).is_ok_and(|(_, now)| *now == *value)
+            event_value(shared, snapshot, &key.0, &key.1, &handler)
+                .is_ok_and(|(_, now)| *now == *value)
         };
         if !memo::unchanged(memo, shared, &self.state, id, &mut same_event) {
             return false;
         }
         for access in &memo.accesses {
             match access {
-                Access::Event { key, value } => self.state.reads.event(shared, key, value),
+                Access::Event { key, value } => {
+                    let snapshot = &self.state.snapshot;
+                    self.state.reads.event(shared, snapshot, key, value)
+                }
                 Access::Time { .. } => self.state.reads.clock = true,
                 _ => {}
             }
@@ -1378,8 +1385,8 @@ fn read_event(
     event: &str,
     handler: HandlerFn<'_>,
 ) -> Result<Value, String> {
-    let (key, value) = event_value(shared, state.snapshot.step, service, event, handler)?;
-    state.reads.event(shared, key, &value);
+    let (key, value) = event_value(shared, &state.snapshot, service, event, handler)?;
+    state.reads.event(shared, &state.snapshot, key, &value);
     emit_event_read(shared, state, node, key, &value);
     if let Some(tape) = &mut state.tape {
         tape.push(Access::Event {
@@ -1394,7 +1401,7 @@ fn read_event(
 /// nothing is recorded.
 fn event_value<'s>(
     shared: &'s Shared,
-    step: u64,
+    snapshot: &Snapshot,
     service: &str,
     event: &str,
     handler: HandlerFn<'_>,
@@ -1404,7 +1411,8 @@ fn event_value<'s>(
             "the world does not define event `{event}` of service `{service}`"
         ));
     };
-    let time_ms = step * shared.step_ms;
+    let source = event_source(shared, snapshot, key, source);
+    let time_ms = snapshot.step * shared.step_ms;
     let value = match source {
         EventSource::Constant(value) => Cow::Borrowed(value),
         EventSource::Timeline(points) => points
@@ -1435,6 +1443,21 @@ fn event_value<'s>(
         }
     }
     Ok((key, value))
+}
+
+/// The source of event `key` in this run: an `[explore.events]` alternative when the explorer
+/// chose one, else the world's own.
+fn event_source<'s>(
+    shared: &'s Shared,
+    snapshot: &Snapshot,
+    key: &EventKey,
+    own: &'s EventSource,
+) -> &'s EventSource {
+    snapshot
+        .event_variants
+        .get(key)
+        .and_then(|i| shared.world.explore.events.get(key)?.get(*i))
+        .unwrap_or(own)
 }
 
 /// The trace's event for the first read of an event in the run.

@@ -52,6 +52,9 @@ pub struct ExploreSpec {
     pub error_cause: Option<bool>,
     pub operations: BTreeMap<(String, String), OperationChoices>,
     pub stubs: BTreeMap<String, StubChoices>,
+    /// `[explore.events.S.E] alternatives`: other sources of an event the search tries
+    /// (one is chosen for the whole run, before it starts).
+    pub events: BTreeMap<(String, String), Vec<EventSource>>,
 }
 
 impl ExploreSpec {
@@ -84,7 +87,7 @@ pub struct StubChoices {
     pub earlier: Option<bool>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum EventSource {
     Constant(Value),
     /// Values from given times on (milliseconds, sorted); `nil` before the first.
@@ -148,7 +151,7 @@ pub struct StubEnd {
 }
 
 /// A Lua handler of the world.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Handler {
     pub code: String,
     /// Chunk name: `=world:events.arm.state`.
@@ -195,6 +198,15 @@ pub struct ExploreDef {
     operations: BTreeMap<String, BTreeMap<String, Spanned<OperationChoiceDef>>>,
     #[serde(default)]
     stubs: BTreeMap<String, Spanned<StubChoiceDef>>,
+    #[serde(default)]
+    events: BTreeMap<String, BTreeMap<String, Spanned<EventChoiceDef>>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct EventChoiceDef {
+    /// Each as an `[events.S.E]` table: `value`, `at` or `lua`.
+    alternatives: Vec<Spanned<EventDef>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -413,6 +425,39 @@ impl World {
                         delays_ms,
                     },
                 );
+            }
+        }
+        for (service, events) in def.events {
+            for (event, choice) in events {
+                let at = choice.span().start;
+                let key = format!("explore.events.{service}.{event}");
+                let pair = (service.clone(), event);
+                if !self.events.contains_key(&pair) {
+                    return Err(text.error(
+                        at,
+                        format!(
+                            "`{key}`: the world does not define event `{}` of service `{service}`",
+                            pair.1
+                        ),
+                    ));
+                }
+                let choice = choice.into_inner();
+                if choice.alternatives.is_empty() {
+                    return Err(text.error(at, format!("`{key}.alternatives` is empty")));
+                }
+                let mut sources = Vec::new();
+                for def in choice.alternatives {
+                    let at = def.span().start;
+                    let source = event_source(text, &format!("{key}.alternatives"), def)?;
+                    if matches!(source, EventSource::Lua(_)) {
+                        return Err(text.error(
+                            at,
+                            format!("`{key}.alternatives`: give `value` or `at` (a Lua handler is the world's own source only)"),
+                        ));
+                    }
+                    sources.push(source);
+                }
+                self.explore.events.insert(pair, sources);
             }
         }
         for (machine, choice) in def.stubs {

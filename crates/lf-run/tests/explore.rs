@@ -199,6 +199,73 @@ fn a_delay_range_runs_at_its_min_and_is_explored_at_both_ends() {
     );
 }
 
+#[test]
+fn an_alternative_event_source_is_tried_for_the_whole_run_and_written_into_the_test() {
+    let machine = r#"m {
+  port Success child("wait").port("open")
+  --> wait {
+    port open service("cell").event("door") ~= nil and service("cell").event("door").open
+  }
+}"#;
+    let world = r#"
+[events.cell.door]
+value = { open = true }
+[explore.events.cell.door]
+alternatives = [{ at = [{ t = 0, value = { open = false } }, { t = 1, value = { open = true } }] }, { value = { open = false } }]
+"#;
+    let setup = setup(&[machine], world, 5_000);
+    let report = explore_with(&setup, 1);
+    assert_eq!(kinds(&report), vec![Kind::Hang], "{}", summary(&report));
+    assert_eq!(
+        report.runs,
+        3,
+        "the world's source and both alternatives: {}",
+        summary(&report)
+    );
+    let [decision] = report.violations[0].decisions() else {
+        panic!("{}", summary(&report));
+    };
+    assert!(
+        matches!(&decision.chosen, Alternative::Event(Some(1), _)),
+        "{decision:?}"
+    );
+    assert!(
+        summary(&report).contains("event cell.door: alternative 2, value {\"open\":false}"),
+        "{}",
+        summary(&report)
+    );
+    // The written test pins the alternative and fails as the search found.
+    let origin = explore::tests::Origin {
+        machine: "m",
+        parameter: &Value::Nil,
+        world: None,
+        max_time_ms: 5_000,
+    };
+    let text = explore::tests::test_file(&report.violations[0], 1, &origin, Path::new("tests"));
+    assert!(
+        text.contains("[test.events.cell.door]\nvalue = { open = false }"),
+        "{text}"
+    );
+    let cases = lf_run::testing::parse_file(Path::new("tests/t.toml"), &text)
+        .unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let sources = Sources::new(&[machine], &cases[0].world);
+    let result = lf_run::testing::run(&cases[0], Program::build("m", &sources).unwrap(), false);
+    assert!(
+        result.failures.iter().any(|f| f.contains("hang")),
+        "{:?}\n{text}",
+        result.failures
+    );
+    // An alternative must name an event of the world, and cannot be Lua.
+    for (text, message) in [
+        ("[explore.events.cell.door]\nalternatives = [{ value = 1 }]\n", "does not define event `door`"),
+        ("[events.cell.door]\nvalue = 1\n[explore.events.cell.door]\nalternatives = [{ lua = 'return 1' }]\n", "give `value` or `at`"),
+        ("[events.cell.door]\nvalue = 1\n[explore.events.cell.door]\nalternatives = []\n", "is empty"),
+    ] {
+        let error = lf_run::World::parse(Path::new("w.toml"), text).expect_err(text).to_string();
+        assert!(error.contains(message) && error.starts_with("w.toml:"), "{error}");
+    }
+}
+
 /// The error path reads a result the failed child never set.
 const ERROR_PATH: &str = r#"m {
   port Success child("grip").port("ok")

@@ -10,7 +10,7 @@
 //! state outside the snapshot (a library table, `math.random`). `Runner::step` never skips
 //! (the debugger's unit); `Runner::advance` and `Runner::run` do.
 
-use super::{EventKey, Runner, Shared};
+use super::{EventKey, Runner, Shared, Snapshot};
 use crate::lua;
 use crate::value::Value;
 use crate::world::{EventSource, World};
@@ -25,12 +25,23 @@ pub(crate) struct Reads {
 }
 
 impl Reads {
-    pub(crate) fn event(&mut self, shared: &Shared, key: &EventKey, value: &Value) {
+    pub(crate) fn event(
+        &mut self,
+        shared: &Shared,
+        snapshot: &Snapshot,
+        key: &EventKey,
+        value: &Value,
+    ) {
         let from_handler = shared
             .events
             .get(&key.0)
             .and_then(|events| events.get(&key.1))
-            .is_some_and(|(_, source)| matches!(source, EventSource::Lua(_)));
+            .is_some_and(|(_, own)| {
+                matches!(
+                    super::event_source(shared, snapshot, key, own),
+                    EventSource::Lua(_)
+                )
+            });
         if from_handler && !self.handlers.iter().any(|(k, _)| k == key) {
             self.handlers.push((key.clone(), value.clone()));
         }
@@ -65,7 +76,8 @@ impl Runner {
             .shared
             .world
             .events
-            .values()
+            .iter()
+            .map(|(key, own)| super::event_source(&self.shared, snapshot, key, own))
             .filter_map(|source| match source {
                 EventSource::Timeline(points) => points
                     .iter()

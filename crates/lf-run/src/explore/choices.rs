@@ -15,7 +15,7 @@
 use crate::engine::{arrival_step, ChoicePoint, Snapshot};
 use crate::program::Program;
 use crate::value::Value;
-use crate::world::{OperationSource, Outcome, Reply, StubEnd, World};
+use crate::world::{EventSource, OperationSource, Outcome, Reply, StubEnd, World};
 use lf_model::model::{BaseType, Type};
 use std::collections::BTreeMap;
 
@@ -32,6 +32,11 @@ pub enum PointKey {
         state: String,
         step: u64,
     },
+    /// An event's source for the whole run (`[explore.events]`), chosen before it starts.
+    Event {
+        service: String,
+        event: String,
+    },
 }
 
 /// What happens at a choice point.
@@ -39,6 +44,8 @@ pub enum PointKey {
 pub enum Alternative {
     Reply(Reply),
     Stub(StubEnd),
+    /// `None`: the world's own source; `Some(i)`: `[explore.events]`'s alternative `i`.
+    Event(Option<usize>, EventSource),
 }
 
 /// A choice that differs from the world's nominal behaviour.
@@ -63,6 +70,7 @@ impl Decision {
                 call,
             } => format!("{service}.{operation} call {call}"),
             PointKey::Stub { state, .. } => format!("stub {state}"),
+            PointKey::Event { service, event } => format!("event {service}.{event}"),
         };
         format!(
             "{what}: {} (world: {})",
@@ -85,6 +93,70 @@ pub fn describe(alternative: &Alternative) -> String {
             end.port,
             crate::trace::seconds(end.after_ms)
         ),
+        Alternative::Event(index, source) => {
+            let which = index.map_or("the world's".to_string(), |i| {
+                format!("alternative {}", i + 1)
+            });
+            format!("{which}, {}", describe_source(source))
+        }
+    }
+}
+
+/// `value {…}` / `at 0 s: …, 2.5 s: …`.
+pub fn describe_source(source: &EventSource) -> String {
+    match source {
+        EventSource::Constant(value) => format!("value {value}"),
+        EventSource::Timeline(points) => format!(
+            "at {}",
+            points
+                .iter()
+                .map(|(t, v)| format!("{} s: {v}", crate::trace::seconds(*t)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        EventSource::Lua(_) => "its Lua handler".to_string(),
+    }
+}
+
+/// The run-long event choices of `world` (`[explore.events]`), in key order: each event's
+/// key, the world's own source and the alternatives.
+pub fn event_choices(world: &World) -> Vec<(PointKey, Vec<Alternative>)> {
+    world
+        .explore
+        .events
+        .iter()
+        .filter_map(|((service, event), alternatives)| {
+            let own = world.events.get(&(service.clone(), event.clone()))?;
+            let mut all = vec![Alternative::Event(None, own.clone())];
+            all.extend(
+                alternatives
+                    .iter()
+                    .enumerate()
+                    .map(|(i, source)| Alternative::Event(Some(i), source.clone())),
+            );
+            Some((
+                PointKey::Event {
+                    service: service.clone(),
+                    event: event.clone(),
+                },
+                all,
+            ))
+        })
+        .collect()
+}
+
+/// Puts an event choice into a snapshot that has not started.
+pub fn apply_event(snapshot: &mut Snapshot, key: &PointKey, alternative: &Alternative) {
+    if let (PointKey::Event { service, event }, Alternative::Event(index, _)) = (key, alternative) {
+        let key = (service.clone(), event.clone());
+        match index {
+            Some(i) => {
+                snapshot.event_variants.insert(key, *i);
+            }
+            None => {
+                snapshot.event_variants.remove(&key);
+            }
+        }
     }
 }
 

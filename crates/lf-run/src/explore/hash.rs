@@ -19,6 +19,7 @@ pub fn of(snapshot: &Snapshot) -> u64 {
         instance_hash(instance, &mut hasher);
     }
     snapshot.properties_met.hash(&mut hasher);
+    snapshot.event_variants.hash(&mut hasher);
     hasher.finish()
 }
 

@@ -167,6 +167,10 @@ fn alternative_json(alternative: &Alternative) -> Json {
             "after": seconds(end.after_ms),
             "result": end.result.to_json(),
         }),
+        Alternative::Event(index, source) => json!({
+            "alternative": index.map(|i| i + 1),
+            "source": super::choices::describe_source(source),
+        }),
     }
 }
 
@@ -183,6 +187,9 @@ pub fn violation_json(violation: &Violation) -> Json {
                     call,
                 } => json!({ "point": "call", "service": service, "operation": operation, "call": call }),
                 PointKey::Stub { .. } => json!({ "point": "stub" }),
+                PointKey::Event { service, event } => {
+                    json!({ "point": "event", "service": service, "event": event })
+                }
             };
             if let Some(object) = object.as_object_mut() {
                 object.insert("state".into(), json!(d.state));

@@ -500,17 +500,58 @@ fn subtree(
     tally
 }
 
+/// The first frames: one per combination of `[explore.events]` choices (the world's own
+/// sources first), before the run starts.
+fn starts(
+    setup: &Setup,
+    start: &Snapshot,
+    visited: &mut HashSet<u64>,
+    tally: &mut Tally,
+) -> Vec<Frame> {
+    let points = choices::event_choices(&setup.world);
+    let root = setup.program.root().path.clone();
+    let alternatives: Vec<Vec<Alternative>> = points.iter().map(|(_, a)| a.clone()).collect();
+    let mut frames = Vec::new();
+    for combination in combinations(&alternatives) {
+        let mut snapshot = start.clone();
+        let mut decisions = Vec::new();
+        for (i, choice) in combination.iter().enumerate() {
+            if *choice == 0 {
+                continue;
+            }
+            let (key, alternatives) = &points[i];
+            choices::apply_event(&mut snapshot, key, &alternatives[*choice]);
+            decisions.push(Decision {
+                key: key.clone(),
+                state: root.clone(),
+                step: 0,
+                nominal: alternatives[0].clone(),
+                chosen: alternatives[*choice].clone(),
+            });
+        }
+        if !visited.insert(super::hash::of(&snapshot)) {
+            continue;
+        }
+        if !decisions.is_empty() {
+            tally.states += 1;
+        }
+        frames.push(Frame {
+            snapshot,
+            decisions,
+            depth: 0,
+            watches: Vec::new(),
+        });
+    }
+    frames
+}
+
 /// The whole search.
 pub fn search(setup: &Setup, bounds: &Bounds) -> Result<Tally, RunError> {
     let mut runner = runner(setup)?;
     let mut tally = Tally::default();
     let mut visited = HashSet::new();
-    let mut queue = std::collections::VecDeque::from([Frame {
-        snapshot: runner.snapshot().clone(),
-        decisions: Vec::new(),
-        depth: 0,
-        watches: Vec::new(),
-    }]);
+    let mut queue: std::collections::VecDeque<Frame> =
+        starts(setup, runner.snapshot(), &mut visited, &mut tally).into();
     // The prelude, breadth-first, until there are enough subtrees.
     while queue.len() < SPLIT {
         let Some(frame) = queue.pop_front() else {

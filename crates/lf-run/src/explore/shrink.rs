@@ -41,6 +41,13 @@ pub fn replay(setup: &Setup, pins: &[Decision]) -> Result<Replay, RunError> {
         stubs: Vec::new(),
         finding: None,
     };
+    for pin in pins {
+        if matches!(pin.key, super::choices::PointKey::Event { .. }) {
+            choices::apply_event(&mut runner.state.snapshot, &pin.key, &pin.chosen);
+            replay.marks.push((0, choices::describe(&pin.chosen)));
+            replay.used.push(pin.clone());
+        }
+    }
     let mut first = true;
     while runner.end().is_none() {
         let events = if first {

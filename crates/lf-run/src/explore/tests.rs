@@ -125,6 +125,36 @@ pub fn test_file(violation: &Violation, n: usize, origin: &Origin, dir: &Path) -
             let _ = writeln!(out, "lua = {}", string(&lua));
         }
     }
+    for decision in &replay.used {
+        let (
+            super::choices::PointKey::Event { service, event },
+            super::choices::Alternative::Event(Some(_), source),
+        ) = (&decision.key, &decision.chosen)
+        else {
+            continue;
+        };
+        let _ = writeln!(out, "[test.events.{}.{}]", key(service), key(event));
+        match source {
+            crate::world::EventSource::Constant(value) => {
+                let _ = writeln!(out, "value = {}", inline(value));
+            }
+            crate::world::EventSource::Timeline(points) => {
+                let points: Vec<String> = points
+                    .iter()
+                    .map(|(t, v)| {
+                        format!(
+                            "{{ t = {}, value = {} }}",
+                            number(*t as f64 / 1000.0),
+                            inline(v)
+                        )
+                    })
+                    .collect();
+                let _ = writeln!(out, "at = [{}]", points.join(", "));
+            }
+            // Alternatives are never Lua (the world reader refuses them).
+            crate::world::EventSource::Lua(_) => {}
+        }
+    }
     let _ = writeln!(out, "[test.expect]");
     let _ = writeln!(out, "no_violation = true");
     out
