@@ -1,6 +1,6 @@
 // The debugger in VS Code: the descriptor factory that starts `lfc dap`, the configuration
-// provider (F5 without launch.json), the "Run | Debug state machine" code lens and commands
-// on a file's root state, and what a debug hover evaluates. The decisions live in launch.ts; this file only talks to `vscode`.
+// provider (F5 without launch.json), the "Run | Debug state machine | Explore" code lens and the
+// Run/Debug commands on a file's root state, and what a debug hover evaluates. The decisions live in launch.ts; this file only talks to `vscode`.
 import * as vscode from "vscode";
 import type { Settings } from "./cli";
 import { evaluatableExpression } from "./evaluatable";
@@ -53,7 +53,7 @@ export class LfcConfigurationProvider implements vscode.DebugConfigurationProvid
   }
 }
 
-/** "Run state machine | Debug state machine" above the root state of a `.lf` file. */
+/** "Run state machine | Debug state machine | Explore" above the root state of a `.lf` file. */
 export class RootStateCodeLens implements vscode.CodeLensProvider {
   provideCodeLenses(document: vscode.TextDocument): vscode.CodeLens[] {
     const root = rootState(document.getText());
@@ -62,6 +62,7 @@ export class RootStateCodeLens implements vscode.CodeLensProvider {
     return [
       new vscode.CodeLens(range, { title: "Run state machine", command: DEBUG_COMMAND_IDS.run, arguments: [document.uri] }),
       new vscode.CodeLens(range, { title: "Debug state machine", command: DEBUG_COMMAND_IDS.debug, arguments: [document.uri] }),
+      new vscode.CodeLens(range, { title: "Explore", command: DEBUG_COMMAND_IDS.explore, arguments: [document.uri] }),
     ];
   }
 }
@@ -75,23 +76,41 @@ export class LfEvaluatableExpressions implements vscode.EvaluatableExpressionPro
   }
 }
 
-/** Starts a session for a file (the lens's argument, else the active editor). */
-async function startStateMachine(noDebug: boolean, argument: unknown): Promise<boolean> {
+/** A `.lf` file to run, with the launch configuration the Run/Debug commands use for it. */
+export interface FileLaunch {
+  document: vscode.TextDocument;
+  folder: vscode.WorkspaceFolder | undefined;
+  config: LaunchConfiguration;
+}
+
+/**
+ * The file a command is for (the lens's argument, else the active editor) and its launch.json
+ * configuration (`launchForFile`), or undefined after an error naming `title`. Shared by Run,
+ * Debug and Explore, so that all three pick the same world, parameter and machine.
+ */
+export async function launchForCommand(title: string, argument: unknown, noDebug: boolean): Promise<FileLaunch | undefined> {
   const uri = argument instanceof vscode.Uri ? argument : vscode.window.activeTextEditor?.document.uri;
   const document = uri !== undefined ? await vscode.workspace.openTextDocument(uri) : undefined;
   if (document === undefined || document.languageId !== "lf" || document.uri.scheme !== "file") {
-    void vscode.window.showErrorMessage(`lfc: ${noDebug ? "Run" : "Debug"} state machine needs an open .lf file.`);
-    return false;
+    void vscode.window.showErrorMessage(`lfc: ${title} needs an open .lf file.`);
+    return undefined;
   }
   const root = rootState(document.getText());
   if (root === undefined) {
     void vscode.window.showErrorMessage(`${document.uri.fsPath} has no root state to run (see the Problems panel).`);
-    return false;
+    return undefined;
   }
   const folder = vscode.workspace.getWorkspaceFolder(document.uri);
   const configurations = vscode.workspace.getConfiguration("launch", folder?.uri).get<unknown[]>("configurations", []);
   const config = launchForFile(document.uri.fsPath, root.name, configurations, folder?.uri.fsPath, noDebug);
-  return vscode.debug.startDebugging(folder, config as vscode.DebugConfiguration, { noDebug });
+  return { document, folder, config };
+}
+
+/** Starts a session for a file (the lens's argument, else the active editor). */
+async function startStateMachine(noDebug: boolean, argument: unknown): Promise<boolean> {
+  const launch = await launchForCommand(`${noDebug ? "Run" : "Debug"} state machine`, argument, noDebug);
+  if (launch === undefined) return false;
+  return vscode.debug.startDebugging(launch.folder, launch.config as vscode.DebugConfiguration, { noDebug });
 }
 
 export function registerDebugger(host: DebuggerHost): vscode.Disposable[] {

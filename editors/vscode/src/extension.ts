@@ -7,6 +7,7 @@ import { serverEnvironment, type Invocation, type Settings } from "./cli";
 import { registerCommands, type Host } from "./commands";
 import { registerDebugger } from "./debugger";
 import { DIAGRAM_REQUEST, DiagramController, WebviewChannel, diagramHtml, makeNonce, type DiagramParams, type DiagramResult } from "./diagram";
+import { registerExplore } from "./explore";
 import { notFoundAdvice, resolveLfc, type Resolution } from "./resolve";
 import { TestExplorer } from "./testExplorer";
 
@@ -246,6 +247,14 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
       log: (line) => output.appendLine(line),
     }),
     new TestExplorer({ lfcPath, settings: readSettings, env: process.env }),
+    // Counterexamples go to the extension's storage for this workspace, not into the sources.
+    ...registerExplore({
+      lfcPath,
+      settings: readSettings,
+      env: process.env,
+      storageDirectory: () => (context.storageUri ?? context.globalStorageUri).fsPath,
+      log: (line) => output.appendLine(line),
+    }).disposables,
   );
   context.subscriptions.push(
     vscode.workspace.onDidChangeConfiguration((event) => {

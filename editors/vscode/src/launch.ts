@@ -8,10 +8,11 @@ import type { ActiveFile } from "./commands";
 /** The debug type of `contributes.debuggers` and of every `lf` launch configuration. */
 export const DEBUG_TYPE = "lf";
 
-/** The commands behind the code lens and the editor's run menu. */
+/** The commands behind the code lens and the editor's run menu (explore: src/explore.ts). */
 export const DEBUG_COMMAND_IDS = {
   run: "lfc.runStateMachine",
   debug: "lfc.debugStateMachine",
+  explore: "lfc.exploreStateMachine",
 } as const;
 
 /** A launch configuration of type `lf` (the attributes of `contributes.debuggers`). */
@@ -94,6 +95,13 @@ export function resolveLaunch(config: Partial<LaunchConfiguration>, active: Acti
   };
 }
 
+/** `${file}`, `${fileDirname}` and `${workspaceFolder}` in a launch attribute, as VS Code expands them. */
+export function expandVariables(value: string, file: string, workspaceFolder: string | undefined): string {
+  let result = value.split("${file}").join(file).split("${fileDirname}").join(path.dirname(file));
+  if (workspaceFolder !== undefined) result = result.split("${workspaceFolder}").join(workspaceFolder);
+  return result;
+}
+
 /**
  * The launch.json configuration to use for a file's code lens: the first `lf` launch whose
  * `program` is this file (so its world and parameter apply), else a plain one for the file.
@@ -107,8 +115,7 @@ export function launchForFile(
   noDebug: boolean,
 ): LaunchConfiguration {
   const expand = (value: string) => {
-    let result = value.split("${file}").join(file);
-    if (workspaceFolder !== undefined) result = result.split("${workspaceFolder}").join(workspaceFolder);
+    const result = expandVariables(value, file, workspaceFolder);
     return workspaceFolder !== undefined && !path.isAbsolute(result) ? path.join(workspaceFolder, result) : result;
   };
   for (const candidate of configurations) {

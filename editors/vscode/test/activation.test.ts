@@ -135,7 +135,13 @@ const fakeVscode = {
     ),
     registerDebugConfigurationProvider: () => disposable,
   },
-  languages: { registerCodeLensProvider: () => disposable, registerEvaluatableExpressionProvider: () => disposable },
+  languages: {
+    registerCodeLensProvider: () => disposable,
+    registerEvaluatableExpressionProvider: () => disposable,
+    registerCodeActionsProvider: () => disposable,
+    createDiagnosticCollection: () => ({ clear() {}, set() {}, dispose() {} }),
+  },
+  CodeActionKind: { QuickFix: "quickfix" },
   tests: {
     createTestController: (id: string) => {
       recorded.testControllers.push(id);
@@ -245,7 +251,9 @@ describe("extension activation", { skip: process.platform === "win32" }, () => {
       [
         "lfc.buildBundle",
         "lfc.checkWorkspace",
+        "lfc.debugCounterexample",
         "lfc.debugStateMachine",
+        "lfc.exploreStateMachine",
         "lfc.pushBundle",
         "lfc.restartServer",
         "lfc.runStateMachine",

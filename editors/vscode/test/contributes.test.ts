@@ -111,12 +111,16 @@ describe("contributes.debuggers", () => {
     );
   });
 
-  it("contributes the run and debug commands, on the editor's run menu", () => {
+  it("contributes the run, debug and explore commands, on the editor's run menu", () => {
     const commands = new Map((contributes.commands as { command: string; title: string }[]).map((c) => [c.command, c.title]));
     assert.equal(commands.get(DEBUG_COMMAND_IDS.run), "Run state machine");
     assert.equal(commands.get(DEBUG_COMMAND_IDS.debug), "Debug state machine");
+    assert.equal(commands.get(DEBUG_COMMAND_IDS.explore), "Explore this state machine");
     const run = (contributes.menus["editor/title/run"] as { command: string; when: string }[]).map((entry) => entry.command);
-    assert.deepEqual(run, [DEBUG_COMMAND_IDS.run, DEBUG_COMMAND_IDS.debug]);
+    assert.deepEqual(run, [DEBUG_COMMAND_IDS.run, DEBUG_COMMAND_IDS.debug, DEBUG_COMMAND_IDS.explore]);
+    assert.deepEqual(contributes.menus["editor/context"], [{ command: DEBUG_COMMAND_IDS.explore, when: "editorLangId == lf", group: "lfc@1" }]);
+    const palette = (contributes.menus.commandPalette as { command: string }[]).map((entry) => entry.command);
+    assert.ok(palette.includes(DEBUG_COMMAND_IDS.explore), "explore is in the Command Palette for lf files");
     for (const entry of contributes.menus.commandPalette as { command: string; when: string }[]) {
       assert.equal(entry.when, "editorLangId == lf", entry.command);
     }

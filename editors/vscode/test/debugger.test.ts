@@ -72,7 +72,7 @@ describe("the debugger in VS Code", () => {
     assert.match(recorded.errors[0], /Nothing to debug/);
   });
 
-  it("puts Run and Debug on the root state's name", () => {
+  it("puts Run, Debug and Explore on the root state's name", () => {
     const text = "-- comment\n\npick_and_place {\n  port Success true\n}\n";
     const lenses = recorded.codeLensProviders[0].provider.provideCodeLenses(document("/ws/p.lf", text)) as CodeLens[];
     assert.deepEqual(
@@ -80,6 +80,7 @@ describe("the debugger in VS Code", () => {
       [
         ["Run state machine", "lfc.runStateMachine", 2, 0, "pick_and_place".length],
         ["Debug state machine", "lfc.debugStateMachine", 2, 0, "pick_and_place".length],
+        ["Explore", "lfc.exploreStateMachine", 2, 0, "pick_and_place".length],
       ],
     );
     assert.equal((lenses[0].command.arguments?.[0] as Uri).fsPath, "/ws/p.lf");

@@ -1,5 +1,6 @@
-// A stand-in for the parts of the `vscode` module that debugger.ts and testExplorer.ts use:
-// debug registrations, code lenses, the testing API (controller, items, runs) and the workspace.
+// A stand-in for the parts of the `vscode` module that debugger.ts, testExplorer.ts and
+// explore.ts use: debug registrations, code lenses, the testing API (controller, items, runs),
+// diagnostics and code actions, progress notifications and the workspace.
 // It records what the extension does; `install()` makes `require("vscode")` return it.
 import Module from "node:module";
 import { join } from "node:path";
@@ -58,6 +59,50 @@ export class EvaluatableExpression {
     readonly range: Range,
     readonly expression?: string,
   ) {}
+}
+
+export class Diagnostic {
+  source: string | undefined;
+  code: string | number | undefined;
+  constructor(
+    readonly range: Range,
+    readonly message: string,
+    readonly severity: number,
+  ) {}
+}
+
+export const DiagnosticSeverity = { Error: 0, Warning: 1, Information: 2, Hint: 3 };
+
+export class CodeAction {
+  diagnostics: Diagnostic[] | undefined;
+  isPreferred: boolean | undefined;
+  command: { title: string; command: string; arguments?: unknown[] } | undefined;
+  constructor(
+    readonly title: string,
+    readonly kind: string,
+  ) {}
+}
+
+/** A DiagnosticCollection that keeps what was set, by file. */
+export class DiagnosticCollection {
+  readonly entries = new Map<string, Diagnostic[]>();
+  constructor(readonly name: string) {}
+  set(uri: Uri, diagnostics: Diagnostic[]) {
+    this.entries.set(uri.fsPath, diagnostics);
+  }
+  clear() {
+    this.entries.clear();
+  }
+  dispose() {
+    this.entries.clear();
+  }
+}
+
+/** A progress notification: its options, its reports, and a cancel button for the test. */
+export interface Progress {
+  options: { title?: string; cancellable?: boolean; location?: number };
+  reports: { message?: string }[];
+  cancel(): void;
 }
 
 export class DebugAdapterExecutable {
@@ -186,6 +231,11 @@ export interface Recorded {
   factories: Map<string, { createDebugAdapterDescriptor: Handler }>;
   providers: Map<string, { resolveDebugConfiguration: Handler }>;
   codeLensProviders: { selector: unknown; provider: { provideCodeLenses: Handler } }[];
+  codeActionProviders: { selector: unknown; provider: { provideCodeActions: Handler }; metadata: unknown }[];
+  diagnosticCollections: DiagnosticCollection[];
+  progress: Progress[];
+  infos: string[];
+  warnings: string[];
   expressionProviders: { selector: unknown; provider: { provideEvaluatableExpression: Handler } }[];
   started: { folder: unknown; config: Record<string, unknown>; options: unknown }[];
   errors: string[];
@@ -217,6 +267,11 @@ export function reset(): Recorded {
     factories: new Map(),
     providers: new Map(),
     codeLensProviders: [],
+    codeActionProviders: [],
+    diagnosticCollections: [],
+    progress: [],
+    infos: [],
+    warnings: [],
     expressionProviders: [],
     started: [],
     errors: [],
@@ -241,6 +296,11 @@ export const fakeVscode = {
   DebugAdapterExecutable,
   EvaluatableExpression,
   TestMessage,
+  Diagnostic,
+  DiagnosticSeverity,
+  CodeAction,
+  CodeActionKind: { QuickFix: "quickfix" },
+  ProgressLocation: { SourceControl: 1, Window: 10, Notification: 15 },
   TestRunProfileKind: { Run: 1, Debug: 2, Coverage: 3 },
   commands: {
     registerCommand: (id: string, handler: Handler) => (state.recorded.commands.set(id, handler), disposable),
@@ -264,6 +324,14 @@ export const fakeVscode = {
     registerEvaluatableExpressionProvider: (selector: unknown, provider: { provideEvaluatableExpression: Handler }) => (
       state.recorded.expressionProviders.push({ selector, provider }), disposable
     ),
+    registerCodeActionsProvider: (selector: unknown, provider: { provideCodeActions: Handler }, metadata: unknown) => (
+      state.recorded.codeActionProviders.push({ selector, provider, metadata }), disposable
+    ),
+    createDiagnosticCollection: (name: string) => {
+      const collection = new DiagnosticCollection(name);
+      state.recorded.diagnosticCollections.push(collection);
+      return collection;
+    },
   },
   tests: {
     createTestController: (id: string, label: string) => {
@@ -277,6 +345,25 @@ export const fakeVscode = {
       return state.activeEditor;
     },
     showErrorMessage: async (message: string) => void state.recorded.errors.push(message),
+    showWarningMessage: async (message: string) => void state.recorded.warnings.push(message),
+    showInformationMessage: async (message: string) => void state.recorded.infos.push(message),
+    withProgress: <T>(options: Progress["options"], task: (progress: object, token: object) => Promise<T>): Promise<T> => {
+      const listeners: Handler[] = [];
+      const token = {
+        isCancellationRequested: false,
+        onCancellationRequested: (listener: Handler) => (listeners.push(listener), disposable),
+      };
+      const entry: Progress = {
+        options,
+        reports: [],
+        cancel() {
+          token.isCancellationRequested = true;
+          listeners.forEach((listener) => listener());
+        },
+      };
+      state.recorded.progress.push(entry);
+      return task({ report: (value: { message?: string }) => entry.reports.push(value) }, token);
+    },
   },
   workspace: {
     get workspaceFolders() {
