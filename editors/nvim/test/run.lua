@@ -345,6 +345,8 @@ local ok, err = pcall(function()
     return false
   end, 50)
   check("vim.lsp.buf.signature_help() shows it in a floating window", shown ~= nil, tostring(shown))
+
+  dofile(here .. "/explore.lua")(check, timeout) -- :LfcExplore
 end)
 if not ok then check("test script ran to the end", false, tostring(err)) end
 finish()

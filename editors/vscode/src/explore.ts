@@ -315,7 +315,8 @@ export class Explorer implements vscode.CodeActionProvider {
   readonly diagnostics = vscode.languages.createDiagnosticCollection(EXPLORE_SOURCE);
   /** By explored program: a new search of a program replaces only its own findings. */
   private readonly results = new Map<string, Result>();
-  private readonly running = new Map<string, { kill(): unknown }>();
+  /** The searches under way, by program. */
+  private readonly running = new Map<string, { cancel(): void }>();
 
   constructor(private readonly host: ExploreHost) {}
 
@@ -334,10 +335,11 @@ export class Explorer implements vscode.CodeActionProvider {
     const file = target.document.uri.fsPath;
     const folder = target.folder?.uri.fsPath;
     const run = exploreRun(file, target.config, folder, this.testsDirectory(file));
-    // Counterexamples of an earlier search must not be mistaken for this one's.
+    // A search of the same program still running is superseded (it ends as cancelled), and the
+    // counterexamples of an earlier search must not be mistaken for this one's.
+    this.running.get(run.program)?.cancel();
     fs.rmSync(run.testsDirectory, { recursive: true, force: true });
     fs.mkdirSync(run.testsDirectory, { recursive: true });
-    this.running.get(run.program)?.kill();
     const name = path.basename(run.program);
     this.host.log(`Running ${lfc} ${run.args.join(" ")} (in ${run.cwd}).`);
     const ended = await vscode.window.withProgress(
@@ -379,17 +381,20 @@ export class Explorer implements vscode.CodeActionProvider {
       let stderr = "";
       let cancelled = false;
       let spawnError: string | undefined;
-      this.running.set(run.program, child);
-      const cancellation = token.onCancellationRequested(() => {
-        cancelled = true;
-        child.kill();
-      });
+      const search = {
+        cancel: () => {
+          cancelled = true;
+          child.kill();
+        },
+      };
+      this.running.set(run.program, search);
+      const cancellation = token.onCancellationRequested(search.cancel);
       child.stdout.on("data", (chunk: Buffer) => (stdout += chunk.toString("utf8")));
       child.stderr.on("data", (chunk: Buffer) => (stderr += chunk.toString("utf8")));
       child.on("error", (error) => (spawnError = error.message));
       child.on("close", (code, signal) => {
         cancellation.dispose();
-        if (this.running.get(run.program) === child) this.running.delete(run.program);
+        if (this.running.get(run.program) === search) this.running.delete(run.program);
         resolve({ code, signal, stdout, stderr, cancelled, spawnError });
       });
     });
@@ -449,7 +454,7 @@ export class Explorer implements vscode.CodeActionProvider {
   }
 
   dispose(): void {
-    for (const child of this.running.values()) child.kill();
+    for (const search of this.running.values()) search.cancel();
     this.diagnostics.dispose();
   }
 }

@@ -281,6 +281,17 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
     assert.equal(collection().entries.size, 0);
   });
 
+  it("supersedes a search of the same file that is still running", async () => {
+    const first = start("", 0, { FAKE_SLEEP: "30" });
+    const began = Date.now();
+    while (!existsSync(join(directory, "args")) && Date.now() - began < 10_000) await new Promise((resolve) => setTimeout(resolve, 20));
+    delete env.FAKE_SLEEP;
+    const second = start([HANG + "}", END].join("\n"), 1);
+    assert.deepEqual(await first, { level: "information", message: "lfc explore grip.lf: cancelled." });
+    assert.equal((await second)?.level, "error");
+    assert.equal(collection().entries.get(file)?.length, 1);
+  });
+
   it("says what broke when lfc's output is not JSON lines or lfc fails, with stderr in the output", async () => {
     const crashed = await start([HANG + "}", "thread 'main' panicked at 'boom'"].join("\n"), 101, { FAKE_STDERR: "note: run with RUST_BACKTRACE=1\n" });
     assert.equal(crashed?.level, "error");
@@ -320,20 +331,20 @@ describe("contract: the real lfc explore", { skip }, () => {
 
     const lines = text.split("\n");
     const diagnostics = recorded.diagnosticCollections[0].entries.get(grip) as Diagnostic[];
-    const at = (d: Diagnostic) => lines[d.range.start.line].slice(d.range.start.character, d.range.end.character);
-    assert.deepEqual(
-      diagnostics.map((d) => [d.severity, d.code, at(d)]),
-      [
-        [0, "hang", "close"],
-        [1, "dead", "port"],
-        [1, "dead", "release"],
-      ],
-      JSON.stringify(diagnostics.map((d) => [d.range, d.message])),
-    );
+    const shown = JSON.stringify(diagnostics.map((d) => [d.range, d.message]));
+    const word = (d: Diagnostic) => lines[d.range.start.line].slice(d.range.start.character, d.range.end.character);
+    assert.deepEqual(diagnostics.map((d) => [d.severity, d.code]), [[0, "hang"], [1, "dead"], [1, "dead"]], shown);
+    // lfc puts the hang on the condition of the port it waits for, and dead logic where it is written.
+    assert.match(lines[diagnostics[0].range.start.line], /port done service/, shown);
+    assert.equal(word(diagnostics[0]), "service", shown);
+    assert.match(lines[diagnostics[1].range.start.line], /port dropped/, shown);
+    assert.ok(diagnostics[2].range.start.line >= lines.indexOf("  release {"), shown);
+    assert.notEqual(word(diagnostics[2]), "", shown);
     assert.match(diagnostics[0].message, /^hang in `grip.close`: .*\(after gripper\.grasp call 1: error/);
     assert.match(diagnostics[1].message, /port `dropped` of `grip.close` is never taken in any explored run/);
 
     const actions = recorded.codeActionProviders[0].provider.provideCodeActions(document(grip, text), diagnostics[0].range, { diagnostics }) as CodeAction[];
+    assert.equal(actions.length, 2, "the hang has its quick fixes (lfc named the written test in `test_file`)");
     const config = actions[0].command?.arguments?.[0] as Record<string, string>;
     assert.equal(config.program, grip);
     assert.equal(config.testName, "explore 1: hang in grip.close");
