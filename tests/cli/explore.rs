@@ -145,6 +145,11 @@ fn written_counterexamples_fail_under_lfc_test() {
         ],
     );
     assert!(written.starts_with("exit: 1"), "{written}");
+    // Each JSON violation names the file written for it (what the editors open in the debugger).
+    assert!(
+        written.contains(r#""test_file":"tests/explore/explore-grip-1-hang.toml""#),
+        "{written}"
+    );
     let file = bundle.join("tests/explore/explore-grip-1-hang.toml");
     let text = std::fs::read_to_string(&file).expect("the test was written");
     insta::assert_snapshot!("written_test", text);

@@ -137,28 +137,32 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         ..Config::default()
     };
     let report = explore::explore(&setup, &config).map_err(|e| anyhow::anyhow!("{e}"))?;
+    // The tests are written first, so that each JSON `violation` can name its own.
+    let written = match &args.write_tests {
+        Some(dir) => {
+            let origin = Origin {
+                machine: &machine,
+                parameter: &start.parameter,
+                world: start.world_file.as_deref(),
+                max_time_ms,
+            };
+            explore::tests::write(&report, &origin, dir)
+                .with_context(|| format!("cannot write the tests into `{}`", dir.display()))?
+        }
+        None => Vec::new(),
+    };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     match args.format {
-        RunFormat::Human => write!(out, "{}", explore::report::human(&report))?,
-        RunFormat::Json => {
-            for line in explore::report::json_lines(&report) {
-                writeln!(out, "{line}")?;
+        RunFormat::Human => {
+            write!(out, "{}", explore::report::human(&report))?;
+            for path in &written {
+                writeln!(out, "wrote {}", path.display())?;
             }
         }
-    }
-    if let Some(dir) = &args.write_tests {
-        let origin = Origin {
-            machine: &machine,
-            parameter: &start.parameter,
-            world: start.world_file.as_deref(),
-            max_time_ms,
-        };
-        let written = explore::tests::write(&report, &origin, dir)
-            .with_context(|| format!("cannot write the tests into `{}`", dir.display()))?;
-        if args.format == RunFormat::Human {
-            for path in written {
-                writeln!(out, "wrote {}", path.display())?;
+        RunFormat::Json => {
+            for line in with_test_files(explore::report::json_lines(&report), &written) {
+                writeln!(out, "{line}")?;
             }
         }
     }
@@ -168,4 +172,20 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         1 => Outcome::Errors,
         code => Outcome::Code(code as u8),
     })
+}
+
+/// `"test_file"` in each `violation` object: the file `--write-tests` wrote for it (one per
+/// violation, in the same order), so that editors need not rebuild the file names.
+fn with_test_files(
+    mut lines: Vec<serde_json::Value>,
+    written: &[PathBuf],
+) -> Vec<serde_json::Value> {
+    let violations = lines
+        .iter_mut()
+        .filter(|line| line["kind"] == "violation")
+        .filter_map(|line| line.as_object_mut());
+    for (object, path) in violations.zip(written) {
+        object.insert("test_file".into(), path.display().to_string().into());
+    }
+    lines
 }
