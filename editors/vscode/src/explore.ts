@@ -242,7 +242,7 @@ export function summarize(name: string, output: ExploreOutput, end: ProcessEnd):
   const dead = output.dead.length > 0 ? `, ${output.dead.length} dead` : "";
   if (output.violations.length > 0) {
     const stopped = e.complete ? "" : ` before the budget ran out (${e.incomplete ?? "incomplete"})`;
-    return { level: "error", message: `lfc explore ${e.machine}: ${plural(output.violations.length, "violation")}${stopped} (${covered}${dead}); see Problems.` };
+    return { level: "error", message: `lfc explore ${e.machine}: ${plural(output.violations.length, "violation")}${stopped} (${covered}${dead}).` };
   }
   if (end.code === 3 || !e.complete) {
     return { level: "warning", message: `lfc explore ${e.machine}: no violations so far, but the budget ran out (${e.incomplete ?? "incomplete"}) after ${covered}${dead}.` };
@@ -290,8 +290,9 @@ export interface ExploreHost {
   env: NodeJS.ProcessEnv;
   /** The folder whose `explore/` subfolders receive the counterexample tests. */
   storageDirectory(): string;
-  /** The lfc output channel. */
+  /** The lfc output channel: a line, and showing it. */
   log(line: string): void;
+  showOutput(): void;
 }
 
 /** What one search left behind: its findings and how to debug its counterexamples. */
@@ -358,15 +359,28 @@ export class Explorer implements vscode.CodeActionProvider {
     const summary = ended.spawnError !== undefined ? { level: "error" as const, message: `lfc explore ${name} did not start (${lfc} in ${run.cwd}): ${ended.spawnError}` } : summarize(name, output, ended);
     this.host.log(summary.message);
     if (summary.level === "error" && output.end === undefined) {
-      void vscode.window.showErrorMessage(summary.message);
+      this.tell(summary, "Show Output");
       return summary;
     }
-    this.results.set(run.program, { run, launch: target.config, folder: target.folder, findings: findings(output, run.cwd, run.program) });
+    const found = findings(output, run.cwd, run.program);
+    this.results.set(run.program, { run, launch: target.config, folder: target.folder, findings: found });
     this.publish();
-    if (summary.level === "error") void vscode.window.showErrorMessage(summary.message);
-    else if (summary.level === "warning") void vscode.window.showWarningMessage(summary.message);
-    else void vscode.window.showInformationMessage(summary.message);
+    this.tell(summary, ...(found.length > 0 ? ["Show Problems"] : []));
     return summary;
+  }
+
+  /** The summary as a notification of its level, with buttons that open where the details are. */
+  private tell(summary: Summary, ...actions: string[]): void {
+    const shown =
+      summary.level === "error"
+        ? vscode.window.showErrorMessage(summary.message, ...actions)
+        : summary.level === "warning"
+          ? vscode.window.showWarningMessage(summary.message, ...actions)
+          : vscode.window.showInformationMessage(summary.message, ...actions);
+    void Promise.resolve(shown).then((choice) => {
+      if (choice === "Show Problems") void vscode.commands.executeCommand("workbench.actions.view.problems");
+      else if (choice === "Show Output") this.host.showOutput();
+    });
   }
 
   private spawnExplore(

@@ -254,6 +254,7 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
       env: process.env,
       storageDirectory: () => (context.storageUri ?? context.globalStorageUri).fsPath,
       log: (line) => output.appendLine(line),
+      showOutput: () => output.show(true),
     }).disposables,
   );
   context.subscriptions.push(

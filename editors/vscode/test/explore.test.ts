@@ -5,7 +5,7 @@
 // `lfc explore` ($LFC_BIN or PATH) on test/fixtures/explore, which has a known hang and dead logic.
 import assert from "node:assert/strict";
 import { spawnSync } from "node:child_process";
-import { chmodSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { chmodSync, cpSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
 import { after, beforeEach, describe, it } from "node:test";
@@ -121,7 +121,7 @@ describe("lfc explore: its JSON lines", () => {
     const found = explore.parseExploreOutput([HANG + "}", DEAD, END].join("\n"));
     assert.deepEqual(explore.summarize("grip.lf", found, { ...ok, code: 1 }), {
       level: "error",
-      message: "lfc explore grip: 1 violation (2 runs, 5 states, 1 dead); see Problems.",
+      message: "lfc explore grip: 1 violation (2 runs, 5 states, 1 dead).",
     });
     const budget = explore.parseExploreOutput(END.replace('"violations":1,"dead":1,"complete":true,"incomplete":null', '"violations":0,"dead":0,"complete":false,"incomplete":"the wall-clock budget (60 s)"'));
     assert.deepEqual(explore.summarize("grip.lf", budget, { ...ok, code: 3 }), {
@@ -204,6 +204,7 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
       env,
       storageDirectory: () => join(directory, "storage"),
       log: (line) => logged.push(line),
+      showOutput: () => logged.push("<shown>"),
     });
   });
 
@@ -216,14 +217,18 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
   });
 
   it("explores with the Run command's world, puts findings in Problems and debugs a counterexample", async () => {
+    state.answer = "Show Problems";
     const summary = await start([HANG + ',"test_file":"@DIR@/explore-grip-1-hang.toml"}', DEAD, END].join("\n"), 1, { FAKE_STDERR: "a warning from lfc\n" });
-    assert.deepEqual(summary, { level: "error", message: "lfc explore grip: 1 violation (2 runs, 5 states, 1 dead); see Problems." });
+    assert.deepEqual(summary, { level: "error", message: "lfc explore grip: 1 violation (2 runs, 5 states, 1 dead)." });
     const args = readFileSync(join(directory, "args"), "utf8").trim().split("\n");
     const tests = args[args.indexOf("--write-tests") + 1];
     assert.ok(tests.startsWith(join(directory, "storage", "explore", "grip-")), tests);
     assert.deepEqual(args, ["explore", file, "--format", "json", "--write-tests", tests, "--world", "world.toml"]);
     assert.deepEqual(recorded.progress.map((p) => [p.options.title, p.options.cancellable]), [["lfc explore grip.lf", true]]);
     assert.deepEqual(recorded.errors, [summary?.message]);
+    assert.deepEqual(recorded.buttons, [{ message: summary?.message, buttons: ["Show Problems"] }]);
+    await new Promise((resolve) => setImmediate(resolve));
+    assert.deepEqual(recorded.executed, [["workbench.actions.view.problems"]]);
     assert.ok(logged.includes("a warning from lfc"), logged.join("\n"));
 
     const diagnostics = collection().entries.get(file) as Diagnostic[];
@@ -269,6 +274,7 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
     assert.equal(summary?.level, "information");
     assert.equal(collection().entries.get(file), undefined);
     assert.deepEqual(recorded.infos, ["lfc explore grip: no violations (2 runs, 5 states)."]);
+    assert.deepEqual(recorded.buttons.map((b) => b.buttons), [["Show Problems"], []], "nothing to show for a clean search");
   });
 
   it("kills lfc when the notification is cancelled", async () => {
@@ -293,6 +299,7 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
   });
 
   it("says what broke when lfc's output is not JSON lines or lfc fails, with stderr in the output", async () => {
+    state.answer = "Show Output";
     const crashed = await start([HANG + "}", "thread 'main' panicked at 'boom'"].join("\n"), 101, { FAKE_STDERR: "note: run with RUST_BACKTRACE=1\n" });
     assert.equal(crashed?.level, "error");
     assert.match(crashed?.message ?? "", /grip\.lf: line 2 of its output is not a JSON object: thread 'main' panicked at 'boom'/);
@@ -300,7 +307,10 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
     const failed = await start("", 2, { FAKE_STDERR: "error: cannot read the world `cell/world.toml`\n" });
     assert.match(failed?.message ?? "", /failed \(exit 2\): error: cannot read the world `cell\/world\.toml`/);
     assert.deepEqual(recorded.errors, [crashed?.message, failed?.message]);
+    assert.deepEqual(recorded.buttons.map((b) => b.buttons), [["Show Output"], ["Show Output"]]);
     assert.equal(collection().entries.size, 0, "nothing is published from a broken search");
+    await new Promise((resolve) => setImmediate(resolve));
+    assert.equal(logged.filter((line) => line === "<shown>").length, 2, "Show Output shows the lfc output");
   });
 });
 
@@ -324,10 +334,10 @@ describe("contract: the real lfc explore", { skip }, () => {
     const text = readFileSync(grip, "utf8");
     document(grip, text);
     const storage = temp("lfc-explore-contract-");
-    explore.registerExplore({ lfcPath: () => lfc, settings: () => settings, env: process.env, storageDirectory: () => storage, log: () => {} });
+    explore.registerExplore({ lfcPath: () => lfc, settings: () => settings, env: process.env, storageDirectory: () => storage, log: () => {}, showOutput: () => {} });
     const summary = await (recorded.commands.get("lfc.exploreStateMachine")?.(Uri.file(grip)) as Promise<import("../src/explore").Summary>);
     assert.equal(summary.level, "error", summary.message);
-    assert.match(summary.message, /^lfc explore grip: 1 violation \(\d+ runs, \d+ states, 2 dead\); see Problems\.$/);
+    assert.match(summary.message, /^lfc explore grip: 1 violation \(\d+ runs, \d+ states, 2 dead\)\.$/);
 
     const lines = text.split("\n");
     const diagnostics = recorded.diagnosticCollections[0].entries.get(grip) as Diagnostic[];
@@ -352,5 +362,23 @@ describe("contract: the real lfc explore", { skip }, () => {
     const written = readFileSync(config.test, "utf8");
     assert.match(written, /^machine = "grip"$/m);
     assert.match(written, /^\[test\.operations\.gripper\.grasp\]$/m);
+  });
+
+  it("reports a machine that does not check as a refused search, with lfc's diagnostic", async () => {
+    const recorded = reset();
+    const cell = temp("lfc-explore-broken-");
+    cpSync(join(extensionRoot, "test", "fixtures", "explore"), cell, { recursive: true });
+    const grip = join(cell, "sources", "grip.lf");
+    const text = readFileSync(grip, "utf8").replace("grip {\n", "grip {\n  port Error\n");
+    writeFileSync(grip, text);
+    document(grip, text);
+    state.workspaceFolders = [{ uri: Uri.file(cell), name: "cell" }];
+    const logged: string[] = [];
+    explore.registerExplore({ lfcPath: () => lfc, settings: () => settings, env: process.env, storageDirectory: () => temp("lfc-explore-storage-"), log: (line) => logged.push(line), showOutput: () => {} });
+    const summary = await (recorded.commands.get("lfc.exploreStateMachine")?.(Uri.file(grip)) as Promise<import("../src/explore").Summary>);
+    assert.equal(summary.level, "error");
+    assert.match(summary.message, /^lfc explore grip\.lf: the checks refuse the search: .*grip\.lf:\d+:\d+: error\[LF0015\]/);
+    assert.ok(logged.some((line) => line.includes("LF0015")), "lfc's diagnostics are in the output");
+    assert.equal(recorded.diagnosticCollections[0].entries.size, 0);
   });
 });

@@ -236,6 +236,10 @@ export interface Recorded {
   progress: Progress[];
   infos: string[];
   warnings: string[];
+  /** Every notification's buttons. */
+  buttons: { message: string; buttons: string[] }[];
+  /** What commands.executeCommand was asked. */
+  executed: unknown[][];
   expressionProviders: { selector: unknown; provider: { provideEvaluatableExpression: Handler } }[];
   started: { folder: unknown; config: Record<string, unknown>; options: unknown }[];
   errors: string[];
@@ -252,6 +256,8 @@ export const state = {
   documents: new Map<string, FakeDocument>(),
   /** What workspace.findFiles answers. */
   files: [] as string[],
+  /** The button a notification answers with. */
+  answer: undefined as string | undefined,
 };
 
 export interface FakeDocument {
@@ -272,6 +278,8 @@ export function reset(): Recorded {
     progress: [],
     infos: [],
     warnings: [],
+    buttons: [],
+    executed: [],
     expressionProviders: [],
     started: [],
     errors: [],
@@ -283,9 +291,17 @@ export function reset(): Recorded {
   state.activeEditor = undefined;
   state.documents = new Map();
   state.files = [];
+  state.answer = undefined;
   return state.recorded;
 }
 reset();
+
+/** Records a notification and its buttons; answers with `state.answer` (the button "clicked"). */
+function notify(list: string[], message: string, buttons: string[]): string | undefined {
+  list.push(message);
+  state.recorded.buttons.push({ message, buttons });
+  return state.answer;
+}
 
 export const fakeVscode = {
   Uri,
@@ -304,6 +320,7 @@ export const fakeVscode = {
   TestRunProfileKind: { Run: 1, Debug: 2, Coverage: 3 },
   commands: {
     registerCommand: (id: string, handler: Handler) => (state.recorded.commands.set(id, handler), disposable),
+    executeCommand: async (...args: unknown[]) => void state.recorded.executed.push(args),
   },
   debug: {
     registerDebugAdapterDescriptorFactory: (type: string, factory: { createDebugAdapterDescriptor: Handler }) => (
@@ -344,9 +361,9 @@ export const fakeVscode = {
     get activeTextEditor() {
       return state.activeEditor;
     },
-    showErrorMessage: async (message: string) => void state.recorded.errors.push(message),
-    showWarningMessage: async (message: string) => void state.recorded.warnings.push(message),
-    showInformationMessage: async (message: string) => void state.recorded.infos.push(message),
+    showErrorMessage: async (message: string, ...buttons: string[]) => notify(state.recorded.errors, message, buttons),
+    showWarningMessage: async (message: string, ...buttons: string[]) => notify(state.recorded.warnings, message, buttons),
+    showInformationMessage: async (message: string, ...buttons: string[]) => notify(state.recorded.infos, message, buttons),
     withProgress: <T>(options: Progress["options"], task: (progress: object, token: object) => Promise<T>): Promise<T> => {
       const listeners: Handler[] = [];
       const token = {
