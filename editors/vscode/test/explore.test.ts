@@ -10,8 +10,11 @@ import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
 import { after, beforeEach, describe, it } from "node:test";
 import { Uri, document, install, reset, state, type CodeAction, type Diagnostic, type DiagnosticCollection, type Recorded } from "./fakeVscode";
+import { DebugClient } from "@vscode/debugadapter-testsupport";
+import type { DebugProtocol } from "@vscode/debugprotocol";
+import { adapterProcess } from "../src/launch";
 import { resolveLfc } from "../src/resolve";
-import { extensionRoot } from "./textmate";
+import { extensionRoot, repoRoot } from "./textmate";
 
 install();
 // eslint-disable-next-line @typescript-eslint/no-require-imports
@@ -380,5 +383,46 @@ describe("contract: the real lfc explore", { skip }, () => {
     assert.match(summary.message, /^lfc explore grip\.lf: the checks refuse the search: .*grip\.lf:\d+:\d+: error\[LF0015\]/);
     assert.ok(logged.some((line) => line.includes("LF0015")), "lfc's diagnostics are in the output");
     assert.equal(recorded.diagnosticCollections[0].entries.size, 0);
+  });
+});
+
+// The quick fix's session in the real `lfc dap`: it replays the counterexample (the grasp fails,
+// nothing fires). Runs once lf-dap's launch reads `test` (crates/lf-dap/src/launch.rs).
+const launchArgs = readFileSync(join(repoRoot, "crates", "lf-dap", "src", "launch.rs"), "utf8");
+const dapSkip = skip || (/pub test: Option</.test(launchArgs) ? false : "lf-dap's launch has no `test` attribute yet");
+
+describe("contract: Debug this counterexample in the real lfc dap", { skip: dapSkip }, () => {
+  it("replays the hang: the grasp's error reply, then no root port", async () => {
+    const recorded = reset();
+    const cell = join(extensionRoot, "test", "fixtures", "explore");
+    const grip = join(cell, "sources", "grip.lf");
+    state.workspaceFolders = [{ uri: Uri.file(cell), name: "cell" }];
+    state.launchConfigurations = [{ type: "lf", request: "launch", name: "grip", program: "${workspaceFolder}/sources/grip.lf", world: "world.toml", maxTime: 5 }];
+    const text = readFileSync(grip, "utf8");
+    document(grip, text);
+    explore.registerExplore({ lfcPath: () => lfc, settings: () => settings, env: process.env, storageDirectory: () => temp("lfc-explore-dap-"), log: () => {}, showOutput: () => {} });
+    await recorded.commands.get("lfc.exploreStateMachine")?.(Uri.file(grip));
+    const diagnostics = recorded.diagnosticCollections[0].entries.get(grip) as Diagnostic[];
+    const actions = recorded.codeActionProviders[0].provider.provideCodeActions(document(grip, text), diagnostics[0].range, { diagnostics }) as CodeAction[];
+    const config = actions[0].command?.arguments?.[0] as DebugProtocol.LaunchRequestArguments;
+
+    const adapter = adapterProcess(lfc as string, settings, cell, process.env);
+    const client = new DebugClient(adapter.command, adapter.args[0], "lf", { cwd: adapter.options.cwd, env: adapter.options.env }, true);
+    client.defaultTimeout = 30000;
+    await client.start();
+    try {
+      const output: string[] = [];
+      client.on("output", (event: DebugProtocol.OutputEvent) => output.push(event.body.output));
+      const terminated = client.waitForEvent("terminated");
+      await client.initializeRequest({ adapterID: "lf", linesStartAt1: true, columnsStartAt1: true, pathFormat: "path" });
+      await client.launchRequest(config);
+      await client.configurationDoneRequest();
+      await terminated;
+      const shown = output.join("");
+      assert.match(shown, /gripper\.grasp: error "explore: gripper\.grasp failed"/, shown);
+      assert.match(shown, /no root port/, shown);
+    } finally {
+      await client.stop();
+    }
   });
 });
