@@ -189,3 +189,20 @@ fn the_examples() {
         ))
     );
 }
+
+#[test]
+fn a_broken_property_in_human_and_json() {
+    let args = [
+        ".",
+        "--machine",
+        "handled",
+        "--world",
+        "promise.toml",
+        "--max-time",
+        "5",
+    ];
+    insta::assert_snapshot!("property_human", explore(&args));
+    let mut json = args.to_vec();
+    json.extend(["--format", "json"]);
+    insta::assert_snapshot!("property_json", explore(&json));
+}
