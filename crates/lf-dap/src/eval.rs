@@ -1,33 +1,15 @@
 //! Evaluation in a stopped frame: an LF expression (parsed and lowered by the real front end,
-//! as the condition of a port of a one-line wrapper state) evaluated by lf-run as conditions
-//! are, or Lua in the state's script environment with the frame's locals.
+//! `lf_run::expr::parse`) evaluated by lf-run as conditions are, or Lua in the state's script
+//! environment with the frame's locals.
 
-use lf_model::model::{Body, Expr};
+use lf_model::model::Expr;
 
 /// Parses `text` as one LF expression; `Err` with the parser's first message.
 pub fn parse_lf(text: &str) -> Result<Expr, String> {
-    if text.contains("@{") || text.contains("}@") || text.contains('\n') {
-        return Err("not a one-line LF expression".into());
+    if text.contains("@{") || text.contains("}@") {
+        return Err("a script block is not an LF expression".into());
     }
-    let wrapper = format!("__lfc_eval {{ port value ({text}) }}");
-    let parse = lf_syntax::parse(&wrapper);
-    if let Some(error) = parse.diagnostics.iter().find(|d| d.is_error()) {
-        return Err(error.message.clone());
-    }
-    let root = lf_model::lower(&parse.file, &wrapper).map_err(|e| {
-        e.diagnostics
-            .first()
-            .map_or_else(|| e.to_string(), |d| d.message.clone())
-    })?;
-    match root.body {
-        Body::State(state) => state
-            .ports
-            .into_iter()
-            .next()
-            .map(|p| p.condition)
-            .ok_or_else(|| "not an expression".to_string()),
-        _ => Err("not an expression".into()),
-    }
+    lf_run::expr::parse(text)
 }
 
 /// `{expression}`s of a logpoint message, in order, with the text between them.

@@ -32,6 +32,23 @@ enum Term<'e> {
     Operation(Cow<'e, str>, Cow<'e, str>),
 }
 
+/// Parses and lowers `text` as one LF expression (a property's condition, a debugger's
+/// evaluation) with the language's own front end; `Err` with the first message.
+pub fn parse(text: &str) -> Result<Expr, String> {
+    let fragment = lf_syntax::parse_expression(text);
+    if let Some(error) = fragment.diagnostics.iter().find(|d| d.is_error()) {
+        return Err(error.message.clone());
+    }
+    let node = fragment
+        .node
+        .ok_or_else(|| "not an expression".to_string())?;
+    lf_model::lower_expression(&node, text).map_err(|e| {
+        e.diagnostics
+            .first()
+            .map_or_else(|| "cannot be compiled".to_string(), |d| d.message.clone())
+    })
+}
+
 pub fn eval(expr: &Expr, scope: &mut dyn Scope) -> Result<Value, String> {
     match term(expr, scope)? {
         Term::Value(v) => Ok(v),
@@ -326,10 +343,7 @@ mod tests {
     }
 
     fn parse_expr(text: &str) -> Expr {
-        let fragment = lf_syntax::parse_expression(text);
-        assert!(!fragment.has_errors(), "{text}: {:?}", fragment.diagnostics);
-        let expr = fragment.node.expect("an expression");
-        lf_model::lower_expression(&expr, text).expect("lowers")
+        super::parse(text).unwrap_or_else(|e| panic!("{text}: {e}"))
     }
 
     fn run(text: &str) -> Result<Value, String> {

@@ -189,23 +189,8 @@ fn condition(
         }
         return Ok(Condition::Lua { code, expression });
     }
-    let fragment = lf_syntax::parse_expression(written);
-    if let Some(error) = fragment.diagnostics.iter().find(|d| d.is_error()) {
-        return Err(text.error(
-            at,
-            format!("`property.{key}`: {} (in `{written}`)", error.message),
-        ));
-    }
-    let Some(node) = fragment.node else {
-        return Err(text.error(at, format!("`property.{key}` is not an expression")));
-    };
-    let expr = lf_model::lower_expression(&node, written).map_err(|e| {
-        let why = e
-            .diagnostics
-            .first()
-            .map_or("cannot be compiled", |d| d.message.as_str());
-        text.error(at, format!("`property.{key}`: {why} (in `{written}`)"))
-    })?;
+    let expr = crate::expr::parse(written)
+        .map_err(|why| text.error(at, format!("`property.{key}`: {why} (in `{written}`)")))?;
     Ok(Condition::Lf {
         text: written.to_string(),
         expr,
