@@ -19,6 +19,7 @@ pub mod services;
 pub mod signature;
 pub mod snapshot;
 pub mod source;
+pub mod uri;
 
 pub use snapshot::{LibraryMachine, Snapshot};
 pub use source::Source;

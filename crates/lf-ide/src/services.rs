@@ -193,24 +193,15 @@ fn signature(described: &Described) -> String {
 
 /// A Markdown link to a descriptor file, labelled with its workspace-relative path.
 fn file_link(snapshot: &Snapshot, path: &Path) -> String {
-    format!("[{}]({})", snapshot.relative_path(path), file_uri(path))
+    format!(
+        "[{}]({})",
+        snapshot.relative_path(path),
+        crate::uri::file_uri(path)
+    )
 }
 
 /// The `file:` URI of a path (bytes outside RFC 3986's unreserved set and `/` percent-encoded),
 /// for files that are not documents of the snapshot (descriptors have no key of their own).
-fn file_uri(path: &Path) -> String {
-    let mut out = String::from("file://");
-    for byte in path.to_string_lossy().bytes() {
-        match byte {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
-                out.push(byte as char)
-            }
-            _ => out.push_str(&format!("%{byte:02X}")),
-        }
-    }
-    out
-}
-
 /// The hover of a service, operation, event or field occurrence inside a script.
 pub(crate) fn hover(
     snapshot: &Snapshot,
@@ -320,20 +311,7 @@ pub(crate) fn definition(
     };
     let described = catalog_of(snapshot, source)?.described(service, kind, name)?;
     let path = described.file().to_path_buf();
-    let key = file_uri(&path);
+    let key = crate::uri::file_uri(&path);
     let file = Source::from_text(key, Some(path), None, String::new());
     Some((Arc::new(file), Span::empty(0)))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn descriptor_uris_are_percent_encoded() {
-        assert_eq!(
-            file_uri(Path::new("/w/my app/services/msg/Grasp.op")),
-            "file:///w/my%20app/services/msg/Grasp.op"
-        );
-    }
 }

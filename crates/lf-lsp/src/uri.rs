@@ -14,8 +14,10 @@ pub fn uri_path(uri: &Uri) -> Option<PathBuf> {
     uri.to_file_path().map(|path| path.into_owned())
 }
 
+/// The URI of a file on disk, in lf-ide's one encoding (so the keys of files the server finds
+/// are the URIs that hovers link to).
 pub fn path_uri(path: &Path) -> Option<Uri> {
-    Uri::from_file_path(path)
+    Uri::from_str(&lf_ide::uri::file_uri(path)).ok()
 }
 
 /// The URI of a file (its key was made from one).

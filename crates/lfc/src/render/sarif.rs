@@ -20,23 +20,9 @@ fn level(severity: Severity) -> &'static str {
     }
 }
 
-/// A file path as a SARIF URI reference: `/` separators, percent-encoded outside the safe set.
+/// A file path as a SARIF URI reference (lf-ide's one encoding).
 pub fn uri(path: &str) -> String {
-    let path = path.replace('\\', "/");
-    let mut out = String::with_capacity(path.len());
-    for byte in path.bytes() {
-        match byte {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
-                out.push(byte as char)
-            }
-            _ => out.push_str(&format!("%{byte:02X}")),
-        }
-    }
-    if path.starts_with('/') {
-        format!("file://{out}")
-    } else {
-        out
-    }
+    lf_ide::uri::uri_reference(path)
 }
 
 fn artifact(path: &str) -> Value {
