@@ -28,6 +28,11 @@ pub struct LaunchArgs {
     pub max_time: Option<f64>,
     #[serde(default)]
     pub no_debug: bool,
+    /// An `lfc test` file: the session runs its test's machine with its parameter, world and
+    /// `max_time`, as `lfc test` runs it (`program`, when given, names the sources).
+    pub test: Option<PathBuf>,
+    /// Which `[[test]]` of `test` (needed when the file holds several).
+    pub test_name: Option<String>,
 }
 
 /// `libPath`: one folder or a list.
@@ -55,6 +60,9 @@ pub struct Launched {
     pub program: Program,
     pub world: World,
     pub parameter: Value,
+    /// The virtual time limit the program comes with (a test's `max_time`), unless the launch's
+    /// `maxTime` says otherwise.
+    pub max_time_ms: Option<u64>,
 }
 
 /// Loads what a launch names; an error is the text shown to the user (diagnostics included).
@@ -75,6 +83,9 @@ impl LaunchArgs {
                 join(p);
             }
             if let Some(p) = self.world.as_mut() {
+                join(p);
+            }
+            if let Some(p) = self.test.as_mut() {
                 join(p);
             }
             self.lib_path = LibPath::Many(

@@ -339,16 +339,19 @@ impl Server<'_> {
         }
         let launch: LaunchArgs = args(request)?;
         let launch = launch.resolved();
-        if launch.program.is_none() && launch.state_machine.is_none() {
-            return Err("launch needs `program` (a .lf file, bundle folder, .json or .bundle) or `stateMachine` (a machine name)".into());
+        if launch.program.is_none() && launch.state_machine.is_none() && launch.test.is_none() {
+            return Err("launch needs `program` (a .lf file, bundle folder, .json or .bundle), `stateMachine` (a machine name) or `test` (an `lfc test` file)".into());
         }
+        let max_time_ms = match launch.max_time {
+            Some(max_time) if !max_time.is_finite() || max_time < 0.0 => {
+                return Err(format!("`maxTime` must be seconds ≥ 0, not {max_time}"));
+            }
+            Some(max_time) => Some((max_time * 1000.0).round() as u64),
+            None => None,
+        };
         let loaded = self.loader.load(&launch)?;
-        let max_time = launch.max_time.unwrap_or(600.0);
-        if !max_time.is_finite() || max_time < 0.0 {
-            return Err(format!("`maxTime` must be seconds ≥ 0, not {max_time}"));
-        }
         let options = lf_run::Options {
-            max_time_ms: (max_time * 1000.0).round() as u64,
+            max_time_ms: max_time_ms.or(loaded.max_time_ms).unwrap_or(600_000),
             ..lf_run::Options::default()
         };
         let mut session = Session::new(loaded.program, loaded.world, loaded.parameter, options)?;
@@ -666,7 +669,14 @@ impl Server<'_> {
                 format!("ended through `{port}`; result: {}\n", result.to_json()),
                 0,
             ),
-            End::TimedOut => ("timed out: no root port fired (maxTime)\n".to_string(), 3),
+            End::TimedOut => {
+                let at = self
+                    .session
+                    .as_ref()
+                    .map(|s| format!(" at {:.3} s", lf_run::trace::seconds(s.runner.time_ms())))
+                    .unwrap_or_default();
+                (format!("timed out{at}: no root port fired (maxTime)\n"), 3)
+            }
             End::Error(error) => {
                 let at = error
                     .place

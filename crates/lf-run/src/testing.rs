@@ -212,6 +212,19 @@ pub fn parse_file(path: &Path, text: &str) -> Result<Vec<TestCase>, WorldError> 
     Ok(cases)
 }
 
+/// The case named `name`; without a name, the only case. `Err` holds the names to choose from
+/// (none found, or several and no name given).
+pub fn pick(cases: Vec<TestCase>, name: Option<&str>) -> Result<TestCase, Vec<String>> {
+    let found = match name {
+        Some(name) => cases.iter().position(|c| c.name == name),
+        None => (cases.len() == 1).then_some(0),
+    };
+    match found {
+        Some(i) => Ok(cases.into_iter().nth(i).expect("a found case")),
+        None => Err(cases.into_iter().map(|c| c.name).collect()),
+    }
+}
+
 /// A wall-clock bound from seconds (the test key and the `--max-wall-time` flags), `None`
 /// when it is not a number ≥ 0.
 pub fn wall_seconds(seconds: f64) -> Option<Duration> {

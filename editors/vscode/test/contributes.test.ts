@@ -27,8 +27,8 @@ const debuggers = contributes.debuggers as {
   configurationSnippets: { label: string; description: string; body: Record<string, unknown> }[];
 }[];
 
-/** The launch arguments of issue 12, and `machine`/`cwd`: what `lfc dap` reads from `launch` (crates/lf-dap/src/launch.rs). */
-const LAUNCH_ATTRIBUTES = ["program", "stateMachine", "machine", "parameter", "world", "libPath", "stopOnEntry", "maxTime", "cwd"];
+/** The launch arguments of issue 12, `machine`/`cwd`, and `test`/`testName` (issue 24): what `lfc dap` reads from `launch` (crates/lf-dap/src/launch.rs). */
+const LAUNCH_ATTRIBUTES = ["program", "stateMachine", "machine", "parameter", "world", "libPath", "stopOnEntry", "maxTime", "cwd", "test", "testName"];
 
 function typeOf(value: unknown): string {
   if (Array.isArray(value)) return "array";

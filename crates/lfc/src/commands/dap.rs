@@ -6,13 +6,15 @@ use crate::commands::run::{build, choose_machine, is_compiled, lib_path, load_wo
 use crate::render;
 use crate::source::SourceFile;
 use crate::Outcome;
+use anyhow::Context;
 use lf_check::{Analysis, DiskFiles, Options, Workspace};
 use lf_dap::{LaunchArgs, Launched, Loader};
 use lf_run::load::{CompiledMachines, WorkspaceMachines};
+use lf_run::testing;
 use lf_run::World;
 use lf_syntax::Severity;
 use std::collections::BTreeSet;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(clap::Args)]
@@ -34,6 +36,9 @@ impl Loader for LfcLoader {
 }
 
 fn load(args: &LaunchArgs) -> anyhow::Result<Launched> {
+    if let Some(test) = &args.test {
+        return load_test(args, test);
+    }
     let world = match &args.world {
         Some(path) => load_world(path)?,
         None => World::default(),
@@ -85,7 +90,68 @@ fn load(args: &LaunchArgs) -> anyhow::Result<Launched> {
         program,
         world,
         parameter,
+        max_time_ms: None,
     })
+}
+
+/// `test`: one case of an `lfc test` file (lf-run's reader), its machine built from the bundle
+/// whose `tests/` folder holds the file (or from `program`), exactly as `lfc test` builds it.
+fn load_test(args: &LaunchArgs, file: &Path) -> anyhow::Result<Launched> {
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("cannot read the test file `{}`", file.display()))?;
+    let cases = testing::parse_file(file, &text).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let case = testing::pick(cases, args.test_name.as_deref()).map_err(|names| {
+        let names = names
+            .iter()
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        match &args.test_name {
+            _ if names.is_empty() => anyhow::anyhow!("`{}` holds no [[test]]", file.display()),
+            Some(name) => anyhow::anyhow!(
+                "`{}` has no test named `{name}`; its tests: {names}",
+                file.display()
+            ),
+            None => anyhow::anyhow!(
+                "`{}` holds several tests; choose one with `testName`: {names}",
+                file.display()
+            ),
+        }
+    })?;
+    let sources = match &args.program {
+        Some(program) => program.clone(),
+        None => bundle_of(file).ok_or_else(|| {
+            anyhow::anyhow!(
+                "`{}` is not in a bundle's `tests/` folder; name the sources with `program`",
+                file.display()
+            )
+        })?,
+    };
+    let lib_path = lib_path(&args.lib_path.folders());
+    let analysis = check(&sources, &lib_path)?;
+    let (bundle, _) = choose_machine(&analysis, &sources, Some(&case.machine))?;
+    let machines = WorkspaceMachines {
+        analysis: &analysis,
+        bundle,
+        stubs: case.world.stubs.keys().cloned().collect(),
+    };
+    let program = build(&case.machine, &machines)
+        .with_context(|| format!("test `{}` of `{}`", case.name, file.display()))?;
+    Ok(Launched {
+        program,
+        world: case.world,
+        parameter: case.parameter,
+        max_time_ms: Some(case.max_time_ms),
+    })
+}
+
+/// The bundle folder above the `tests/` folder a test file is in.
+fn bundle_of(file: &Path) -> Option<PathBuf> {
+    let file = std::fs::canonicalize(file).ok()?;
+    file.ancestors()
+        .find(|dir| dir.file_name().is_some_and(|n| n == "tests"))
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
 }
 
 /// Checks the sources as `lfc run` does; errors come back as `file:line:col: …` lines.
