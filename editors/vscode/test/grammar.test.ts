@@ -243,7 +243,7 @@ describe("targeted scopes", () => {
       readFileSync(join(fixtureRoot, "continued_condition.lf"), "utf8"),
     );
     assert.equal(finalDepth, 1);
-    for (const line of [4, 6, 8]) {
+    for (const line of [4, 6, 8, 10]) {
       const row = inLine(tokens, line);
       const quoted = row.find((token) => token.text === "success");
       assert.ok(quoted && has(quoted, "string.quoted.double.lf"), `line ${line}: "success" is a string`);
@@ -255,6 +255,10 @@ describe("targeted scopes", () => {
       assert.ok(target && has(target, "entity.name.type.state.target.lf"), `line ${line}: finish is the target`);
     }
     assert.ok(has(only(tokens, "status", 4), "variable.other.member.lf"));
+    // Issue 24's case: a port named `continue` (a Lua keyword, not an LF one).
+    assert.ok(has(only(tokens, "continue", 9), "entity.name.function.port.lf"), "continue is the port's name");
+    assert.ok(has(only(tokens, "gripper", 9), "string.quoted.double.lf"));
+    assert.ok(has(only(tokens, "status", 10), "variable.other.member.lf"));
   });
 
   it("keeps an unknown clientData script a plain string", async () => {
