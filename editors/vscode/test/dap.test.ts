@@ -1,5 +1,6 @@
 // The real `lfc dap`, started as the extension's descriptor factory starts it (launch.ts's
-// adapterProcess), driven by Microsoft's DebugClient (@vscode/debugadapter-testsupport) through
+// adapterProcess) with the configuration the code lens picks from launch.json (launchForFile),
+// driven by Microsoft's DebugClient (@vscode/debugadapter-testsupport) through
 // the sequence VS Code uses: a breakpoint inside a Lua script of examples/ (motion_lib's grip,
 // reached from pick_and_place), the stack, a table local opened, the REPL (a Lua local, an LF
 // expression), step over, step back to the same stop, continue to the end and its exit code.
@@ -10,7 +11,7 @@ import { join } from "node:path";
 import { afterEach, beforeEach, describe, it } from "node:test";
 import { DebugClient } from "@vscode/debugadapter-testsupport";
 import type { DebugProtocol } from "@vscode/debugprotocol";
-import { adapterProcess } from "../src/launch";
+import { adapterProcess, launchForFile } from "../src/launch";
 import { resolveLfc } from "../src/resolve";
 import { extensionRoot, repoRoot } from "./textmate";
 
@@ -109,7 +110,12 @@ describe("lfc dap through Microsoft's DebugClient", { skip }, () => {
     const initialized = await client.initializeRequest({ adapterID: "lf", linesStartAt1: true, columnsStartAt1: true, pathFormat: "path" });
     assert.equal(initialized.body?.supportsStepBack, true, "supportsStepBack");
     assert.equal(initialized.body?.supportsConfigurationDoneRequest, true);
-    await client.launchRequest({ program, world, stopOnEntry: false } as DebugProtocol.LaunchRequestArguments);
+    // The configuration the code lens on pick_and_place.lf starts: launch.json's entry for the
+    // file (its world applies), as the extension picks it.
+    const launchJson = [{ type: "lf", request: "launch", name: "pick_and_place in the cell", program: "${workspaceFolder}/pick_and_place/sources/pick_and_place.lf", world }];
+    const config = launchForFile(program, "pick_and_place", launchJson, examples, false);
+    assert.equal(config.world, world, "launch.json's configuration for the file was chosen");
+    await client.launchRequest(config as DebugProtocol.LaunchRequestArguments);
     await initializedEvent;
     const set = await client.setBreakpointsRequest({ source: { path: grip }, breakpoints: [{ line: SET_RESULT_LINE }] });
     assert.equal(set.body.breakpoints.length, 1);
@@ -134,6 +140,10 @@ describe("lfc dap through Microsoft's DebugClient", { skip }, () => {
     const [lua, close] = frames;
     const luaScopes = (await client.scopesRequest({ frameId: lua.id })).body.scopes;
     const locals = luaScopes.find((scope) => scope.name === "Locals")?.variablesReference ?? 0;
+    const grasp = await lookUp(client, locals, ["grasp"]);
+    assert.ok(grasp !== undefined && grasp.variablesReference > 0, "`grasp` is expandable");
+    const fields = (await variables(client, grasp.variablesReference)).map((variable) => variable.name);
+    for (const field of ["status", "result", "error"]) assert.ok(fields.includes(field), `grasp.${field} in ${JSON.stringify(fields)}`);
     const status = await lookUp(client, locals, ["grasp", "status"]);
     assert.equal(status?.value, '"success"');
     const width = await lookUp(client, locals, ["grasp", "result", "width"]);
