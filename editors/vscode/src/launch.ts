@@ -32,6 +32,10 @@ export interface LaunchConfiguration {
   stopOnEntry?: boolean;
   /** Virtual seconds after which a run without a root port stops. */
   maxTime?: number;
+  /** An `lfc test` file: debug its test as `lfc test` runs it (machine, parameter, world). */
+  test?: string;
+  /** The `[[test]]` of `test` to debug (needed when the file holds several). */
+  testName?: string;
   /** Set by VS Code for "Run Without Debugging". */
   noDebug?: boolean;
   [key: string]: unknown;
@@ -74,13 +78,13 @@ export type Resolved = { config: LaunchConfiguration } | { error: string };
 
 /**
  * Completes a configuration before the session starts. An empty one (F5 with no launch.json)
- * debugs the active `.lf` file; one without `program` or `stateMachine` takes the active file
+ * debugs the active `.lf` file; one without `program`, `stateMachine` or `test` takes the active file
  * too. Anything else is passed on unchanged: `lfc dap` checks the attributes and answers a bad
  * launch with its diagnostics.
  */
 export function resolveLaunch(config: Partial<LaunchConfiguration>, active: ActiveFile | undefined): Resolved {
   const empty = config.type === undefined && config.request === undefined && config.name === undefined;
-  const hasTarget = typeof config.program === "string" || typeof config.stateMachine === "string";
+  const hasTarget = typeof config.program === "string" || typeof config.stateMachine === "string" || typeof config.test === "string";
   if (!empty && hasTarget) return { config: config as LaunchConfiguration };
   if (active === undefined || active.languageId !== "lf") {
     return {

@@ -48,11 +48,13 @@ describe("resolveLaunch", () => {
     assert.deepEqual(resolved, { config: { type: "lf", request: "launch", name: "mine", world: "w.toml", program: active.path } });
   });
 
-  it("passes a configuration with program or stateMachine on unchanged", () => {
+  it("passes a configuration with program, stateMachine or test on unchanged", () => {
     const byName = { type: "lf", request: "launch", name: "Franka's", stateMachine: "pick_and_place", stopOnEntry: true };
     assert.deepEqual(resolveLaunch(byName, undefined), { config: byName });
     const byFile = { type: "lf", request: "launch", name: "x", program: "${workspaceFolder}/a.lf", parameter: { a: 1 } };
     assert.deepEqual(resolveLaunch(byFile, undefined), { config: byFile });
+    const byTest = { type: "lf", request: "launch", name: "a test", test: "motion_lib/tests/motion_lib.toml", testName: "grip fails" };
+    assert.deepEqual(resolveLaunch(byTest, active), { config: byTest }, "a test names its own sources: the active file is not added");
   });
 
   it("says what is missing when there is nothing to debug", () => {
