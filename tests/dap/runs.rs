@@ -184,6 +184,43 @@ fn broken_launches_fail_with_the_diagnostics() {
 }
 
 #[test]
+fn ids_at_the_edges_of_their_types_get_errors() {
+    let mut client = Client::start();
+    client.launch(json!({ "program": fixture("counter.lf"), "stopOnEntry": true }));
+    client.request("configurationDone", json!({}));
+    let thread = client.stopped()["threadId"].as_i64().unwrap();
+    let frame = client.stack(thread)[0]["id"].as_i64().unwrap();
+    for id in [u32::MAX as i64, i64::MAX, i64::MIN, i64::MIN + 1, 0, -1] {
+        let message = client.failing("scopes", json!({ "frameId": id }));
+        assert!(message.contains(&format!("no frame {id} ")), "{message}");
+        let message = client.failing(
+            "evaluate",
+            json!({ "expression": "variable", "frameId": id, "context": "repl" }),
+        );
+        assert!(message.contains(&format!("no frame {id} ")), "{message}");
+        let message = client.failing("variables", json!({ "variablesReference": id }));
+        assert!(message.contains(&id.to_string()), "{message}");
+        let message = client.failing(
+            "setVariable",
+            json!({ "variablesReference": id, "name": "variable", "value": "1" }),
+        );
+        assert!(message.contains(&id.to_string()), "{message}");
+        // A thread that is not there (any more) has no frames.
+        let trace = client.request("stackTrace", json!({ "threadId": id }));
+        assert_eq!(trace["totalFrames"], 0, "{trace:#}");
+    }
+    // The real frame still answers, and the run goes on.
+    assert!(!client.scope_variables(frame).is_empty());
+    client.request(
+        "stackTrace",
+        json!({ "threadId": thread, "startFrame": i64::MAX, "levels": i64::MAX }),
+    );
+    client.request("next", json!({ "threadId": thread }));
+    assert_eq!(client.stopped()["reason"], "step");
+    client.disconnect();
+}
+
+#[test]
 fn hostile_input_gets_errors_never_a_crash() {
     let mut client = Client::start();
     // Before launch.

@@ -120,14 +120,15 @@ impl Refs {
         self.containers.clear();
     }
 
+    /// The frame a client's id names; `None` for any other id (checked arithmetic: the id is
+    /// the client's, `i64::MIN` included).
     pub fn frame(&self, id: i64) -> Option<&Frame> {
-        let index = usize::try_from(id - self.frames_before - 1).ok()?;
-        self.frames.get(index)
+        self.frames.get(index_of(id, self.frames_before)?)
     }
 
     pub fn container_of(&self, reference: i64) -> Option<&Container> {
-        let index = usize::try_from(reference - self.containers_before - 1).ok()?;
-        self.containers.get(index)
+        self.containers
+            .get(index_of(reference, self.containers_before)?)
     }
 
     fn push_frame(&mut self, frame: Frame) -> i64 {
@@ -148,6 +149,11 @@ impl Refs {
         self.containers.push(container);
         self.containers_before + self.containers.len() as i64
     }
+}
+
+/// The list index of id `id` in a list whose ids start after `before` (ids are 1-based).
+fn index_of(id: i64, before: i64) -> Option<usize> {
+    usize::try_from(id.checked_sub(before)?.checked_sub(1)?).ok()
 }
 
 /// The branches of the active tree: the root, and every active node whose parent has more than
