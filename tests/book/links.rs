@@ -37,6 +37,13 @@ fn every_internal_link_and_anchor_resolves() {
             };
             let linked: &Page = if path.is_empty() {
                 page
+            } else if !path.ends_with(".md") {
+                // A picture (or another file) beside the pages: mdbook copies what is in src/.
+                let wanted = normal(&page.path.parent().unwrap_or(Path::new("")).join(path));
+                if !pages::src().join(&wanted).is_file() {
+                    failures.push(format!("{}: no file {}", page.at(line), wanted.display()));
+                }
+                continue;
             } else {
                 let wanted = normal(&page.path.parent().unwrap_or(Path::new("")).join(path));
                 match pages.iter().find(|p| p.path == wanted) {
