@@ -25,9 +25,12 @@ fn lfc(dir: &Path, args: &[&str]) -> (i32, String) {
     )
 }
 
-/// `lfc test --format json --filter NAME` in `dir`: the one test's `end` object.
-fn lfc_test_end(dir: &Path, filter: &str) -> Value {
-    let (_, stdout) = lfc(dir, &["test", ".", "--format", "json", "--filter", filter]);
+/// `lfc test BUNDLE --format json --filter NAME` in `dir`: the one test's `end` object.
+fn lfc_test_end(dir: &Path, bundle: &str, filter: &str) -> Value {
+    let (_, stdout) = lfc(
+        dir,
+        &["test", bundle, "--format", "json", "--filter", filter],
+    );
     let tests: Vec<Value> = stdout
         .lines()
         .map(|l| serde_json::from_str(l).expect("a JSON line"))
@@ -103,7 +106,7 @@ fn a_counterexample_written_by_explore_debugs_to_the_end_lfc_test_reports() {
     assert_eq!(code, 1, "explore finds the hang");
     let written = "tests/explore/explore-grip-1-hang.toml";
     assert!(bundle.join(written).exists());
-    let end = lfc_test_end(&bundle, "explore");
+    let end = lfc_test_end(&bundle, ".", "explore");
     assert_eq!(end["outcome"], "timeout", "{end}");
 
     // The world alone lets the grasp succeed: the run ends through a port.
@@ -162,7 +165,7 @@ fn a_file_of_several_tests_needs_a_test_name() {
         ("grip fails when nothing is grasped", "error"),
         ("move_to gives up after its timeout", "error"),
     ] {
-        let end = lfc_test_end(&library, name);
+        let end = lfc_test_end(&library, ".", name);
         let (code, output) = run_to_end(json!({ "test": file, "testName": name, "cwd": library }));
         assert_eq!(code, exit_code_of(&end), "{name}: {output}");
         assert_eq!(end["port"], port, "{end}");
@@ -170,6 +173,31 @@ fn a_file_of_several_tests_needs_a_test_name() {
         assert!(
             output.contains(&format!("ended through `{port}`; result: {result}")),
             "{name}: {result} in {output}"
+        );
+    }
+}
+
+#[test]
+fn a_test_of_an_app_links_its_library_and_uses_the_shared_world() {
+    // pick_and_place's tests share `world = "world.toml"` and link motion_lib's machines.
+    let examples = Path::new(EXAMPLES);
+    for (name, port) in [
+        ("picks the part and places it", "Success"),
+        ("an empty grip ends in Error before placing", "Error"),
+    ] {
+        let end = lfc_test_end(examples, "pick_and_place", name);
+        assert_eq!(end["port"], port, "{end}");
+        let (code, output) = run_to_end(json!({
+            "test": "pick_and_place/tests/pick_and_place.toml", "testName": name, "cwd": examples,
+        }));
+        assert_eq!(code, exit_code_of(&end), "{name}: {output}");
+        assert!(
+            output.contains(&format!("ended through `{port}`")),
+            "{name}: {output}"
+        );
+        assert!(
+            output.contains("pick_and_place.pick"),
+            "the linked grip ran: {output}"
         );
     }
 }
