@@ -77,6 +77,67 @@ fn coverage_of_the_examples_in_lcov_and_json() {
     insta::assert_snapshot!("coverage_examples_cobertura", cobertura);
 }
 
+/// `docs/coverage.schema.json`, compiled (JSON Schema 2020-12).
+fn coverage_schema() -> jsonschema::Validator {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/coverage.schema.json");
+    let text = std::fs::read_to_string(&path).expect("docs/coverage.schema.json");
+    let schema: serde_json::Value = serde_json::from_str(&text).expect("the schema is JSON");
+    jsonschema::draft202012::new(&schema).expect("the schema compiles")
+}
+
+#[test]
+fn coverage_json_of_the_examples_matches_its_schema() {
+    let validator = coverage_schema();
+    let (_, json) = coverage_run("json", "coverage.json", &[]);
+    let document: serde_json::Value = serde_json::from_str(&json).expect("coverage.json parses");
+    let errors: Vec<String> = validator
+        .iter_errors(&document)
+        .map(|e| format!("{e} at {}", e.instance_path()))
+        .collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+    // The schema really constrains the items: each of these breaks it.
+    let item = |kind: &str| {
+        let items = document["files"][0]["items"].as_array().expect("items");
+        items
+            .iter()
+            .position(|i| i["kind"] == kind)
+            .unwrap_or_else(|| panic!("a {kind} item"))
+    };
+    let broken: [(&str, &dyn Fn(&mut serde_json::Value)); 5] = [
+        ("a state without preempted", &|d| {
+            let at = item("state");
+            d["files"][0]["items"][at]
+                .as_object_mut()
+                .expect("an item")
+                .remove("preempted");
+        }),
+        ("a condition without its outcome", &|d| {
+            let at = item("condition");
+            d["files"][0]["items"][at]
+                .as_object_mut()
+                .expect("an item")
+                .remove("outcome");
+        }),
+        ("a line item of a port", &|d| {
+            d["files"][0]["items"][item("line")]["part"] = "port#1".into()
+        }),
+        ("a negative count", &|d| {
+            d["files"][0]["items"][0]["count"] = (-1).into()
+        }),
+        ("a source file's item without a line", &|d| {
+            d["files"][0]["items"][0]
+                .as_object_mut()
+                .expect("an item")
+                .remove("line");
+        }),
+    ];
+    for (what, change) in broken {
+        let mut document = document.clone();
+        change(&mut document);
+        assert!(!validator.is_valid(&document), "{what} passes the schema");
+    }
+}
+
 #[test]
 fn fail_under_exits_1_below_the_measure_and_0_at_or_above_it() {
     let (transcript, _) = coverage_run("json", "c.json", &["--fail-under", "100"]);

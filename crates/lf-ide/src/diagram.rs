@@ -3,11 +3,13 @@
 //! text offline. [`model`] decides what is drawn (every state, every port once); the other
 //! modules only write it down.
 
+pub mod coverage;
 pub mod dot;
 pub mod html;
 pub mod mermaid;
 pub mod model;
 
+pub use coverage::Coverage;
 pub use model::{LinkedMachines, NoLinks};
 
 /// The ports of the machines a file's links reached, as its semantic model knows them
@@ -71,12 +73,27 @@ pub fn render(
     format: Format,
     links: &dyn LinkedMachines,
 ) -> Result<String, DiagramError> {
+    render_covered(file, path, format, links, None)
+}
+
+/// [`render`] with what a coverage run reached drawn over it (`lfc graph --coverage`).
+pub fn render_covered(
+    file: &ast::File,
+    path: Option<&str>,
+    format: Format,
+    links: &dyn LinkedMachines,
+    coverage: Option<&Coverage>,
+) -> Result<String, DiagramError> {
     let (full, state) = find(file, path)?;
     let top = model::build(state, &full, links);
     Ok(match format {
-        Format::Mermaid => mermaid::render(&top),
-        Format::Dot => dot::render(&top),
-        Format::Html => html::page(&full.join("."), &mermaid::render(&top)),
+        Format::Mermaid => mermaid::render(&top, coverage),
+        Format::Dot => dot::render(&top, coverage),
+        Format::Html => html::page(
+            &full.join("."),
+            &mermaid::render(&top, coverage),
+            coverage.is_some(),
+        ),
     })
 }
 
@@ -105,6 +122,77 @@ mod tests {
         assert_eq!(
             body,
             "stateDiagram-v2\n  state \"m\" as m {\n    [*] --> m__a\n    state \"a\" as m__a\n    state \"b\" as m__b\n    state \"c ← lib\" as m__c\n    state \"d\" as m__d {\n      [*] --> m__d__e\n      state \"e\" as m__d__e\n      state \"stop\" as m__d__port__stop\n      m__d__e --> m__d__port__stop : p\n    }\n    state \"done\" as m__port__done\n    m__a --> m__b : go\n    m__b --> m__c\n    m__b --> m__d\n    m__c --> m__port__done : ok\n    m__c --> [*] : error\n    m__d --> [*] : stop\n  }\n  class m__port__done,m__d__port__stop port\n  class m__b barrier\n  class m__c link\n"
+        );
+    }
+
+    /// `m` ran twice: `a` took `go`, the barrier fired, `d` ended through `e`'s `p`; the link
+    /// `c` was never activated.
+    fn covered() -> Coverage {
+        let mut coverage = Coverage::default();
+        for (state, count) in [("m", 2), ("m.a", 2), ("m.b", 2), ("m.c", 0)] {
+            coverage.states.insert(state.into(), count);
+        }
+        coverage
+            .states
+            .extend([("m.d".into(), 2), ("m.d.e".into(), 2)]);
+        for (state, port, count) in [
+            ("m", "done", 0),
+            ("m.a", "go", 2),
+            ("m.c", "ok", 0),
+            ("m.c", "error", 0),
+            ("m.d", "stop", 2),
+            ("m.d.e", "p", 2),
+        ] {
+            coverage.ports.insert((state.into(), port.into()), count);
+        }
+        coverage
+    }
+
+    #[test]
+    fn mermaid_overlay_counts_states_and_ports_and_marks_the_unreached() {
+        let parse = lf_syntax::parse(SOURCE);
+        let text =
+            render_covered(&parse.file, None, Format::Mermaid, &Lib, Some(&covered())).unwrap();
+        for line in [
+            "state \"m (2×)\" as m {",
+            "state \"c ← lib (never)\" as m__c",
+            "state \"done (never)\" as m__port__done",
+            "m__a --> m__b : go (2×)",
+            "m__b --> m__c : 2×",
+            "m__c --> m__port__done : ok (never)",
+            "m__d --> [*] : stop (2×)",
+            "m__d__e --> m__d__port__stop : p (2×)",
+            "class m,m__a,m__b,m__d,m__d__port__stop,m__d__e covered",
+            "class m__port__done,m__c never",
+        ] {
+            assert!(text.contains(line), "{line}\n{text}");
+        }
+        // Without coverage: the plain diagram.
+        let plain = render(&parse.file, None, Format::Mermaid, &Lib).unwrap();
+        assert_eq!(
+            plain,
+            render_covered(&parse.file, None, Format::Mermaid, &Lib, None).unwrap()
+        );
+        assert!(!plain.contains("covered") && !plain.contains('×'));
+    }
+
+    #[test]
+    fn dot_overlay_colours_and_dashes() {
+        let parse = lf_syntax::parse(SOURCE);
+        let text = render_covered(&parse.file, None, Format::Dot, &Lib, Some(&covered())).unwrap();
+        for line in [
+            "\"m__a\" -> \"m__b\" [label=\"go (2×)\", color=\"#2e7d32\", penwidth=2];",
+            "\"m__c\" [label=\"c ← lib (never)\", color=\"#c62828\", style=\"rounded,dashed\"];",
+            "\"m__c\" -> \"m__port__done\" [label=\"ok (never)\", color=\"#c62828\", style=\"dashed\"];",
+            "\"m__b\" [label=\"b (2×)\", shape=box, style=filled, fillcolor=black, fontcolor=white, height=0.2, color=\"#2e7d32\", penwidth=2];",
+            "\"m__port__done\" [shape=cds, label=\"done (never)\", color=\"#c62828\", style=\"rounded,dashed\"];",
+        ] {
+            assert!(text.contains(line), "{line}\n{text}");
+        }
+        // A composite's cluster is coloured with statements.
+        assert!(
+            text.contains("label=\"d (2×)\";\n      color=\"#2e7d32\";\n      penwidth=2;"),
+            "{text}"
         );
     }
 

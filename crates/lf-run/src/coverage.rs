@@ -111,7 +111,8 @@ struct NodeSlots {
     states: Vec<usize>,
     /// `where` items evaluated at activation (the link's `where`, the machine's defaults).
     wheres: Vec<usize>,
-    /// By port name (stubs and missing machines have none).
+    /// By port name (stubs and missing machines have none); a link's port has two slots, the
+    /// linked machine's and the link's in the parent's file.
     ports: Vec<(String, usize)>,
     /// (part, outcome) → slot.
     conditions: Vec<((Part, bool), usize)>,
@@ -254,6 +255,20 @@ impl Recorder {
                     });
                     slots.states.extend(slot);
                 }
+                // A link's ports are also its parent's file's: taken through this link.
+                let linked = child_path != path || *parent_machine != machine;
+                if let (true, Some(state)) = (linked, node.state()) {
+                    for (i, port) in state.state.ports.iter().enumerate() {
+                        let name = port.name.as_str();
+                        let slot =
+                            builder.item(*parent_machine, &child_path, What::Port(i), name, |m| {
+                                m.link_port_location(&child_path, name)
+                            });
+                        slots
+                            .ports
+                            .extend(slot.map(|slot| (port.name.clone(), slot)));
+                    }
+                }
                 let written = program.machines[*parent_machine].source.is_some()
                     || node.parameter != lf_model::model::Expr::empty_struct();
                 if !matches!(node.kind, NodeKind::Barrier { .. }) && written {
@@ -391,8 +406,12 @@ impl Recorder {
                 }
             }
             EventKind::Exit { port: Some(port) } => {
-                if let Some((_, slot)) = slots.ports.iter().find(|(name, _)| name == port) {
-                    let slot = *slot;
+                // The machine's port, and a link's in its parent's file.
+                let taken: Vec<usize> = (slots.ports.iter())
+                    .filter(|(name, _)| name == port)
+                    .map(|(_, slot)| *slot)
+                    .collect();
+                for slot in taken {
                     self.hit_in(id, slot);
                 }
             }

@@ -79,6 +79,8 @@ struct StatePositions {
     ports: Vec<u32>,
     /// The `port` keyword of each port.
     port_headers: Vec<u32>,
+    /// A link's body: the `port` keyword of each port it connects, by name.
+    link_ports: Vec<(String, u32)>,
     action_conditions: Vec<u32>,
     actions: Vec<ScriptStart>,
     entry: Option<ScriptStart>,
@@ -145,6 +147,13 @@ impl SourceMap {
             where_clause: state.where_clause.as_ref().map(|w| w.value.span.start),
             ..StatePositions::default()
         };
+        if let StateKind::Link(link) = &state.kind {
+            positions.link_ports = link
+                .body
+                .ports()
+                .map(|port| (port.name.text.clone(), port.span.start))
+                .collect();
+        }
         if let StateKind::Inline(body) = &state.kind {
             for element in &body.elements {
                 match element {
@@ -225,6 +234,14 @@ impl SourceMap {
     pub fn port_location(&self, state_path: &str, index: usize) -> Option<Location> {
         let state = self.states.get(state_path)?;
         state.port_headers.get(index).map(|o| self.location(*o))
+    }
+
+    /// Where the link at `state_path` connects its machine's port `port` (the body's `port`
+    /// keyword; the first when it is connected twice), else the link's name.
+    pub fn link_port_location(&self, state_path: &str, port: &str) -> Option<Location> {
+        let state = self.states.get(state_path)?;
+        let written = state.link_ports.iter().find(|(name, _)| name == port);
+        Some(self.location(written.map_or(state.header, |(_, at)| *at)))
     }
 
     /// Where a script of the state at `state_path` starts (its `@{`).

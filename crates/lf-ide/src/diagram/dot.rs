@@ -2,14 +2,20 @@
 //! to and from a cluster attach to that point with `lhead`/`ltail`), exits are small `cds`
 //! shapes inside their owner, barriers are black bars with their name, ends are double circles.
 
+use super::coverage::{edge_source, Coverage, Mark};
 use super::model::{Kind, Node, To};
 use std::fmt::Write;
 
-pub fn render(top: &Node) -> String {
+/// A coverage overlay's colours (as the Mermaid classes'): covered green, never reached red
+/// and dashed.
+const COVERED: &str = "#2e7d32";
+const NEVER: &str = "#c62828";
+
+pub fn render(top: &Node, coverage: Option<&Coverage>) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "digraph {} {{", quote(&top.id));
     out.push_str("  compound=true;\n  node [shape=box, style=rounded];\n");
-    node(top, true, 1, &mut out);
+    node(top, true, 1, coverage, &mut out);
     out.push_str("}\n");
     out
 }
@@ -18,31 +24,59 @@ fn quote(text: &str) -> String {
     format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
-fn label(node: &Node) -> String {
-    match &node.kind {
+fn label(node: &Node, coverage: Option<&Coverage>) -> String {
+    let text = match &node.kind {
         Kind::Link(target) => format!("{} ← {target}", node.name),
         Kind::State | Kind::Barrier => node.name.clone(),
+    };
+    let mark = coverage.and_then(|c| c.state(node));
+    Mark::label(mark, Some(text)).unwrap_or_default()
+}
+
+/// The attributes of a mark: its colour (and a dashed line for never reached, added to the
+/// element's own `style`: `rounded`, a barrier's `filled`, or none).
+fn mark_attrs(mark: Option<Mark>, style: &str) -> Vec<String> {
+    let style = if style.is_empty() {
+        String::new()
+    } else {
+        format!("{style},")
+    };
+    match mark {
+        None => Vec::new(),
+        Some(Mark::Covered(_)) => vec![format!("color=\"{COVERED}\""), "penwidth=2".into()],
+        Some(Mark::Never) => vec![
+            format!("color=\"{NEVER}\""),
+            format!("style=\"{style}dashed\""),
+        ],
     }
+}
+
+/// `, a=1, b=2` after a node's other attributes.
+fn more(attrs: Vec<String>) -> String {
+    attrs.iter().map(|a| format!(", {a}")).collect()
 }
 
 fn start(node: &Node) -> String {
     format!("{}__start", node.id)
 }
 
-fn node(node: &Node, top: bool, depth: usize, out: &mut String) {
+fn node(node: &Node, top: bool, depth: usize, coverage: Option<&Coverage>, out: &mut String) {
     let indent = "  ".repeat(depth);
+    let mark = coverage.and_then(|c| c.state(node));
     if !node.is_box(top) {
-        let attrs = match node.kind {
+        let barrier = matches!(node.kind, Kind::Barrier);
+        let kind = match node.kind {
             Kind::Barrier => {
                 ", shape=box, style=filled, fillcolor=black, fontcolor=white, height=0.2"
             }
             _ => "",
         };
+        let marked = more(mark_attrs(mark, if barrier { "filled" } else { "rounded" }));
         let _ = writeln!(
             out,
-            "{indent}{} [label={}{attrs}];",
+            "{indent}{} [label={}{kind}{marked}];",
             quote(&node.id),
-            quote(&label(node))
+            quote(&label(node, coverage))
         );
         return;
     }
@@ -52,14 +86,17 @@ fn node(node: &Node, top: bool, depth: usize, out: &mut String) {
         "{indent}subgraph {} {{",
         quote(&format!("cluster_{}", node.id))
     );
-    let _ = writeln!(out, "{inner}label={};", quote(&label(node)));
+    let _ = writeln!(out, "{inner}label={};", quote(&label(node, coverage)));
+    for attr in mark_attrs(mark, "") {
+        let _ = writeln!(out, "{inner}{attr};");
+    }
     let _ = writeln!(
         out,
         "{inner}{} [shape=point, label=\"\"];",
         quote(&start(node))
     );
     for child in &node.children {
-        self::node(child, false, depth + 1, out);
+        self::node(child, false, depth + 1, coverage, out);
         if child.first {
             let (target, attr) = endpoint(child, "lhead");
             let _ = writeln!(
@@ -72,18 +109,21 @@ fn node(node: &Node, top: bool, depth: usize, out: &mut String) {
         }
     }
     for exit in &node.exits {
+        let mark = coverage.and_then(|c| c.exit(node, &exit.port));
         let _ = writeln!(
             out,
-            "{inner}{} [shape=cds, label={}];",
+            "{inner}{} [shape=cds, label={}{}];",
             quote(&exit.id),
-            quote(&exit.port)
+            quote(&Mark::label(mark, Some(exit.port.clone())).unwrap_or_default()),
+            more(mark_attrs(mark, "rounded"))
         );
     }
     let mut end_needed = false;
     for edge in &node.edges {
-        let Some(from) = node.children.iter().find(|c| c.id == edge.from) else {
+        let Some(from) = edge_source(node, edge) else {
             continue;
         };
+        let mark = coverage.and_then(|c| c.edge(from, edge));
         let (from, tail) = endpoint(from, "ltail");
         let mut attrs: Vec<String> = tail.into_iter().collect();
         let to = match &edge.to {
@@ -109,9 +149,10 @@ fn node(node: &Node, top: bool, depth: usize, out: &mut String) {
             ),
             _ => edge.port.clone(),
         };
-        if let Some(label) = label {
+        if let Some(label) = Mark::label(mark, label) {
             attrs.push(format!("label={}", quote(&label)));
         }
+        attrs.extend(mark_attrs(mark, ""));
         let _ = writeln!(
             out,
             "{inner}{} -> {}{};",

@@ -10,9 +10,13 @@ const VIEWER: &str = include_str!("../../../../editors/vscode/media/diagram.js")
 /// The diagram view's style sheet, shared with the VS Code webview.
 const STYLE: &str = include_str!("../../../../editors/vscode/media/diagram.css");
 
-/// The page for `mermaid` text, titled `title`.
-pub fn page(title: &str, mermaid: &str) -> String {
+/// The legend's keys of a coverage overlay (`diagram.css` colours them as the Mermaid classes).
+const COVERAGE_KEYS: &str = r#"<span class="key covered">covered (count)</span><span class="key never">never reached</span>"#;
+
+/// The page for `mermaid` text, titled `title`; `covered`: the text has a coverage overlay.
+pub fn page(title: &str, mermaid: &str, covered: bool) -> String {
     let title = escape_text(title);
+    let coverage_keys = if covered { COVERAGE_KEYS } else { "" };
     format!(
         r#"<!DOCTYPE html>
 <html lang="en">
@@ -27,7 +31,7 @@ pub fn page(title: &str, mermaid: &str) -> String {
 </style>
 </head>
 <body class="lfc-page">
-<div id="toolbar"><span id="title">{title}</span><span id="legend" title="What the shapes mean"><span class="key first">● first child</span><span class="key link">link ← machine</span><span class="key barrier">barrier</span><span class="key port">port</span></span><span id="controls"><button id="zoom-out" title="Zoom out">−</button><button id="zoom-fit" title="Fit to the window">Fit</button><button id="zoom-in" title="Zoom in">+</button></span></div>
+<div id="toolbar"><span id="title">{title}</span><span id="legend" title="What the shapes mean"><span class="key first">● first child</span><span class="key link">link ← machine</span><span class="key barrier">barrier</span><span class="key port">port</span>{coverage_keys}</span><span id="controls"><button id="zoom-out" title="Zoom out">−</button><button id="zoom-fit" title="Fit to the window">Fit</button><button id="zoom-in" title="Zoom in">+</button></span></div>
 <div id="error"></div>
 <div id="viewport"><div id="diagram"></div></div>
 <details><summary>Mermaid source</summary><pre id="source">{source}</pre></details>
@@ -65,7 +69,7 @@ mod tests {
 
     #[test]
     fn the_page_inlines_everything_and_escapes_the_source() {
-        let page = page("a<b.lf", "stateDiagram-v2\n  a --> b : x<y & z");
+        let page = page("a<b.lf", "stateDiagram-v2\n  a --> b : x<y & z", false);
         assert!(page.contains("<title>a&lt;b.lf</title>"));
         assert!(page.contains("a --&gt; b : x&lt;y &amp; z"));
         assert!(page.contains("default-src 'none'"));

@@ -40,6 +40,8 @@ pub enum Kind {
 pub struct Node {
     /// Unique in the diagram and safe as a Mermaid or DOT identifier: the state path joined by `__`.
     pub id: String,
+    /// The state's dotted path from the file's root (`app.pick`), as coverage names it.
+    pub path: String,
     pub name: String,
     pub kind: Kind,
     /// Marked `-->` in its parent.
@@ -128,6 +130,7 @@ fn node(state: &ast::State, path: &[String], first: bool, links: &dyn LinkedMach
     };
     let mut node = Node {
         id: me.clone(),
+        path: path.join("."),
         name: state.name.text.clone(),
         kind,
         first: first || state.first.is_some(),

@@ -1,6 +1,6 @@
-//! `lfc graph FILE [--state PATH] [--format mermaid|dot|html] [-o OUT]`: the state-machine
-//! diagram that the language server's `lfc/stateMachineDiagram` request returns, on stdout or in
-//! a file. Links show their machine's ports, looked up as `lfc check` does (the file's bundle,
+//! `lfc graph FILE [--state PATH] [--format mermaid|dot|html] [--coverage JSON] [-o OUT]`: the
+//! state-machine diagram that the language server's `lfc/stateMachineDiagram` request returns,
+//! on stdout or in a file, optionally with what a coverage run reached drawn over it. Links show their machine's ports, looked up as `lfc check` does (the file's bundle,
 //! its declared dependencies beside it, the library path).
 
 use crate::{
@@ -43,6 +43,11 @@ pub struct Args {
     /// A library folder to resolve links in (repeatable; LFC_LIB_PATH, `:`-separated, follows).
     #[arg(long = "lib-path", value_name = "DIR")]
     lib_path: Vec<PathBuf>,
+    /// Draw what a coverage run reached over the diagram: activated states and taken ports with
+    /// their counts, the others marked never reached (a `coverage.json` of
+    /// `lfc test --coverage json`).
+    #[arg(long, value_name = "JSON")]
+    coverage: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
@@ -75,8 +80,22 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     }
     let lib_path = lf_check::Options::from_env(args.lib_path.clone()).lib_path;
     let links = Links::load(&args.file, lib_path);
-    let text = diagram::render(&parse.file, args.state.as_deref(), format, &links)
-        .with_context(|| format!("cannot draw `{}`", args.file.display()))?;
+    let coverage = match &args.coverage {
+        Some(json) => Some(crate::coverage::overlay::load(
+            json,
+            &args.file,
+            &parse.file,
+        )?),
+        None => None,
+    };
+    let text = diagram::render_covered(
+        &parse.file,
+        args.state.as_deref(),
+        format,
+        &links,
+        coverage.as_ref(),
+    )
+    .with_context(|| format!("cannot draw `{}`", args.file.display()))?;
     match &args.output {
         Some(path) => write_whole(path, text.as_bytes())
             .with_context(|| format!("cannot write `{}`", path.display()))?,

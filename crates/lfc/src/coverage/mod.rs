@@ -1,11 +1,13 @@
 //! `lfc test --coverage`: lf-run's coverage (plain data) as a report per file, and its
 //! renderers: LCOV ([`lcov`]), Cobertura XML ([`cobertura`]), JSON ([`json`]) and the human
-//! table with the list of what was never reached ([`table`]). Definitions of the items and
+//! table with the list of what was never reached ([`table`]); [`overlay`] reads a
+//! `coverage.json` back for `lfc graph --coverage`. Definitions of the items and
 //! the formats: `docs/coverage.md`.
 
 pub mod cobertura;
 pub mod json;
 pub mod lcov;
+pub mod overlay;
 pub mod table;
 
 use lf_run::coverage::{Coverage, Item, Key, Position, Unit, What};
