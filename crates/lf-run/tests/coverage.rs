@@ -160,6 +160,14 @@ fn a_linked_machine_counts_in_its_own_file_once_per_activation_of_each_link() {
     assert_eq!(count(&coverage, "app", "app.second", What::Where), 1);
     assert_eq!(count(&coverage, "app", "app.unused", What::State), 0);
     assert_eq!(line_of(&coverage, "app", "app.second", What::State), 6);
+    // And each link's ports, taken through that link: at the body's `port` when it connects
+    // the port, else at the link's name.
+    assert_eq!(count(&coverage, "app", "app.first", What::Port(0)), 1);
+    assert_eq!(line_of(&coverage, "app", "app.first", What::Port(0)), 4);
+    assert_eq!(count(&coverage, "app", "app.first", What::Port(1)), 0);
+    assert_eq!(line_of(&coverage, "app", "app.first", What::Port(1)), 3);
+    assert_eq!(count(&coverage, "app", "app.second", What::Port(0)), 1);
+    assert_eq!(count(&coverage, "app", "app.unused", What::Port(0)), 0);
     // Nothing of the library is counted in the app's file.
     assert!(!coverage
         .items
