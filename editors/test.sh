@@ -68,6 +68,8 @@ run_nvim() {
   echo "nvim: $("$1" --version | head -n 1); lfc: $lfc"
   PATH="$bin:$PATH" "$1" --headless --clean --cmd "set rtp^=$here/nvim" \
     -c "luafile $here/nvim/test/run.lua"
+  PATH="$bin:$PATH" "$1" --headless --clean --cmd "set rtp^=$here/nvim" \
+    -c "luafile $here/nvim/test/coverage.lua"
 }
 run_nvim nvim
 

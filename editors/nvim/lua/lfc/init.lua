@@ -1,4 +1,5 @@
--- lfc for Neovim: starts `lfc lsp` for Lingua Franka buffers and provides :LfcDiagram; with
+-- lfc for Neovim: starts `lfc lsp` for Lingua Franka buffers and provides :LfcDiagram and
+-- :LfcCoverage (lua/lfc/coverage.lua); with
 -- nvim-dap installed, lua/lfc/dap.lua registers the `lf` debug adapter (`lfc dap`).
 --
 -- Neovim >= 0.11: lsp/lfc.lua is the server config and the plugin calls vim.lsp.enable("lfc").
@@ -201,6 +202,7 @@ function M.setup_commands()
   vim.api.nvim_create_user_command("LfcDiagram", function(options)
     M.diagram(options.args)
   end, { nargs = "?", desc = "lfc: show the state machine diagram (Mermaid) in a split" })
+  require("lfc.coverage").setup()
 end
 
 --- Called from plugin/lfc.lua.
