@@ -1,7 +1,7 @@
 name: lfc check
 description: >-
   Check Lingua Franka (.lf) files, bundles and workspaces with lfc; every problem becomes an
-  annotation on the pull request.
+  annotation on the pull request. Optionally runs the apps' tests and writes their coverage.
 branding:
   icon: check-circle
   color: blue
@@ -18,12 +18,34 @@ inputs:
     description: Fail the step on warnings too ("true" or "false").
     required: false
     default: "false"
+  test:
+    description: Also run the apps' tests (`lfc test` over the same paths) after the check ("true" or "false").
+    required: false
+    default: "false"
+  coverage:
+    description: >-
+      Run the tests with coverage and write it in this format: lcov, cobertura or json (empty: no
+      coverage). Implies `test`.
+    required: false
+    default: ""
+  coverage-out:
+    description: The coverage report's path (default lcov.info, coverage.xml or coverage.json).
+    required: false
+    default: ""
+  fail-under:
+    description: Fail the step when the coverage of all items is below this percentage (needs coverage).
+    required: false
+    default: ""
   version:
     description: >-
       The lfc to install: a tag or commit of this repository. Empty means the source this action
       was taken from (the ref in `uses: …@ref`).
     required: false
     default: ""
+outputs:
+  coverage-file:
+    description: The coverage report written (empty without coverage).
+    value: ${{ steps.test.outputs.coverage-file }}
 runs:
   using: composite
   steps:
@@ -46,3 +68,14 @@ runs:
         INPUT_PATHS: ${{ inputs.paths }}
         INPUT_LIB_PATH: ${{ inputs.lib-path }}
         INPUT_DENY_WARNINGS: ${{ inputs.deny-warnings }}
+    - name: lfc test
+      id: test
+      if: inputs.test == 'true' || inputs.coverage != ''
+      shell: bash
+      run: bash "$GITHUB_ACTION_PATH/.github/action/test.sh"
+      env:
+        INPUT_PATHS: ${{ inputs.paths }}
+        INPUT_LIB_PATH: ${{ inputs.lib-path }}
+        INPUT_COVERAGE: ${{ inputs.coverage }}
+        INPUT_COVERAGE_OUT: ${{ inputs.coverage-out }}
+        INPUT_FAIL_UNDER: ${{ inputs.fail-under }}

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Tests of the CI integrations with the real tools (run by .ci/run, which installs them):
 #   - .github/workflows/*.yml: actionlint;
-#   - action.yml: actionlint on a workflow using it, then its run steps with the environment
+#   - action.yml: actionlint on the documented workflows using it, then its run steps (check,
+#     and test with coverage) with the environment
 #     GitHub gives them (GITHUB_ACTION_PATH, INPUT_*, GITHUB_PATH), against a stand-in cargo;
 #   - .pre-commit-hooks.yaml: `pre-commit try-repo` on a temporary repository with a good and a
 #     bad .lf file.
@@ -27,8 +28,9 @@ mkdir -p "$lint/.github/workflows"
 git -C "$lint" init -q
 cp "$repo/action.yml" "$lint/"
 sed 's|uses: OWNER/lfc@main|uses: ./|' "$repo/docs/ci/lfc-check.yml" > "$lint/.github/workflows/lfc-check.yml"
-if out="$(cd "$lint" && actionlint -no-color 2>&1)"; then ok "actionlint: action.yml and the documented workflow"
-else bad "actionlint: action.yml and the documented workflow" "$out"; fi
+sed 's|uses: OWNER/lfc@main|uses: ./|' "$repo/docs/ci/lfc-coverage.yml" > "$lint/.github/workflows/lfc-coverage.yml"
+if out="$(cd "$lint" && actionlint -no-color 2>&1)"; then ok "actionlint: action.yml and the documented workflows"
+else bad "actionlint: action.yml and the documented workflows" "$out"; fi
 # actionlint really reads the local action: an input it does not declare is an error.
 sed 's|deny-warnings: "true"|deny-warning: "true"|' "$lint/.github/workflows/lfc-check.yml" > "$lint/.github/workflows/typo.yml"
 if out="$(cd "$lint" && actionlint -no-color .github/workflows/typo.yml 2>&1)"; then bad "actionlint refuses an unknown input" "$out"
@@ -75,6 +77,18 @@ else bad "check.sh: errors become annotations and fail the step (exit $code)" "$
 out="$(cd "$work" && check INPUT_PATHS=ws INPUT_DENY_WARNINGS=maybe 2>&1)"; code=$?
 if [ $code -eq 2 ] && has "$out" "deny-warnings must be true or false"; then ok "check.sh: a bad deny-warnings is refused"
 else bad "check.sh: a bad deny-warnings is refused" "$out"; fi
+# test.sh: the tests with coverage, the report and the step output.
+test_step() { action_env LFC="$LFC_BIN" GITHUB_OUTPUT="$work/github_output" "$@" bash "$repo/.github/action/test.sh"; }
+out="$(cd "$repo" && test_step INPUT_PATHS=examples INPUT_LIB_PATH= INPUT_COVERAGE=lcov INPUT_COVERAGE_OUT="$work/lcov.info" INPUT_FAIL_UNDER=90 2>&1)"; code=$?
+if [ $code -eq 0 ] && has "$out" "12 passed" && has "$(cat "$work/lcov.info" 2>/dev/null)" "SF:examples/pick_and_place/sources/pick_and_place.lf" \
+  && has "$(cat "$work/github_output" 2>/dev/null)" "coverage-file=$work/lcov.info"; then ok "test.sh: the tests run, the LCOV report is written and named in the step output"
+else bad "test.sh: the tests run, the LCOV report is written and named in the step output (exit $code)" "$out"; fi
+out="$(cd "$work" && test_step INPUT_PATHS="$repo/examples" INPUT_COVERAGE=cobertura INPUT_COVERAGE_OUT= INPUT_FAIL_UNDER=100 2>&1)"; code=$?
+if [ $code -eq 1 ] && has "$out" "below --fail-under 100" && has "$(cat "$work/coverage.xml" 2>/dev/null)" "<coverage "; then ok "test.sh: below fail-under fails the step, the Cobertura report is still written"
+else bad "test.sh: below fail-under fails the step, the Cobertura report is still written (exit $code)" "$out"; fi
+out="$(cd "$work" && test_step INPUT_PATHS=ws INPUT_COVERAGE=html 2>&1)"; code=$?
+if [ $code -eq 2 ] && has "$out" "coverage must be lcov, cobertura or json"; then ok "test.sh: an unknown coverage format is refused"
+else bad "test.sh: an unknown coverage format is refused" "$out"; fi
 
 # --- pre-commit ---------------------------------------------------------------------------
 hooks="$work/hooks"
