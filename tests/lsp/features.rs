@@ -412,6 +412,23 @@ fn state_machine_diagram_request() {
         .as_str()
         .unwrap()
         .contains("no state `nope`"));
+    // With the editor's last coverage run: counts and the never reached.
+    let covered = client.call(
+        "lfc/stateMachineDiagram",
+        json!({ "textDocument": { "uri": app }, "coverage": {
+            "states": { "app": 2, "app.work": 2, "app.wait": 0 },
+            "ports": [["app.work", "done", 0], ["app.work", "failed", 2]],
+        } }),
+    );
+    let covered = covered["mermaid"].as_str().unwrap();
+    for line in [
+        "state \"work ← motion (2×)\" as app__work",
+        "state \"wait (never)\" as app__wait",
+        "app__work --> app__wait : done (never)",
+        "app__work --> app__port__Error : failed (2×)",
+    ] {
+        assert!(covered.contains(line), "{line}\n{covered}");
+    }
     client.shutdown();
 }
 

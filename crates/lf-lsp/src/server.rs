@@ -67,6 +67,30 @@ pub struct DiagramParams {
     /// `"mermaid"` (default) or `"dot"`.
     #[serde(default)]
     pub format: Option<String>,
+    /// What a coverage run reached, drawn over the diagram (the editor's last coverage run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage: Option<DiagramCoverage>,
+}
+
+/// A coverage overlay as the editor sends it: activations by dotted state path, and
+/// `[state path, port, times taken]` triples.
+#[derive(Debug, Default, Deserialize, Serialize)]
+pub struct DiagramCoverage {
+    #[serde(default)]
+    pub states: std::collections::HashMap<String, u64>,
+    #[serde(default)]
+    pub ports: Vec<(String, String, u64)>,
+}
+
+impl DiagramCoverage {
+    fn overlay(&self) -> lf_ide::diagram::Coverage {
+        lf_ide::diagram::Coverage {
+            states: self.states.clone(),
+            ports: (self.ports.iter())
+                .map(|(state, port, count)| ((state.clone(), port.clone()), *count))
+                .collect(),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize, Serialize)]
@@ -831,15 +855,17 @@ impl LanguageServer for Server {
 
 impl Server {
     /// `lfc/stateMachineDiagram`: Mermaid (and on request DOT) text of a document's machine;
-    /// links show their machine's ports as the file's model resolved them (workspace or library).
+    /// links show their machine's ports as the file's model resolved them (workspace or library);
+    /// with `coverage`, what a coverage run reached is drawn over it.
     pub async fn state_machine_diagram(&self, params: DiagramParams) -> Result<DiagramResult> {
         let uri = params.text_document.uri.clone();
         self.with_document(&uri, move |_, source, _| {
             let file = &source.parse().file;
             let state = params.state.as_deref();
             let links = lf_ide::diagram::ModelLinks(source.model());
+            let coverage = params.coverage.as_ref().map(DiagramCoverage::overlay);
             let render = |format| {
-                lf_ide::diagram::render(file, state, format, &links)
+                lf_ide::diagram::render_covered(file, state, format, &links, coverage.as_ref())
                     .map_err(|e| Error::invalid_params(e.to_string()))
             };
             let mermaid = render(lf_ide::diagram::Format::Mermaid)?;

@@ -443,6 +443,17 @@ impl Recorder {
         self.call_slots.clear();
     }
 
+    /// See [`wants_line`].
+    fn wants(&self, line: u32) -> bool {
+        let Some(lines) = self.running.and_then(|running| self.scripts.get(&running)) else {
+            return false;
+        };
+        match lines.slots.get(line as usize) {
+            Some(Some(slot)) => self.call_stamps[*slot] != self.call,
+            _ => false,
+        }
+    }
+
     fn line(&mut self, chunk: &str, line: u32) {
         let Some((id, part)) = self.running else {
             return;
@@ -506,6 +517,17 @@ pub(crate) fn memo_replayed(state: &mut RunState, id: NodeId, part: Part) {
             recorder.hit_in(id, slot);
         }
     }
+}
+
+/// Whether the line hook should read the chunk of this `line` event for coverage: a script is
+/// running, the line is one of its executable lines, and this call has not reached it yet.
+/// (False for the repeats of a loop, and for lines of other chunks whose numbers the running
+/// script does not have; [`on_line`] checks the chunk of the rest.)
+pub(crate) fn wants_line(lua: &Lua, line: u32) -> bool {
+    let Ok(Some(state)) = lua.try_app_data_ref::<RunState>() else {
+        return false;
+    };
+    state.coverage.as_deref().is_some_and(|r| r.wants(line))
 }
 
 /// Called by the Lua hook on every line event while coverage (or debugging) is on.

@@ -143,6 +143,11 @@ impl DebugLog {
     }
 }
 
+/// Whether a debug session is recording (the line hook's cheap test before reading a chunk).
+pub(crate) fn is_on(lua: &Lua) -> bool {
+    matches!(lua.try_app_data_ref::<RunState>(), Ok(Some(state)) if state.debug.is_some())
+}
+
 /// Called by the Lua hook on every line event while debugging.
 pub(crate) fn on_line(lua: &Lua, chunk: &str, line: u32) -> mlua::Result<()> {
     let (capture, changes, evaluate) = {

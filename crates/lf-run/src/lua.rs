@@ -249,8 +249,17 @@ impl LuaHost {
             "stopped",
             lua.create_function(move |_, ()| Ok(stopped.stopped()))?,
         )?;
-        let (run_script, run_handler): (Function, Function) =
-            lua.load(PRELUDE).set_name(PRELUDE_CHUNK).call(table)?;
+        // Loaded without its line info: Lua reports a line event only when the line changes,
+        // and a stripped function has none, so the line hook (coverage, the debugger) sees the
+        // user's scripts and not the wrappers and views they go through (measured in
+        // BENCHMARKS.md: most line events of a run were the prelude's).
+        let prelude = lua.load(PRELUDE).set_name(PRELUDE_CHUNK).into_function()?;
+        let stripped = prelude.dump(true);
+        let (run_script, run_handler): (Function, Function) = lua
+            .load(stripped)
+            .set_name(PRELUDE_CHUNK)
+            .set_mode(mlua::chunk::ChunkMode::Binary)
+            .call(table)?;
         // For handlers called from inside natives (they only have the Lua state).
         lua.set_named_registry_value("lf_run_handler", run_handler.clone())?;
         lua.set_memory_limit(limits.memory)?;
@@ -464,13 +473,22 @@ fn install_hook(lua: &Lua, budget: Rc<Budget>, lines: bool) -> mlua::Result<()> 
     // in them, and an endless loop in a coroutine would escape the budget).
     lua.set_global_hook(triggers, move |lua, debug| {
         if debug.event() == mlua::debug::DebugEvent::Line {
+            // The line first: the stripped prelude reports none, and coverage may already
+            // have this line (the chunk's name costs more to read than the rest).
+            let Some(line) = debug.current_line().map(|line| line as u32) else {
+                return Ok(VmState::Continue);
+            };
+            let debugging = crate::debug::is_on(lua);
+            if !debugging && !crate::coverage::wants_line(lua, line) {
+                return Ok(VmState::Continue);
+            }
             let source = debug.source();
-            if let (Some(chunk), Some(line)) = (source.source.as_deref(), debug.current_line()) {
-                if chunk != PRELUDE_CHUNK {
+            if let Some(chunk) = source.source.as_deref().filter(|c| *c != PRELUDE_CHUNK) {
+                crate::coverage::on_line(lua, chunk, line);
+                if debugging {
                     let chunk = chunk.to_string();
                     drop(source);
-                    crate::coverage::on_line(lua, &chunk, line as u32);
-                    crate::debug::on_line(lua, &chunk, line as u32)?;
+                    crate::debug::on_line(lua, &chunk, line)?;
                 }
             }
             return Ok(VmState::Continue);

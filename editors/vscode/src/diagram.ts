@@ -3,11 +3,15 @@
 // edit. DiagramController holds the logic (debounce, stale answers) and is unit-tested;
 // the webview plumbing is in extension.ts.
 
+import type { DiagramCoverage } from "./coverage";
+
 export const DIAGRAM_REQUEST = "lfc/stateMachineDiagram";
 
 export interface DiagramParams {
   textDocument: { uri: string };
   state?: string;
+  /** What the last coverage run reached in the file, drawn over the diagram. */
+  coverage?: DiagramCoverage;
 }
 
 export interface DiagramResult {
@@ -42,6 +46,8 @@ export class DiagramController {
     private readonly source: DiagramSource,
     private readonly post: (message: DiagramMessage) => void,
     private readonly delayMs = 250,
+    /** The last coverage run's overlay of a document (by URI), if any. */
+    private readonly coverage: (uri: string) => DiagramCoverage | undefined = () => undefined,
   ) {}
 
   get trackedUri(): string | undefined {
@@ -52,6 +58,12 @@ export class DiagramController {
   show(uri: string, state?: string): Promise<void> {
     this.uri = uri;
     this.state = state;
+    this.cancelTimer();
+    return this.refresh();
+  }
+
+  /** A new coverage run: draw the shown document again with it. */
+  coverageChanged(): Promise<void> {
     this.cancelTimer();
     return this.refresh();
   }
@@ -82,7 +94,10 @@ export class DiagramController {
     const state = this.state;
     const sequence = ++this.sequence;
     try {
-      const result = await this.source.request(diagramParams(uri, state));
+      const params = diagramParams(uri, state);
+      const coverage = this.coverage(uri);
+      if (coverage !== undefined) params.coverage = coverage;
+      const result = await this.source.request(params);
       if (sequence !== this.sequence) return; // a newer request is under way
       if (result === null || typeof result !== "object" || typeof result.mermaid !== "string") {
         this.post({ type: "error", title: title(uri, state), message: "lfc lsp sent no diagram for this file." });

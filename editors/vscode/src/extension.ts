@@ -9,12 +9,15 @@ import { registerDebugger } from "./debugger";
 import { DIAGRAM_REQUEST, DiagramController, WebviewChannel, diagramHtml, makeNonce, type DiagramParams, type DiagramResult } from "./diagram";
 import { notFoundAdvice, resolveLfc, type Resolution } from "./resolve";
 import { TestExplorer } from "./testExplorer";
+import { CoverageStore } from "./coverage";
 
 let client: LanguageClient | undefined;
 let output: vscode.OutputChannel;
 let extensionContext: vscode.ExtensionContext;
 let diagramPanel: vscode.WebviewPanel | undefined;
 let diagramController: DiagramController | undefined;
+/** The Test Explorer's last coverage run, which the diagram view draws. */
+const coverage = new CoverageStore();
 
 function firstWorkspaceFolder(): string | undefined {
   return vscode.workspace.workspaceFolders?.[0]?.uri.fsPath;
@@ -181,8 +184,11 @@ async function showDiagram(state?: string): Promise<void> {
         },
       },
       (message) => channel.post(message),
+      250,
+      (uri) => coverage.overlayFor(vscode.Uri.parse(uri).fsPath),
     );
     const subscriptions = [
+      coverage.onChange(() => void controller.coverageChanged()),
       webview.onDidReceiveMessage((message: unknown) => channel.received(message)),
       vscode.workspace.onDidChangeTextDocument((event) => controller.changed(event.document.uri.toString())),
       vscode.window.onDidChangeActiveTextEditor((active) => {
@@ -245,7 +251,7 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
       env: process.env,
       log: (line) => output.appendLine(line),
     }),
-    new TestExplorer({ lfcPath, settings: readSettings, env: process.env }),
+    new TestExplorer({ lfcPath, settings: readSettings, env: process.env, coverage }),
   );
   context.subscriptions.push(
     vscode.workspace.onDidChangeConfiguration((event) => {

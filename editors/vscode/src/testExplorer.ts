@@ -1,11 +1,15 @@
 // `lfc test` in VS Code's Test Explorer: a TestController whose items are the `[[test]]` tables
-// of the bundles' `tests/**/*.toml` files, run by `lfc test BUNDLE --format json`. Reading the
-// files and the report is testing.ts; this file talks to `vscode` and runs the process.
+// of the bundles' `tests/**/*.toml` files, run by `lfc test BUNDLE --format json`; the "Run with
+// Coverage" profile adds `--coverage=json` and hands the files to VS Code's coverage API (the
+// gutters and the coverage view) and to the diagram view. Reading the files and the reports is
+// testing.ts and coverage.ts; this file talks to `vscode` and runs the process.
 import { spawn } from "node:child_process";
 import * as fs from "node:fs";
+import * as os from "node:os";
 import * as path from "node:path";
 import * as vscode from "vscode";
 import { bundleFolderOf, type Settings } from "./cli";
+import { coverageArgs, readCoverage, type CoverageStore, type FileCoverageData } from "./coverage";
 import { declaredTests, isTestFile, parseTestReport, testInvocation, testKey, testLabel, type TestOutcome } from "./testing";
 
 export interface TestExplorerHost {
@@ -13,7 +17,33 @@ export interface TestExplorerHost {
   lfcPath(): string | undefined;
   settings(workspaceFolder: string | undefined): Settings;
   env: NodeJS.ProcessEnv;
+  /** Where the last coverage run goes, for the diagram view. */
+  coverage?: CoverageStore;
 }
+
+type Place = vscode.Position | vscode.Range;
+/**
+ * VS Code's coverage API (1.88 and newer). The extension builds against older types and
+ * supports older VS Code, so it is declared here and looked up at run time.
+ */
+interface CoverageApi {
+  TestCoverageCount: new (covered: number, total: number) => object;
+  FileCoverage: new (uri: vscode.Uri, statements: object, branches?: object, declarations?: object) => object;
+  StatementCoverage: new (executed: number, location: Place, branches?: object[]) => object;
+  BranchCoverage: new (executed: number, location?: Place, label?: string) => object;
+  DeclarationCoverage: new (name: string, executed: number, location: Place) => object;
+}
+
+function coverageApi(): CoverageApi | undefined {
+  const api = vscode as unknown as Partial<CoverageApi>;
+  const complete = api.TestCoverageCount && api.FileCoverage && api.StatementCoverage && api.BranchCoverage && api.DeclarationCoverage;
+  return complete ? (api as CoverageApi) : undefined;
+}
+
+type CoverageRun = vscode.TestRun & { addCoverage?(coverage: object): void };
+type CoverageProfile = vscode.TestRunProfile & {
+  loadDetailedCoverage?: (run: vscode.TestRun, coverage: object, token: vscode.CancellationToken) => Promise<object[]>;
+};
 
 export const TEST_FILES_GLOB = "**/tests/**/*.toml";
 const EXCLUDED = "**/{node_modules,target,.git}/**";
@@ -60,6 +90,8 @@ function terminalText(text: string): string {
 export class TestExplorer implements vscode.Disposable {
   readonly controller: vscode.TestController;
   private readonly disposables: vscode.Disposable[] = [];
+  /** The statements, branches and declarations of each FileCoverage a run added. */
+  private readonly details = new WeakMap<object, object[]>();
 
   constructor(private readonly host: TestExplorerHost) {
     this.controller = vscode.tests.createTestController("lfc", "Lingua Franka (lfc test)");
@@ -68,6 +100,16 @@ export class TestExplorer implements vscode.Disposable {
     };
     this.controller.refreshHandler = () => this.discoverAll();
     this.controller.createRunProfile("Run", vscode.TestRunProfileKind.Run, (request, token) => this.run(request, token), true);
+    const api = coverageApi();
+    if (api !== undefined) {
+      const profile: CoverageProfile = this.controller.createRunProfile(
+        "Run with Coverage",
+        vscode.TestRunProfileKind.Coverage,
+        (request, token) => this.run(request, token, api),
+        true,
+      );
+      profile.loadDetailedCoverage = async (_run, coverage) => this.details.get(coverage) ?? [];
+    }
     const watcher = vscode.workspace.createFileSystemWatcher(TEST_FILES_GLOB);
     watcher.onDidCreate((uri) => this.readFile(uri));
     watcher.onDidChange((uri) => this.readFile(uri));
@@ -133,8 +175,10 @@ export class TestExplorer implements vscode.Disposable {
     return tests;
   }
 
-  async run(request: vscode.TestRunRequest, token: vscode.CancellationToken): Promise<void> {
+  async run(request: vscode.TestRunRequest, token: vscode.CancellationToken, coverage?: CoverageApi): Promise<void> {
     const run = this.controller.createTestRun(request);
+    // One report per bundle run, added up at the end (a library reached from two bundles).
+    const reports: { text: string; cwd: string }[] | undefined = coverage !== undefined ? [] : undefined;
     try {
       const tests = this.requestedTests(request);
       tests.forEach((test) => run.enqueued(test));
@@ -160,12 +204,36 @@ export class TestExplorer implements vscode.Disposable {
       }
       for (const group of groups.values()) {
         if (token.isCancellationRequested) break;
-        await this.runBundle(run, binary, group.folder, group.bundle, group.tests, token);
+        await this.runBundle(run, binary, group.folder, group.bundle, group.tests, token, reports);
       }
       if (token.isCancellationRequested) tests.forEach((test) => run.skipped(test));
+      if (coverage !== undefined && reports !== undefined && reports.length > 0) this.addCoverage(run, coverage, reports);
     } finally {
       run.end();
     }
+  }
+
+  /** The reports' files as VS Code coverage, and as the diagram view's overlay. */
+  private addCoverage(run: CoverageRun, api: CoverageApi, reports: { text: string; cwd: string }[]): void {
+    let files: FileCoverageData[];
+    try {
+      files = readCoverage(reports);
+    } catch (error) {
+      run.appendOutput(terminalText(`lfc coverage: ${error instanceof Error ? error.message : String(error)}\n`));
+      return;
+    }
+    const at = (place: { line: number; character: number }) => new vscode.Position(place.line, place.character);
+    const count = (c: { covered: number; total: number }) => new api.TestCoverageCount(c.covered, c.total);
+    for (const file of files) {
+      const coverage = new api.FileCoverage(vscode.Uri.file(file.file), count(file.statementCount), count(file.branchCount), count(file.declarationCount));
+      const statements = file.statements.map(
+        (s) => new api.StatementCoverage(s.executed, at(s.place), s.branches.map((b) => new api.BranchCoverage(b.executed, at(b.place), b.label))),
+      );
+      const declarations = file.declarations.map((d) => new api.DeclarationCoverage(d.name, d.executed, at(d.place)));
+      this.details.set(coverage, [...statements, ...declarations]);
+      run.addCoverage?.(coverage);
+    }
+    this.host.coverage?.set(files);
   }
 
   /** Every test of the tree whose file lies in `bundle`'s `tests/` folder. */
@@ -199,8 +267,28 @@ export class TestExplorer implements vscode.Disposable {
     bundle: string,
     tests: vscode.TestItem[],
     token: vscode.CancellationToken,
+    reports?: { text: string; cwd: string }[],
   ): Promise<void> {
     const invocation = testInvocation(this.host.settings(folder), folder, bundle, this.filterFor(folder, bundle, tests), this.host.env);
+    const report = reports !== undefined ? path.join(fs.mkdtempSync(path.join(os.tmpdir(), "lfc-coverage-")), "coverage.json") : undefined;
+    if (report !== undefined) invocation.args.push(...coverageArgs(report));
+    try {
+      await this.runInvocation(run, binary, folder, bundle, tests, token, invocation);
+      if (report !== undefined && fs.existsSync(report)) reports?.push({ text: fs.readFileSync(report, "utf8"), cwd: invocation.cwd });
+    } finally {
+      if (report !== undefined) fs.rmSync(path.dirname(report), { recursive: true, force: true });
+    }
+  }
+
+  private async runInvocation(
+    run: vscode.TestRun,
+    binary: string,
+    folder: string,
+    bundle: string,
+    tests: vscode.TestItem[],
+    token: vscode.CancellationToken,
+    invocation: ReturnType<typeof testInvocation>,
+  ): Promise<void> {
     tests.forEach((test) => run.started(test));
     run.appendOutput(terminalText(`$ lfc ${invocation.args.join(" ")}\n`));
     const result = await runLfc(binary, invocation.args, invocation.cwd, { ...this.host.env, ...invocation.env }, token);

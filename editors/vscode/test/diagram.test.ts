@@ -3,6 +3,7 @@ import { readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { describe, it, mock } from "node:test";
 import { DiagramController, WebviewChannel, diagramHtml, diagramParams, makeNonce, type DiagramMessage, type DiagramParams } from "../src/diagram";
+import { CoverageStore, readCoverage } from "../src/coverage";
 import { extensionRoot } from "./textmate";
 
 function flush(): Promise<void> {
@@ -23,6 +24,40 @@ describe("diagram controller", () => {
     await controller.show("file:///ws/app.lf", "body.inner");
     assert.deepEqual(requests[1], { textDocument: { uri: "file:///ws/app.lf" }, state: "body.inner" });
     assert.equal((posted[1] as { title: string }).title, "app.lf — body.inner");
+  });
+
+  it("sends the last coverage run's overlay of the shown file, and asks again after a new run", async () => {
+    const requests: DiagramParams[] = [];
+    const store = new CoverageStore();
+    const controller = new DiagramController(
+      { request: async (params) => (requests.push(params), { mermaid: "stateDiagram-v2" }) },
+      () => {},
+      250,
+      (uri) => store.overlayFor(new URL(uri).pathname),
+    );
+    store.onChange(() => void controller.coverageChanged());
+    await controller.show("file:///ws/app.lf");
+    assert.equal(requests[0].coverage, undefined);
+    const report = {
+      version: 1,
+      files: [
+        {
+          file: "app.lf",
+          items: [
+            { kind: "state", state: "app", line: 1, column: 1, count: 2, preempted: 0 },
+            { kind: "state", state: "app.a", line: 3, column: 3, count: 0, preempted: 0 },
+            { kind: "port", state: "app", line: 2, column: 3, part: "port#1", port: "done", count: 2 },
+          ],
+        },
+      ],
+    };
+    store.set(readCoverage([{ text: JSON.stringify(report), cwd: "/ws" }]));
+    await flush();
+    assert.equal(requests.length, 2);
+    assert.deepEqual(requests[1].coverage, { states: { app: 2, "app.a": 0 }, ports: [["app", "done", 2]] });
+    // Another file: no overlay.
+    await controller.show("file:///ws/other.lf");
+    assert.equal(requests[2].coverage, undefined);
   });
 
   it("refreshes once after a pause in typing, only for the shown file", async () => {

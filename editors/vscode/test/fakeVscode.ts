@@ -1,5 +1,6 @@
 // A stand-in for the parts of the `vscode` module that debugger.ts and testExplorer.ts use:
-// debug registrations, code lenses, the testing API (controller, items, runs) and the workspace.
+// debug registrations, code lenses, the testing API (controller, items, runs, coverage) and the
+// workspace.
 // It records what the extension does; `install()` makes `require("vscode")` return it.
 import Module from "node:module";
 import { join } from "node:path";
@@ -73,6 +74,46 @@ export class TestMessage {
   constructor(readonly message: string) {}
 }
 
+export class TestCoverageCount {
+  constructor(
+    readonly covered: number,
+    readonly total: number,
+  ) {}
+}
+
+export class BranchCoverage {
+  constructor(
+    readonly executed: number,
+    readonly location?: Position | Range,
+    readonly label?: string,
+  ) {}
+}
+
+export class StatementCoverage {
+  constructor(
+    readonly executed: number,
+    readonly location: Position | Range,
+    readonly branches: BranchCoverage[] = [],
+  ) {}
+}
+
+export class DeclarationCoverage {
+  constructor(
+    readonly name: string,
+    readonly executed: number,
+    readonly location: Position | Range,
+  ) {}
+}
+
+export class FileCoverage {
+  constructor(
+    readonly uri: Uri,
+    readonly statementCoverage: TestCoverageCount,
+    readonly branchCoverage?: TestCoverageCount,
+    readonly declarationCoverage?: TestCoverageCount,
+  ) {}
+}
+
 export class TestItemCollection {
   private readonly map = new Map<string, TestItem>();
   constructor(private readonly owner: TestItem | undefined) {}
@@ -122,6 +163,10 @@ export class TestRun {
   events: RunEvent[] = [];
   output = "";
   ended = false;
+  coverage: FileCoverage[] = [];
+  addCoverage(coverage: FileCoverage) {
+    this.coverage.push(coverage);
+  }
   enqueued(item: TestItem) {
     this.events.push({ kind: "enqueued", id: item.id });
   }
@@ -156,11 +201,21 @@ export class TestRun {
   }
 }
 
+export interface RunProfile {
+  label: string;
+  kind: number;
+  handler: Handler;
+  isDefault: boolean;
+  /** Set by the extension on a coverage profile. */
+  loadDetailedCoverage?: (run: TestRun, coverage: FileCoverage, token: unknown) => Promise<unknown[]>;
+  dispose(): void;
+}
+
 export class TestController {
   readonly items = new TestItemCollection(undefined);
   resolveHandler: ((item?: TestItem) => Promise<void>) | undefined;
   refreshHandler: (() => Promise<void>) | undefined;
-  profiles: { label: string; kind: number; handler: Handler; isDefault: boolean }[] = [];
+  profiles: RunProfile[] = [];
   runs: TestRun[] = [];
   constructor(
     readonly id: string,
@@ -170,8 +225,9 @@ export class TestController {
     return new TestItem(id, label, uri);
   }
   createRunProfile(label: string, kind: number, handler: Handler, isDefault: boolean) {
-    this.profiles.push({ label, kind, handler, isDefault });
-    return disposable;
+    const profile: RunProfile = { label, kind, handler, isDefault, dispose() {} };
+    this.profiles.push(profile);
+    return profile;
   }
   createTestRun() {
     const run = new TestRun();
@@ -241,6 +297,11 @@ export const fakeVscode = {
   DebugAdapterExecutable,
   EvaluatableExpression,
   TestMessage,
+  TestCoverageCount,
+  FileCoverage,
+  StatementCoverage,
+  BranchCoverage,
+  DeclarationCoverage,
   TestRunProfileKind: { Run: 1, Debug: 2, Coverage: 3 },
   commands: {
     registerCommand: (id: string, handler: Handler) => (state.recorded.commands.set(id, handler), disposable),

@@ -8,7 +8,22 @@ import { join } from "node:path";
 import { after, beforeEach, describe, it } from "node:test";
 import { resolveLfc } from "../src/resolve";
 import { testKey } from "../src/testing";
-import { Location, Position, Uri, install, reset, state, token, type TestController, type TestItem } from "./fakeVscode";
+import { CoverageStore } from "../src/coverage";
+import {
+  BranchCoverage,
+  DeclarationCoverage,
+  FileCoverage,
+  Location,
+  Position,
+  StatementCoverage,
+  Uri,
+  install,
+  reset,
+  state,
+  token,
+  type TestController,
+  type TestItem,
+} from "./fakeVscode";
 import { extensionRoot, repoRoot } from "./textmate";
 
 install();
@@ -44,10 +59,10 @@ const testFiles = (workspace: string) => [
 ];
 
 /** The explorer over `workspace`, discovered; `binary` null: no lfc found. */
-async function explorer(workspace: string, binary: string | null = lfc ?? null): Promise<TestController> {
+async function explorer(workspace: string, binary: string | null = lfc ?? null, coverage?: CoverageStore): Promise<TestController> {
   state.workspaceFolders = [{ uri: Uri.file(workspace), name: "examples" }];
   state.files = testFiles(workspace);
-  new TestExplorer({ lfcPath: () => binary ?? undefined, settings: () => settings, env: process.env });
+  new TestExplorer({ lfcPath: () => binary ?? undefined, settings: () => settings, env: process.env, coverage });
   const controller = state.recorded.controllers[0];
   await controller.resolveHandler?.();
   return controller;
@@ -62,8 +77,8 @@ function item(controller: TestController, file: string, name?: string): TestItem
   return test;
 }
 
-async function run(controller: TestController, include?: TestItem[]) {
-  const profile = controller.profiles[0];
+async function run(controller: TestController, include?: TestItem[], profileIndex = 0) {
+  const profile = controller.profiles[profileIndex];
   await profile.handler({ include, exclude: [] }, token());
   return controller.runs[controller.runs.length - 1];
 }
@@ -85,7 +100,13 @@ describe("Test Explorer", () => {
     assert.equal(test.uri?.fsPath, join(workspace, "pick_and_place", "tests", "pick_and_place.toml"));
     const count = controller.items.all().reduce((sum, file) => sum + file.children.size, 0);
     assert.equal(count, 12);
-    assert.deepEqual(controller.profiles.map((profile) => [profile.label, profile.kind, profile.isDefault]), [["Run", 1, true]]);
+    assert.deepEqual(
+      controller.profiles.map((profile) => [profile.label, profile.kind, profile.isDefault]),
+      [
+        ["Run", 1, true],
+        ["Run with Coverage", 3, true],
+      ],
+    );
     assert.deepEqual(state.recorded.watchers.map((watcher) => watcher.glob), ["**/tests/**/*.toml"]);
   });
 
@@ -114,6 +135,64 @@ describe("Test Explorer", () => {
       `$ lfc test ${join(workspace, "motion_lib")} --format json --color never`,
       `$ lfc test ${join(workspace, "pick_and_place")} --format json --color never`,
     ]);
+  });
+
+  it("runs with coverage: every .lf file reached, its counts and details, and the diagram's overlay", { skip: noLfc }, async () => {
+    const workspace = examplesCopy();
+    const store = new CoverageStore();
+    let changes = 0;
+    store.onChange(() => (changes += 1));
+    const controller = await explorer(workspace, lfc ?? null, store);
+    const profile = controller.profiles[1];
+    // One test of the app (the part is never dropped) and every test of the library.
+    const file = join(workspace, "pick_and_place", "tests", "pick_and_place.toml");
+    const one = item(controller, file, "picks the part and places it");
+    const motion = item(controller, join(workspace, "motion_lib", "tests", "motion_lib.toml"));
+    const testRun = await run(controller, [one, motion], 1);
+    assert.equal([...testRun.verdicts().values()].filter((verdict) => verdict.kind === "passed").length, 6, testRun.output);
+    const commands = testRun.output.split("\r\n").filter((line) => line.startsWith("$ lfc"));
+    assert.ok(commands.every((command) => command.includes("--coverage=json --coverage-out ")), commands.join("\n"));
+    const byName = new Map(testRun.coverage.map((coverage) => [coverage.uri.fsPath, coverage]));
+    const app = join(workspace, "pick_and_place", "sources", "pick_and_place.lf");
+    assert.deepEqual([...byName.keys()].sort(), [
+      join(workspace, "motion_lib", "sources", "grip.lf"),
+      join(workspace, "motion_lib", "sources", "move_to.lf"),
+      join(workspace, "motion_lib", "sources", "wait_time.lf"),
+      app,
+    ]);
+    // Both bundles' runs reach the library: one FileCoverage per file, their counts added.
+    const appCoverage = byName.get(app) as FileCoverage;
+    assert.deepEqual({ ...appCoverage.declarationCoverage }, { covered: 6, total: 6 });
+    assert.ok(appCoverage.branchCoverage !== undefined && appCoverage.branchCoverage.covered < appCoverage.branchCoverage.total);
+    assert.ok(appCoverage.statementCoverage.covered < appCoverage.statementCoverage.total, JSON.stringify(appCoverage));
+    const details = ((await profile.loadDetailedCoverage?.(testRun, appCoverage, token())) ?? []) as object[];
+    const statements = details.filter((detail): detail is StatementCoverage => detail instanceof StatementCoverage);
+    const declarations = details.filter((detail): detail is DeclarationCoverage => detail instanceof DeclarationCoverage);
+    assert.deepEqual(
+      declarations.map((d) => d.name),
+      ["pick_and_place", "pick_and_place.approach", "pick_and_place.pick", "pick_and_place.lift", "pick_and_place.place", "pick_and_place.watch_grip"],
+    );
+    // watch_grip (line 65) is a statement whose branch `port dropped` (line 66, column 5) was never taken.
+    const watch = statements.find((s) => (s.location as Position).line === 64);
+    const dropped = watch?.branches.find((b: BranchCoverage) => b.label === "port dropped");
+    assert.equal(watch?.executed, 1);
+    assert.deepEqual([dropped?.executed, (dropped?.location as Position).line, (dropped?.location as Position).character], [0, 65, 4]);
+    // The action that reports the drop (line 78) never ran; its Lua line (79) neither.
+    assert.ok(statements.some((s) => (s.location as Position).line === 77 && s.executed === 0));
+    assert.ok(statements.some((s) => (s.location as Position).line === 78 && s.executed === 0));
+    // The library's files add both bundles' runs: grip ran in the app's test and in its own.
+    const grip = byName.get(join(workspace, "motion_lib", "sources", "grip.lf")) as FileCoverage;
+    const gripDetails = ((await profile.loadDetailedCoverage?.(testRun, grip, token())) ?? []) as object[];
+    const gripState = gripDetails.find((d): d is DeclarationCoverage => d instanceof DeclarationCoverage && d.name === "grip");
+    assert.ok(gripState !== undefined && gripState.executed > 2, JSON.stringify(gripState));
+    // The diagram view gets the same run.
+    assert.equal(changes, 1);
+    const overlay = store.overlayFor(app);
+    assert.equal(overlay?.states["pick_and_place.watch_grip"], 1);
+    assert.deepEqual(
+      overlay?.ports.find(([state, port]) => state === "pick_and_place.watch_grip" && port === "dropped"),
+      ["pick_and_place.watch_grip", "dropped", 0],
+    );
   });
 
   it("runs one test through --filter", { skip: noLfc }, async () => {
