@@ -3,7 +3,8 @@
 //! Δ = 10 ms, in a world of constant values (`weight_timeout.toml`); and the 1 ms run in a
 //! world whose force sensor is a Lua handler of `t` (`weight_timeout_lua.toml`). The 1 ms
 //! runs are timed once each, with idle-step skipping and without (`LF_RUN_NO_SKIP=1` skips
-//! none anywhere); criterion samples the 10 ms run. `cargo bench -p lf-run`; figures in
+//! none anywhere), and with skipping and coverage on (issue 22: at most +20 %); criterion
+//! samples the 10 ms run, without and with coverage. `cargo bench -p lf-run`; figures in
 //! BENCHMARKS.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -30,7 +31,13 @@ fn setup(world_file: &str) -> (Program, World) {
 }
 
 /// The run's end, its steps and how many conditions and script calls the memo replayed.
-fn run(program: &Arc<Program>, world: &Arc<World>, step_ms: u64, skip: bool) -> (End, u64, u64) {
+fn run(
+    program: &Arc<Program>,
+    world: &Arc<World>,
+    step_ms: u64,
+    skip: bool,
+    coverage: bool,
+) -> (End, u64, u64) {
     let options = Options {
         step_ms,
         ..Options::default()
@@ -39,24 +46,25 @@ fn run(program: &Arc<Program>, world: &Arc<World>, step_ms: u64, skip: bool) -> 
     let mut runner =
         Runner::new(program.clone(), world.clone(), parameter, options).expect("runner");
     runner.set_skip(skip && std::env::var_os("LF_RUN_NO_SKIP").is_none());
+    runner.set_coverage(coverage).expect("coverage");
     let end = runner.run(&mut |_| {});
     (end, runner.snapshot().step, runner.memo_hits())
 }
 
-/// Times the 121 s run at 1 ms once, with and without skipping.
+/// Times the 121 s run at 1 ms once with and without skipping, and with skipping and coverage.
 fn timed_once(world_file: &str) {
     let (program, world) = setup(world_file);
     let (program, world) = (Arc::new(program), Arc::new(world));
-    for skip in [true, false] {
+    for (skip, coverage) in [(true, false), (false, false), (true, true)] {
         let started = std::time::Instant::now();
-        let (end, steps, hits) = run(&program, &world, 1, skip);
+        let (end, steps, hits) = run(&program, &world, 1, skip, coverage);
         let wall = started.elapsed().as_secs_f64();
         assert!(
             matches!(end, End::Port { ref port, .. } if port == "Error"),
             "{end:?}"
         );
         eprintln!(
-            "measure_beer in {world_file}, 121 s virtual at 1 ms, skipping {skip}: {steps} steps in {wall:.3} s wall ({:.0}× real time, {hits} memo hits)",
+            "measure_beer in {world_file}, 121 s virtual at 1 ms, skipping {skip}, coverage {coverage}: {steps} steps in {wall:.3} s wall ({:.0}× real time, {hits} memo hits)",
             121.0 / wall
         );
     }
@@ -70,7 +78,10 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("measure_beer");
     group.sample_size(10);
     group.bench_function("120 s virtual, 10 ms steps", |b| {
-        b.iter(|| run(&program, &world, 10, true))
+        b.iter(|| run(&program, &world, 10, true, false))
+    });
+    group.bench_function("120 s virtual, 10 ms steps, coverage", |b| {
+        b.iter(|| run(&program, &world, 10, true, true))
     });
     group.finish();
 }

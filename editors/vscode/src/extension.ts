@@ -1,4 +1,5 @@
 // Entry point: starts `lfc lsp` through vscode-languageclient and wires the commands.
+import { fileURLToPath } from "node:url";
 import * as fs from "node:fs";
 import * as path from "node:path";
 import * as vscode from "vscode";
@@ -185,7 +186,7 @@ async function showDiagram(state?: string): Promise<void> {
       },
       (message) => channel.post(message),
       250,
-      (uri) => coverage.overlayFor(vscode.Uri.parse(uri).fsPath),
+      (uri) => (uri.startsWith("file:") ? coverage.overlayFor(fileURLToPath(uri)) : undefined),
     );
     const subscriptions = [
       coverage.onChange(() => void controller.coverageChanged()),
