@@ -55,7 +55,7 @@ fn run(
 fn timed_once(world_file: &str) {
     let (program, world) = setup(world_file);
     let (program, world) = (Arc::new(program), Arc::new(world));
-    for (skip, coverage) in [(true, false), (false, false), (true, true)] {
+    for (skip, coverage) in [(true, false), (true, true), (false, false)] {
         let started = std::time::Instant::now();
         let (end, steps, hits) = run(&program, &world, 1, skip, coverage);
         let wall = started.elapsed().as_secs_f64();

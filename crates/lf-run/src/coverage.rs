@@ -324,12 +324,13 @@ impl Recorder {
                     });
                     slots.scripts.extend(slot.map(|s| (part, s)));
                     let chunk = chunk_name(program, id, part);
-                    let executable = host
-                        .compile(&chunk, code)
-                        .map(|script| lines::executable(&script.function(), code))
-                        .unwrap_or_default();
+                    let executable = lines::cached(code, || {
+                        host.compile(&chunk, code)
+                            .map(|script| lines::executable(&script.function(), code))
+                            .unwrap_or_default()
+                    });
                     let mut line_slots = Vec::new();
-                    for line in executable {
+                    for &line in executable.iter() {
                         let what = What::Line(part, line);
                         let Some(slot) = builder.item(machine, path, what, "", |m| {
                             m.locate(path, part, Some(line))

@@ -2,7 +2,25 @@
 //! function and every function nested in it, read from the line info of the chunk's binary
 //! dump (Lua 5.3's `ldump.c` format). These are exactly the lines a line hook can report.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// The executable lines of the script `code`, computed once per process by `compute`: they
+/// depend on the text alone, and the tests of one `lfc test` (and a benchmark's runs) run the
+/// same scripts again and again, each run's recorder needing every script's lines (compiling
+/// the scripts a run never executes was most of a short run's coverage cost).
+pub(crate) fn cached(code: &str, compute: impl FnOnce() -> Vec<u32>) -> Arc<[u32]> {
+    static KNOWN: OnceLock<Mutex<HashMap<String, Arc<[u32]>>>> = OnceLock::new();
+    let known = KNOWN.get_or_init(Mutex::default);
+    if let Some(lines) = known.lock().ok().and_then(|k| k.get(code).cloned()) {
+        return lines;
+    }
+    let lines: Arc<[u32]> = compute().into();
+    if let Ok(mut known) = known.lock() {
+        known.insert(code.to_string(), lines.clone());
+    }
+    lines
+}
 
 /// The executable lines of `function` (compiled from `code`), 1-based; lines that hold only
 /// blanks or a comment in `code` are left out (the chunk's prefix on line 1 and its final
