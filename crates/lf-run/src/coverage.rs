@@ -111,7 +111,8 @@ struct NodeSlots {
     states: Vec<usize>,
     /// `where` items evaluated at activation (the link's `where`, the machine's defaults).
     wheres: Vec<usize>,
-    /// By port name (stubs and missing machines have none).
+    /// By port name (stubs and missing machines have none); a link's port has two slots, the
+    /// linked machine's and the link's in the parent's file.
     ports: Vec<(String, usize)>,
     /// (part, outcome) → slot.
     conditions: Vec<((Part, bool), usize)>,
@@ -254,6 +255,20 @@ impl Recorder {
                     });
                     slots.states.extend(slot);
                 }
+                // A link's ports are also its parent's file's: taken through this link.
+                let linked = child_path != path || *parent_machine != machine;
+                if let (true, Some(state)) = (linked, node.state()) {
+                    for (i, port) in state.state.ports.iter().enumerate() {
+                        let name = port.name.as_str();
+                        let slot =
+                            builder.item(*parent_machine, &child_path, What::Port(i), name, |m| {
+                                m.link_port_location(&child_path, name)
+                            });
+                        slots
+                            .ports
+                            .extend(slot.map(|slot| (port.name.clone(), slot)));
+                    }
+                }
                 let written = program.machines[*parent_machine].source.is_some()
                     || node.parameter != lf_model::model::Expr::empty_struct();
                 if !matches!(node.kind, NodeKind::Barrier { .. }) && written {
@@ -309,12 +324,13 @@ impl Recorder {
                     });
                     slots.scripts.extend(slot.map(|s| (part, s)));
                     let chunk = chunk_name(program, id, part);
-                    let executable = host
-                        .compile(&chunk, code)
-                        .map(|script| lines::executable(&script.function(), code))
-                        .unwrap_or_default();
+                    let executable = lines::cached(code, || {
+                        host.compile(&chunk, code)
+                            .map(|script| lines::executable(&script.function(), code))
+                            .unwrap_or_default()
+                    });
                     let mut line_slots = Vec::new();
-                    for line in executable {
+                    for &line in executable.iter() {
                         let what = What::Line(part, line);
                         let Some(slot) = builder.item(machine, path, what, "", |m| {
                             m.locate(path, part, Some(line))
@@ -391,8 +407,12 @@ impl Recorder {
                 }
             }
             EventKind::Exit { port: Some(port) } => {
-                if let Some((_, slot)) = slots.ports.iter().find(|(name, _)| name == port) {
-                    let slot = *slot;
+                // The machine's port, and a link's in its parent's file.
+                let taken: Vec<usize> = (slots.ports.iter())
+                    .filter(|(name, _)| name == port)
+                    .map(|(_, slot)| *slot)
+                    .collect();
+                for slot in taken {
                     self.hit_in(id, slot);
                 }
             }
@@ -422,6 +442,17 @@ impl Recorder {
         self.running = Some((id, part));
         self.call += 1;
         self.call_slots.clear();
+    }
+
+    /// See [`wants_line`].
+    fn wants(&self, line: u32) -> bool {
+        let Some(lines) = self.running.and_then(|running| self.scripts.get(&running)) else {
+            return false;
+        };
+        match lines.slots.get(line as usize) {
+            Some(Some(slot)) => self.call_stamps[*slot] != self.call,
+            _ => false,
+        }
     }
 
     fn line(&mut self, chunk: &str, line: u32) {
@@ -487,6 +518,17 @@ pub(crate) fn memo_replayed(state: &mut RunState, id: NodeId, part: Part) {
             recorder.hit_in(id, slot);
         }
     }
+}
+
+/// Whether the line hook should read the chunk of this `line` event for coverage: a script is
+/// running, the line is one of its executable lines, and this call has not reached it yet.
+/// (False for the repeats of a loop, and for lines of other chunks whose numbers the running
+/// script does not have; [`on_line`] checks the chunk of the rest.)
+pub(crate) fn wants_line(lua: &Lua, line: u32) -> bool {
+    let Ok(Some(state)) = lua.try_app_data_ref::<RunState>() else {
+        return false;
+    };
+    state.coverage.as_deref().is_some_and(|r| r.wants(line))
 }
 
 /// Called by the Lua hook on every line event while coverage (or debugging) is on.

@@ -1,4 +1,5 @@
 // Entry point: starts `lfc lsp` through vscode-languageclient and wires the commands.
+import { fileURLToPath } from "node:url";
 import * as fs from "node:fs";
 import * as path from "node:path";
 import * as vscode from "vscode";
@@ -10,12 +11,15 @@ import { DIAGRAM_REQUEST, DiagramController, WebviewChannel, diagramHtml, makeNo
 import { registerExplore } from "./explore";
 import { notFoundAdvice, resolveLfc, type Resolution } from "./resolve";
 import { TestExplorer } from "./testExplorer";
+import { CoverageStore } from "./coverage";
 
 let client: LanguageClient | undefined;
 let output: vscode.OutputChannel;
 let extensionContext: vscode.ExtensionContext;
 let diagramPanel: vscode.WebviewPanel | undefined;
 let diagramController: DiagramController | undefined;
+/** The Test Explorer's last coverage run, which the diagram view draws. */
+const coverage = new CoverageStore();
 
 function firstWorkspaceFolder(): string | undefined {
   return vscode.workspace.workspaceFolders?.[0]?.uri.fsPath;
@@ -182,8 +186,11 @@ async function showDiagram(state?: string): Promise<void> {
         },
       },
       (message) => channel.post(message),
+      250,
+      (uri) => (uri.startsWith("file:") ? coverage.overlayFor(fileURLToPath(uri)) : undefined),
     );
     const subscriptions = [
+      coverage.onChange(() => void controller.coverageChanged()),
       webview.onDidReceiveMessage((message: unknown) => channel.received(message)),
       vscode.workspace.onDidChangeTextDocument((event) => controller.changed(event.document.uri.toString())),
       vscode.window.onDidChangeActiveTextEditor((active) => {
@@ -246,7 +253,7 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
       env: process.env,
       log: (line) => output.appendLine(line),
     }),
-    new TestExplorer({ lfcPath, settings: readSettings, env: process.env }),
+    new TestExplorer({ lfcPath, settings: readSettings, env: process.env, coverage }),
     // Counterexamples go to the extension's storage for this workspace, not into the sources.
     ...registerExplore({
       lfcPath,

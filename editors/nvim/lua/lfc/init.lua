@@ -1,5 +1,6 @@
 -- lfc for Neovim: starts `lfc lsp` for Lingua Franka buffers and provides :LfcDiagram and
--- :LfcExplore (lua/lfc/explore.lua: `lfc explore` into the quickfix list); with
+-- :LfcExplore (lua/lfc/explore.lua: `lfc explore` into the quickfix list), :LfcCoverage
+-- (lua/lfc/coverage.lua); with
 -- nvim-dap installed, lua/lfc/dap.lua registers the `lf` debug adapter (`lfc dap`).
 --
 -- Neovim >= 0.11: lsp/lfc.lua is the server config and the plugin calls vim.lsp.enable("lfc").
@@ -203,6 +204,7 @@ function M.setup_commands()
     M.diagram(options.args)
   end, { nargs = "?", desc = "lfc: show the state machine diagram (Mermaid) in a split" })
   require("lfc.explore").setup_command()
+  require("lfc.coverage").setup()
 end
 
 --- Called from plugin/lfc.lua.
