@@ -78,11 +78,11 @@ fn run(world_text: &str) -> support::Run {
 const ALL_THREE_FAIL: &str = r#"
 [[property]]
 name = "not every call fails"
-never = 'child("s1").port("bad") and child("s2").port("bad") and child("s3").port("bad")'
+always = 'not (child("s1").port("bad") and child("s2").port("bad") and child("s3").port("bad"))'
 "#;
 
 #[test]
-fn a_never_property_broken_only_at_depth_three_is_found_and_shrunk_to_three_choices() {
+fn an_always_property_broken_only_at_depth_three_is_found_and_shrunk_to_three_choices() {
     let world = format!("{WORLD}{ALL_THREE_FAIL}\n[explore]\ndelays = []\n");
     // The world's own run keeps it.
     let nominal = run(&world);
@@ -101,7 +101,7 @@ fn a_never_property_broken_only_at_depth_three_is_found_and_shrunk_to_three_choi
         violation
             .finding
             .message
-            .starts_with("property `not every call fails` broken: `child(\"s1\")"),
+            .starts_with("property `not every call fails` broken: `not (child(\"s1\")"),
         "{}",
         violation.finding.message
     );
@@ -298,4 +298,22 @@ fn properties_end_runs_at_the_same_step_with_and_without_idle_skipping() {
         };
         assert_eq!(trace(true), trace(false), "{world}");
     }
+}
+
+#[test]
+fn a_never_property_breaks_in_the_step_its_condition_becomes_true() {
+    let world = format!("{WORLD}\n[[property]]\nnever = 'child(\"s2\").port(\"ok\")'\n");
+    let run = run(&world);
+    let error = support::error(&run);
+    assert_eq!(error.kind, ErrorKind::Property);
+    // s2 is activated and calls in the step s1 leaves (0.5 s); the reply comes 0.5 s later
+    // and s2 leaves through `ok` in that step.
+    assert!(
+        error
+            .message
+            .contains("`child(\"s2\").port(\"ok\")` is true at 1 s"),
+        "{}",
+        error.message
+    );
+    assert_eq!(run.runner.time_ms(), 1_000, "the run ends in that step");
 }
