@@ -159,6 +159,7 @@ fn every_console_transcript_prints_what_it_shows() {
         }
         let dir = tempfile::tempdir().expect("a scratch folder");
         copy(&Path::new(pages::BOOK).join("tutorial"), dir.path());
+        let path = stand_in_ride_path();
         for block in &blocks {
             let steps = match steps(block) {
                 Ok(steps) => steps,
@@ -173,6 +174,7 @@ fn every_console_transcript_prints_what_it_shows() {
                     .args(&step.words[1..])
                     .current_dir(dir.path())
                     .env("NO_COLOR", "1")
+                    .env("PATH", &path)
                     .env_remove("LFC_LIB_PATH")
                     .stdin(Stdio::null())
                     .output()
@@ -212,4 +214,16 @@ fn placeholders_match_as_documented() {
         split("lfc run 'a b' --param \"{}\"").unwrap(),
         ["lfc", "run", "a b", "--param", "{}"]
     );
+}
+
+/// `PATH` with `tests/book/fixtures/` first, where a stand-in plays Franka's closed `ride` CLI
+/// for the tutorial's `--via ride` step (lfc's own output in that step is real; ride's is the
+/// stand-in's, and the page says so).
+fn stand_in_ride_path() -> std::ffi::OsString {
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("book/fixtures");
+    let mut paths = vec![fixtures];
+    paths.extend(std::env::split_paths(
+        &std::env::var_os("PATH").unwrap_or_default(),
+    ));
+    std::env::join_paths(paths).expect("a PATH")
 }
