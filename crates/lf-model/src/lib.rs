@@ -11,11 +11,12 @@ pub mod manifest;
 pub mod model;
 pub mod number;
 pub mod read;
+pub mod spans;
 pub mod write;
 
 pub use decompile::{decompile, DecompileError};
 pub use interface::Interface;
-pub use lower::{lower, lower_expression, lower_type, LowerError};
+pub use lower::{lower, lower_expression, lower_type, lower_with_spans, LowerError};
 pub use model::Root;
 pub use read::{from_json, ReadError};
 pub use write::to_json;

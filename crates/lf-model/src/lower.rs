@@ -8,6 +8,7 @@ use crate::dedent::dedent;
 use crate::model::{
     Action, BaseType, Body, Child, ClientData, Connection, Expr, Map, Path, Port, Root, State, Type,
 };
+use crate::spans::{ActionSpans, PortSpans, ScriptSpans, SourceSpans, StateSpans};
 use lf_syntax::ast;
 use lf_syntax::{Code, Diagnostic, Span};
 
@@ -20,45 +21,60 @@ pub struct LowerError {
 
 /// Lowers the root of `file`; `source` is the text the AST was parsed from.
 pub fn lower(file: &ast::File, source: &str) -> Result<Root, LowerError> {
-    let mut lowering = Lowering {
-        source,
-        diagnostics: Vec::new(),
-    };
-    let root = match &file.root {
-        Some(root) => lowering.root(root),
-        None => {
-            lowering.diagnostics.push(Diagnostic::new(
-                Code::LF0014,
-                file.span,
-                "file contains no state",
-            ));
-            None
+    Lowering::new(source, false)
+        .file(file)
+        .map(|(root, _)| root)
+}
+
+/// Lowers as [`lower`] does and also says where each compiled part was written
+/// ([`SourceSpans`]), for the runner's and the debugger's positions.
+pub fn lower_with_spans(file: &ast::File, source: &str) -> Result<(Root, SourceSpans), LowerError> {
+    Lowering::new(source, true)
+        .file(file)
+        .map(|(root, spans)| (root, spans.unwrap_or_default()))
+}
+
+impl<'s> Lowering<'s> {
+    fn new(source: &'s str, with_spans: bool) -> Lowering<'s> {
+        Lowering {
+            source,
+            diagnostics: Vec::new(),
+            spans: with_spans.then(SourceSpans::default),
+            path: Vec::new(),
         }
-    };
-    match root {
-        Some(root) if lowering.diagnostics.is_empty() => Ok(root),
-        _ => Err(LowerError {
-            diagnostics: lowering.diagnostics,
-        }),
+    }
+
+    fn file(mut self, file: &ast::File) -> Result<(Root, Option<SourceSpans>), LowerError> {
+        let root = match &file.root {
+            Some(root) => self.root(root),
+            None => {
+                self.diagnostics.push(Diagnostic::new(
+                    Code::LF0014,
+                    file.span,
+                    "file contains no state",
+                ));
+                None
+            }
+        };
+        match root {
+            Some(root) if self.diagnostics.is_empty() => Ok((root, self.spans)),
+            _ => Err(LowerError {
+                diagnostics: self.diagnostics,
+            }),
+        }
     }
 }
 
 /// Lowers one expression parsed alone ([`lf_syntax::parse_expression`]): a debugger's watch.
 pub fn lower_expression(expr: &ast::Expr, source: &str) -> Result<Expr, LowerError> {
-    let mut lowering = Lowering {
-        source,
-        diagnostics: Vec::new(),
-    };
+    let mut lowering = Lowering::new(source, false);
     let expr = lowering.expr(expr);
     lowering.finish(expr)
 }
 
 /// Lowers one type parsed alone ([`lf_syntax::parse_type`]): a RaceCom descriptor's.
 pub fn lower_type(ty: &ast::Type, source: &str) -> Result<Type, LowerError> {
-    let mut lowering = Lowering {
-        source,
-        diagnostics: Vec::new(),
-    };
+    let mut lowering = Lowering::new(source, false);
     let ty = lowering.ty(ty);
     lowering.finish(ty)
 }
@@ -66,6 +82,10 @@ pub fn lower_type(ty: &ast::Type, source: &str) -> Result<Type, LowerError> {
 struct Lowering<'s> {
     source: &'s str,
     diagnostics: Vec<Diagnostic>,
+    /// Recorded only for [`lower_with_spans`].
+    spans: Option<SourceSpans>,
+    /// The dotted path of the state being lowered.
+    path: Vec<String>,
 }
 
 impl Lowering<'_> {
@@ -93,9 +113,10 @@ impl Lowering<'_> {
 
     fn root(&mut self, root: &ast::State) -> Option<Root> {
         let parameter = self.parameter(root.where_clause.as_ref());
+        self.path = vec![root.name.text.clone()];
         match &root.kind {
             ast::StateKind::Inline(body) => {
-                let state = self.state(body);
+                let state = self.state(root, body);
                 let client_data = self.client_data(root);
                 Some(Root {
                     parameter,
@@ -104,6 +125,7 @@ impl Lowering<'_> {
                 })
             }
             ast::StateKind::Link(link) => {
+                self.record_other(root);
                 let target = self.link_target(link)?;
                 let client_data = self.client_data(root);
                 Some(Root {
@@ -159,11 +181,56 @@ impl Lowering<'_> {
         }
     }
 
-    fn state(&mut self, body: &ast::StateBody) -> State {
+    /// Where a state that is not lowered by [`Lowering::state`] (a link, a barrier) was written.
+    fn record_other(&mut self, node: &ast::State) {
+        let header = match &node.kind {
+            ast::StateKind::Barrier(barrier) => barrier.keyword,
+            _ => node.name.span,
+        };
+        let link_ports = match &node.kind {
+            ast::StateKind::Link(link) => link
+                .body
+                .ports()
+                .map(|port| (port.name.text.clone(), port.span))
+                .collect(),
+            _ => Vec::new(),
+        };
+        self.record(StateSpans {
+            header,
+            where_clause: node.where_clause.as_ref().map(|w| w.value.span),
+            link_ports,
+            ..StateSpans::default()
+        });
+    }
+
+    /// Keeps the spans of the state at the current path (the first state of a path wins, as the
+    /// first child of a name is the one compiled).
+    fn record(&mut self, spans: StateSpans) {
+        if let Some(all) = &mut self.spans {
+            all.states.entry(self.path.join(".")).or_insert(spans);
+        }
+    }
+
+    fn state(&mut self, node: &ast::State, body: &ast::StateBody) -> State {
         let mut state = State::default();
+        let mut spans = StateSpans {
+            header: node.name.span,
+            where_clause: node.where_clause.as_ref().map(|w| w.value.span),
+            ..StateSpans::default()
+        };
+        let script_spans = |keyword: Span, script: &ast::Script| ScriptSpans {
+            keyword,
+            span: script.span,
+            content: script.content,
+            form: script.form,
+        };
         for element in &body.elements {
             match element {
                 ast::Element::Port(port) => {
+                    spans.ports.push(PortSpans {
+                        port: port.span,
+                        condition: port.condition.as_ref().map(|c| c.span),
+                    });
                     let condition = match &port.condition {
                         Some(condition) => self.expr(condition),
                         None => {
@@ -180,11 +247,13 @@ impl Lowering<'_> {
                 ast::Element::Entry(entry) => {
                     if state.entry.is_none() {
                         state.entry = Some(self.script(&entry.script));
+                        spans.entry = Some(script_spans(entry.keyword, &entry.script));
                     }
                 }
                 ast::Element::Exit(exit) => {
                     if state.exit.is_none() {
                         state.exit = Some(self.script(&exit.script));
+                        spans.exit = Some(script_spans(exit.keyword, &exit.script));
                     }
                 }
                 ast::Element::Action(action) => {
@@ -200,11 +269,21 @@ impl Lowering<'_> {
                         condition,
                         function,
                     });
+                    spans.actions.push(ActionSpans {
+                        keyword: action.keyword,
+                        condition: action.condition.as_ref().map(|c| c.span),
+                        script: script_spans(action.keyword, &action.script),
+                    });
                 }
                 ast::Element::TypeDecl(_) | ast::Element::ClientData(_) => {}
-                ast::Element::Child(child) => self.child(child, &mut state),
+                ast::Element::Child(child) => {
+                    self.path.push(child.name.text.clone());
+                    self.child(child, &mut state);
+                    self.path.pop();
+                }
             }
         }
+        self.record(spans);
         for kind in [
             ast::TypeDeclKind::Parameter,
             ast::TypeDeclKind::Result,
@@ -229,10 +308,13 @@ impl Lowering<'_> {
         if child.first.is_some() && parent.first.is_none() {
             parent.first = Some(name.clone());
         }
+        if !matches!(child.kind, ast::StateKind::Inline(_)) {
+            self.record_other(child);
+        }
         let lowered = match &child.kind {
             ast::StateKind::Inline(body) => {
                 let parameter = self.parameter(child.where_clause.as_ref());
-                let state = self.state(body);
+                let state = self.state(child, body);
                 Some(Child::Machine {
                     parameter,
                     body: Body::State(Box::new(state)),

@@ -107,19 +107,20 @@ pub fn load_origin(
                 return lower_file(path, name);
             };
             let parse = file.syntax();
-            let root = lf_model::lower(&parse.file, &file.text).map_err(|e| {
-                let first = e
-                    .diagnostics
-                    .first()
-                    .map(|d| d.message.clone())
-                    .unwrap_or_default();
-                format!("`{}` cannot be compiled: {first}", path.display())
-            })?;
+            let (root, spans) =
+                lf_model::lower_with_spans(&parse.file, &file.text).map_err(|e| {
+                    let first = e
+                        .diagnostics
+                        .first()
+                        .map(|d| d.message.clone())
+                        .unwrap_or_default();
+                    format!("`{}` cannot be compiled: {first}", path.display())
+                })?;
             let source = SourceMap::new(
                 path.clone(),
                 file.text.clone(),
                 file.line_index.clone(),
-                &parse.file,
+                &spans,
             );
             Ok(Loaded {
                 root,
@@ -171,11 +172,11 @@ fn lower_file(path: &Path, name: &str) -> Result<Loaded, String> {
             path.display()
         ));
     }
-    let root = lf_model::lower(&parse.file, &text)
+    let (root, spans) = lf_model::lower_with_spans(&parse.file, &text)
         .map_err(|_| format!("`{}` (machine `{name}`) cannot be compiled", path.display()))?;
     let text: Arc<str> = Arc::from(text);
     let index = Arc::new(lf_syntax::line_index::LineIndex::new(&text));
-    let source = SourceMap::new(path.to_path_buf(), text, index, &parse.file);
+    let source = SourceMap::new(path.to_path_buf(), text, index, &spans);
     Ok(Loaded {
         root,
         file: Some(path.to_path_buf()),

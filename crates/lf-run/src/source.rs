@@ -1,10 +1,12 @@
 //! Where the parts of a compiled machine are written in its `.lf` file: the compiled model has no
-//! positions, so a machine compiled from source keeps a map from each state's path to the
-//! positions of its `where`, port and action conditions and scripts. Run-time errors use it to
-//! name the file, line and column; a machine known only as JSON has no map and errors name the
-//! machine and script instead.
+//! positions, so a machine compiled from source keeps the spans its lowering recorded
+//! ([`lf_model::spans`]) as a map from each state's path to the positions of its `where`, port
+//! and action conditions and scripts. Run-time errors use it to name the file, line and column,
+//! and the debugger its breakpoint lines; a machine known only as JSON has no map and errors name
+//! the machine and script instead.
 
-use lf_syntax::ast::{self, Element, StateKind};
+use lf_model::spans::{ScriptSpans, SourceSpans};
+use lf_syntax::ast::ScriptForm;
 use lf_syntax::line_index::{Encoding, LineIndex};
 use std::collections::HashMap;
 use std::fmt;
@@ -123,76 +125,54 @@ pub struct SourceMap {
 }
 
 impl SourceMap {
-    pub fn new(file: PathBuf, text: Arc<str>, index: Arc<LineIndex>, ast: &ast::File) -> SourceMap {
+    /// The positions the lowering recorded ([`lf_model::lower_with_spans`]) of `file`, whose
+    /// text is `text`.
+    pub fn new(
+        file: PathBuf,
+        text: Arc<str>,
+        index: Arc<LineIndex>,
+        spans: &SourceSpans,
+    ) -> SourceMap {
         let mut map = SourceMap {
             file,
             text,
             index,
             states: HashMap::new(),
         };
-        if let Some(root) = &ast.root {
-            let mut path = vec![root.name.text.clone()];
-            map.walk(root, &mut path);
+        for (path, state) in &spans.states {
+            let positions = StatePositions {
+                header: state.header.start,
+                where_clause: state.where_clause.map(|w| w.start),
+                ports: state
+                    .ports
+                    .iter()
+                    .map(|p| p.condition.map_or(p.port.start, |c| c.start))
+                    .collect(),
+                port_headers: state.ports.iter().map(|p| p.port.start).collect(),
+                link_ports: state
+                    .link_ports
+                    .iter()
+                    .map(|(name, span)| (name.clone(), span.start))
+                    .collect(),
+                action_conditions: state
+                    .actions
+                    .iter()
+                    .map(|a| a.condition.map_or(a.keyword.start, |c| c.start))
+                    .collect(),
+                actions: state
+                    .actions
+                    .iter()
+                    .map(|a| map.script_start(&a.script))
+                    .collect(),
+                entry: state.entry.as_ref().map(|s| map.script_start(s)),
+                exit: state.exit.as_ref().map(|s| map.script_start(s)),
+            };
+            map.states.insert(path.clone(), positions);
         }
         map
     }
 
-    fn walk(&mut self, state: &ast::State, path: &mut Vec<String>) {
-        let header = match &state.kind {
-            StateKind::Barrier(barrier) => barrier.keyword.start,
-            _ => state.name.span.start,
-        };
-        let mut positions = StatePositions {
-            header,
-            where_clause: state.where_clause.as_ref().map(|w| w.value.span.start),
-            ..StatePositions::default()
-        };
-        if let StateKind::Link(link) = &state.kind {
-            positions.link_ports = link
-                .body
-                .ports()
-                .map(|port| (port.name.text.clone(), port.span.start))
-                .collect();
-        }
-        if let StateKind::Inline(body) = &state.kind {
-            for element in &body.elements {
-                match element {
-                    Element::Port(port) => {
-                        positions.ports.push(
-                            port.condition
-                                .as_ref()
-                                .map_or(port.span.start, |c| c.span.start),
-                        );
-                        positions.port_headers.push(port.span.start);
-                    }
-                    Element::Entry(script) if positions.entry.is_none() => {
-                        positions.entry = Some(self.script_start(&script.script))
-                    }
-                    Element::Exit(script) if positions.exit.is_none() => {
-                        positions.exit = Some(self.script_start(&script.script))
-                    }
-                    Element::Action(action) => {
-                        positions.action_conditions.push(
-                            action
-                                .condition
-                                .as_ref()
-                                .map_or(action.span.start, |c| c.span.start),
-                        );
-                        positions.actions.push(self.script_start(&action.script));
-                    }
-                    Element::Child(child) => {
-                        path.push(child.name.text.clone());
-                        self.walk(child, path);
-                        path.pop();
-                    }
-                    _ => {}
-                }
-            }
-        }
-        self.states.insert(path.join("."), positions);
-    }
-
-    fn script_start(&self, script: &ast::Script) -> ScriptStart {
+    fn script_start(&self, script: &ScriptSpans) -> ScriptStart {
         let content = self.text.get(script.content.range()).unwrap_or("");
         let first_line_blank = content
             .split('\n')
@@ -205,7 +185,7 @@ impl SourceMap {
         let leading = content.len() - content.trim_start_matches([' ', '\t']).len();
         ScriptStart {
             line: line + u32::from(first_line_blank && content.contains('\n')),
-            string_form: script.form == ast::ScriptForm::String,
+            string_form: script.form == ScriptForm::String,
             offset: script.span.start,
             inline_start: (!first_line_blank).then_some(script.content.start + leading as u32),
         }

@@ -40,11 +40,12 @@ impl Machines for Sources {
             return Ok(None);
         };
         let parse = lf_syntax::parse(text);
-        let root = lf_model::lower(&parse.file, text).map_err(|_| "lower".to_string())?;
+        let (root, spans) =
+            lf_model::lower_with_spans(&parse.file, text).map_err(|_| "lower".to_string())?;
         let file = PathBuf::from(format!("{name}.lf"));
         let text: Arc<str> = Arc::from(text.as_str());
         let index = Arc::new(lf_syntax::line_index::LineIndex::new(&text));
-        let source = SourceMap::new(file.clone(), text, index, &parse.file);
+        let source = SourceMap::new(file.clone(), text, index, &spans);
         Ok(Some(Loaded {
             root,
             file: Some(file),
