@@ -103,7 +103,9 @@ fn coverage_json_of_the_examples_matches_its_schema() {
             .position(|i| i["kind"] == kind)
             .unwrap_or_else(|| panic!("a {kind} item"))
     };
-    let broken: [(&str, &dyn Fn(&mut serde_json::Value)); 5] = [
+    /// A way to break a valid document, and what it is called.
+    type Breakage<'a> = (&'a str, &'a dyn Fn(&mut serde_json::Value));
+    let broken: [Breakage; 5] = [
         ("a state without preempted", &|d| {
             let at = item("state");
             d["files"][0]["items"][at]

@@ -71,6 +71,11 @@ struct ScriptStart {
     offset: u32,
     /// Where Lua line 1 starts when it shares the line of `@{`.
     inline_start: Option<u32>,
+    /// The `entry`, `exit` or `action` keyword.
+    keyword: u32,
+    /// Where the content ends, and how many lines it has.
+    content_end: u32,
+    content_lines: u32,
 }
 
 #[derive(Clone, Default, Debug)]
@@ -87,6 +92,20 @@ struct StatePositions {
     actions: Vec<ScriptStart>,
     entry: Option<ScriptStart>,
     exit: Option<ScriptStart>,
+}
+
+/// A place of a state a debugger can stop at (besides its Lua lines).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Spot {
+    /// The state's header (it activates).
+    Header,
+    /// Port `i`'s `port` keyword (it fires).
+    Port(usize),
+    /// Action `i`'s `action` keyword (it runs).
+    Action(usize),
+    /// The first `entry`/`exit` keyword (it runs).
+    Entry,
+    Exit,
 }
 
 /// Which part of a state an error is about.
@@ -188,6 +207,9 @@ impl SourceMap {
             string_form: script.form == ScriptForm::String,
             offset: script.span.start,
             inline_start: (!first_line_blank).then_some(script.content.start + leading as u32),
+            keyword: script.keyword.start,
+            content_end: script.content.end,
+            content_lines: content.split('\n').count() as u32,
         }
     }
 
@@ -203,6 +225,70 @@ impl SourceMap {
     /// The file the positions are in.
     pub fn file(&self) -> &std::path::Path {
         &self.file
+    }
+
+    /// Every state's spots, with the 1-based `.lf` line and the offset they are written at.
+    pub fn spots(&self) -> Vec<(&str, Spot, u32, u32)> {
+        let mut out = Vec::new();
+        for (path, state) in &self.states {
+            let mut push = |spot, offset: u32| {
+                out.push((path.as_str(), spot, self.location(offset).line, offset))
+            };
+            push(Spot::Header, state.header);
+            for (i, offset) in state.port_headers.iter().enumerate() {
+                push(Spot::Port(i), *offset);
+            }
+            for (i, script) in state.actions.iter().enumerate() {
+                push(Spot::Action(i), script.keyword);
+            }
+            if let Some(script) = state.entry {
+                push(Spot::Entry, script.keyword);
+            }
+            if let Some(script) = state.exit {
+                push(Spot::Exit, script.keyword);
+            }
+        }
+        out
+    }
+
+    /// The Lua lines of a block script of `state_path` that hold code (not blank, not only a
+    /// comment, not the `}@` line), as (Lua line, `.lf` line, offset of the line's code).
+    pub fn code_lines(&self, state_path: &str, part: Part) -> Vec<(u32, u32, u32)> {
+        let Some(state) = self.states.get(state_path) else {
+            return Vec::new();
+        };
+        let script = match part {
+            Part::Action(i) => state.actions.get(i).copied(),
+            Part::Entry => state.entry,
+            Part::Exit => state.exit,
+            _ => None,
+        };
+        let Some(script) = script.filter(|s| !s.string_form) else {
+            return Vec::new();
+        };
+        let last = self.location(script.content_end).line;
+        let mut out = Vec::new();
+        for lua_line in 1..=script.content_lines {
+            let Some(location) = self.locate(state_path, part, Some(lua_line)) else {
+                continue;
+            };
+            // Lines of blanks after the last statement, and the `}@` line, run nothing.
+            if location.line > last {
+                break;
+            }
+            let start = self.index.line_start(location.line - 1) as usize;
+            let text = self
+                .text
+                .get(start..)
+                .and_then(|t| t.split('\n').next())
+                .unwrap_or("");
+            let code = text.trim();
+            if code.is_empty() || code.starts_with("--") || code.starts_with("}@") {
+                continue;
+            }
+            out.push((lua_line, location.line, script.keyword));
+        }
+        out
     }
 
     /// Where the state at `state_path` is declared (its name; a barrier's keyword).
