@@ -54,3 +54,31 @@ pub struct ScriptSpans {
     pub content: Span,
     pub form: ScriptForm,
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::model::Body;
+
+    #[test]
+    fn spans_follow_the_compiled_numbering() {
+        let text = "m {\n  port a true\n  entry @{ first() }@\n  action true @{ x() }@\n  entry @{ second() }@\n  port b false -> c\n  c <- lib {} where { k: 1; }\n  barrier j { -> c }\n}\n";
+        let parse = lf_syntax::parse(text);
+        let (root, spans) = crate::lower_with_spans(&parse.file, text).expect("lowers");
+        let Body::State(state) = &root.body else {
+            panic!()
+        };
+        let m = &spans.states["m"];
+        assert_eq!(m.ports.len(), state.ports.len());
+        let at = |span: lf_syntax::Span| &text[span.range()];
+        assert_eq!(at(m.ports[1].condition.unwrap()), "false");
+        assert_eq!(at(m.actions[0].script.content).trim(), "x()");
+        // The first entry is the compiled one.
+        assert_eq!(at(m.entry.unwrap().content).trim(), "first()");
+        assert_eq!(state.entry.as_deref(), Some("first()"));
+        assert_eq!(at(spans.states["m.c"].header), "c");
+        assert_eq!(at(spans.states["m.c"].where_clause.unwrap()), "{ k: 1; }");
+        assert_eq!(at(spans.states["m.j"].header), "barrier");
+        // Plain `lower` records nothing and compiles the same model.
+        assert_eq!(crate::lower(&parse.file, text).expect("lowers"), root);
+    }
+}
