@@ -5,6 +5,7 @@
 //! program as a binary of their own package: Cargo hands a test `CARGO_BIN_EXE_*` only for binaries
 //! of the test's own package. `src/main.rs` is the `lfc` users install.
 
+mod args;
 mod commands;
 mod coverage;
 mod render;

@@ -3,7 +3,8 @@
 //! folder for several). Identical input gives identical bytes. A bundle with errors is not packed.
 
 use super::compile::{print_diagnostics, write_atomic};
-use crate::{render::ColorChoice, source::SourceFile, Outcome};
+use crate::args::{Color, DenyWarnings, LibPath};
+use crate::{source::SourceFile, Outcome};
 use anyhow::Context;
 use lf_check::bundle::Packed;
 use lf_check::Options;
@@ -18,19 +19,23 @@ pub struct Args {
     /// Output file (one bundle) or folder (several bundles).
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Refuse to pack when there are warnings too.
-    #[arg(long)]
-    deny_warnings: bool,
-    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    warnings: DenyWarnings,
+    #[command(flatten)]
+    lib_path: LibPath,
+    #[command(flatten)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color = args.color.enabled(std::io::stderr().is_terminal());
-    let Some(packed) = build(&args.bundles, &args.lib_path, args.deny_warnings, color)? else {
+    let Some(packed) = build(
+        &args.bundles,
+        &args.lib_path,
+        args.warnings.deny_warnings,
+        color,
+    )?
+    else {
         eprintln!("lfc: nothing written: a bundle has errors");
         return Ok(Outcome::Errors);
     };

@@ -1,8 +1,9 @@
 //! `lfc check [PATH…]`: the whole analysis of lf-check over files, bundles and workspaces given
 //! together, rendered in one of the formats of `render`.
 
+use crate::args::{Color, DenyWarnings, LibPath};
 use crate::{
-    render::{self, ColorChoice, FileDiagnostics, Format},
+    render::{self, FileDiagnostics, Format},
     source::SourceFile,
     Outcome,
 };
@@ -26,14 +27,12 @@ pub struct Args {
     stdin_filename: Option<PathBuf>,
     #[arg(long, value_enum, default_value = "human")]
     format: Format,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
-    /// Exit with 1 when there are warnings.
-    #[arg(long)]
-    deny_warnings: bool,
-    /// A library folder to resolve links in (repeatable; LFC_LIB_PATH, `:`-separated, follows).
-    #[arg(long, value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
+    #[command(flatten)]
+    color: Color,
+    #[command(flatten)]
+    warnings: DenyWarnings,
+    #[command(flatten)]
+    lib_path: LibPath,
     /// Report CODE as a warning (repeatable).
     #[arg(long, value_name = "CODE")]
     warn: Vec<String>,
@@ -68,7 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         unnamed: Vec::new(),
         drop_tokens: true,
         drop_syntax: true,
-        ..Options::from_env(args.lib_path.clone())
+        ..Options::from_env(args.lib_path.to_vec())
     };
 
     let files = Arc::new(Overlay::new(DiskFiles));
@@ -146,7 +145,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         render::summary(&mut out, report.files, report.bundles, errors, warnings)?;
     }
     out.flush()?;
-    if errors > 0 || (args.deny_warnings && warnings > 0) {
+    if errors > 0 || (args.warnings.deny_warnings && warnings > 0) {
         Ok(Outcome::Errors)
     } else {
         Ok(Outcome::Clean)

@@ -1,8 +1,9 @@
 //! `lfc compile FILE.lf [-o OUT.json] [--deny-warnings]`: one state machine to the JSON the core
 //! installs (spec §5). Refuses files with errors; warnings block only with `--deny-warnings`.
 
+use crate::args::{Color, DenyWarnings, LibPath};
 use crate::{
-    render::{self, ColorChoice, FileDiagnostics},
+    render::{self, FileDiagnostics},
     source::SourceFile,
     Outcome,
 };
@@ -20,19 +21,22 @@ pub struct Args {
     /// Write the JSON here (atomically) instead of to stdout.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Refuse to compile when there are warnings too.
-    #[arg(long)]
-    deny_warnings: bool,
-    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    warnings: DenyWarnings,
+    #[command(flatten)]
+    lib_path: LibPath,
+    #[command(flatten)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color = args.color.enabled(std::io::stderr().is_terminal());
-    let Some(compiled) = compile_file(&args.file, &args.lib_path, args.deny_warnings, color)?
+    let Some(compiled) = compile_file(
+        &args.file,
+        &args.lib_path,
+        args.warnings.deny_warnings,
+        color,
+    )?
     else {
         return Ok(Outcome::Errors);
     };

@@ -2,7 +2,8 @@
 //! as `lfc run` loads them (the same machine choice, link resolution, world and library path),
 //! except that diagnostics go into the failed `launch` response instead of stderr.
 
-use crate::commands::run::{build, choose_machine, is_compiled, lib_path, load_world};
+use crate::args::LibPath;
+use crate::commands::run::{build, choose_machine, is_compiled, load_world};
 use crate::render;
 use crate::source::SourceFile;
 use crate::Outcome;
@@ -44,7 +45,10 @@ fn load(args: &LaunchArgs) -> anyhow::Result<Launched> {
         None => World::default(),
     };
     let parameter = args.parameter_value().map_err(anyhow::Error::msg)?;
-    let lib_path = lib_path(&args.lib_path.folders());
+    let lib_path = LibPath {
+        dirs: args.lib_path.folders(),
+    }
+    .resolved();
     let stubs: BTreeSet<String> = world.stubs.keys().cloned().collect();
     // `stateMachine` names a machine of the workspace (the folder the editor runs in).
     let (path, machine) = match (&args.program, &args.state_machine) {
@@ -127,7 +131,10 @@ fn load_test(args: &LaunchArgs, file: &Path) -> anyhow::Result<Launched> {
             )
         })?,
     };
-    let lib_path = lib_path(&args.lib_path.folders());
+    let lib_path = LibPath {
+        dirs: args.lib_path.folders(),
+    }
+    .resolved();
     let analysis = check(&sources, &lib_path)?;
     let (bundle, _) = choose_machine(&analysis, &sources, Some(&case.machine))?;
     let machines = WorkspaceMachines {

@@ -2,7 +2,7 @@
 //! workspace (default `examples`), starts a throwaway local core on a free loopback port, pushes
 //! the bundles in dependency order and lists what the core installed.
 
-use crate::render::ColorChoice;
+use crate::args::{Color, LibPath};
 use crate::Outcome;
 use anyhow::{bail, Context};
 use lf_upload::{CoreClient, HttpCore, HttpCoreOptions, NoProgress};
@@ -14,11 +14,10 @@ pub struct Args {
     /// A folder of bundle folders.
     #[arg(default_value = "examples", value_name = "WORKSPACE")]
     workspace: PathBuf,
-    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    lib_path: LibPath,
+    #[command(flatten)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {

@@ -6,7 +6,7 @@
 //! The prose is lf-syntax's `explanations.rs`; the examples are lf-check's fixture twins,
 //! embedded by `build.rs` (the files the tests check, so they still give / do not give the code).
 
-use crate::render::ColorChoice;
+use crate::args::Color;
 use crate::Outcome;
 use anyhow::bail;
 use lf_syntax::codes::{Group, GROUPS};
@@ -28,8 +28,8 @@ pub struct Args {
     /// Print the Markdown reference of every code (docs/codes.md) instead.
     #[arg(long, conflicts_with = "code")]
     markdown: bool,
-    #[arg(long, value_enum, default_value_t)]
-    color: ColorChoice,
+    #[command(flatten)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {

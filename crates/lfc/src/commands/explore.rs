@@ -104,7 +104,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     }
     let max_time_ms = run::seconds_to_ms(args.max_time, "--max-time")?;
     let start = start(&args)?;
-    let lib_path = run::lib_path(&args.target.lib_path);
+    let lib_path = args.target.lib_path.resolved();
     let world = start.world;
     let built = run::with_machines(
         &args.target.path,

@@ -3,6 +3,7 @@
 //! on stdout or in a file, optionally with what a coverage run reached drawn over it. Links show their machine's ports, looked up as `lfc check` does (the file's bundle,
 //! its declared dependencies beside it, the library path).
 
+use crate::args::LibPath;
 use crate::{
     render::{self, FileDiagnostics},
     source::SourceFile,
@@ -40,9 +41,8 @@ pub struct Args {
     /// Write the diagram to this file (replaced whole) instead of stdout.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
-    /// A library folder to resolve links in (repeatable; LFC_LIB_PATH, `:`-separated, follows).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
+    #[command(flatten)]
+    lib_path: LibPath,
     /// Draw what a coverage run reached over the diagram: activated states and taken ports with
     /// their counts, the others marked never reached (a `coverage.json` of
     /// `lfc test --coverage json`).
@@ -78,7 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         )?;
         outcome = Outcome::Errors;
     }
-    let lib_path = lf_check::Options::from_env(args.lib_path.clone()).lib_path;
+    let lib_path = args.lib_path.resolved();
     let links = Links::load(&args.file, lib_path);
     let coverage = match &args.coverage {
         Some(json) => Some(crate::coverage::overlay::load(

@@ -1,7 +1,8 @@
 //! `lfc parse FILE…`: syntax diagnostics, or the AST / token stream as JSON.
 
+use crate::args::Color;
 use crate::{
-    render::{self, ColorChoice, FileDiagnostics},
+    render::{self, FileDiagnostics},
     source::SourceFile,
     Outcome,
 };
@@ -27,8 +28,8 @@ pub struct Args {
     files: Vec<PathBuf>,
     #[arg(long, value_enum, default_value = "human")]
     format: ParseFormat,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {

@@ -5,7 +5,7 @@
 //! `$XDG_CONFIG_HOME/lfc/config.toml`) > the local core `http://127.0.0.1:7878` (or `ride` on
 //! PATH).
 
-use crate::render::ColorChoice;
+use crate::args::{Color, LibPath};
 use crate::Outcome;
 use anyhow::{bail, Context};
 use lf_check::config::{ConfigFile, PushSection};
@@ -125,12 +125,10 @@ pub struct Args {
     /// errors.
     #[arg(required = true, value_name = "PATH")]
     paths: Vec<PathBuf>,
-    /// Library folders searched for linked state machines while checking folders (also
-    /// `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    lib_path: LibPath,
+    #[command(flatten)]
+    color: Color,
     #[command(flatten)]
     core: CoreArgs,
 }

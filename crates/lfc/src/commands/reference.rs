@@ -149,6 +149,13 @@ fn spelling(argument: &Arg) -> String {
 /// The help text, the possible values and the default, on one table line.
 fn meaning(argument: &Arg) -> String {
     let mut text = one_line(argument.get_long_help().or(argument.get_help()));
+    // clap drops a help line's final period; the sentences appended below need one before them.
+    if !text.is_empty() && !text.ends_with(['.', ')', ':', '!', '?']) {
+        text.push('.');
+    }
+    if text.ends_with(')') {
+        text.push('.');
+    }
     let values: Vec<String> = argument
         .get_possible_values()
         .iter()

@@ -3,8 +3,9 @@
 //! lf-run's virtual clock and prints its trace. Exit 0 through a root port, 1 on a run-time
 //! error (or when checks refuse the run), 3 when `--max-time` passes, 2 for usage and I/O.
 
+use crate::args::{Color, LibPath};
 use crate::commands::compile;
-use crate::render::{self, ColorChoice};
+use crate::render;
 use crate::Outcome;
 use anyhow::{bail, Context};
 use lf_check::{Analysis, BundleId};
@@ -38,9 +39,8 @@ pub(crate) struct MachineArgs {
     /// `[explore]` section).
     #[arg(long, value_name = "FILE")]
     pub world: Option<PathBuf>,
-    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    pub lib_path: Vec<PathBuf>,
+    #[command(flatten)]
+    pub lib_path: LibPath,
 }
 
 #[derive(clap::Args)]
@@ -59,8 +59,8 @@ pub struct Args {
     /// Print only the end of the run.
     #[arg(short, long)]
     quiet: bool,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    color: Color,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
@@ -73,7 +73,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let parameter = parse_parameter(args.target.param.as_deref())?;
     let max_time_ms = seconds_to_ms(args.max_time, "--max-time")?;
     let wall_limit = wall_limit(args.max_wall_time)?;
-    let lib_path = lib_path(&args.target.lib_path);
+    let lib_path = args.target.lib_path.resolved();
     let Some(program) = with_machines(
         &args.target.path,
         args.target.machine.as_deref(),
@@ -175,11 +175,6 @@ pub(crate) fn with_machines<T>(
 
 pub(crate) fn load_world(path: &Path) -> anyhow::Result<World> {
     World::load(path).map_err(|e| anyhow::anyhow!("{e}"))
-}
-
-/// The command line's library folders, then `LFC_LIB_PATH`'s (read by lf-check's one reader).
-pub(crate) fn lib_path(given: &[PathBuf]) -> Vec<PathBuf> {
-    lf_check::Options::from_env(given.to_vec()).lib_path
 }
 
 pub(crate) fn seconds_to_ms(seconds: f64, what: &str) -> anyhow::Result<u64> {

@@ -7,9 +7,9 @@
 //! reached. Exit 0 when all pass (and coverage is at least `--fail-under`), 1 otherwise, 2 for
 //! usage errors.
 
+use crate::args::{Color, LibPath};
 use crate::commands::{compile, run};
 use crate::coverage;
-use crate::render::ColorChoice;
 use crate::Outcome;
 use lf_run::load::WorkspaceMachines;
 use lf_run::testing::{self, TestCase, TestResult};
@@ -33,9 +33,8 @@ pub struct Args {
     /// Run only tests whose `file: name` contains this text.
     #[arg(long, value_name = "TEXT")]
     filter: Option<String>,
-    /// Library folders searched for linked state machines (also `LFC_LIB_PATH`).
-    #[arg(long = "lib-path", value_name = "DIR")]
-    lib_path: Vec<PathBuf>,
+    #[command(flatten)]
+    lib_path: LibPath,
     /// Leave out tests whose `file: name` contains this text.
     #[arg(long, value_name = "TEXT")]
     skip: Option<String>,
@@ -55,8 +54,8 @@ pub struct Args {
     /// Real seconds each test may take, unless its file says `max_wall_time` (0: unbounded).
     #[arg(long, value_name = "SECONDS", default_value_t = lf_run::engine::DEFAULT_WALL_LIMIT.as_secs_f64())]
     max_wall_time: f64,
-    #[arg(long, value_enum, default_value = "auto")]
-    color: ColorChoice,
+    #[command(flatten)]
+    color: Color,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
@@ -90,7 +89,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let color = args.color.for_stdout();
     let color_err = args.color.enabled(std::io::stderr().is_terminal());
-    let lib_path = run::lib_path(&args.lib_path);
+    let lib_path = args.lib_path.resolved();
     let wall_limit = run::wall_limit(args.max_wall_time)?.unwrap_or_default();
     let Some(checked) = compile::check(&paths, &lib_path, false, color_err)? else {
         return Ok(Outcome::Errors);
