@@ -134,6 +134,57 @@ fn the_html_page_draws_every_state_in_chromium() {
     }
 }
 
+/// The coverage overlay's page (`--coverage`, from a run without the test that drops the part)
+/// draws in Chromium with its counts and the port never taken.
+#[test]
+fn the_coverage_overlay_page_draws_in_chromium() {
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI needs chromium (.ci/run installs it)"
+        );
+        eprintln!("SKIPPED: no chromium on PATH (set LFC_CHROMIUM or apt-get install chromium)");
+        return;
+    };
+    let work = tempfile::tempdir().expect("a temporary folder");
+    let json = work.path().join("coverage.json");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let status = Command::new(env!("CARGO_BIN_EXE_lfc-under-test"))
+        .current_dir(&root)
+        .args(["test", "examples", "--coverage=json", "--coverage-out"])
+        .arg(&json)
+        .args(["--skip", "a part dropped on the way ends in Error"])
+        .status()
+        .expect("run lfc test");
+    assert!(status.success());
+    let page = work.path().join("covered.html");
+    let status = Command::new(env!("CARGO_BIN_EXE_lfc-under-test"))
+        .current_dir(&root)
+        .args(["graph", EXAMPLE, "--format", "html", "--coverage"])
+        .arg(&json)
+        .arg("-o")
+        .arg(&page)
+        .status()
+        .expect("run lfc graph");
+    assert!(status.success());
+    let dom = rendered_dom(&browser, &page, &work.path().join("profile"), "1200,1000");
+    let svg = dom
+        .split_once("<div id=\"diagram\"")
+        .and_then(|(_, rest)| rest.split_once("<svg"))
+        .and_then(|(_, rest)| rest.split_once("</svg>"))
+        .map(|(inside, _)| inside)
+        .expect("mermaid drew an SVG into the page");
+    let labels = texts(svg);
+    for text in ["watch_grip (3×)", "dropped (never)", "success (5×)"] {
+        assert!(
+            labels.iter().any(|l| l == text),
+            "no `{text}` in the SVG: {labels:?}"
+        );
+    }
+    // The overlay's classes reached the drawn states.
+    assert!(svg.contains("covered"), "no covered state in the SVG");
+}
+
 /// The scale of the diagram's transform (`translate(…) scale(S)`), as the viewer set it.
 fn diagram_scale(dom: &str) -> f64 {
     let style = dom

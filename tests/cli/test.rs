@@ -77,6 +77,9 @@ fn coverage_of_the_examples_in_lcov_and_json() {
     insta::assert_snapshot!("coverage_examples_cobertura", cobertura);
 }
 
+/// A change that breaks a coverage document.
+type Change<'a> = dyn Fn(&mut serde_json::Value) + 'a;
+
 /// `docs/coverage.schema.json`, compiled (JSON Schema 2020-12).
 fn coverage_schema() -> jsonschema::Validator {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/coverage.schema.json");
@@ -103,7 +106,7 @@ fn coverage_json_of_the_examples_matches_its_schema() {
             .position(|i| i["kind"] == kind)
             .unwrap_or_else(|| panic!("a {kind} item"))
     };
-    let broken: [(&str, &dyn Fn(&mut serde_json::Value)); 5] = [
+    let broken: [(&str, &Change); 5] = [
         ("a state without preempted", &|d| {
             let at = item("state");
             d["files"][0]["items"][at]

@@ -11,7 +11,7 @@ use std::fmt::Write;
 const CLASSES: &str = "  classDef port fill:#fff8e1,stroke:#b26a00,color:#5d3a00,font-size:12px\n  classDef barrier fill:#37474f,stroke:#263238,color:#fff\n  classDef link fill:#e3f2fd,stroke:#1565c0,color:#0d47a1\n";
 
 /// The classes of a coverage overlay (the same colours as `diagram.css`'s legend).
-const COVERAGE_CLASSES: &str = "  classDef covered fill:#e8f5e9,stroke:#2e7d32,color:#1b5e20\n  classDef never fill:#ffebee,stroke:#c62828,color:#b71c1c,stroke-dasharray:4 3\n";
+const COVERAGE_CLASSES: &str = "  classDef covered fill:#e8f5e9,stroke:#2e7d32,color:#1b5e20\n  classDef never fill:#ffebee,stroke:#c62828,color:#b71c1c,stroke-dasharray:4\n";
 
 pub fn render(top: &Node, coverage: Option<&Coverage>) -> String {
     let mut out = String::from("stateDiagram-v2\n");
