@@ -145,11 +145,11 @@ fn dropping_the_syntax_changes_no_diagnostic() {
     lf_gen::workspace(&dir.0.join("noisy"), 3, 5, 6_000, 11).expect("generate");
     let sources = dir.0.join("noisy/bundle_0/sources");
     std::fs::write(sources.join("latin1.lf"), b"caf\xe9 { port done true }\n").expect("write");
-    let corpus = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/corpus/the_reference_platform"
-    ));
-    let paths = [dir.0.join("noisy"), corpus];
+    // Franka's corpus too, when it is there (`lf_test_support::missing_corpus` says so once).
+    let mut paths = vec![dir.0.join("noisy")];
+    if !lf_test_support::missing_corpus() {
+        paths.push(lf_test_support::corpus("the_reference_platform"));
+    }
     let check = |drop_syntax| {
         let options = Options {
             drop_tokens: true,

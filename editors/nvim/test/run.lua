@@ -88,16 +88,26 @@ local ok, err = pcall(function()
   vim.wait(50)
   check("content wins over another plugin's *.lf autocommand", vim.bo.filetype == "lf", vim.bo.filetype)
   vim.cmd("autocmd! lfc_test_other")
-  local corpus = vim.fn.fnamemodify(here .. "/../../../../shared/corpus/the_reference_platform", ":p")
+  -- Franka's corpus as the other suites find it: LFC_CORPUS, else ../shared/corpus beside the
+  -- repository; a clone without it skips this check with one line (with CI set, it fails).
+  local corpus_root = (vim.env.LFC_CORPUS ~= nil and vim.env.LFC_CORPUS ~= "") and vim.env.LFC_CORPUS
+    or (here .. "/../../../../shared/corpus")
+  local corpus = vim.fn.fnamemodify(corpus_root .. "/the_reference_platform", ":p")
+  local ci = vim.env.CI ~= nil and vim.env.CI ~= "" and vim.env.CI ~= "0" and vim.env.CI ~= "false"
+  -- Empty without the corpus: the syntax checks over it below then have nothing to read.
   local sources = vim.fn.globpath(corpus, "**/sources/*.lf", false, true)
-  local misjudged = {}
-  for _, source in ipairs(sources) do
-    if require("lfc.ftdetect").classify(vim.fn.readfile(source, "", 50)) ~= "lf" then
-      table.insert(misjudged, source)
+  if vim.fn.isdirectory(corpus) == 0 and not ci then
+    print("skipped: Franka's corpus is not at " .. corpus_root .. "; set LFC_CORPUS to run the corpus checks")
+  else
+    local misjudged = {}
+    for _, source in ipairs(sources) do
+      if require("lfc.ftdetect").classify(vim.fn.readfile(source, "", 50)) ~= "lf" then
+        table.insert(misjudged, source)
+      end
     end
+    check("all 11 corpus sources are recognised as Lingua Franka", #sources == 11 and #misjudged == 0,
+      #sources .. " found; misjudged: " .. table.concat(misjudged, ", "))
   end
-  check("all 11 corpus sources are recognised as Lingua Franka", #sources == 11 and #misjudged == 0,
-    #sources .. " found; misjudged: " .. table.concat(misjudged, ", "))
   check("comments before the root are skipped", require("lfc.ftdetect").classify({ "-- a comment", "", "app {" }) == "lf")
   check("a root on its own line is recognised", require("lfc.ftdetect").classify({ "app", "{" }) == "lf")
   check("a comment-only file is undecided", require("lfc.ftdetect").classify({ "-- only a comment" }) == nil)

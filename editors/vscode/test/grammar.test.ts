@@ -5,9 +5,11 @@ import { existsSync, readdirSync, readFileSync, statSync } from "node:fs";
 import { basename, join, relative } from "node:path";
 import { describe, it } from "node:test";
 import { matchSnapshot } from "./snapshot";
-import { extensionRoot, find, repoRoot, scopeSnapshot, tokenize, type Token } from "./textmate";
+import { corpusSkip, referencePlatform } from "./corpus";
+import { extensionRoot, find, scopeSnapshot, tokenize, type Token } from "./textmate";
 
-const corpusRoot = join(repoRoot, "..", "shared", "corpus", "the_reference_platform");
+const corpusRoot = referencePlatform;
+const corpusSkipped = corpusSkip();
 const fixtureRoot = join(extensionRoot, "test", "fixtures", "grammar");
 
 function walk(directory: string): string[] {
@@ -38,8 +40,8 @@ function inLine(tokens: Token[], line: number): Token[] {
   return tokens.filter((token) => token.line === line);
 }
 
-describe("corpus files", () => {
-  const files = corpusFiles();
+describe("corpus files", { skip: corpusSkipped }, () => {
+  const files = corpusSkipped ? [] : corpusFiles();
   it("finds all 11 reference sources", () => {
     assert.equal(files.length, 11);
   });

@@ -1,5 +1,6 @@
 // launch.ts: the `lfc dap` process, configurations completed for F5 and the code lens, and the
 // root state the lens sits on (also over every corpus source and example).
+import { corpusSkip, referencePlatform } from "./corpus";
 import assert from "node:assert/strict";
 import { readFileSync, readdirSync, statSync } from "node:fs";
 import { join } from "node:path";
@@ -124,8 +125,9 @@ describe("rootState", () => {
   });
 
   it("finds the root of every example and corpus source", () => {
-    const files = [...lfFiles(join(repoRoot, "examples")), ...lfFiles(join(repoRoot, "..", "shared", "corpus", "the_reference_platform"))];
-    assert.ok(files.length >= 14, `${files.length} files`);
+    const corpus = corpusSkip() ? [] : lfFiles(referencePlatform);
+    const files = [...lfFiles(join(repoRoot, "examples")), ...corpus];
+    assert.ok(files.length >= (corpus.length > 0 ? 14 : 3), `${files.length} files`);
     for (const file of files) {
       const text = readFileSync(file, "utf8");
       const root = rootState(text);

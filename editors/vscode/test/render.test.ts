@@ -2,6 +2,7 @@
 // and the mermaid that the extension ships, inlined; the same diagram code as
 // lfc/stateMachineDiagram) in headless Chromium, for every corpus source. Skipped without
 // Chromium or an lfc binary.
+import { corpusSkip, referencePlatform } from "./corpus";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { existsSync, mkdtempSync, readdirSync, rmSync, statSync } from "node:fs";
@@ -10,7 +11,7 @@ import { basename, dirname, join } from "node:path";
 import { pathToFileURL } from "node:url";
 import { after, describe, it } from "node:test";
 import { resolveLfc } from "../src/resolve";
-import { extensionRoot, repoRoot } from "./textmate";
+import { extensionRoot } from "./textmate";
 
 function onPath(name: string): string | undefined {
   for (const directory of (process.env.PATH ?? "").split(":")) {
@@ -38,7 +39,8 @@ function corpusSources(): string[] {
         const path = join(directory, name);
         return statSync(path).isDirectory() ? walk(path) : [path];
       });
-  return walk(join(repoRoot, "..", "shared", "corpus", "the_reference_platform")).filter(
+  if (corpusSkip()) return [];
+  return walk(referencePlatform).filter(
     (path) => path.endsWith(".lf") && basename(dirname(path)) === "sources",
   );
 }
