@@ -1,4 +1,4 @@
-// The screenshot docs/vscode-debug-variables.png: a stop in the real VS Code (code-server from
+// The screenshot docs/book/src/images/vscode-debug-variables.png: a stop in the real VS Code (code-server from
 // ../shared/tools/vscode-browser/, started by its start.sh) with a Lua table opened in the
 // Variables view. As ../shared/tools/vscode-browser/debug.js does it (open FILE, F9 on LINE, F5
 // with the workspace's .vscode/launch.json), then one click on the twistie of the variable NAME

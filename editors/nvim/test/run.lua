@@ -97,7 +97,7 @@ local ok, err = pcall(function()
   -- Empty without the corpus: the syntax checks over it below then have nothing to read.
   local sources = vim.fn.globpath(corpus, "**/sources/*.lf", false, true)
   if vim.fn.isdirectory(corpus) == 0 and not ci then
-    print("skipped: Franka's corpus is not at " .. corpus_root .. "; set LFC_CORPUS to run the corpus checks")
+    out("skipped: Franka's corpus is not at " .. corpus_root .. "; set LFC_CORPUS to run the corpus checks")
   else
     local misjudged = {}
     for _, source in ipairs(sources) do
