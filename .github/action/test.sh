@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test step of the GitHub Action (action.yml), run when `test` is true or `coverage` is set:
-# `lfc test` over the inputs, with coverage written to a file when asked (docs/coverage.md).
+# `lfc test` over the inputs, with coverage written to a file when asked (the book: docs/book/src/reference/coverage.md).
 # Exits as lfc does (1 when a test fails or coverage is below fail-under, 2 on bad input).
 #   INPUT_PATHS          paths separated by spaces or newlines (default ".")
 #   INPUT_LIB_PATH       library folders separated by newlines or ":"

@@ -80,10 +80,10 @@ fn coverage_of_the_examples_in_lcov_and_json() {
 /// A change that breaks a coverage document.
 type Change<'a> = dyn Fn(&mut serde_json::Value) + 'a;
 
-/// `docs/coverage.schema.json`, compiled (JSON Schema 2020-12).
+/// `docs/book/src/reference/coverage.schema.json`, compiled (JSON Schema 2020-12).
 fn coverage_schema() -> jsonschema::Validator {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/coverage.schema.json");
-    let text = std::fs::read_to_string(&path).expect("docs/coverage.schema.json");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/book/src/reference/coverage.schema.json");
+    let text = std::fs::read_to_string(&path).expect("the coverage schema");
     let schema: serde_json::Value = serde_json::from_str(&text).expect("the schema is JSON");
     jsonschema::draft202012::new(&schema).expect("the schema compiles")
 }

@@ -1,6 +1,6 @@
 // Coverage for the Test Explorer's "Run with Coverage", without VS Code: reading the
-// `coverage.json` that `lfc test --coverage json` writes (docs/coverage.md, schema
-// docs/coverage.schema.json) into what VS Code's coverage API shows per file, and the overlay
+// `coverage.json` that `lfc test --coverage json` writes (the book's reference/coverage.md,
+// schema docs/book/src/reference/coverage.schema.json) into what VS Code's coverage API shows per file, and the overlay
 // the diagram view asks `lfc lsp` to draw. testExplorer.ts turns these into vscode objects.
 import * as path from "node:path";
 

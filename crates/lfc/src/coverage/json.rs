@@ -1,5 +1,5 @@
 //! `coverage.json`: every counted item, for tools and the editors (schema in
-//! `docs/coverage.md` and `docs/coverage.schema.json`).
+//! the book's `reference/coverage.md` and `reference/coverage.schema.json`).
 
 use super::{part_label, FileReport, Kind, Summary, Tally};
 use lf_run::coverage::{Item, Key, Position, Unit, What};

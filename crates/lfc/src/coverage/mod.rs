@@ -2,7 +2,7 @@
 //! renderers: LCOV ([`lcov`]), Cobertura XML ([`cobertura`]), JSON ([`json`]) and the human
 //! table with the list of what was never reached ([`table`]); [`overlay`] reads a
 //! `coverage.json` back for `lfc graph --coverage`. Definitions of the items and
-//! the formats: `docs/coverage.md`.
+//! the formats: the book's `reference/coverage.md`.
 
 pub mod cobertura;
 pub mod json;

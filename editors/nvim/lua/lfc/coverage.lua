@@ -1,5 +1,5 @@
 -- :LfcCoverage [FILE]: what the tests never reached, from a coverage.json of
--- `lfc test --coverage json` (docs/coverage.md; schema docs/coverage.schema.json). With FILE,
+-- `lfc test --coverage json` (the book's reference/coverage.md and coverage.schema.json). With FILE,
 -- reads it; without, runs `lfc test ROOT --coverage=json` in the current buffer's workspace
 -- root first. Puts every item never reached in the quickfix list (one line each, as
 -- `lfc test` lists them) and places signs in the .lf buffers: `✗` on a line with something
