@@ -82,7 +82,8 @@ type Change<'a> = dyn Fn(&mut serde_json::Value) + 'a;
 
 /// `docs/book/src/reference/coverage.schema.json`, compiled (JSON Schema 2020-12).
 fn coverage_schema() -> jsonschema::Validator {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/book/src/reference/coverage.schema.json");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../docs/book/src/reference/coverage.schema.json");
     let text = std::fs::read_to_string(&path).expect("the coverage schema");
     let schema: serde_json::Value = serde_json::from_str(&text).expect("the schema is JSON");
     jsonschema::draft202012::new(&schema).expect("the schema compiles")
