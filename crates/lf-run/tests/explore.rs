@@ -4,35 +4,19 @@
 mod support;
 
 use lf_run::explore::choices::{Alternative, Decision, PointKey};
-use lf_run::explore::{self, shrink, Config, Kind, Report, Setup};
+use lf_run::explore::{self, shrink, Kind, Report, Setup};
 use lf_run::program::Program;
 use lf_run::world::{Outcome, Reply};
 use lf_run::Value;
 use std::path::Path;
-use std::sync::Arc;
 use support::Sources;
 
 fn setup(texts: &[&str], world_text: &str, max_time_ms: u64) -> Setup {
-    let world = support::world(world_text);
-    let sources = Sources::new(texts, &world);
-    let name = texts[0].trim_start().split([' ', '{']).next().unwrap_or("");
-    let program = Program::build(name, &sources).expect("program builds");
-    let interfaces = explore::stub_interfaces(&sources, &world);
-    Setup::new(
-        Arc::new(program),
-        Arc::new(world),
-        Value::Nil,
-        interfaces,
-        max_time_ms,
-    )
+    support::explore_setup(texts, world_text, max_time_ms)
 }
 
 fn explore_with(setup: &Setup, jobs: usize) -> Report {
-    let config = Config {
-        jobs,
-        ..Config::default()
-    };
-    explore::explore(setup, &config).expect("the search runs")
+    support::explore(setup, jobs)
 }
 
 fn kinds(report: &Report) -> Vec<Kind> {

@@ -5,12 +5,11 @@
 mod support;
 
 use lf_run::explore::choices::Alternative;
-use lf_run::explore::{self, Config, Kind, Report, Setup};
+use lf_run::explore::{self, Kind, Report, Setup};
 use lf_run::program::Program;
 use lf_run::world::Outcome;
-use lf_run::{End, ErrorKind, Options, Place, Value};
+use lf_run::{End, ErrorKind, Options, Place};
 use std::path::Path;
-use std::sync::Arc;
 use support::Sources;
 
 /// Three calls in a row; each state goes on whatever the reply.
@@ -46,25 +45,11 @@ success = {}
 "#;
 
 fn setup(world_text: &str, max_time_ms: u64) -> Setup {
-    let world = support::world(world_text);
-    let sources = Sources::new(&[THREE_CALLS], &world);
-    let program = Program::build("m", &sources).expect("program builds");
-    let interfaces = explore::stub_interfaces(&sources, &world);
-    Setup::new(
-        Arc::new(program),
-        Arc::new(world),
-        Value::Nil,
-        interfaces,
-        max_time_ms,
-    )
+    support::explore_setup(&[THREE_CALLS], world_text, max_time_ms)
 }
 
 fn explore_with(setup: &Setup, jobs: usize) -> Report {
-    let config = Config {
-        jobs,
-        ..Config::default()
-    };
-    explore::explore(setup, &config).expect("the search runs")
+    support::explore(setup, jobs)
 }
 
 fn run(world_text: &str) -> support::Run {

@@ -6,20 +6,8 @@
 local here = vim.fn.fnamemodify(debug.getinfo(1, "S").source:sub(2), ":p:h")
 local examples = vim.fn.fnamemodify(here .. "/../../../examples", ":p"):gsub("/$", "")
 
-local passed, failed = 0, 0
-local function out(text)
-  io.stdout:write(text .. "\n")
-end
-local function check(name, ok, detail)
-  if ok then
-    passed = passed + 1
-    out("ok - " .. name)
-  else
-    failed = failed + 1
-    out("not ok - " .. name .. (detail and (": " .. detail) or ""))
-  end
-  return ok
-end
+local tap = dofile(here .. "/tap.lua")
+local out, check, finish = tap.out, tap.check, tap.finish
 
 --- The name of the coverage sign on `line` of `bufnr`, or nil.
 local function sign_at(bufnr, line)
@@ -85,5 +73,4 @@ local ok, err = pcall(function()
   -- The workspace is in Neovim's own temporary folder, removed when it exits.
 end)
 if not ok then check("coverage test ran to the end", false, tostring(err)) end
-out(("%d passed, %d failed"):format(passed, failed))
-if failed > 0 then vim.cmd("cquit 1") else vim.cmd("qall!") end
+finish()

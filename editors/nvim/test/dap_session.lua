@@ -16,24 +16,8 @@ local SET_RESULT_LINE = 36 -- setResult({ grasped = true, width = grasp.result.w
 local PORT_HELD_LINE = 16 -- port held result ~= nil and result.grasped
 local timeout = tonumber(vim.env.LFC_NVIM_TIMEOUT or "") or 30000
 
-local passed, failed = 0, 0
-local function out(text)
-  io.stdout:write(text .. "\n")
-end
-local function check(name, ok, detail)
-  if ok then
-    passed = passed + 1
-    out("ok - " .. name)
-  else
-    failed = failed + 1
-    out("not ok - " .. name .. (detail and (": " .. detail) or ""))
-  end
-  return ok
-end
-local function finish()
-  out(("%d passed, %d failed"):format(passed, failed))
-  if failed > 0 then vim.cmd("cquit 1") else vim.cmd("qall!") end
-end
+local tap = dofile(here .. "/tap.lua")
+local out, check, finish = tap.out, tap.check, tap.finish
 
 local ok, err = pcall(function()
   local dap = require("dap")

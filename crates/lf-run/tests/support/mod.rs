@@ -139,3 +139,29 @@ pub fn error(run: &Run) -> &lf_run::RunError {
         other => panic!("expected an error, got {other:?}\n{}", run.lines.join("\n")),
     }
 }
+
+/// What `lfc explore` searches for the machine `texts[0]` (its root named by its first word)
+/// in the world `world_text`.
+pub fn explore_setup(texts: &[&str], world_text: &str, max_time_ms: u64) -> lf_run::explore::Setup {
+    let world = world(world_text);
+    let sources = Sources::new(texts, &world);
+    let name = texts[0].trim_start().split([' ', '{']).next().unwrap_or("");
+    let program = Program::build(name, &sources).expect("program builds");
+    let interfaces = lf_run::explore::stub_interfaces(&sources, &world);
+    lf_run::explore::Setup::new(
+        Arc::new(program),
+        Arc::new(world),
+        Value::Nil,
+        interfaces,
+        max_time_ms,
+    )
+}
+
+/// The search of `setup` on `jobs` threads, with the default bounds.
+pub fn explore(setup: &lf_run::explore::Setup, jobs: usize) -> lf_run::explore::Report {
+    let config = lf_run::explore::Config {
+        jobs,
+        ..lf_run::explore::Config::default()
+    };
+    lf_run::explore::explore(setup, &config).expect("the search runs")
+}
