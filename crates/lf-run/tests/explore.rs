@@ -411,21 +411,10 @@ fn shrinking_drops_choices_that_do_not_matter_and_simplifies_the_rest() {
 fn one_thread_and_two_report_the_same() {
     let world = format!("{GRASP_WORLD}\n[operations.arm.move]\ndelay = 1\nsuccess = {{}}\n");
     let setup = setup(&[MOVE_THEN_GRASP], &world, 5_000);
-    let lines = |report: &Report| {
-        explore::report::json_lines(report)
-            .into_iter()
-            .map(|mut line| {
-                if let Some(object) = line.as_object_mut() {
-                    object.remove("wall_s");
-                }
-                line.to_string()
-            })
-            .collect::<Vec<_>>()
-    };
     let one = explore_with(&setup, 1);
     let two = explore_with(&setup, 2);
     assert!(!one.violations.is_empty());
-    assert_eq!(lines(&one), lines(&two));
+    assert_eq!(support::report_lines(&one), support::report_lines(&two));
 }
 
 #[test]

@@ -112,18 +112,7 @@ fn an_always_property_broken_only_at_depth_three_is_found_and_shrunk_to_three_ch
     }
     // Threads change nothing.
     let two = explore_with(&setup(&world, 10_000), 2);
-    let lines = |report: &Report| {
-        explore::report::json_lines(report)
-            .into_iter()
-            .map(|mut line| {
-                if let Some(object) = line.as_object_mut() {
-                    object.remove("wall_s");
-                }
-                line.to_string()
-            })
-            .collect::<Vec<_>>()
-    };
-    assert_eq!(lines(&report), lines(&two));
+    assert_eq!(support::report_lines(&report), support::report_lines(&two));
 }
 
 #[test]

@@ -165,3 +165,17 @@ pub fn explore(setup: &lf_run::explore::Setup, jobs: usize) -> lf_run::explore::
     };
     lf_run::explore::explore(setup, &config).expect("the search runs")
 }
+
+/// A report's JSON lines without the wall time: what two searches with the same inputs must
+/// share, whatever their threads.
+pub fn report_lines(report: &lf_run::explore::Report) -> Vec<String> {
+    lf_run::explore::report::json_lines(report)
+        .into_iter()
+        .map(|mut line| {
+            if let Some(object) = line.as_object_mut() {
+                object.remove("wall_s");
+            }
+            line.to_string()
+        })
+        .collect()
+}
