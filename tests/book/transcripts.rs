@@ -131,20 +131,6 @@ fn matches(shown: &[String], actual: &[&str]) -> bool {
     }
 }
 
-/// Copies a folder tree.
-fn copy(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).expect("create a folder");
-    for entry in std::fs::read_dir(from).expect("a tutorial folder") {
-        let entry = entry.expect("an entry");
-        let target = to.join(entry.file_name());
-        if entry.path().is_dir() {
-            copy(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).expect("copy a tutorial file");
-        }
-    }
-}
-
 #[test]
 fn every_console_transcript_prints_what_it_shows() {
     let mut failures = Vec::new();
@@ -158,7 +144,7 @@ fn every_console_transcript_prints_what_it_shows() {
             continue;
         }
         let dir = tempfile::tempdir().expect("a scratch folder");
-        copy(&Path::new(pages::BOOK).join("tutorial"), dir.path());
+        lf_test_support::copy_dir(&Path::new(pages::BOOK).join("tutorial"), dir.path());
         let path = stand_in_ride_path();
         for block in &blocks {
             let steps = match steps(block) {

@@ -2,7 +2,8 @@
 //! and `gzip` see it, `-o` for one and several bundles, refusal on errors.
 
 mod support;
-use support::{copy_dir, lfc, run_ok};
+use lf_test_support::copy_dir;
+use support::{lfc, run_ok};
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -4,8 +4,9 @@
 
 mod support;
 
+use lf_test_support::copy_dir;
 use std::path::{Path, PathBuf};
-use support::{copy_dir, run, scratch, EXAMPLES};
+use support::{run, scratch, EXAMPLES};
 
 fn cell() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("cli/fixtures/explore/cell")

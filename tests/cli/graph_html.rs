@@ -23,6 +23,29 @@ fn chromium() -> Option<PathBuf> {
         .find(|candidate| candidate.is_file())
 }
 
+/// Chromium, or `None` after one line saying the test is skipped; under CI a missing Chromium
+/// fails (`.ci/run` installs it).
+fn required_chromium() -> Option<PathBuf> {
+    let found = chromium();
+    if found.is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI needs chromium (.ci/run installs it)"
+        );
+        eprintln!("SKIPPED: no chromium on PATH (set LFC_CHROMIUM or apt-get install chromium)");
+    }
+    found
+}
+
+/// The inside of the SVG mermaid drew into the page's diagram element.
+fn drawn_svg(dom: &str) -> &str {
+    dom.split_once("<div id=\"diagram\"")
+        .and_then(|(_, rest)| rest.split_once("<svg"))
+        .and_then(|(_, rest)| rest.split_once("</svg>"))
+        .map(|(inside, _)| inside)
+        .expect("mermaid drew an SVG into the page")
+}
+
 /// The page's DOM after its scripts ran (virtual time lets mermaid finish first), in a window
 /// of `size` ("width,height").
 fn rendered_dom(browser: &Path, page: &Path, profile: &Path, size: &str) -> String {
@@ -75,12 +98,7 @@ fn texts(markup: &str) -> Vec<String> {
 
 #[test]
 fn the_html_page_draws_every_state_in_chromium() {
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI needs chromium (.ci/run installs it)"
-        );
-        eprintln!("SKIPPED: no chromium on PATH (set LFC_CHROMIUM or apt-get install chromium)");
+    let Some(browser) = required_chromium() else {
         return;
     };
     let work = tempfile::tempdir().expect("a temporary folder");
@@ -105,12 +123,7 @@ fn the_html_page_draws_every_state_in_chromium() {
         .map(|(inside, _)| inside.split_once('>').map_or("", |(_, text)| text))
         .expect("the error element");
     assert_eq!(error, "", "the page shows no error");
-    let svg = dom
-        .split_once("<div id=\"diagram\"")
-        .and_then(|(_, rest)| rest.split_once("<svg"))
-        .and_then(|(_, rest)| rest.split_once("</svg>"))
-        .map(|(inside, _)| inside)
-        .expect("mermaid drew an SVG into the page");
+    let svg = drawn_svg(&dom);
     let labels = texts(svg);
 
     let source = std::fs::read_to_string(EXAMPLE).expect("the example");
@@ -138,12 +151,7 @@ fn the_html_page_draws_every_state_in_chromium() {
 /// draws in Chromium with its counts and the port never taken.
 #[test]
 fn the_coverage_overlay_page_draws_in_chromium() {
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI needs chromium (.ci/run installs it)"
-        );
-        eprintln!("SKIPPED: no chromium on PATH (set LFC_CHROMIUM or apt-get install chromium)");
+    let Some(browser) = required_chromium() else {
         return;
     };
     let work = tempfile::tempdir().expect("a temporary folder");
@@ -168,12 +176,7 @@ fn the_coverage_overlay_page_draws_in_chromium() {
         .expect("run lfc graph");
     assert!(status.success());
     let dom = rendered_dom(&browser, &page, &work.path().join("profile"), "1200,1000");
-    let svg = dom
-        .split_once("<div id=\"diagram\"")
-        .and_then(|(_, rest)| rest.split_once("<svg"))
-        .and_then(|(_, rest)| rest.split_once("</svg>"))
-        .map(|(inside, _)| inside)
-        .expect("mermaid drew an SVG into the page");
+    let svg = drawn_svg(&dom);
     let labels = texts(svg);
     for text in ["watch_grip (3×)", "dropped (never)", "success (5×)"] {
         assert!(
@@ -201,12 +204,7 @@ fn diagram_scale(dom: &str) -> f64 {
 
 #[test]
 fn the_page_fits_the_diagram_to_the_window() {
-    let Some(browser) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI needs chromium (.ci/run installs it)"
-        );
-        eprintln!("SKIPPED: no chromium on PATH (set LFC_CHROMIUM or apt-get install chromium)");
+    let Some(browser) = required_chromium() else {
         return;
     };
     let work = tempfile::tempdir().expect("a temporary folder");

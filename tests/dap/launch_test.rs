@@ -67,21 +67,8 @@ fn run_to_end(arguments: Value) -> (i64, String) {
 fn scratch_copy(from: &Path, name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lfc-dap-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    copy_dir(from, &dir);
+    lf_test_support::copy_dir(from, &dir);
     dir
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).expect("create folder");
-    for entry in std::fs::read_dir(from).expect("read folder") {
-        let entry = entry.expect("folder entry");
-        let target = to.join(entry.file_name());
-        if entry.file_type().expect("file type").is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), &target).expect("copy file");
-        }
-    }
 }
 
 #[test]

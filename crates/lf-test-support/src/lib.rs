@@ -56,6 +56,24 @@ pub fn corpus_lf_files(relative: &str) -> Vec<PathBuf> {
     lf_files(&corpus(relative))
 }
 
+/// Copies the folder `from` to `to`, recursively (a fixture or example into a scratch folder
+/// that a test may write into). Panics naming the path it could not read or write.
+pub fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap_or_else(|e| panic!("create {}: {e}", to.display()));
+    let entries =
+        std::fs::read_dir(from).unwrap_or_else(|e| panic!("read {}: {e}", from.display()));
+    for entry in entries {
+        let entry = entry.unwrap_or_else(|e| panic!("read {}: {e}", from.display()));
+        let target = to.join(entry.file_name());
+        if entry.path().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target)
+                .unwrap_or_else(|e| panic!("copy {}: {e}", entry.path().display()));
+        }
+    }
+}
+
 /// Every `.lf` file below `dir` (at any depth), sorted. Panics naming the folder if it cannot
 /// be read.
 pub fn lf_files(dir: &std::path::Path) -> Vec<PathBuf> {
