@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Takes the book's screenshots again (docs/book/src/images/), from the real programs:
 #   VS Code  — code-server in headless Chromium, with the extension and a release lfc
-#              (../shared/tools/vscode-browser: setup.sh, shoot.js; docs/tools/debug-expand.js);
+#              (../shared/tools/vscode-browser: setup.sh, shoot.js; docs/tools/vscode-steps.js);
 #   Neovim   — Neovim ≥ 0.11 in tmux with the plugin and `lfc lsp`, its screen turned into HTML
 #              (PyPI's ansi2html) and photographed by headless Chromium;
 #   diagram  — `lfc graph --format html` opened in headless Chromium.
@@ -74,6 +74,7 @@ if wants editing || wants debug || wants testing || wants coverage || wants expl
   sleep 5
   export NODE_PATH="$work/vscode/node_modules"
   shoot() { node "$tools/shoot.js" "$port" "$@"; }
+  steps() { node "$repo/docs/tools/vscode-steps.js" "$port" "$@"; }
   if wants editing; then
     log "editing: a hover and the diagram view"
     shoot "$work/typo" pick_and_place.lf "$out/vscode-pick_and_place.png" \
@@ -81,9 +82,9 @@ if wants editing || wants debug || wants testing || wants coverage || wants expl
   fi
   if wants debug; then
     log "debug: a stop with the table grasp opened"
-    node "$repo/docs/tools/debug-expand.js" "$port" "$work/debugging" grip.lf 36 grasp "$out/vscode-debug-variables.png"
+    steps "$work/debugging" grip.lf "$out/vscode-debug-variables.png" \
+      goto:36 wait:800 key:F9 key:F5 wait:10000 expand:grasp wait:3000
   fi
-  steps() { node "$repo/docs/tools/vscode-steps.js" "$port" "$@"; }
   if wants testing; then
     log "testing: the examples' tests run from the Testing view"
     steps "$work/examples" pick_and_place.toml "$out/vscode-test-explorer.png" \

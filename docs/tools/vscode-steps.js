@@ -1,9 +1,11 @@
 // A screenshot of the real VS Code (code-server from ../shared/tools/vscode-browser/, started
 // by its start.sh) after a sequence of steps, for the pictures shoot.js's one command cannot
-// reach (the Testing view after a run, Run with Coverage, explore's Problems and quick fix).
+// reach (a debug stop with a table opened, the Testing view after a run, Run with Coverage,
+// explore's Problems and quick fix).
 // usage: NODE_PATH=DIR/node_modules node docs/tools/vscode-steps.js PORT WORKSPACE FILE OUT.png STEP…
 //   STEP: command:TITLE (a command-palette entry) · wait:MS · key:KEYS (e.g. key:Control+.) ·
-//         goto:LINE:COL (Ctrl+G in the editor)
+//         goto:LINE[:COL] (Ctrl+G in the editor) · expand:NAME (click the Variables view's row
+//         of NAME, which keys cannot reach)
 const puppeteer = require("puppeteer-core");
 const [port, workspace, file, out, ...steps] = process.argv.slice(2);
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
@@ -14,6 +16,19 @@ async function press(page, keys) {
   for (const modifier of parts) await page.keyboard.down(modifier);
   await page.keyboard.press(key);
   for (const modifier of parts.reverse()) await page.keyboard.up(modifier);
+}
+
+/** Clicks the Variables view's row of `label` (its text starts with `label:` or `label `). */
+async function expand(page, label) {
+  const rows = await page.$$(".debug-view-content .monaco-list-row, .pane-body .monaco-list-row");
+  for (const row of rows) {
+    const text = (await row.evaluate((element) => element.textContent || "")).trim();
+    if (text.startsWith(`${label}:`) || text.startsWith(`${label} `)) {
+      await row.click();
+      return true;
+    }
+  }
+  return false;
 }
 
 async function palette(page, title) {
@@ -55,6 +70,11 @@ async function palette(page, title) {
       await page.waitForSelector(".quick-input-widget input", { visible: true });
       await page.keyboard.type(value, { delay: 20 });
       await page.keyboard.press("Enter");
+    } else if (kind === "expand") {
+      if (!(await expand(page, value))) {
+        await page.screenshot({ path: out });
+        throw new Error(`no row \`${value}\` in the Variables view (what there is: ${out})`);
+      }
     } else throw new Error(`unknown step ${step}`);
     await sleep(1000);
   }
