@@ -51,6 +51,10 @@ impl ColorChoice {
     pub fn for_stdout(self) -> bool {
         self.enabled(io::stdout().is_terminal())
     }
+
+    pub fn for_stderr(self) -> bool {
+        self.enabled(io::stderr().is_terminal())
+    }
 }
 
 /// The diagnostics of one file, with the file they point into.

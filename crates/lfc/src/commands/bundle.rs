@@ -8,7 +8,6 @@ use crate::{source::SourceFile, Outcome};
 use anyhow::Context;
 use lf_check::bundle::Packed;
 use lf_check::Options;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -28,7 +27,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let color = args.color.enabled(std::io::stderr().is_terminal());
+    let color = args.color.for_stderr();
     let Some(packed) = build(
         &args.bundles,
         &args.lib_path,

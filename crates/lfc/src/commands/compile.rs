@@ -10,7 +10,7 @@ use crate::{
 use anyhow::Context;
 use lf_check::{Analysis, DiskFiles, FileId, Options, Workspace};
 use lf_syntax::{Diagnostic, Severity};
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -30,7 +30,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let color = args.color.enabled(std::io::stderr().is_terminal());
+    let color = args.color.for_stderr();
     let Some(compiled) = compile_file(
         &args.file,
         &args.lib_path,

@@ -6,7 +6,6 @@ use crate::args::{Color, LibPath};
 use crate::Outcome;
 use anyhow::{bail, Context};
 use lf_upload::{CoreClient, HttpCore, HttpCoreOptions, NoProgress};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -21,7 +20,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let color = args.color.enabled(std::io::stderr().is_terminal());
+    let color = args.color.for_stderr();
     let folders = bundle_folders(&args.workspace)?;
     eprintln!(
         "checking and building {} bundles in {}",

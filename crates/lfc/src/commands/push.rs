@@ -10,7 +10,6 @@ use crate::Outcome;
 use anyhow::{bail, Context};
 use lf_check::config::{ConfigFile, PushSection};
 use lf_upload::{CoreClient, HttpCore, HttpCoreOptions, RideCli, TerminalProgress};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -134,7 +133,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let color = args.color.enabled(std::io::stderr().is_terminal());
+    let color = args.color.for_stderr();
     // Everything is read, checked and built before the first request.
     let Some(bundles) = bundles(&args.paths, &args.lib_path, color)? else {
         eprintln!("lfc: nothing pushed: a bundle has errors");

@@ -13,7 +13,7 @@ use lf_run::load::{CompiledMachines, WorkspaceMachines};
 use lf_run::program::{Machines, Program};
 use lf_run::{End, Options, Runner, TraceEvent, Value, World};
 use std::collections::BTreeSet;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -65,7 +65,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let color_out = args.color.for_stdout();
-    let color_err = args.color.enabled(std::io::stderr().is_terminal());
+    let color_err = args.color.for_stderr();
     let world = match &args.target.world {
         Some(path) => load_world(path)?,
         None => World::default(),

@@ -14,7 +14,7 @@ use crate::Outcome;
 use lf_run::load::WorkspaceMachines;
 use lf_run::testing::{self, TestCase, TestResult};
 use lf_run::End;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
@@ -88,7 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         args.paths.clone()
     };
     let color = args.color.for_stdout();
-    let color_err = args.color.enabled(std::io::stderr().is_terminal());
+    let color_err = args.color.for_stderr();
     let lib_path = args.lib_path.resolved();
     let wall_limit = run::wall_limit(args.max_wall_time)?.unwrap_or_default();
     let Some(checked) = compile::check(&paths, &lib_path, false, color_err)? else {
