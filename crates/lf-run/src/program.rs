@@ -158,6 +158,17 @@ impl Program {
             .map(|i| NodeId(i as u32))
     }
 
+    /// A state path as tests and properties write it, from the root's name or below the root
+    /// (`pick.close` is `app.pick.close`), as the dotted path [`Program::find`] takes.
+    pub fn full_path(&self, written: &str) -> String {
+        let root = &self.root().path;
+        if written == root || written.starts_with(&format!("{root}.")) {
+            written.to_string()
+        } else {
+            format!("{root}.{written}")
+        }
+    }
+
     /// The child `name` of `parent`.
     pub fn child(&self, parent: NodeId, name: &str) -> Option<NodeId> {
         let state = self.node(parent).state()?;

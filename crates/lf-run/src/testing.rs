@@ -397,13 +397,7 @@ pub fn run(case: &TestCase, program: Program, coverage: bool) -> TestResult {
             ));
         }
     }
-    let full = |path: &str| {
-        if path == root || path.starts_with(&format!("{root}.")) {
-            path.to_string()
-        } else {
-            format!("{root}.{path}")
-        }
-    };
+    let full = |path: &str| program.full_path(path);
     let snapshot = runner.snapshot();
     if expect.no_violation {
         let found =

@@ -158,6 +158,19 @@ fn eventually_breaks_when_its_state_comes_too_late_or_the_root_leaves_first() {
         explore::report::human(&report)
     );
 
+    // A state the machine does not have is said so at once, not "not reached" later.
+    let typo = format!("{WORLD}\n[[property]]\neventually = {{ state = \"s33\", within = 60 }}\n");
+    let run_of_typo = run(&typo);
+    let error = support::error(&run_of_typo);
+    assert!(
+        error
+            .message
+            .contains("it names state `m.s33`, which the machine does not have"),
+        "{}",
+        error.message
+    );
+    assert_eq!(run_of_typo.runner.time_ms(), 0, "broken in step 0");
+
     let port = format!("{WORLD}\n[[property]]\neventually = {{ port = \"Other\", within = 60 }}\n");
     let error = support::error(&run(&port)).clone();
     assert!(

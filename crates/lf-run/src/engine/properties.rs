@@ -6,7 +6,7 @@
 //! visited states and the debugger's history include it.
 
 use super::{Runner, Snapshot};
-use crate::program::{NodeId, Program};
+use crate::program::Program;
 use crate::properties::{broken, Condition, Rule, Target};
 use crate::source::Place;
 use crate::trace::{seconds, End, ErrorKind, RunError};
@@ -81,14 +81,21 @@ impl Runner {
             return None;
         }
         let late = self.time_ms() > within_ms;
-        let reached = !late
-            && match target {
-                Target::Port(port) => {
-                    matches!(&snapshot.end, Some(End::Port { port: p, .. }) if p == port)
-                }
-                Target::State(path) => state_node(&self.shared.program, path)
-                    .is_some_and(|id| snapshot.ever_active.contains(&id)),
-            };
+        let reached = match target {
+            Target::Port(port) => {
+                matches!(&snapshot.end, Some(End::Port { port: p, .. }) if p == port)
+            }
+            Target::State(path) => {
+                let program = &self.shared.program;
+                let Some(id) = program.find(&program.full_path(path)) else {
+                    return Some(format!(
+                        "it names state `{}`, which the machine does not have",
+                        program.full_path(path)
+                    ));
+                };
+                snapshot.ever_active.contains(&id)
+            }
+        } && !late;
         if reached {
             let met = &mut self.state.snapshot.properties_met;
             if met.len() <= index {
@@ -111,17 +118,6 @@ impl Runner {
             _ => None,
         }
     }
-}
-
-/// A state given by its path below the root (`place`, `pick.close`) or from the root's name.
-pub(crate) fn state_node(program: &Program, path: &str) -> Option<NodeId> {
-    let root = &program.root().path;
-    let full = format!("{root}.{path}");
-    program
-        .nodes
-        .iter()
-        .position(|n| n.path == full || n.path == path)
-        .map(|i| NodeId(i as u32))
 }
 
 /// Whether idle steps may be skipped with these properties: a property is evaluated after
