@@ -5,25 +5,17 @@
 // reached from pick_and_place), the stack, a table local opened, the REPL (a Lua local, an LF
 // expression), step over, step back to the same stop, continue to the end and its exit code.
 // Needs an lfc with `dap` ($LFC_BIN or PATH); skipped, saying so, without one.
+import { realLfc, skipWithoutLfc } from "./realLfc";
 import assert from "node:assert/strict";
-import { spawnSync } from "node:child_process";
 import { join } from "node:path";
 import { afterEach, beforeEach, describe, it } from "node:test";
 import { DebugClient } from "@vscode/debugadapter-testsupport";
 import type { DebugProtocol } from "@vscode/debugprotocol";
 import { adapterProcess, launchForFile } from "../src/launch";
-import { resolveLfc } from "../src/resolve";
-import { extensionRoot, repoRoot } from "./textmate";
+import { repoRoot } from "./textmate";
 
-const resolution = resolveLfc({
-  configuredPath: process.env.LFC_BIN ?? "",
-  env: process.env,
-  platform: process.platform,
-  extensionPath: join(extensionRoot, "no-bundled-copy-in-tests"),
-});
-const lfc = resolution.found ? resolution.path : undefined;
-const hasDap = lfc !== undefined && spawnSync(lfc, ["dap", "--help"], { stdio: "ignore" }).status === 0;
-const skip = lfc === undefined ? "no lfc binary ($LFC_BIN or PATH)" : !hasDap ? "this lfc has no `dap` subcommand" : false;
+const lfc = realLfc;
+const skip = skipWithoutLfc("dap");
 
 const examples = join(repoRoot, "examples");
 const program = join(examples, "pick_and_place", "sources", "pick_and_place.lf");

@@ -3,8 +3,8 @@
 // command against a stand-in for `vscode` with a fake lfc (diagnostics, the quick fix and the
 // debug session it starts, cancellation, a crash). The contract test at the end runs the real
 // `lfc explore` ($LFC_BIN or PATH) on test/fixtures/explore, which has a known hang and dead logic.
+import { realLfc, skipWithoutLfc } from "./realLfc";
 import assert from "node:assert/strict";
-import { spawnSync } from "node:child_process";
 import { chmodSync, cpSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
@@ -13,8 +13,7 @@ import { Uri, document, install, reset, state, type CodeAction, type Diagnostic,
 import { DebugClient } from "@vscode/debugadapter-testsupport";
 import type { DebugProtocol } from "@vscode/debugprotocol";
 import { adapterProcess } from "../src/launch";
-import { resolveLfc } from "../src/resolve";
-import { extensionRoot, repoRoot } from "./textmate";
+import { extensionRoot } from "./textmate";
 
 install();
 // eslint-disable-next-line @typescript-eslint/no-require-imports
@@ -317,15 +316,8 @@ describe("lfc explore: the command in VS Code", { skip: process.platform === "wi
   });
 });
 
-const resolution = resolveLfc({
-  configuredPath: process.env.LFC_BIN ?? "",
-  env: process.env,
-  platform: process.platform,
-  extensionPath: join(extensionRoot, "no-bundled-copy-in-tests"),
-});
-const lfc = resolution.found ? resolution.path : undefined;
-const hasExplore = lfc !== undefined && spawnSync(lfc, ["explore", "--help"], { stdio: "ignore" }).status === 0;
-const skip = lfc === undefined ? "no lfc binary ($LFC_BIN or PATH)" : !hasExplore ? "this lfc has no `explore` subcommand" : false;
+const lfc = realLfc;
+const skip = skipWithoutLfc("explore");
 
 describe("contract: the real lfc explore", { skip }, () => {
   it("finds the fixture's hang and dead logic at their positions and writes the counterexample the quick fix debugs", async () => {
@@ -387,9 +379,8 @@ describe("contract: the real lfc explore", { skip }, () => {
 });
 
 // The quick fix's session in the real `lfc dap`: it replays the counterexample (the grasp fails,
-// nothing fires). Runs once lf-dap's launch reads `test` (crates/lf-dap/src/launch.rs).
-const launchArgs = readFileSync(join(repoRoot, "crates", "lf-dap", "src", "launch.rs"), "utf8");
-const dapSkip = skip || (/pub test: Option</.test(launchArgs) ? false : "lf-dap's launch has no `test` attribute yet");
+// nothing fires), through the `test`/`testName` launch attributes.
+const dapSkip = skip || skipWithoutLfc("dap");
 
 describe("contract: Debug this counterexample in the real lfc dap", { skip: dapSkip }, () => {
   it("replays the hang: the grasp's error reply, then no root port", async () => {

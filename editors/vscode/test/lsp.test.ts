@@ -2,6 +2,7 @@
 // (`lfc lsp`, LFC_LIB_PATH from the settings), spoken to over JSON-RPC on stdio, asked for
 // `lfc/stateMachineDiagram` through DiagramController, also after an edit. Needs an lfc binary:
 // $LFC_BIN or lfc on PATH (editors/test.sh provides one); skipped without.
+import { realLfc } from "./realLfc";
 import assert from "node:assert/strict";
 import { spawn, type ChildProcessWithoutNullStreams } from "node:child_process";
 import { readFileSync } from "node:fs";
@@ -11,7 +12,6 @@ import { after, before, describe, it } from "node:test";
 import { createMessageConnection, StreamMessageReader, StreamMessageWriter, type MessageConnection } from "vscode-jsonrpc/node";
 import { serverEnvironment } from "../src/cli";
 import { DIAGRAM_REQUEST, DiagramController, type DiagramMessage, type DiagramResult } from "../src/diagram";
-import { resolveLfc } from "../src/resolve";
 import { extensionRoot } from "./textmate";
 
 const workspace = join(extensionRoot, "..", "nvim", "test", "fixture");
@@ -21,13 +21,7 @@ const demoUri = pathToFileURL(demoPath).toString();
 const brokenUri = pathToFileURL(brokenPath).toString();
 
 function findLfc(): string | undefined {
-  const resolution = resolveLfc({
-    configuredPath: process.env.LFC_BIN ?? "",
-    env: process.env,
-    platform: process.platform,
-    extensionPath: join(extensionRoot, "no-bundled-copy-in-tests"),
-  });
-  return resolution.found ? resolution.path : undefined;
+  return realLfc;
 }
 
 const lfc = findLfc();

@@ -2,6 +2,7 @@
 // and the mermaid that the extension ships, inlined; the same diagram code as
 // lfc/stateMachineDiagram) in headless Chromium, for every corpus source. Skipped without
 // Chromium or an lfc binary.
+import { realLfc } from "./realLfc";
 import { corpusSkip, referencePlatform } from "./corpus";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
@@ -10,8 +11,6 @@ import { tmpdir } from "node:os";
 import { basename, dirname, join } from "node:path";
 import { pathToFileURL } from "node:url";
 import { after, describe, it } from "node:test";
-import { resolveLfc } from "../src/resolve";
-import { extensionRoot } from "./textmate";
 
 function onPath(name: string): string | undefined {
   for (const directory of (process.env.PATH ?? "").split(":")) {
@@ -22,13 +21,7 @@ function onPath(name: string): string | undefined {
 }
 
 const chromium = ["chromium", "chromium-browser", "google-chrome"].map(onPath).find((path) => path !== undefined);
-const lfcResolution = resolveLfc({
-  configuredPath: process.env.LFC_BIN ?? "",
-  env: process.env,
-  platform: process.platform,
-  extensionPath: join(extensionRoot, "no-bundled-copy-in-tests"),
-});
-const lfc = lfcResolution.found ? lfcResolution.path : undefined;
+const lfc = realLfc;
 const skip = chromium === undefined ? "no Chromium on PATH" : lfc === undefined ? "no lfc binary ($LFC_BIN or PATH)" : false;
 
 function corpusSources(): string[] {

@@ -1,12 +1,12 @@
 // The Test Explorer (testExplorer.ts) against a stand-in for `vscode`, running the real
 // `lfc test --format json` ($LFC_BIN or lfc on PATH; those tests are skipped without one) over
 // `examples/` and over a copy of it with a failing test, a broken test file and a broken source.
+import { realLfc, skipWithoutLfc } from "./realLfc";
 import assert from "node:assert/strict";
 import { chmodSync, cpSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { after, beforeEach, describe, it } from "node:test";
-import { resolveLfc } from "../src/resolve";
 import { testKey } from "../src/testing";
 import { CoverageStore } from "../src/coverage";
 import {
@@ -24,20 +24,14 @@ import {
   type TestController,
   type TestItem,
 } from "./fakeVscode";
-import { extensionRoot, repoRoot } from "./textmate";
+import { repoRoot } from "./textmate";
 
 install();
 // eslint-disable-next-line @typescript-eslint/no-require-imports
 const { TestExplorer } = require("../src/testExplorer") as typeof import("../src/testExplorer");
 
-const resolution = resolveLfc({
-  configuredPath: process.env.LFC_BIN ?? "",
-  env: process.env,
-  platform: process.platform,
-  extensionPath: join(extensionRoot, "no-bundled-copy-in-tests"),
-});
-const lfc = resolution.found ? resolution.path : undefined;
-const noLfc = lfc === undefined ? "no lfc binary ($LFC_BIN or PATH)" : false;
+const lfc = realLfc;
+const noLfc = skipWithoutLfc();
 
 const settings = { libraryPath: [], pushTarget: "", pushToken: "" };
 const temporary: string[] = [];
